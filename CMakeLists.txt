@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(granwave VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRANWAVE_WERROR "Treat compiler warnings as errors" OFF)
+option(GRANWAVE_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(GRANWAVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(GRANWAVE_WERROR)
+  add_compile_options(-Werror)
+endif()
+# Release: sqrt vectorises only without errno; no fast-math (results must stay IEEE-exact).
+add_compile_options($<$<CONFIG:Release>:-fno-math-errno>)
+if(GRANWAVE_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(GRANWAVE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(Git QUIET)
+
+# Version and git hash for provenance (granwave --version, output attributes).
+set(GRANWAVE_GIT_HASH "unknown")
+if(GIT_FOUND AND EXISTS "${CMAKE_SOURCE_DIR}/.git")
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
+                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                  OUTPUT_VARIABLE GRANWAVE_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_QUIET)
+  if(NOT GRANWAVE_GIT_HASH)
+    set(GRANWAVE_GIT_HASH "unknown")
+  endif()
+endif()
+configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granwave_version.hpp @ONLY)
+
+enable_testing()
+
+add_subdirectory(src)
+add_subdirectory(verification)
+add_subdirectory(app)
+add_subdirectory(tests)

@@ -1,0 +1,18 @@
+# The granwave command-line program: subcommands run, verify, bench.
+add_library(granwave_app_bench_packing STATIC bench_packing.cpp)
+target_link_libraries(granwave_app_bench_packing PUBLIC granwave_core)
+
+add_executable(granwave
+  main.cpp
+  options.cpp
+  run.cpp
+  verify.cpp
+  bench.cpp
+)
+target_compile_definitions(granwave PRIVATE GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(granwave PRIVATE granwave_core granwave_scene granwave_io granwave_verification
+                      granwave_app_bench_packing)
+
+# Google Benchmark of the contact kernel alone (compute_forces on the bench packing).
+add_executable(granwave_bench_kernel bench_kernel.cpp)
+target_link_libraries(granwave_bench_kernel PRIVATE granwave_core granwave_app_bench_packing benchmark::benchmark)

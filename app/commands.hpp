@@ -1,0 +1,25 @@
+// Subcommands of the granwave program; each parses its own options and returns an exit code.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace granwave::app {
+
+int run_command(const std::vector<std::string>& args);
+int verify_command(const std::vector<std::string>& args);
+int bench_command(const std::vector<std::string>& args);
+
+// Small option parser shared by the commands: throws InputError on unknown options.
+struct Options {
+  std::vector<std::string> positional;
+  std::vector<std::pair<std::string, std::string>> values;  // --key value
+  std::vector<std::string> flags;                           // --flag
+  bool has(const std::string& flag) const;
+  std::string value(const std::string& key, const std::string& fallback = "") const;
+};
+Options parse_options(const std::string& command, const std::vector<std::string>& args,
+                      const std::vector<std::string>& value_keys,
+                      const std::vector<std::string>& flag_keys);
+
+}  // namespace granwave::app

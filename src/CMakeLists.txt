@@ -1,0 +1,24 @@
+# granwave_core: the DEM core. Depends on Eigen and OpenMP only.
+add_library(granwave_core
+  particles.cpp
+  contacts.cpp
+  neighbor_list.cpp
+  forces.cpp
+  integrator.cpp
+  stress.cpp
+  timestep.cpp
+  packing.cpp
+  build_state.cpp
+  protocol.cpp
+)
+target_include_directories(granwave_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(granwave_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+# granwave_scene: case-file parsing (the only user of yaml-cpp).
+add_library(granwave_scene scene_loader.cpp)
+target_link_libraries(granwave_scene PUBLIC granwave_core PRIVATE yaml-cpp)
+
+# granwave_io: HDF5 checkpoints, results tables, XDMF sidecars, CSV (the only user of HDF5).
+add_library(granwave_io checkpoint.cpp results_writer.cpp hdf5_support.cpp)
+target_include_directories(granwave_io PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(granwave_io PUBLIC granwave_core PRIVATE ${HDF5_C_LIBRARIES})

@@ -1,0 +1,80 @@
+// Scene → State + Physics.
+#include "build_state.hpp"
+
+#include <cmath>
+#include <limits>
+#include <ostream>
+#include <sstream>
+
+#include "integrator.hpp"
+#include "packing.hpp"
+#include "timestep.hpp"
+
+namespace granwave {
+
+Physics physics_of(const Scene& scene) {
+  Physics ph;
+  ph.law = compose_contact_law(scene.normal, scene.tangential, scene.rolling, scene.twisting);
+  ph.damping = scene.damping;
+  ph.scheme = scene.scheme;
+  return ph;
+}
+
+TimeStepReport choose_time_step(const Scene& scene, const State& state, Physics& physics) {
+  TimeStepReport r;
+  r.p_wave = p_wave_time_step(state.particles, scene.material.young_modulus);
+  r.stiffness = stiffness_time_step(state, physics.law);
+  const TimeStepSettings& t = scene.time_step;
+  if (t.estimate == "fixed") {
+    r.used = t.value;
+    r.basis = "fixed";
+    r.fraction = std::isfinite(r.stiffness) ? t.value / r.stiffness : 0.0;
+    if (std::isfinite(r.stiffness) && t.value > r.stiffness) {
+      std::ostringstream msg;
+      msg << scene.file.string() << ": key 'timestep.value': " << t.value
+          << " s exceeds the stiffness-based critical time step " << r.stiffness
+          << " s of the initial packing (unstable)";
+      throw InputError(msg.str());
+    }
+  } else if (t.estimate == "stiffness" && std::isfinite(r.stiffness)) {
+    r.used = t.fraction * r.stiffness;
+    r.basis = "stiffness";
+    r.fraction = t.fraction;
+  } else {
+    r.used = t.fraction * r.p_wave;
+    r.basis = t.estimate == "stiffness" ? "p_wave (no contacts yet for the stiffness estimate)" : "p_wave";
+    r.fraction = t.fraction;
+  }
+  physics.time_step = r.used;
+  return r;
+}
+
+Simulation build_simulation(const Scene& scene, std::ostream& log) {
+  Simulation sim;
+  Packing packing = std::visit(
+      [&](const auto& spec) -> Packing {
+        using T = std::decay_t<decltype(spec)>;
+        if constexpr (std::is_same_v<T, GeneratePacking>) return generate_loose_packing(spec, scene.seed);
+        else return read_packing_text(spec.file, spec.cell);
+      },
+      scene.packing);
+  State& s = sim.state;
+  s.cell = packing.cell;
+  for (std::size_t k = 0; k < packing.radius.size(); ++k)
+    s.particles.add_sphere(packing.position[k], packing.radius[k], scene.material.density);
+  double min_radius = std::numeric_limits<double>::infinity();
+  for (double r : packing.radius) min_radius = std::min(min_radius, r);
+  s.neighbors.skin = scene.skin > 0.0 ? scene.skin : 0.2 * min_radius;
+
+  sim.physics = physics_of(scene);
+  sim.physics.time_step = 0.0;
+  prepare(s, sim.physics);
+  sim.time_step = choose_time_step(scene, s, sim.physics);
+  const TimeStepReport& t = sim.time_step;
+  log << "time step: p_wave estimate " << t.p_wave << " s, stiffness estimate "
+      << (std::isfinite(t.stiffness) ? std::to_string(t.stiffness) + " s" : std::string("n/a (no contacts)"))
+      << "; using " << t.used << " s = " << t.fraction << " x " << t.basis << "\n";
+  return sim;
+}
+
+}  // namespace granwave

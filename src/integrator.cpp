@@ -1,0 +1,136 @@
+// Time stepping, energy bookkeeping and the stability guard.
+#include "integrator.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <sstream>
+
+#include "timestep.hpp"
+
+namespace granwave {
+namespace {
+
+inline double sign(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
+
+// v += dt·a for free particles, with Cundall local damping F_a ← F_a − λ sign(v_a)|F_a|
+// on the fluctuation velocity when Damped (SCIENCE §2).
+template <bool Damped>
+void kick(Particles& p, double dt, double lambda) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    if (p.motion[k] == Motion::kinematic) continue;
+    Vec3 f = p.force[k];
+    Vec3 t = p.torque[k];
+    if constexpr (Damped) {
+      for (int a = 0; a < 3; ++a) {
+        f[a] -= lambda * sign(p.velocity[k][a]) * std::abs(f[a]);
+        t[a] -= lambda * sign(p.angular_velocity[k][a]) * std::abs(t[a]);
+      }
+    }
+    p.velocity[k] += (dt / p.mass[k]) * f;
+    p.angular_velocity[k] += (dt / p.inertia[k]) * t;
+  }
+}
+
+void kick(Particles& p, double dt, double lambda) {
+  if (lambda > 0.0) kick<true>(p, dt, lambda);
+  else kick<false>(p, dt, lambda);
+}
+
+// x += dt (v + L x), h += dt L h; returns the work done on the particles by the cell
+// (−V σ:L dt, σ compression positive) and by kinematic particles over the step.
+double drift(State& s, double dt) {
+  Particles& p = s.particles;
+  const Mat3 L = s.cell.velocity_gradient;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  // Serial sum in particle order: the same bits for any thread count.
+  double kinematic_work = 0.0;
+  for (std::ptrdiff_t k = 0; k < n; ++k)
+    if (p.motion[k] == Motion::kinematic) kinematic_work -= p.force[k].dot(p.velocity[k]) * dt;
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  for (std::ptrdiff_t k = 0; k < n; ++k) p.position[k] += dt * (p.velocity[k] + L * p.position[k]);
+  double cell_work = 0.0;
+  if (!L.isZero(0.0)) {
+    Mat3 moment = Mat3::Zero();  // Σ_c f_c ⊗ d_c = V σ
+    for (std::size_t c = 0; c < s.contacts.size(); ++c)
+      if (s.contacts.overlap[c] > 0.0) moment += outer(s.contacts.force[c], s.contacts.branch[c]);
+    cell_work = -(moment.cwiseProduct(L)).sum() * dt;
+    s.cell.advance(dt);
+  }
+  return kinematic_work + cell_work;
+}
+
+}  // namespace
+
+void advance(State& state, const Physics& physics) {
+  const double dt = physics.time_step;
+  Particles& p = state.particles;
+  if (physics.scheme == IntegratorScheme::velocity_verlet) {
+    kick(p, 0.5 * dt, physics.damping);
+    state.boundary_work += drift(state, dt);
+    if (needs_rebuild(state.neighbors, p, state.cell))
+      rebuild(state.neighbors, p, state.cell, state.contacts);
+    compute_forces(state, physics);
+    kick(p, 0.5 * dt, physics.damping);
+  } else {
+    kick(p, dt, physics.damping);
+    state.boundary_work += drift(state, dt);
+    if (needs_rebuild(state.neighbors, p, state.cell))
+      rebuild(state.neighbors, p, state.cell, state.contacts);
+    compute_forces(state, physics);
+  }
+  state.time += dt;
+  ++state.step;
+}
+
+EnergyBudget energy(const State& state) {
+  const Particles& p = state.particles;
+  EnergyBudget e;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    e.kinetic += 0.5 * p.mass[k] * p.velocity[k].squaredNorm() +
+                 0.5 * p.inertia[k] * p.angular_velocity[k].squaredNorm();
+  for (std::size_t c = 0; c < state.contacts.size(); ++c)
+    if (state.contacts.overlap[c] > 0.0) e.potential += state.contacts.potential_energy[c];
+  return e;
+}
+
+void StabilityGuard::check(const State& state, const Physics& physics) {
+  const Particles& p = state.particles;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!p.position[k].allFinite() || !p.velocity[k].allFinite() ||
+        !p.angular_velocity[k].allFinite() || !p.force[k].allFinite()) {
+      std::ostringstream msg;
+      msg << "stability guard: non-finite state of particle " << k << " at step " << state.step
+          << " (t = " << state.time << " s): the run diverged; reduce timestep.fraction";
+      throw StabilityError(msg.str());
+    }
+  }
+  const EnergyBudget e = energy(state);
+  if (reference_energy < 0.0) reference_energy = e.total();
+  const double budget = reference_energy + std::max(state.boundary_work, 0.0);
+  if (e.kinetic > energy_growth * budget && e.kinetic > 0.0) {
+    std::ostringstream msg;
+    msg << "stability guard: kinetic energy " << e.kinetic << " J exceeds " << energy_growth
+        << " x the energy put in (" << budget << " J) at step " << state.step
+        << ": numerical instability (time step " << physics.time_step << " s too large?)";
+    throw StabilityError(msg.str());
+  }
+  const double critical = critical_time_step(state, physics.law, physics.time_step);
+  if (critical > 0.0 && physics.time_step > critical) {
+    std::ostringstream msg;
+    msg << "stability guard: time step " << physics.time_step
+        << " s exceeds the stiffness-based critical value 2/omega_max = " << critical
+        << " s at step " << state.step << " (unstable): lower timestep.fraction";
+    throw StabilityError(msg.str());
+  }
+}
+
+void run_steps(State& state, const Physics& physics, std::int64_t n, StabilityGuard& guard) {
+  for (std::int64_t s = 0; s < n; ++s) {
+    if (guard.check_every > 0 && state.step % guard.check_every == 0) guard.check(state, physics);
+    advance(state, physics);
+  }
+}
+
+}  // namespace granwave

@@ -1,0 +1,60 @@
+// Time integration of a State (SCIENCE §2–3): the step order is written once, in advance().
+//   velocity Verlet: v += ½Δt a; x += Δt (v + L x); h += Δt L h; forces; v += ½Δt a
+//   leapfrog:        v += Δt a;  x += Δt (v + L x); h += Δt L h; forces
+// Accelerations include Cundall local damping on the fluctuation velocity when λ > 0.
+// Kinematic particles keep their prescribed velocities. Contact increments use the velocity
+// that moved the positions, so both schemes give the same trajectory for the same forces.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "physics.hpp"
+#include "state.hpp"
+
+namespace granwave {
+
+// Loops shorter than this run on one thread: below it, thread start-up and barriers cost more
+// than the work (and much more when the machine's other core is busy).
+inline constexpr std::ptrdiff_t parallel_threshold = 1024;
+
+// Evaluates every contact of the Verlet list and gathers F, τ per particle (fixed order).
+// Uses particle velocities as the ones that moved positions over the last step of length
+// `physics.time_step`; call prepare() after changing a State by hand.
+void compute_forces(State& state, const Physics& physics);
+
+// Builds the neighbour list if needed and evaluates forces without advancing contact history
+// (a zero-length increment), so that a velocity Verlet run can start.
+void prepare(State& state, const Physics& physics);
+
+// One time step.
+void advance(State& state, const Physics& physics);
+
+// The run stopped because it went unstable (exit code 3 at the CLI).
+struct StabilityError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct EnergyBudget {
+  double kinetic = 0.0;    // translational + rotational, fluctuation velocities [J]
+  double potential = 0.0;  // elastic energy stored in contacts [J]
+  double total() const { return kinetic + potential; }
+};
+EnergyBudget energy(const State& state);
+
+// Stops a run that has gone unstable: non-finite state, or kinetic energy growing beyond
+// `energy_growth` × (initial energy + work done on the particles), which an undriven stable
+// run cannot do. Also refuses a time step above the stiffness-based critical value.
+struct StabilityGuard {
+  std::int64_t check_every = 100;
+  double energy_growth = 1.0e3;
+  double reference_energy = -1.0;  // set at the first check [J]
+  void check(const State& state, const Physics& physics);
+};
+
+// Advances n steps with the guard checked every guard.check_every steps.
+void run_steps(State& state, const Physics& physics, std::int64_t n, StabilityGuard& guard);
+
+}  // namespace granwave

@@ -1,0 +1,44 @@
+// Verlet list with skin built from a cell list in fractional coordinates (periodic, any
+// triclinic cell). The list is valid while no pair can have come into contact unseen:
+// rebuild when 2·max|u| + ‖F − I‖·(2 R_max + skin) ≥ skin, with u the displacement of each
+// particle since the last build after removing the affine motion F = h h_ref⁻¹ of the cell
+// (so a deforming cell does not force rebuilds by itself).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "contacts.hpp"
+#include "particles.hpp"
+#include "periodic_cell.hpp"
+
+namespace granwave {
+
+struct NeighborList {
+  double skin = 0.0;                      // extra search distance beyond R_i + R_j [m]
+  std::vector<Vec3> reference_position;   // x at the last build [m]
+  Mat3 reference_h = Mat3::Identity();    // h at the last build [m]
+  double max_radius = 0.0;                // R_max at the last build [m]
+  // Per-particle gather index (CSR): entries of particle p are contact_of[offset[p] .. offset[p+1])
+  // encoded as 2·c + side (side 0: p is i of contact c; side 1: p is j). Fixed order, so force
+  // sums are identical for any thread count.
+  std::vector<std::int32_t> offset;
+  std::vector<std::int32_t> contact_of;
+  std::int64_t builds = 0;
+  bool fixed = false;  // a fixed contact list (bonded verification lattices): never rebuilt
+};
+
+// True when the list may miss a contact at the current configuration.
+bool needs_rebuild(const NeighborList& list, const Particles& particles, const PeriodicCell& cell);
+
+// Wraps particles into the cell, rebuilds the candidate pairs (|d| < R_i + R_j + skin),
+// carries the history of pairs already in `contacts` over (keys remapped by the wrap) and
+// rebuilds the gather index. Pairs are sorted by (i, j, shift).
+void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
+             ContactList& contacts);
+
+// Rebuilds only the per-particle gather index of `contacts` (after contacts were set directly).
+void rebuild_gather_index(NeighborList& list, std::size_t particle_count,
+                          const ContactList& contacts);
+
+}  // namespace granwave

@@ -1,0 +1,57 @@
+// Sphere packings in a periodic cell (SCIENCE §4): the text import/export format, diameter
+// sampling (uniform, truncated log-normal, weighted list) and a loose random packing generator.
+#pragma once
+
+#include "periodic_cell.hpp"
+#include "scene.hpp"
+#include "vec.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+namespace granwave {
+
+struct Packing {
+  PeriodicCell cell;          // h (columns = cell vectors) [m]; L = 0
+  std::vector<Vec3> position; // x [m], Cartesian, not necessarily wrapped into the cell
+  std::vector<double> radius; // R [m]
+};
+
+// Log-sd s of the truncated log-normal diameter distribution: ln d ~ N(m, s²) on [ln min, ln max].
+inline constexpr double lognormal_log_sd = 0.35;
+
+// Reads rows `x y z r` [m] (blanks or commas between columns); `#` starts a comment; blank
+// lines are ignored. Optionally the first three data rows hold three numbers each: the cell
+// vectors a, b, c (they become the columns of h). `cell` supplies h when the file has none
+// (both: they must agree). Throws InputError `file:line: ...` on bad rows, non-finite values,
+// radius ≤ 0, a pair overlapping by more than half the smaller radius (minimum image), or a cell
+// narrower than two largest diameters.
+Packing read_packing_text(const std::filesystem::path& file, std::optional<Mat3> cell);
+
+// Writes the format above (cell rows first, `%.17g`, so a read gives back the same bits), via
+// `<file>.tmp` and a rename. Throws std::runtime_error when the file cannot be written.
+void write_packing_text(const std::filesystem::path& file, const Packing& packing);
+
+// The log-mean m for which the number mean of the truncated log-normal equals number_mean
+// (bisection on the analytic truncated mean). Throws InputError if number_mean is not reachable.
+double lognormal_log_mean(const DiameterDistribution& d);
+
+// Analytic number mean of ln d ~ N(log_mean, log_sd²) truncated to [min, max] [m].
+double truncated_lognormal_mean(double log_mean, double log_sd, double min, double max);
+
+// `count` diameters [m], deterministic for a seed (std::mt19937_64, own uniform and inverse
+// CDF so the sequence does not depend on the standard library).
+std::vector<double> sample_diameters(const DiameterDistribution& d, std::int64_t count,
+                                     std::uint64_t seed);
+
+// Random sequential insertion of spheres into a cubic periodic cell whose volume makes the
+// solid fraction exactly g.solid_fraction. No overlaps (minimum image). Deterministic for a seed.
+// Throws InputError if a sphere cannot be placed after many attempts.
+Packing generate_loose_packing(const GeneratePacking& g, std::uint64_t seed);
+
+// Solid volume fraction Σ (4/3) π R³ / V of a packing [-].
+double solid_fraction(const Packing& p);
+
+} // namespace granwave

@@ -1,0 +1,235 @@
+// Time-series results table (CSV flushed per row, HDF5 replaced atomically) and atomic text
+// files. Values are written with 17 significant digits, so every double reads back exactly.
+#include "results_writer.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <iostream>
+#include <iterator>
+#include <set>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+#include "hdf5_support.hpp"
+
+namespace granwave {
+namespace {
+
+using hdf5::check;
+using hdf5::Handle;
+
+bool has_any(const std::string& text, const char* forbidden) {
+  return text.find_first_of(forbidden) != std::string::npos;
+}
+
+}  // namespace
+
+void write_text_atomic(const std::filesystem::path& file, const std::string& text) {
+  hdf5::replace_atomically(file, "cannot write", [&](const std::filesystem::path& temporary) {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot open " + temporary.string());
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + temporary.string());
+  });
+}
+
+ResultsTable::ResultsTable(std::filesystem::path directory, std::string name,
+                           std::vector<Column> columns,
+                           std::map<std::string, std::string> attributes, TableMode mode,
+                           std::chrono::steady_clock::duration hdf5_interval)
+    : directory_(std::move(directory)),
+      name_(std::move(name)),
+      columns_(std::move(columns)),
+      attributes_(std::move(attributes)),
+      values_(columns_.size()),
+      hdf5_interval_(hdf5_interval),
+      last_hdf5_write_(std::chrono::steady_clock::now()) {
+  const std::string table = "results table '" + name_ + "': ";
+  if (name_.empty() || has_any(name_, "/\n\r")) {
+    throw std::invalid_argument(table + "bad table name");
+  }
+  if (columns_.empty()) throw std::invalid_argument(table + "no columns");
+  std::set<std::string> seen;
+  for (const Column& column : columns_) {
+    // Names become CSV header cells and HDF5 dataset names.
+    if (column.name.empty() || column.name == "." || has_any(column.name, "/,\"\n\r[]")) {
+      throw std::invalid_argument(table + "bad column name '" + column.name +
+                                  "' (empty, '.', or contains / , \" [ ] or a line break)");
+    }
+    if (has_any(column.unit, ",\"\n\r[]")) {
+      throw std::invalid_argument(table + "bad unit '" + column.unit + "' of column '" +
+                                  column.name + "'");
+    }
+    if (!seen.insert(column.name).second) {
+      throw std::invalid_argument(table + "duplicate column '" + column.name + "'");
+    }
+  }
+  for (const auto& [key, value] : attributes_) {
+    if (key.empty() || key == "columns") {
+      throw std::invalid_argument(table + "attribute name '" + key +
+                                  "' is empty or reserved ('columns')");
+    }
+  }
+
+  std::error_code error;
+  std::filesystem::create_directories(directory_, error);
+  if (error) {
+    throw std::runtime_error(table + "cannot create directory '" + directory_.string() +
+                             "': " + error.message());
+  }
+  const std::string head = header();
+  if (mode == TableMode::append && continue_csv(head)) {
+    csv_.open(csv_path(), std::ios::out | std::ios::app);
+  } else {
+    csv_.open(csv_path(), std::ios::out | std::ios::trunc);
+    csv_ << head << '\n';
+    csv_.flush();
+  }
+  if (!csv_) throw std::runtime_error(table + "cannot write '" + csv_path().string() + "'");
+}
+
+std::string ResultsTable::header() const {
+  std::string text;
+  for (const Column& column : columns_) {
+    if (!text.empty()) text += ',';
+    text += column.name + " [" + column.unit + "]";
+  }
+  return text;
+}
+
+bool ResultsTable::continue_csv(const std::string& header) {
+  const std::filesystem::path file = csv_path();
+  std::error_code error;
+  if (!std::filesystem::exists(file, error)) return false;
+  const std::string where = "results table '" + name_ + "': '" + file.string() + "'";
+  std::string text;
+  {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw std::runtime_error(where + " cannot be read");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (in.bad()) throw std::runtime_error(where + " cannot be read");
+  }
+  std::size_t end = text.find('\n');
+  if (end == std::string::npos) return false;  // not even the header line was finished
+  if (text.compare(0, end, header) != 0) {
+    throw std::runtime_error(where + " has the header '" + text.substr(0, end) +
+                             "', not '" + header + "': cannot append to it");
+  }
+  std::vector<std::vector<double>> values(columns_.size());
+  std::size_t line = 1;
+  std::size_t begin = end + 1;
+  for (; begin < text.size(); begin = end + 1) {
+    ++line;
+    end = text.find('\n', begin);
+    if (end == std::string::npos) break;  // a row cut off by the kill
+    const char* cell = text.data() + begin;
+    const char* const last = text.data() + end;
+    for (std::size_t c = 0; c < columns_.size(); ++c) {
+      const char* const cell_end = std::find(cell, last, ',');
+      double value = 0.0;
+      const auto result = std::from_chars(cell, cell_end, value);
+      const bool complete = c + 1 < columns_.size() ? cell_end != last : cell_end == last;
+      if (result.ec != std::errc() || result.ptr != cell_end || !complete) {
+        throw std::runtime_error(where + " line " + std::to_string(line) + " is not a row of " +
+                                 std::to_string(columns_.size()) + " numbers: cannot append to it");
+      }
+      values[c].push_back(value);
+      cell = cell_end + 1;
+    }
+  }
+  if (begin < text.size()) {
+    std::filesystem::resize_file(file, begin, error);
+    if (error) {
+      throw std::runtime_error(where + ": cannot cut its incomplete last line: " +
+                               error.message());
+    }
+  }
+  values_ = std::move(values);
+  rows_ = values_.front().size();
+  return true;
+}
+
+ResultsTable::~ResultsTable() {
+  try {
+    close();
+  } catch (const std::exception& error) {
+    std::cerr << "warning: " << error.what() << '\n';
+  }
+}
+
+void ResultsTable::append(const std::vector<double>& row) {
+  if (closed_) throw std::logic_error("results table '" + name_ + "': append after close");
+  if (row.size() != columns_.size()) {
+    throw std::invalid_argument("results table '" + name_ + "': row has " +
+                                std::to_string(row.size()) + " values, the table has " +
+                                std::to_string(columns_.size()) + " columns");
+  }
+  std::string line;
+  char buffer[32];
+  for (std::size_t c = 0; c < row.size(); ++c) {
+    if (c > 0) line += ',';
+    // Same digits as %.17g, independent of the C locale.
+    const auto result =
+        std::to_chars(buffer, buffer + sizeof buffer, row[c], std::chars_format::general, 17);
+    line.append(buffer, result.ptr);
+  }
+  line += '\n';
+  csv_ << line;
+  csv_.flush();
+  if (!csv_) {
+    throw std::runtime_error("results table '" + name_ + "': cannot write '" +
+                             csv_path().string() + "'");
+  }
+  for (std::size_t c = 0; c < row.size(); ++c) values_[c].push_back(row[c]);
+  ++rows_;
+
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_hdf5_write_ >= hdf5_interval_) {
+    write_hdf5();
+    last_hdf5_write_ = now;
+  }
+}
+
+void ResultsTable::close() {
+  if (closed_) return;
+  closed_ = true;
+  csv_.close();
+  const bool csv_failed = csv_.fail();
+  write_hdf5();
+  if (csv_failed) {
+    throw std::runtime_error("results table '" + name_ + "': cannot close '" +
+                             csv_path().string() + "'");
+  }
+}
+
+void ResultsTable::write_hdf5() const {
+  hdf5::silence();
+  const auto write = [&](const std::filesystem::path& temporary) {
+    Handle h5(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+              "create " + temporary.string());
+    for (const auto& [key, value] : attributes_) hdf5::write_string_attribute(h5, key, value);
+    std::vector<std::string> names;
+    for (const Column& column : columns_) names.push_back(column.name);
+    hdf5::write_strings_attribute(h5, "columns", names);  // the column order
+
+    const hsize_t rows = rows_;
+    for (std::size_t c = 0; c < columns_.size(); ++c) {
+      const std::string& column = columns_[c].name;
+      Handle space(H5Screate_simple(1, &rows, nullptr), H5Sclose, "create dataspace");
+      Handle set(H5Dcreate2(h5, column.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT,
+                            H5P_DEFAULT),
+                 H5Dclose, "create dataset " + column);
+      if (rows > 0) {
+        check(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values_[c].data()),
+              "write dataset " + column);
+      }
+      hdf5::write_string_attribute(set, "unit", columns_[c].unit);
+    }
+    h5.close("close " + temporary.string());
+  };
+  hdf5::replace_atomically(hdf5_path(), "results table '" + name_ + "': cannot write", write);
+}
+
+}  // namespace granwave

@@ -1,0 +1,575 @@
+// Case-file parsing (the only user of yaml-cpp): YAML → typed Scene, checked once at the edge.
+// Every error is one line `<file>: key '<a.b.c>': <what>` listing the valid keys or values.
+#include "packing.hpp"
+#include "scene.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <set>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+#include <yaml-cpp/yaml.h>
+
+namespace granwave {
+namespace {
+
+using Names = std::vector<std::string>;
+
+std::string join(const Names& names) {
+  std::string out;
+  for (const auto& n : names)
+    out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+std::string child_key(const std::string& parent, const std::string& name) {
+  return parent.empty() ? name : parent + "." + name;
+}
+
+std::string kind(const YAML::Node& n) {
+  switch (n.Type()) {
+  case YAML::NodeType::Null:
+    return "null";
+  case YAML::NodeType::Scalar:
+    return "'" + n.Scalar() + "'";
+  case YAML::NodeType::Sequence:
+    return "a list";
+  case YAML::NodeType::Map:
+    return "a map";
+  default:
+    return "nothing";
+  }
+}
+
+// A model slot: `name` or `{model: name, parameters...}`.
+struct Slot {
+  std::string model;
+  YAML::Node map; // the parameters (only when has_map)
+  bool has_map = false;
+  std::string key; // key of the slot, e.g. contact.tangential
+};
+
+class Parser {
+public:
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw InputError(file_ + ": key '" + key + "': " + what);
+  }
+
+  void expect_map(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsMap()) fail(key, "expected a map, got " + kind(n));
+  }
+
+  // n must be a map whose keys are all in `valid` (each once).
+  void check_keys(const YAML::Node& n, const std::string& key, const Names& valid,
+                  const std::string& context = "") const {
+    expect_map(n, key);
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) fail(key, "keys must be plain names, got " + kind(kv.first));
+      const std::string name = kv.first.Scalar();
+      if (std::find(valid.begin(), valid.end(), name) == valid.end())
+        fail(child_key(key, name), "unknown key" + context + " (valid: " + join(valid) + ")");
+      if (!seen.insert(name).second) fail(child_key(key, name), "duplicate key");
+    }
+  }
+
+  YAML::Node required(const YAML::Node& map, const std::string& key, const std::string& name,
+                      const std::string& context = "") const {
+    const YAML::Node n = map[name];
+    if (!n.IsDefined()) fail(child_key(key, name), "missing required key" + context);
+    return n;
+  }
+
+  std::string string(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(key, "expected a string, got " + kind(n));
+    return n.Scalar();
+  }
+
+  std::string choice(const YAML::Node& n, const std::string& key, const Names& valid) const {
+    const std::string v = string(n, key);
+    if (std::find(valid.begin(), valid.end(), v) == valid.end())
+      fail(key, "unknown value '" + v + "' (valid: " + join(valid) + ")");
+    return v;
+  }
+
+  // A plain (unquoted) finite number; YAML's .nan/.inf are recognised to be rejected clearly.
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Tag() == "!") fail(key, "expected a number, got " + kind(n));
+    std::string_view t = n.Scalar();
+    static const std::set<std::string_view> special = {".nan",  ".NaN",  ".NAN",  ".inf",
+                                                       ".Inf",  ".INF",  "+.inf", "+.Inf",
+                                                       "+.INF", "-.inf", "-.Inf", "-.INF"};
+    if (special.count(t)) fail(key, "must be finite, got '" + n.Scalar() + "'");
+    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || ec != std::errc{} || end != t.data() + t.size())
+      fail(key, "expected a number, got '" + n.Scalar() + "'");
+    if (!std::isfinite(v)) fail(key, "must be finite, got '" + n.Scalar() + "'");
+    return v;
+  }
+
+  double positive(const YAML::Node& n, const std::string& key) const {
+    const double v = number(n, key);
+    if (!(v > 0.0)) fail(key, "must be > 0, got '" + n.Scalar() + "'");
+    return v;
+  }
+  double non_negative(const YAML::Node& n, const std::string& key) const {
+    const double v = number(n, key);
+    if (!(v >= 0.0)) fail(key, "must be >= 0, got '" + n.Scalar() + "'");
+    return v;
+  }
+  // lo < v < hi, or lo <= v < hi when lo_closed.
+  double in_range(const YAML::Node& n, const std::string& key, double lo, double hi, bool lo_closed,
+                  const std::string& range_text) const {
+    const double v = number(n, key);
+    if (!((lo_closed ? v >= lo : v > lo) && v < hi))
+      fail(key, "must lie in " + range_text + ", got '" + n.Scalar() + "'");
+    return v;
+  }
+
+  std::int64_t integer(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Tag() == "!") fail(key, "expected an integer, got " + kind(n));
+    std::string_view t = n.Scalar();
+    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+    std::int64_t v = 0;
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (!t.empty() && ec == std::errc{} && end == t.data() + t.size()) return v;
+    // Also accept an exactly integral number such as 2e5.
+    const double d = number(n, key);
+    if (d != std::floor(d) || std::abs(d) > 9.0e15)
+      fail(key, "expected an integer, got '" + n.Scalar() + "'");
+    return static_cast<std::int64_t>(d);
+  }
+  std::int64_t positive_integer(const YAML::Node& n, const std::string& key) const {
+    const std::int64_t v = integer(n, key);
+    if (v <= 0) fail(key, "must be > 0, got '" + n.Scalar() + "'");
+    return v;
+  }
+
+  std::uint64_t unsigned_integer(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar() || n.Tag() == "!") fail(key, "expected an integer, got " + kind(n));
+    const std::string& t = n.Scalar();
+    if (!t.empty() && t.front() == '-') fail(key, "must be >= 0, got '" + t + "'");
+    std::uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || ec != std::errc{} || end != t.data() + t.size())
+      fail(key, "expected an unsigned 64-bit integer, got '" + t + "'");
+    return v;
+  }
+
+  std::vector<double> numbers(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence()) fail(key, "expected a list of numbers, got " + kind(n));
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n.size(); ++i)
+      out.push_back(number(n[i], key + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+  Vec3 vec3(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence() || n.size() != 3) fail(key, "expected a list of 3 numbers, got " + kind(n));
+    const std::vector<double> v = numbers(n, key);
+    return {v[0], v[1], v[2]};
+  }
+
+  // Three rows of three numbers; row i of the YAML is row i of the returned matrix.
+  Mat3 mat3_rows(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence() || n.size() != 3) fail(key, "expected 3 rows of 3 numbers, got " + kind(n));
+    Mat3 m;
+    for (int i = 0; i < 3; ++i)
+      m.row(i) = vec3(n[i], key + "[" + std::to_string(i) + "]").transpose();
+    return m;
+  }
+
+  // Reads a model slot; `valid` maps each model name to its allowed keys besides `model`.
+  Slot slot(const YAML::Node& n, const std::string& key,
+            const std::vector<std::pair<std::string, Names>>& valid) const {
+    Names models;
+    for (const auto& [m, keys] : valid)
+      models.push_back(m);
+    Slot s{"", YAML::Node(), false, key};
+    if (n.IsScalar()) {
+      s.model = choice(n, key, models);
+    } else if (n.IsMap()) {
+      s.model = choice(required(n, key, "model"), key + ".model", models);
+      s.map = n;
+      s.has_map = true;
+    } else {
+      fail(key, "expected a model name or a map with 'model', got " + kind(n) +
+                    " (valid models: " + join(models) + ")");
+    }
+    for (const auto& [m, keys] : valid) {
+      if (m != s.model) continue;
+      Names allowed{"model"};
+      allowed.insert(allowed.end(), keys.begin(), keys.end());
+      if (s.has_map) check_keys(s.map, key, allowed, " for model '" + m + "'");
+    }
+    return s;
+  }
+  // A parameter of a slot's model (required or optional).
+  YAML::Node param(const Slot& s, const std::string& name) const {
+    if (!s.has_map) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node& map = s.map;
+    return map[name];
+  }
+  YAML::Node required_param(const Slot& s, const std::string& name) const {
+    const YAML::Node n = param(s, name);
+    if (!n.IsDefined())
+      fail(child_key(s.key, name), "missing required key (model '" + s.model + "')");
+    return n;
+  }
+
+private:
+  std::string file_;
+};
+
+constexpr double half_pi = 0.5 * std::numbers::pi;
+
+double friction_angle(const Parser& p, const YAML::Node& n, const std::string& key) {
+  return p.in_range(n, key, 0.0, half_pi, true, "[0, pi/2) rad");
+}
+
+double damping_coefficient(const Parser& p, const YAML::Node& n, const std::string& key) {
+  return p.in_range(n, key, 0.0, 1.0, true, "[0, 1)");
+}
+
+DiameterDistribution parse_diameter(const Parser& p, const YAML::Node& n, const std::string& key) {
+  p.expect_map(n, key);
+  DiameterDistribution d;
+  d.distribution = p.choice(p.required(n, key, "distribution"), key + ".distribution",
+                            {"uniform", "lognormal", "list"});
+  const std::string context = " for distribution '" + d.distribution + "'";
+  if (d.distribution == "list") {
+    p.check_keys(n, key, {"distribution", "values", "weights"}, context);
+    const YAML::Node values = p.required(n, key, "values");
+    d.values = p.numbers(values, key + ".values");
+    if (d.values.empty()) p.fail(key + ".values", "must not be empty");
+    for (std::size_t i = 0; i < d.values.size(); ++i)
+      p.positive(values[i], key + ".values[" + std::to_string(i) + "]");
+    if (const YAML::Node w = n["weights"]; w.IsDefined()) {
+      d.weights = p.numbers(w, key + ".weights");
+      if (d.weights.size() != d.values.size())
+        p.fail(key + ".weights", std::to_string(d.weights.size()) + " weights for " +
+                                     std::to_string(d.values.size()) + " values");
+      double sum = 0.0;
+      for (std::size_t i = 0; i < d.weights.size(); ++i)
+        sum += p.non_negative(w[i], key + ".weights[" + std::to_string(i) + "]");
+      if (!(sum > 0.0)) p.fail(key + ".weights", "must not all be zero");
+    }
+    d.min = *std::min_element(d.values.begin(), d.values.end());
+    d.max = *std::max_element(d.values.begin(), d.values.end());
+    return d;
+  }
+  const bool lognormal = d.distribution == "lognormal";
+  p.check_keys(n, key,
+               lognormal ? Names{"distribution", "min", "max", "number_mean"}
+                         : Names{"distribution", "min", "max"},
+               context);
+  const YAML::Node max = p.required(n, key, "max");
+  d.min = p.positive(p.required(n, key, "min"), key + ".min");
+  d.max = p.positive(max, key + ".max");
+  if (d.min > d.max) p.fail(key + ".max", "must be >= min, got '" + max.Scalar() + "'");
+  if (lognormal) {
+    if (!(d.min < d.max)) p.fail(key + ".max", "must be > min, got '" + max.Scalar() + "'");
+    const YAML::Node mean = p.required(n, key, "number_mean");
+    d.number_mean = p.number(mean, key + ".number_mean");
+    if (!(d.number_mean > d.min && d.number_mean < d.max))
+      p.fail(key + ".number_mean", "must lie in (min, max), got '" + mean.Scalar() + "'");
+    try {
+      lognormal_log_mean(d);
+    } catch (const InputError&) {
+      p.fail(key + ".number_mean", "too close to min or max for a log-normal of log-sd " +
+                                       std::to_string(lognormal_log_sd) + ", got '" +
+                                       mean.Scalar() + "'");
+    }
+  }
+  return d;
+}
+
+std::variant<GeneratePacking, ImportPacking> parse_packing(const Parser& p, const YAML::Node& n) {
+  const std::string key = "packing";
+  p.check_keys(n, key, {"generate", "import"});
+  const YAML::Node gen = n["generate"];
+  const YAML::Node imp = n["import"];
+  if (gen.IsDefined() == imp.IsDefined())
+    p.fail(key, "exactly one of generate, import is required");
+  if (gen.IsDefined()) {
+    const std::string k = "packing.generate";
+    p.check_keys(gen, k, {"count", "solid_fraction", "diameter"});
+    GeneratePacking g;
+    g.count = p.positive_integer(p.required(gen, k, "count"), k + ".count");
+    if (const YAML::Node f = gen["solid_fraction"]; f.IsDefined())
+      g.solid_fraction = p.in_range(f, k + ".solid_fraction", 0.0, 0.74, false, "(0, 0.74)");
+    g.diameter = parse_diameter(p, p.required(gen, k, "diameter"), k + ".diameter");
+    return g;
+  }
+  const std::string k = "packing.import";
+  p.check_keys(imp, k, {"file", "cell"});
+  ImportPacking im;
+  if (const YAML::Node c = imp["cell"]; c.IsDefined()) {
+    // Rows of the YAML are the cell vectors a, b, c: the columns of h.
+    const Mat3 h = p.mat3_rows(c, k + ".cell").transpose();
+    const double v = std::abs(h.determinant());
+    if (!(v > 0.0) || !std::isfinite(v))
+      p.fail(k + ".cell", "the cell vectors are degenerate (volume " + std::to_string(v) + ")");
+    im.cell = h;
+  }
+  const std::string file = p.string(p.required(imp, k, "file"), k + ".file");
+  if (file.empty()) p.fail(k + ".file", "must not be empty");
+  // Relative paths are taken from the working directory (the CLI runs from the repository root).
+  std::error_code ec;
+  im.file = std::filesystem::absolute(file, ec);
+  if (ec || !std::filesystem::is_regular_file(im.file, ec))
+    p.fail(k + ".file", "no such file '" + im.file.string() + "' (from '" + file +
+                            "', relative to the working directory)");
+  return im;
+}
+
+Material parse_material(const Parser& p, const YAML::Node& n) {
+  const std::string k = "material";
+  p.check_keys(n, k, {"density", "young_modulus", "poisson_ratio"});
+  Material m;
+  m.density = p.positive(p.required(n, k, "density"), k + ".density");
+  m.young_modulus = p.positive(p.required(n, k, "young_modulus"), k + ".young_modulus");
+  m.poisson_ratio = p.in_range(p.required(n, k, "poisson_ratio"), k + ".poisson_ratio", -1.0, 0.5,
+                               false, "(-1, 0.5)");
+  return m;
+}
+
+void parse_contact(const Parser& p, const YAML::Node& n, const Material& mat, Scene& s) {
+  const std::string k = "contact";
+  p.check_keys(n, k, {"normal", "tangential", "rolling", "twisting"});
+  const double e = mat.young_modulus, nu = mat.poisson_ratio;
+
+  const Slot normal = p.slot(p.required(n, k, "normal"), k + ".normal",
+                             {{"hertz", {}}, {"linear", {"normal_stiffness"}}});
+  if (normal.model == "hertz") {
+    s.normal = HertzNormal{e / (2.0 * (1.0 - nu * nu))}; // E*
+  } else {
+    s.normal = LinearNormal{
+        p.positive(p.required_param(normal, "normal_stiffness"), k + ".normal.normal_stiffness")};
+  }
+
+  if (const YAML::Node t = n["tangential"]; t.IsDefined()) {
+    const Slot sl = p.slot(t, k + ".tangential",
+                           {{"mindlin", {"friction_angle"}},
+                            {"linear", {"tangential_stiffness", "friction_angle"}},
+                            {"none", {}}});
+    if (sl.model == "mindlin") {
+      const double g = e / (2.0 * (1.0 + nu));
+      const double mu =
+          friction_angle(p, p.required_param(sl, "friction_angle"), sl.key + ".friction_angle");
+      s.tangential = MindlinTangential{g / (2.0 * (2.0 - nu)), std::tan(mu)}; // G*, tan μ
+    } else if (sl.model == "linear") {
+      const double kt = p.positive(p.required_param(sl, "tangential_stiffness"),
+                                   sl.key + ".tangential_stiffness");
+      double cap = std::numeric_limits<double>::infinity(); // no friction_angle: no cap
+      if (const YAML::Node a = p.param(sl, "friction_angle"); a.IsDefined())
+        cap = std::tan(friction_angle(p, a, sl.key + ".friction_angle"));
+      s.tangential = LinearTangential{kt, cap};
+    } else {
+      s.tangential = NoTangential{};
+    }
+  }
+
+  if (const YAML::Node r = n["rolling"]; r.IsDefined()) {
+    const Slot sl =
+        p.slot(r, k + ".rolling",
+               {{"elastic_plastic", {"rolling_stiffness", "rolling_friction"}}, {"none", {}}});
+    if (sl.model == "elastic_plastic") {
+      s.rolling = ElasticPlasticRolling{
+          p.non_negative(p.required_param(sl, "rolling_stiffness"), sl.key + ".rolling_stiffness"),
+          p.non_negative(p.required_param(sl, "rolling_friction"), sl.key + ".rolling_friction")};
+    } else {
+      s.rolling = NoRolling{};
+    }
+  }
+
+  if (const YAML::Node w = n["twisting"]; w.IsDefined()) {
+    const Slot sl = p.slot(w, k + ".twisting", {{"elastic", {"twisting_stiffness"}}, {"none", {}}});
+    if (sl.model == "elastic") {
+      s.twisting = ElasticTwisting{p.non_negative(p.required_param(sl, "twisting_stiffness"),
+                                                  sl.key + ".twisting_stiffness")};
+    } else {
+      s.twisting = NoTwisting{};
+    }
+  }
+}
+
+TimeStepSettings parse_timestep(const Parser& p, const YAML::Node& n) {
+  const std::string k = "timestep";
+  p.expect_map(n, k);
+  TimeStepSettings t;
+  if (const YAML::Node e = n["estimate"]; e.IsDefined())
+    t.estimate = p.choice(e, k + ".estimate", {"p_wave", "stiffness", "fixed"});
+  if (t.estimate == "fixed") {
+    p.check_keys(n, k, {"estimate", "value"}, " for estimate 'fixed'");
+    t.value = p.positive(p.required(n, k, "value", " for estimate 'fixed'"), k + ".value");
+  } else {
+    p.check_keys(n, k, {"estimate", "fraction"}, " for estimate '" + t.estimate + "'");
+    if (const YAML::Node f = n["fraction"]; f.IsDefined()) {
+      t.fraction = p.positive(f, k + ".fraction");
+      if (t.fraction > 1.0) p.fail(k + ".fraction", "must lie in (0, 1], got '" + f.Scalar() + "'");
+    }
+  }
+  return t;
+}
+
+std::optional<double> stage_damping(const Parser& p, const YAML::Node& n, const std::string& k) {
+  if (const YAML::Node d = n["damping"]; d.IsDefined())
+    return damping_coefficient(p, d, k + ".damping");
+  return std::nullopt;
+}
+
+Stage parse_stage(const Parser& p, const YAML::Node& n, const std::string& k,
+                  std::set<std::string>& checkpoint_names) {
+  p.expect_map(n, k);
+  const std::string type =
+      p.choice(p.required(n, k, "stage"), k + ".stage", {"compress", "relax", "run", "checkpoint"});
+  const std::string context = " for stage '" + type + "'";
+  if (type == "compress") {
+    p.check_keys(n, k,
+                 {"stage", "target_stress", "strain_rate", "tolerance", "unbalanced_force",
+                  "damping", "max_steps"},
+                 context);
+    CompressStage c;
+    const YAML::Node t = p.required(n, k, "target_stress", context);
+    // A single number is an isotropic target.
+    c.target_stress = t.IsScalar() ? Vec3::Constant(p.number(t, k + ".target_stress"))
+                                   : p.vec3(t, k + ".target_stress");
+    for (int a = 0; a < 3; ++a)
+      if (!(c.target_stress[a] > 0.0))
+        p.fail(k + ".target_stress",
+               "must be > 0 (compression positive), got " + std::to_string(c.target_stress[a]));
+    if (const YAML::Node v = n["strain_rate"]; v.IsDefined())
+      c.strain_rate = p.non_negative(v, k + ".strain_rate");
+    if (const YAML::Node v = n["tolerance"]; v.IsDefined())
+      c.tolerance = p.in_range(v, k + ".tolerance", 0.0, 1.0, false, "(0, 1)");
+    if (const YAML::Node v = n["unbalanced_force"]; v.IsDefined())
+      c.unbalanced_force = p.positive(v, k + ".unbalanced_force");
+    if (const YAML::Node v = n["max_steps"]; v.IsDefined())
+      c.max_steps = p.positive_integer(v, k + ".max_steps");
+    c.damping = stage_damping(p, n, k);
+    return c;
+  }
+  if (type == "relax") {
+    p.check_keys(n, k, {"stage", "unbalanced_force", "damping", "max_steps"}, context);
+    RelaxStage r;
+    if (const YAML::Node v = n["unbalanced_force"]; v.IsDefined())
+      r.unbalanced_force = p.positive(v, k + ".unbalanced_force");
+    if (const YAML::Node v = n["max_steps"]; v.IsDefined())
+      r.max_steps = p.positive_integer(v, k + ".max_steps");
+    r.damping = stage_damping(p, n, k);
+    return r;
+  }
+  if (type == "run") {
+    p.check_keys(n, k, {"stage", "steps", "velocity_gradient", "damping"}, context);
+    RunStage r;
+    r.steps = p.positive_integer(p.required(n, k, "steps", context), k + ".steps");
+    if (const YAML::Node v = n["velocity_gradient"]; v.IsDefined())
+      r.velocity_gradient = p.mat3_rows(v, k + ".velocity_gradient"); // row i = (L_i1 L_i2 L_i3)
+    r.damping = stage_damping(p, n, k);
+    return r;
+  }
+  p.check_keys(n, k, {"stage", "name"}, context);
+  CheckpointStage c;
+  c.name = p.string(p.required(n, k, "name", context), k + ".name");
+  if (c.name.empty() || c.name.find_first_of("/\\") != std::string::npos || c.name == "." ||
+      c.name == "..")
+    p.fail(k + ".name", "must be a plain file name, got '" + c.name + "'");
+  if (!checkpoint_names.insert(c.name).second)
+    p.fail(k + ".name", "duplicate checkpoint name '" + c.name + "'");
+  return c;
+}
+
+Scene parse_scene(const Parser& p, const YAML::Node& root, const std::filesystem::path& file) {
+  const Names top = {"name",       "seed",     "packing",   "material", "contact", "damping",
+                     "integrator", "timestep", "neighbors", "guard",    "stages",  "output"};
+  Scene s;
+  s.file = file;
+  p.check_keys(root, "", top);
+
+  s.name = p.string(p.required(root, "", "name"), "name");
+  if (s.name.empty()) p.fail("name", "must not be empty");
+  if (const YAML::Node v = root["seed"]; v.IsDefined()) s.seed = p.unsigned_integer(v, "seed");
+  s.packing = parse_packing(p, p.required(root, "", "packing"));
+  s.material = parse_material(p, p.required(root, "", "material"));
+  parse_contact(p, p.required(root, "", "contact"), s.material, s);
+
+  if (const YAML::Node d = root["damping"]; d.IsDefined()) {
+    const Slot sl = p.slot(d, "damping", {{"cundall", {"coefficient"}}, {"none", {}}});
+    s.damping = sl.model == "cundall" ? damping_coefficient(p, p.required_param(sl, "coefficient"),
+                                                            "damping.coefficient")
+                                      : 0.0;
+  }
+  if (const YAML::Node v = root["integrator"]; v.IsDefined())
+    s.scheme = p.choice(v, "integrator", {"velocity_verlet", "leapfrog"}) == "leapfrog"
+                   ? IntegratorScheme::leapfrog
+                   : IntegratorScheme::velocity_verlet;
+  if (const YAML::Node v = root["timestep"]; v.IsDefined()) s.time_step = parse_timestep(p, v);
+  if (const YAML::Node v = root["neighbors"]; v.IsDefined()) {
+    p.check_keys(v, "neighbors", {"skin"});
+    if (const YAML::Node skin = v["skin"]; skin.IsDefined())
+      s.skin = p.positive(skin, "neighbors.skin");
+  }
+  if (const YAML::Node v = root["guard"]; v.IsDefined()) {
+    p.check_keys(v, "guard", {"check_every", "energy_growth"});
+    if (const YAML::Node c = v["check_every"]; c.IsDefined())
+      s.guard.check_every = p.positive_integer(c, "guard.check_every");
+    if (const YAML::Node g = v["energy_growth"]; g.IsDefined())
+      s.guard.energy_growth = p.positive(g, "guard.energy_growth");
+  }
+  if (const YAML::Node v = root["stages"]; v.IsDefined()) {
+    if (!v.IsSequence()) p.fail("stages", "expected a list of stages, got " + kind(v));
+    std::set<std::string> checkpoint_names;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      s.stages.push_back(
+          parse_stage(p, v[i], "stages[" + std::to_string(i) + "]", checkpoint_names));
+  }
+  if (const YAML::Node v = root["output"]; v.IsDefined()) {
+    p.check_keys(v, "output", {"every", "snapshots"});
+    if (const YAML::Node e = v["every"]; e.IsDefined()) {
+      s.output.every = p.integer(e, "output.every");
+      if (s.output.every < 0) p.fail("output.every", "must be >= 0, got '" + e.Scalar() + "'");
+    }
+    if (const YAML::Node sn = v["snapshots"]; sn.IsDefined())
+      s.output.snapshots = p.choice(sn, "output.snapshots", {"none", "xdmf"});
+  }
+  return s;
+}
+
+} // namespace
+
+Scene load_scene(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw InputError(name + ": cannot open case file (no such file)");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(name);
+  } catch (const YAML::BadFile&) {
+    throw InputError(name + ": cannot open case file");
+  } catch (const YAML::Exception& e) {
+    throw InputError(name + ": YAML error at line " + std::to_string(e.mark.line + 1) +
+                     ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap())
+    throw InputError(name + ": expected a map of keys at the top level, got " + kind(root));
+  const Parser parser(name);
+  try {
+    return parse_scene(parser, root, file);
+  } catch (const YAML::Exception& e) { // not expected: every access above is checked
+    throw InputError(name + ": YAML error at line " + std::to_string(e.mark.line + 1) + ": " +
+                     e.msg);
+  }
+}
+
+} // namespace granwave

@@ -1,0 +1,26 @@
+// The full dynamical state of one DEM run: everything a checkpoint must hold for a
+// bit-identical restart.
+#pragma once
+
+#include <cstdint>
+
+#include "contacts.hpp"
+#include "neighbor_list.hpp"
+#include "particles.hpp"
+#include "periodic_cell.hpp"
+
+namespace granwave {
+
+struct State {
+  Particles particles;
+  ContactList contacts;  // Verlet pairs with history; a subset touches
+  PeriodicCell cell;
+  NeighborList neighbors;
+  double time = 0.0;            // t [s]
+  std::int64_t step = 0;        // steps taken since the scene started
+  double boundary_work = 0.0;   // W [J], work done on the particles by the cell and by
+                                // kinematic particles (stability guard's energy balance)
+  double dissipated_energy = 0.0;  // [J] removed by damping and sliding (estimate)
+};
+
+}  // namespace granwave

@@ -1,0 +1,405 @@
+// Contact-law property suite (STYLE.md "Tests"), run through the pair kernel (compute_forces)
+// on a two-sphere state for every composition in ContactLawVariant: Newton's third law and
+// angular momentum balance, zero force without overlap, objectivity under a rigid rotation,
+// F_n = dU/dδ, the Coulomb and rolling caps, history reset on separation, the stiffnesses
+// k_n = 1.5F/δ = 2E*a and k_t = 8G*a, and the first history increments of every part.
+#include "src/integrator.hpp"
+#include "src/physics.hpp"
+#include "verification/references.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <limits>
+#include <omp.h>
+#include <string>
+#include <type_traits>
+#include <variant>
+
+namespace granwave {
+namespace {
+
+namespace ref = verification;
+
+// Glass-like spheres of different radii (R* ≠ R/2 exercises the mixing rule).
+constexpr double radius_i = 1.0e-3;    // R_i [m]
+constexpr double radius_j = 0.7e-3;    // R_j [m]
+constexpr double density = 2500.0;     // ρ [kg/m³]
+constexpr double young = 70.0e9;       // E [Pa]
+constexpr double poisson = 0.2;        // ν [-]
+constexpr double friction_angle = 0.5; // μ [rad]
+constexpr double time_step = 1.0e-7;   // Δt [s]; ω_n Δt ≈ 0.06 for this pair
+const double e_star = ref::effective_young_modulus(young, poisson, young, poisson);
+const double g_star = ref::effective_shear_modulus(ref::shear_modulus(young, poisson), poisson,
+                                                   ref::shear_modulus(young, poisson), poisson);
+const double r_star = ref::effective_radius(radius_i, radius_j);
+const double base_overlap = 1.0e-3 * r_star; // δ₀ [m]
+// Linear springs of the size of the Hertz ones at δ₀ (k_n = 2E*√(R*δ₀) ≈ 1e6 N/m).
+constexpr double linear_normal = 1.0e6;       // [N/m]
+constexpr double linear_tangential = 8.0e5;   // [N/m]
+constexpr double rolling_stiffness = 8.0e-3;  // k_m [N·m/rad], ~1 % of k_t R²
+constexpr double rolling_friction = 0.4;      // η_m [-]
+constexpr double twisting_stiffness = 5.0e-3; // k_tw [N·m/rad]
+// The contact normal: a generic unit vector (exactly unit: 0.48² + 0.6² + 0.64² = 1).
+const Vec3 normal0 = Vec3(0.48, -0.6, 0.64);
+
+template <class Part> Part make_part();
+template <> HertzNormal make_part<HertzNormal>() {
+  return {e_star};
+}
+template <> LinearNormal make_part<LinearNormal>() {
+  return {linear_normal};
+}
+template <> MindlinTangential make_part<MindlinTangential>() {
+  return {g_star, std::tan(friction_angle)};
+}
+template <> LinearTangential make_part<LinearTangential>() {
+  return {linear_tangential, std::tan(friction_angle)};
+}
+template <> NoTangential make_part<NoTangential>() {
+  return {};
+}
+template <> ElasticPlasticRolling make_part<ElasticPlasticRolling>() {
+  return {rolling_stiffness, rolling_friction};
+}
+template <> NoRolling make_part<NoRolling>() {
+  return {};
+}
+template <> ElasticTwisting make_part<ElasticTwisting>() {
+  return {twisting_stiffness};
+}
+template <> NoTwisting make_part<NoTwisting>() {
+  return {};
+}
+
+template <class Law> Law make_law() {
+  return Law{make_part<decltype(Law::normal)>(), make_part<decltype(Law::tangential)>(),
+             make_part<decltype(Law::rolling)>(), make_part<decltype(Law::twisting)>()};
+}
+
+template <class Law> constexpr bool hertz = std::is_same_v<decltype(Law::normal), HertzNormal>;
+template <class Law>
+constexpr bool mindlin = std::is_same_v<decltype(Law::tangential), MindlinTangential>;
+
+// Two spheres overlapping by δ along normal0 (gap when δ < 0), i at the box centre.
+State make_pair(double overlap) {
+  State s;
+  const double box = 20.0 * radius_i;
+  s.cell.h = box * Mat3::Identity();
+  const Vec3 centre = Vec3::Constant(0.5 * box);
+  s.particles.add_sphere(centre, radius_i, density);
+  s.particles.add_sphere(centre + (radius_i + radius_j - overlap) * normal0, radius_j, density);
+  s.neighbors.skin = 0.1 * radius_i;
+  return s;
+}
+
+// Generic velocities and spins: tangential slip, normal approach, rolling and twisting.
+void set_motion(State& s) {
+  s.particles.velocity[0] = Vec3(0.01, -0.02, 0.005);
+  s.particles.velocity[1] = Vec3(-0.015, 0.01, 0.02);
+  s.particles.angular_velocity[0] = Vec3(3.0, -2.0, 5.0);
+  s.particles.angular_velocity[1] = Vec3(-4.0, 1.0, 2.0);
+}
+
+template <class Law> Physics physics_of(const Law& law) {
+  Physics ph;
+  ph.law = law;
+  ph.time_step = time_step;
+  return ph;
+}
+
+double max_abs(const Vec3& v) {
+  return v.cwiseAbs().maxCoeff();
+}
+
+template <class Law> class ContactLawProperties : public ::testing::Test {
+protected:
+  // One pair needs no threads, and OpenMP barriers on an oversubscribed machine (ctest -j)
+  // would make these 1-ms tests take seconds; thread independence is tested elsewhere.
+  ContactLawProperties() { omp_set_num_threads(1); }
+
+  Law law = make_law<Law>();
+  Physics physics = physics_of(law);
+
+  // A touching pair after 20 steps of generic motion: the history is non-trivial.
+  State evolved_pair() const {
+    State s = make_pair(base_overlap);
+    set_motion(s);
+    prepare(s, physics);
+    for (int k = 0; k < 20; ++k)
+      advance(s, physics);
+    EXPECT_EQ(s.contacts.size(), 1u);
+    EXPECT_GT(s.contacts.overlap[0], 0.0);
+    return s;
+  }
+};
+
+template <class V> struct TypesOf;
+template <class... Ls> struct TypesOf<std::variant<Ls...>> {
+  using type = ::testing::Types<Ls...>;
+};
+using AllLaws = TypesOf<ContactLawVariant>::type;
+
+struct LawName {
+  template <class Law> static std::string GetName(int) {
+    std::string name = hertz<Law> ? "Hertz" : "Linear";
+    name += mindlin<Law> ? "_Mindlin" : Law::has_tangential ? "_LinearTangential" : "_NoTangential";
+    name += Law::has_rolling ? "_Rolling" : "_NoRolling";
+    name += Law::has_twisting ? "_Twisting" : "_NoTwisting";
+    return name;
+  }
+};
+
+TYPED_TEST_SUITE(ContactLawProperties, AllLaws, LawName);
+
+TYPED_TEST(ContactLawProperties, NewtonThirdLawAndAngularMomentumBalance) {
+  const State s = this->evolved_pair();
+  const Particles& p = s.particles;
+  // The gather adds ±f_c of one contact: equal and opposite exactly.
+  for (int a = 0; a < 3; ++a)
+    EXPECT_EQ(p.force[0][a], -p.force[1][a]);
+  // Σ (x × F + τ) = 0 about the origin: τ_i + τ_j = −(R_i + R_j − δ) n × F_s cancels d × F.
+  const Vec3 total =
+      p.position[0].cross(p.force[0]) + p.position[1].cross(p.force[1]) + p.torque[0] + p.torque[1];
+  // Rounding of the x × F terms (|x| ≈ 10|d|): a few ulp of |x||F|.
+  const double scale = p.position[1].norm() * p.force[1].norm();
+  EXPECT_LE(total.norm(), 1e-14 * scale) << total.transpose();
+  EXPECT_GT(p.force[1].norm(), 0.0);
+}
+
+TYPED_TEST(ContactLawProperties, ZeroForceWithoutOverlap) {
+  State s = make_pair(-1.0e-3 * r_star); // a gap inside the skin: the pair is listed
+  set_motion(s);
+  prepare(s, this->physics);
+  ASSERT_EQ(s.contacts.size(), 1u);
+  // Stale history must not produce a force either.
+  s.contacts.shear_force[0] = Vec3(1.0, 2.0, 3.0);
+  s.contacts.rolling_moment[0] = Vec3(1e-3, 0.0, 0.0);
+  s.contacts.twisting_moment[0] = 1e-3;
+  s.contacts.normal[0] = normal0;
+  compute_forces(s, this->physics);
+  const ContactList& c = s.contacts;
+  EXPECT_LT(c.overlap[0], 0.0);
+  for (const Vec3& v : {c.force[0], c.torque_i[0], c.torque_j[0], c.shear_force[0],
+                        c.rolling_moment[0], c.normal[0], s.particles.force[0],
+                        s.particles.force[1], s.particles.torque[0], s.particles.torque[1]})
+    EXPECT_EQ(v, Vec3::Zero());
+  EXPECT_EQ(c.twisting_moment[0], 0.0);
+  EXPECT_EQ(c.normal_force[0], 0.0);
+  EXPECT_EQ(c.potential_energy[0], 0.0);
+}
+
+TYPED_TEST(ContactLawProperties, ObjectiveUnderRigidRotation) {
+  State a = this->evolved_pair();
+  const Mat3 q = Eigen::AngleAxisd(0.7, Vec3(1.0, 2.0, -0.5).normalized()).toRotationMatrix();
+  const Vec3 centre = a.particles.position[0];
+  State b = a;
+  for (std::size_t k = 0; k < 2; ++k) {
+    b.particles.position[k] = centre + q * (a.particles.position[k] - centre);
+    b.particles.velocity[k] = q * a.particles.velocity[k];
+    b.particles.angular_velocity[k] = q * a.particles.angular_velocity[k];
+  }
+  b.contacts.shear_force[0] = q * a.contacts.shear_force[0];
+  b.contacts.rolling_moment[0] = q * a.contacts.rolling_moment[0];
+  b.contacts.normal[0] = q * a.contacts.normal[0];
+  b.contacts.branch[0] = q * a.contacts.branch[0];
+  // One more step of history in both frames.
+  compute_forces(a, this->physics);
+  compute_forces(b, this->physics);
+  const ContactList& ca = a.contacts;
+  const ContactList& cb = b.contacts;
+  // Rounding of box-scale coordinates (|x| ≈ 1.7e-2 m) enters δ ≈ 4e-7 m amplified by
+  // |x|/δ ≈ 4e4: ~1e-11 relative; 1e-9 leaves a margin of 100 and still catches any
+  // frame-dependent term (which would be O(1)).
+  const double tolerance = 1e-9;
+  const double force_scale = ca.force[0].norm();
+  const double torque_scale = std::max(ca.torque_i[0].norm(), ca.torque_j[0].norm()) +
+                              ca.rolling_moment[0].norm() + std::abs(ca.twisting_moment[0]) +
+                              std::numeric_limits<double>::min();
+  EXPECT_LE((cb.force[0] - q * ca.force[0]).norm(), tolerance * force_scale);
+  EXPECT_LE((cb.shear_force[0] - q * ca.shear_force[0]).norm(), tolerance * force_scale);
+  EXPECT_LE((cb.torque_i[0] - q * ca.torque_i[0]).norm(), tolerance * torque_scale);
+  EXPECT_LE((cb.torque_j[0] - q * ca.torque_j[0]).norm(), tolerance * torque_scale);
+  EXPECT_LE((cb.rolling_moment[0] - q * ca.rolling_moment[0]).norm(), tolerance * torque_scale);
+  EXPECT_LE(std::abs(cb.twisting_moment[0] - ca.twisting_moment[0]), tolerance * torque_scale);
+  EXPECT_NEAR(cb.normal_force[0], ca.normal_force[0], tolerance * ca.normal_force[0]);
+  EXPECT_NEAR(cb.potential_energy[0], ca.potential_energy[0], tolerance * ca.potential_energy[0]);
+}
+
+TYPED_TEST(ContactLawProperties, NormalForceIsEnergyDerivative) {
+  // U(δ) and F_n(δ) of a pair at rest with no history (prepare: zero-length increment).
+  struct Sample {
+    double overlap, energy, force;
+  };
+  auto sample = [&](double overlap) {
+    State s = make_pair(overlap);
+    prepare(s, this->physics);
+    return Sample{s.contacts.overlap[0], s.contacts.potential_energy[0],
+                  s.contacts.normal_force[0]};
+  };
+  for (const double overlap : {1e-4 * r_star, base_overlap, 1e-2 * r_star}) {
+    const double h = 1e-2 * overlap;
+    const Sample centre = sample(overlap);
+    auto secant = [&](double step) {
+      const Sample plus = sample(overlap + step);
+      const Sample minus = sample(overlap - step);
+      return (plus.energy - minus.energy) / (plus.overlap - minus.overlap);
+    };
+    // Richardson on central differences: error (h/δ)⁴·U⁽⁵⁾δ⁴/(30U') ≈ 2e-10 for Hertz
+    // (exact for the quadratic linear-spring U); the realised overlaps carry the rounding of
+    // box-scale positions, measured ≲ 3e-11. Measured total 1.9e-10 (Hertz), 2.5e-11 (linear).
+    const double derivative = (4.0 * secant(h) - secant(2.0 * h)) / 3.0;
+    EXPECT_NEAR(derivative / centre.force, 1.0, 1e-9) << "overlap " << overlap;
+  }
+}
+
+TYPED_TEST(ContactLawProperties, CoulombAndRollingCaps) {
+  State s = make_pair(base_overlap);
+  prepare(s, this->physics);
+  // A slip of 100 m/s and a relative rolling spin of 2e6 rad/s over Δt: k_t Δu ≈ 10 N and
+  // k_m Δθ ≈ 2e-3 N·m, far beyond tan μ F_n ≈ 0.2 N and η F_n (R_i+R_j)/2 ≈ 6e-5 N·m.
+  const Vec3 tangent = normal0.cross(Vec3::UnitX()).normalized();
+  const Vec3 roll_axis = normal0.cross(tangent);
+  s.particles.velocity[1] = 100.0 * tangent;
+  s.particles.angular_velocity[0] = -1.0e6 * roll_axis;
+  s.particles.angular_velocity[1] = 1.0e6 * roll_axis;
+  const ContactList& c = s.contacts;
+  for (int k = 0; k < 3; ++k) {
+    compute_forces(s, this->physics);
+    const double fs = c.shear_force[0].norm();
+    const double shear_limit = std::tan(friction_angle) * c.normal_force[0];
+    const double moment_limit = rolling_friction * c.normal_force[0] * 0.5 * (radius_i + radius_j);
+    if constexpr (TypeParam::has_tangential) {
+      // At the cap the stored force is rescaled to the limit: equal to rounding.
+      EXPECT_LE(fs, shear_limit * (1.0 + 1e-12));
+      EXPECT_GE(fs, shear_limit * (1.0 - 1e-12));
+      EXPECT_NEAR(c.shear_force[0].dot(c.normal[0]), 0.0, 1e-15 * fs); // in the tangent plane
+    } else {
+      EXPECT_EQ(fs, 0.0);
+    }
+    if constexpr (TypeParam::has_rolling) {
+      const double m = c.rolling_moment[0].norm();
+      EXPECT_LE(m, moment_limit * (1.0 + 1e-12));
+      EXPECT_GE(m, moment_limit * (1.0 - 1e-12));
+    } else {
+      EXPECT_EQ(c.rolling_moment[0], Vec3::Zero());
+    }
+  }
+}
+
+TYPED_TEST(ContactLawProperties, HistoryResetWhenThePairSeparates) {
+  State s = make_pair(base_overlap);
+  set_motion(s);
+  prepare(s, this->physics);
+  for (int k = 0; k < 5; ++k)
+    compute_forces(s, this->physics); // positions held: history grows
+  const ContactList& c = s.contacts;
+  if constexpr (TypeParam::has_tangential) {
+    EXPECT_GT(c.shear_force[0].norm(), 0.0);
+  }
+  if constexpr (TypeParam::has_rolling) {
+    EXPECT_GT(c.rolling_moment[0].norm(), 0.0);
+  }
+  if constexpr (TypeParam::has_twisting) {
+    EXPECT_NE(c.twisting_moment[0], 0.0);
+  }
+
+  const Vec3 touching = s.particles.position[1];
+  s.particles.position[1] = touching + 2.0 * base_overlap * normal0; // apart by δ₀
+  compute_forces(s, this->physics);
+  EXPECT_EQ(c.shear_force[0], Vec3::Zero());
+  EXPECT_EQ(c.rolling_moment[0], Vec3::Zero());
+  EXPECT_EQ(c.twisting_moment[0], 0.0);
+  EXPECT_EQ(c.normal[0], Vec3::Zero());
+
+  // Back in contact: the first increment is that of a fresh contact, bit for bit.
+  s.particles.position[1] = touching;
+  compute_forces(s, this->physics);
+  State fresh = make_pair(base_overlap);
+  set_motion(fresh);
+  prepare(fresh, this->physics);
+  compute_forces(fresh, this->physics);
+  const ContactList& f = fresh.contacts;
+  EXPECT_EQ(c.force[0], f.force[0]);
+  EXPECT_EQ(c.shear_force[0], f.shear_force[0]);
+  EXPECT_EQ(c.rolling_moment[0], f.rolling_moment[0]);
+  EXPECT_EQ(c.twisting_moment[0], f.twisting_moment[0]);
+  EXPECT_EQ(c.torque_i[0], f.torque_i[0]);
+  EXPECT_EQ(c.torque_j[0], f.torque_j[0]);
+}
+
+TYPED_TEST(ContactLawProperties, StiffnessesAndEnergyMatchTheFormulas) {
+  for (const double overlap : {1e-4 * r_star, base_overlap, 1e-2 * r_star}) {
+    State s = make_pair(overlap);
+    prepare(s, this->physics);
+    const ContactList& c = s.contacts;
+    const double d = c.overlap[0]; // realised δ
+    const double f = c.normal_force[0];
+    const double kn = c.normal_stiffness[0];
+    const double kt = c.tangential_stiffness[0];
+    // Closed forms evaluated in a different order: agreement to a few ulp, hence 1e-12.
+    if constexpr (hertz<TypeParam>) {
+      EXPECT_NEAR(kn / ref::hertz_normal_stiffness(e_star, r_star, d), 1.0, 1e-12); // 2E*a
+      EXPECT_NEAR(kn / (1.5 * f / d), 1.0, 1e-12);
+      EXPECT_NEAR(f / ref::hertz_normal_force(e_star, r_star, d), 1.0, 1e-12);
+      EXPECT_NEAR(c.potential_energy[0] / ref::hertz_potential_energy(e_star, r_star, d), 1.0,
+                  1e-12);
+    } else {
+      EXPECT_EQ(kn, linear_normal);
+      EXPECT_NEAR(f / (linear_normal * d), 1.0, 1e-12);
+      EXPECT_NEAR(c.potential_energy[0] / (0.5 * linear_normal * d * d), 1.0, 1e-12);
+    }
+    if constexpr (mindlin<TypeParam>) {
+      EXPECT_NEAR(kt / ref::mindlin_tangential_stiffness(g_star, r_star, d), 1.0, 1e-12); // 8G*a
+    } else if constexpr (TypeParam::has_tangential) {
+      EXPECT_EQ(kt, linear_tangential);
+    } else {
+      EXPECT_EQ(kt, 0.0);
+    }
+    // Force along +n on j (repulsive).
+    EXPECT_NEAR((c.force[0] - f * normal0).norm(), 0.0, 1e-12 * f);
+  }
+}
+
+TYPED_TEST(ContactLawProperties, FirstIncrementsFollowTheKinematics) {
+  State s = make_pair(base_overlap);
+  set_motion(s);
+  prepare(s, this->physics);
+  compute_forces(s, this->physics); // one increment from zero history
+  const Particles& p = s.particles;
+  const ContactList& c = s.contacts;
+  const Vec3 n = c.normal[0];
+  const double d = c.overlap[0];
+  const double lever_i = radius_i - 0.5 * d; // contact point at R − δ/2 from each centre
+  const double lever_j = radius_j - 0.5 * d;
+  const Vec3 spin = p.angular_velocity[1] - p.angular_velocity[0];
+  // Relative velocity of j's contact point: v_j − v_i − (ℓ_i ω_i + ℓ_j ω_j) × n.
+  Vec3 slip = p.velocity[1] - p.velocity[0] -
+              (lever_i * p.angular_velocity[0] + lever_j * p.angular_velocity[1]).cross(n);
+  slip -= slip.dot(n) * n;
+  const double kt = c.tangential_stiffness[0];
+  const Vec3 shear = -kt * time_step * slip;
+  const Vec3 rolling = TypeParam::has_rolling
+                           ? Vec3(-rolling_stiffness * time_step * (spin - spin.dot(n) * n))
+                           : Vec3::Zero();
+  const double twisting =
+      TypeParam::has_twisting ? -twisting_stiffness * time_step * spin.dot(n) : 0.0;
+  // Same arithmetic in another order: a few ulp of each quantity.
+  const double tolerance = 1e-12;
+  EXPECT_LE((c.shear_force[0] - shear).norm(), tolerance * std::max(shear.norm(), 1e-300));
+  EXPECT_LE((c.rolling_moment[0] - rolling).norm(), tolerance * std::max(rolling.norm(), 1e-300));
+  EXPECT_NEAR(c.twisting_moment[0], twisting, tolerance * std::abs(twisting));
+  // Torques: tangential force at the contact point, moments ±(M_r + M_t n).
+  const Vec3 moment = rolling + twisting * n;
+  const Vec3 expected_i = -lever_i * n.cross(c.shear_force[0]) - moment;
+  const Vec3 expected_j = -lever_j * n.cross(c.shear_force[0]) + moment;
+  const double scale = radius_i * c.shear_force[0].norm() + moment.norm() + 1e-300;
+  EXPECT_LE((c.torque_i[0] - expected_i).norm(), tolerance * scale);
+  EXPECT_LE((c.torque_j[0] - expected_j).norm(), tolerance * scale);
+  if constexpr (TypeParam::has_tangential) {
+    EXPECT_GT(c.shear_force[0].norm(), 0.0);
+  }
+  EXPECT_LT(max_abs(c.shear_force[0]), std::tan(friction_angle) * c.normal_force[0]); // no slip
+}
+
+} // namespace
+} // namespace granwave

@@ -1,0 +1,66 @@
+// Rows of the verification report and the registry of checks run by `granwave verify`.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace granwave::verification {
+
+// One compared quantity. kind: "compare" (|simulated − reference| ≤ tolerance·|reference|),
+// "band" (lower ≤ simulated ≤ upper), "caught" (the run was stopped with the expected message).
+struct CheckRow {
+  std::string name;      // check name, e.g. hertz_collision
+  std::string kind;      // compare | band | caught
+  std::string quantity;  // e.g. delta_max
+  std::string unit;      // SI unit of simulated / reference
+  double simulated = 0.0;
+  double reference = 0.0;
+  double rel_error = 0.0;
+  double tolerance = 0.0;
+  double lower = 0.0;
+  double upper = 0.0;
+  double wall_s = 0.0;   // wall time of the run behind the row [s]
+  bool pass = false;
+  std::string note;      // e.g. the guard's message for caught rows
+};
+
+// Fills rel_error and pass of a compare row.
+CheckRow compare_row(std::string name, std::string quantity, std::string unit, double simulated,
+                     double reference, double tolerance, double wall_s);
+CheckRow band_row(std::string name, std::string quantity, std::string unit, double simulated,
+                  double lower, double upper, double wall_s);
+CheckRow caught_row(std::string name, std::string quantity, bool caught, std::string message,
+                    double wall_s);
+
+struct CheckOptions {
+  bool quick = false;                // smaller sizes / fewer Δt levels
+  std::filesystem::path output_dir;  // where convergence.csv and plots go (may be empty)
+};
+
+struct Check {
+  std::string name;
+  std::string description;
+  std::function<std::vector<CheckRow>(const CheckOptions&)> run;
+};
+
+// Every check, in report order.
+const std::vector<Check>& all_checks();
+
+struct Report {
+  std::string git;
+  std::string mode;  // quick | full
+  int threads = 1;
+  double wall_s = 0.0;
+  std::vector<CheckRow> rows;
+  bool all_pass() const;
+};
+
+// Runs the checks whose name equals `only` (all when empty), printing one line per row.
+Report run_checks(const CheckOptions& options, const std::string& only);
+// {"git", "mode", "threads", "wall_s", "rows": [...]} written atomically.
+void write_report_json(const std::filesystem::path& file, const Report& report);
+void print_summary(const Report& report);
+
+}  // namespace granwave::verification
