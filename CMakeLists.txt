@@ -50,6 +50,8 @@ configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granwave_version
 enable_testing()
 
 add_subdirectory(src)
+add_subdirectory(probes)
+add_subdirectory(calibration)
 add_subdirectory(verification)
 add_subdirectory(app)
 add_subdirectory(tests)

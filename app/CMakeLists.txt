@@ -8,10 +8,11 @@ add_executable(granwave
   run.cpp
   verify.cpp
   bench.cpp
+  calibrate.cpp
 )
 target_compile_definitions(granwave PRIVATE GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(granwave PRIVATE granwave_core granwave_scene granwave_io granwave_verification
-                      granwave_app_bench_packing)
+                      granwave_calibration granwave_calibration_dem granwave_app_bench_packing)
 
 # Google Benchmark of the contact kernel alone (compute_forces on the bench packing).
 add_executable(granwave_bench_kernel bench_kernel.cpp)

@@ -9,6 +9,7 @@ namespace granwave::app {
 int run_command(const std::vector<std::string>& args);
 int verify_command(const std::vector<std::string>& args);
 int bench_command(const std::vector<std::string>& args);
+int calibrate_command(const std::vector<std::string>& args);
 
 // Small option parser shared by the commands: throws InputError on unknown options.
 struct Options {

@@ -28,6 +28,7 @@ const char* run_help =
     "  <checkpoint>.h5/.xmf   full state at each checkpoint stage (restart, ParaView)\n"
     "  final.h5/.xmf          the state at the end\n"
     "  timeseries.png         p, q, porosity and coordination against the step\n"
+    "  strain_path.png        p, q against e_a on a strain path (measured record overlaid)\n"
     "  resume/                state after the last finished stage (for --resume)\n";
 
 std::string read_text(const fs::path& file) {
@@ -45,25 +46,63 @@ std::vector<Column> timeseries_columns() {
           {"p", "Pa"},          {"q", "Pa"},             {"q_signed", "Pa"},
           {"K0", "1"},          {"porosity", "1"},       {"coordination", "1"},
           {"coordination_no_rattlers", "1"},             {"mean_overlap", "m"},
-          {"unbalanced_force_ratio", "1"},               {"kinetic_energy", "J"}};
+          {"unbalanced_force_ratio", "1"},               {"kinetic_energy", "J"},
+          {"axial_strain", "1"},                          {"branch", "1"}};
 }
 
-std::vector<double> timeseries_row(const State& s, std::size_t stage, const Measures& m) {
+std::vector<double> timeseries_row(const State& s, std::size_t stage, const Measures& m,
+                                   const PathPoint& at) {
   const Mat3& h = s.cell.h;
   const Mat3& g = m.stress;
   return {static_cast<double>(s.step), s.time, static_cast<double>(stage), h(0, 0), h(1, 1), h(2, 2),
           g(0, 0), g(1, 1), g(2, 2), g(0, 1), g(0, 2), g(1, 2), m.mean_stress, m.deviatoric_stress,
           m.signed_deviatoric_stress, m.lateral_to_axial, m.porosity, m.coordination,
-          m.coordination_without_rattlers, m.mean_overlap, m.unbalanced_force_ratio, m.kinetic_energy};
+          m.coordination_without_rattlers, m.mean_overlap, m.unbalanced_force_ratio, m.kinetic_energy,
+          at.axial_strain, static_cast<double>(at.branch)};
 }
 
-void plot(const fs::path& out) {
+// The measured record to overlay on the strain-path plot: the last strain_path stage's.
+fs::path compare_file(const Scene& scene) {
+  fs::path file;
+  bool has_path = false;
+  for (const Stage& st : scene.stages)
+    if (const auto* sp = std::get_if<StrainPathStage>(&st)) {
+      has_path = true;
+      file = sp->compare_file;
+    }
+  return has_path ? (file.empty() ? fs::path("-") : file) : fs::path();
+}
+
+std::string quoted(const fs::path& p) {
+  std::string s = "'";
+  s += p.string();
+  s += '\'';
+  return s;
+}
+
+void plot(const fs::path& out, const Scene& scene) {
   // Plots are a convenience: Debian's python3 with matplotlib; a missing one only warns.
-  const fs::path script = fs::path(GRANWAVE_SOURCE_DIR) / "app" / "plot_timeseries.py";
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + (out / "timeseries.csv").string() +
-                          "' '" + (out / "timeseries.png").string() + "' > /dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0)
-    std::cerr << "granwave run: warning: could not plot (needs /usr/bin/python3 with matplotlib)\n";
+  const auto run_script = [&](const std::string& name, const std::vector<fs::path>& args) {
+    std::string cmd = "/usr/bin/python3 ";
+    cmd += quoted(fs::path(GRANWAVE_SOURCE_DIR) / "app" / name);
+    for (const fs::path& a : args) {
+      cmd += ' ';
+      cmd += quoted(a);
+    }
+    cmd += " > /dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0)
+      std::cerr << "granwave run: warning: could not plot with " << name
+                << " (needs /usr/bin/python3 with matplotlib)\n";
+  };
+  run_script("plot_timeseries.py", {out / "timeseries.csv", out / "timeseries.png"});
+  // p and q against e_a on the strain path, with the measured record when the scene names one.
+  fs::path record = compare_file(scene);
+  if (!record.empty() && record != "-" && !fs::is_regular_file(record)) {
+    std::cout << "measured record " << record.string() << " is absent: strain_path.png without it\n";
+    record = "-";
+  }
+  if (!record.empty())
+    run_script("plot_strain_path.py", {out / "timeseries.csv", out / "strain_path.png", record});
 }
 
 }  // namespace
@@ -91,7 +130,13 @@ int run_command(const std::vector<std::string>& args) {
     std::cout << "resuming " << scene.name << " at stage " << first_stage << " (step "
               << sim.state.step << ")\n";
   } else {
-    sim = build_simulation(scene, std::cout);  // throws InputError before anything is written
+    if (const auto* c = std::get_if<CheckpointPacking>(&scene.packing)) {
+      // Start from the state a previous run checkpointed (e.g. the glass-bead RV).
+      std::cout << "starting from checkpoint " << c->file.string() << "\n";
+      sim = simulation_from_state(scene, read_checkpoint(c->file), std::cout);
+    } else {
+      sim = build_simulation(scene, std::cout);  // throws InputError before anything is written
+    }
   }
   fs::create_directories(resume_dir);
 
@@ -103,8 +148,8 @@ int run_command(const std::vector<std::string>& args) {
                      resume ? TableMode::append : TableMode::create);
   std::size_t current_stage = first_stage;
   ProtocolObserver observer;
-  observer.on_row = [&](const std::string&, const State& s, const Measures& m) {
-    table.append(timeseries_row(s, current_stage, m));
+  observer.on_row = [&](const std::string&, const State& s, const Measures& m, const PathPoint& at) {
+    table.append(timeseries_row(s, current_stage, m, at));
   };
   observer.on_checkpoint = [&](const std::string& name, const State& s) {
     write_checkpoint(out / (name + ".h5"), s, meta);
@@ -123,8 +168,9 @@ int run_command(const std::vector<std::string>& args) {
   table.close();
   write_checkpoint(out / "final.h5", sim.state, meta);
   write_xdmf_snapshot(out / "final.h5", sim.state);
-  plot(out);
-  std::cout << "wrote " << (out / "timeseries.csv").string() << ", final.h5, timeseries.png\n";
+  plot(out, scene);
+  std::cout << "wrote " << (out / "timeseries.csv").string() << ", final.h5, timeseries.png"
+            << (compare_file(scene).empty() ? "" : ", strain_path.png") << "\n";
   return 0;
 }
 

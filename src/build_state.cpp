@@ -49,13 +49,24 @@ TimeStepReport choose_time_step(const Scene& scene, const State& state, Physics&
   return r;
 }
 
+namespace {
+void print_time_step(const TimeStepReport& t, std::ostream& log) {
+  log << "time step: p_wave estimate " << t.p_wave << " s, stiffness estimate "
+      << (std::isfinite(t.stiffness) ? std::to_string(t.stiffness) + " s" : std::string("n/a (no contacts)"))
+      << "; using " << t.used << " s = " << t.fraction << " x " << t.basis << "\n";
+}
+}  // namespace
+
 Simulation build_simulation(const Scene& scene, std::ostream& log) {
   Simulation sim;
   Packing packing = std::visit(
       [&](const auto& spec) -> Packing {
         using T = std::decay_t<decltype(spec)>;
         if constexpr (std::is_same_v<T, GeneratePacking>) return generate_loose_packing(spec, scene.seed);
-        else return read_packing_text(spec.file, spec.cell);
+        else if constexpr (std::is_same_v<T, ImportPacking>) return read_packing_text(spec.file, spec.cell);
+        else
+          throw InputError(scene.file.string() + ": key 'packing.checkpoint': a checkpoint is read "
+                           "by the I/O layer; use simulation_from_state");
       },
       scene.packing);
   State& s = sim.state;
@@ -70,10 +81,18 @@ Simulation build_simulation(const Scene& scene, std::ostream& log) {
   sim.physics.time_step = 0.0;
   prepare(s, sim.physics);
   sim.time_step = choose_time_step(scene, s, sim.physics);
-  const TimeStepReport& t = sim.time_step;
-  log << "time step: p_wave estimate " << t.p_wave << " s, stiffness estimate "
-      << (std::isfinite(t.stiffness) ? std::to_string(t.stiffness) + " s" : std::string("n/a (no contacts)"))
-      << "; using " << t.used << " s = " << t.fraction << " x " << t.basis << "\n";
+  print_time_step(sim.time_step, log);
+  return sim;
+}
+
+Simulation simulation_from_state(const Scene& scene, State state, std::ostream& log) {
+  Simulation sim;
+  sim.state = std::move(state);
+  sim.state.cell.velocity_gradient.setZero();
+  sim.physics = physics_of(scene);
+  sim.time_step = choose_time_step(scene, sim.state, sim.physics);
+  prepare(sim.state, sim.physics);
+  print_time_step(sim.time_step, log);
   return sim;
 }
 

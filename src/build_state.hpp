@@ -31,6 +31,10 @@ Physics physics_of(const Scene& scene);
 // Throws InputError (e.g. a fixed Δt above the critical value).
 Simulation build_simulation(const Scene& scene, std::ostream& log);
 
+// A Simulation continuing from `state` (e.g. read from a checkpoint by the I/O layer): physics
+// of the scene, cell velocity gradient zeroed, forces prepared, time step chosen.
+Simulation simulation_from_state(const Scene& scene, State state, std::ostream& log);
+
 // Evaluates the estimates on the current state and sets physics.time_step.
 TimeStepReport choose_time_step(const Scene& scene, const State& state, Physics& physics);
 

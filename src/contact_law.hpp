@@ -18,6 +18,7 @@ struct ContactGeometry {
   double overlap;                 // δ > 0 [m]
   double radius_i, radius_j;      // R_i, R_j [m]
   double effective_radius;        // R* = R_i R_j / (R_i + R_j) [m]
+  double contact_radius;          // a = √(R* δ) [m], the Hertz contact radius
   Vec3 tangential_displacement;   // Δu_s [m], relative displacement of j's contact point
   Vec3 rolling_increment;         // Δθ_r [rad], tangent-plane part of (ω_j − ω_i) Δt
   double twisting_increment;      // Δθ_t [rad], n · (ω_j − ω_i) Δt
@@ -43,24 +44,20 @@ struct ContactResponse {
 // Hertz: F_n = (4/3) E* √R* δ^{3/2}, k_n = 2 E* √(R* δ), U = (8/15) E* √R* δ^{5/2}.
 struct HertzNormal {
   double effective_modulus;  // E* = E / (2 (1 − ν²)) for identical materials [Pa]
-  void evaluate(double overlap, double effective_radius, ContactResponse& r) const {
-    const double a = std::sqrt(effective_radius * overlap);  // contact radius [m]
-    r.normal_stiffness = 2.0 * effective_modulus * a;
-    r.normal_force = (2.0 / 3.0) * r.normal_stiffness * overlap;
-    r.potential_energy = 0.4 * r.normal_force * overlap;
-  }
-  static double contact_radius(double overlap, double effective_radius) {
-    return std::sqrt(effective_radius * overlap);
+  void evaluate(const ContactGeometry& g, ContactResponse& r) const {
+    r.normal_stiffness = 2.0 * effective_modulus * g.contact_radius;
+    r.normal_force = (2.0 / 3.0) * r.normal_stiffness * g.overlap;
+    r.potential_energy = 0.4 * r.normal_force * g.overlap;
   }
 };
 
 // Linear spring: F_n = k_n δ (for verification).
 struct LinearNormal {
   double stiffness;  // k_n [N/m]
-  void evaluate(double overlap, double /*effective_radius*/, ContactResponse& r) const {
+  void evaluate(const ContactGeometry& g, ContactResponse& r) const {
     r.normal_stiffness = stiffness;
-    r.normal_force = stiffness * overlap;
-    r.potential_energy = 0.5 * stiffness * overlap * overlap;
+    r.normal_force = stiffness * g.overlap;
+    r.potential_energy = 0.5 * stiffness * g.overlap * g.overlap;
   }
 };
 
@@ -82,7 +79,7 @@ struct MindlinTangential {
   double effective_shear_modulus;  // G* = G / (2 (2 − ν)) for identical materials [Pa]
   double friction_coefficient;     // tan μ (μ is the friction angle) [-]
   void evaluate(const ContactGeometry& g, const ContactHistory& h, ContactResponse& r) const {
-    const double k = 8.0 * effective_shear_modulus * std::sqrt(g.effective_radius * g.overlap);
+    const double k = 8.0 * effective_shear_modulus * g.contact_radius;
     r.tangential_stiffness = k;
     r.history.shear_force = h.shear_force - k * g.tangential_displacement;
     apply_coulomb_cap(r.history.shear_force, r.normal_force, friction_coefficient);
@@ -122,7 +119,8 @@ struct ElasticPlasticRolling {
         friction * std::max(r.normal_force, 0.0) * 0.5 * (g.radius_i + g.radius_j);
     const double m2 = r.history.rolling_moment.squaredNorm();
     if (m2 > limit * limit) r.history.rolling_moment *= limit / std::sqrt(m2);
-    if (stiffness > 0.0) r.potential_energy += 0.5 * m2 / stiffness;
+    if (stiffness > 0.0)
+      r.potential_energy += 0.5 * r.history.rolling_moment.squaredNorm() / stiffness;
   }
 };
 
@@ -165,7 +163,7 @@ struct ContactLaw {
 
   ContactResponse respond(const ContactGeometry& g, const ContactHistory& h) const {
     ContactResponse r{};
-    normal.evaluate(g.overlap, g.effective_radius, r);
+    normal.evaluate(g, r);
     tangential.evaluate(g, h, r);
     rolling.evaluate(g, h, r);
     twisting.evaluate(g, h, r);

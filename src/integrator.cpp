@@ -10,6 +10,8 @@
 namespace granwave {
 namespace {
 
+constexpr std::int64_t cell_work_interval = 16;
+
 inline double sign(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
 
 // v += dt·a for free particles, with Cundall local damping F_a ← F_a − λ sign(v_a)|F_a|
@@ -17,19 +19,26 @@ inline double sign(double v) { return static_cast<double>((v > 0.0) - (v < 0.0))
 template <bool Damped>
 void kick(Particles& p, double dt, double lambda) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  // Plain doubles (x, y, z of particle k at 3k..3k+2): straight-line code the compiler vectorises.
+  double* v = p.velocity.data()->data();
+  double* w = p.angular_velocity.data()->data();
+  const double* f = p.force.data()->data();
+  const double* t = p.torque.data()->data();
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     if (p.motion[k] == Motion::kinematic) continue;
-    Vec3 f = p.force[k];
-    Vec3 t = p.torque[k];
-    if constexpr (Damped) {
-      for (int a = 0; a < 3; ++a) {
-        f[a] -= lambda * sign(p.velocity[k][a]) * std::abs(f[a]);
-        t[a] -= lambda * sign(p.angular_velocity[k][a]) * std::abs(t[a]);
+    const double dv = dt / p.mass[k];
+    const double dw = dt / p.inertia[k];
+    for (std::ptrdiff_t a = 3 * k; a < 3 * k + 3; ++a) {
+      double fa = f[a];
+      double ta = t[a];
+      if constexpr (Damped) {
+        fa -= lambda * sign(v[a]) * std::abs(fa);
+        ta -= lambda * sign(w[a]) * std::abs(ta);
       }
+      v[a] += dv * fa;
+      w[a] += dw * ta;
     }
-    p.velocity[k] += (dt / p.mass[k]) * f;
-    p.angular_velocity[k] += (dt / p.inertia[k]) * t;
   }
 }
 
@@ -52,10 +61,14 @@ double drift(State& s, double dt) {
   for (std::ptrdiff_t k = 0; k < n; ++k) p.position[k] += dt * (p.velocity[k] + L * p.position[k]);
   double cell_work = 0.0;
   if (!L.isZero(0.0)) {
-    Mat3 moment = Mat3::Zero();  // Σ_c f_c ⊗ d_c = V σ
-    for (std::size_t c = 0; c < s.contacts.size(); ++c)
-      if (s.contacts.overlap[c] > 0.0) moment += outer(s.contacts.force[c], s.contacts.branch[c]);
-    cell_work = -(moment.cwiseProduct(L)).sum() * dt;
+    // The cell's work −V σ:L Δt enters only the guard's energy budget, so it is sampled every
+    // cell_work_interval steps (rectangle rule) instead of paying a serial contact sum per step.
+    if (s.step % cell_work_interval == 0) {
+      Mat3 moment = Mat3::Zero();  // Σ_c f_c ⊗ d_c = V σ
+      for (std::size_t c = 0; c < s.contacts.size(); ++c)
+        if (s.contacts.overlap[c] > 0.0) moment += outer(s.contacts.force[c], s.contacts.branch[c]);
+      cell_work = -(moment.cwiseProduct(L)).sum() * dt * static_cast<double>(cell_work_interval);
+    }
     s.cell.advance(dt);
   }
   return kinematic_work + cell_work;

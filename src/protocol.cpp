@@ -1,10 +1,13 @@
-// Stage runner: servo compression, relaxation, fixed-rate runs, checkpoints.
+// Stage runner: servo compression (with friction tuning to a target porosity), relaxation,
+// fixed-rate runs, oedometric strain paths, checkpoints (SCIENCE §2, §4).
 #include "protocol.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <string>
 #include <ostream>
 
 #include "integrator.hpp"
@@ -17,16 +20,18 @@ using Clock = std::chrono::steady_clock;
 class Progress {
  public:
   Progress(std::ostream& log, std::string stage) : log_(log), stage_(std::move(stage)) {}
-  void maybe_print(const State& s, std::int64_t stage_steps, const Measures& m, bool force = false) {
+  // `detail` (e.g. the strain on a path) is printed after the stage name.
+  void maybe_print(const State& s, std::int64_t stage_steps, const Measures& m, bool force = false,
+                   const std::string& detail = "") {
     const auto now = Clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
     if (!force && since < 2.0) return;
     const double rate = static_cast<double>(stage_steps - last_steps_) / std::max(since, 1e-9);
-    char line[256];
+    char line[320];
     std::snprintf(line, sizeof line,
-                  "[%s] step %lld  p %.4g Pa  q %.4g Pa  n %.4f  Z %.2f  unbalanced %.2e  %.3g steps/s\n",
-                  stage_.c_str(), static_cast<long long>(s.step), m.mean_stress, m.deviatoric_stress,
-                  m.porosity, m.coordination, m.unbalanced_force_ratio, rate);
+                  "[%s]%s step %lld  p %.4g Pa  q %.4g Pa  n %.4f  Z %.2f  unbalanced %.2e  %.3g steps/s\n",
+                  stage_.c_str(), detail.c_str(), static_cast<long long>(s.step), m.mean_stress,
+                  m.deviatoric_stress, m.porosity, m.coordination, m.unbalanced_force_ratio, rate);
     log_ << line << std::flush;
     last_ = now;
     last_steps_ = stage_steps;
@@ -39,15 +44,39 @@ class Progress {
   std::int64_t last_steps_ = 0;
 };
 
+std::string fmt(double v, const char* f = "%.6g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// The accumulating scalars of a State (step, time, boundary work, dissipated energy).
+State counters(const State& s) {
+  State c;
+  c.step = s.step;
+  c.time = s.time;
+  c.boundary_work = s.boundary_work;
+  c.dissipated_energy = s.dissipated_energy;
+  return c;
+}
+void restore_counters(State& s, const State& c) {
+  s.step = c.step;
+  s.time = c.time;
+  s.boundary_work = std::max(s.boundary_work, c.boundary_work);
+  s.dissipated_energy = std::max(s.dissipated_energy, c.dissipated_energy);
+}
+
 struct StageRunner {
   const Scene& scene;
   Simulation& sim;
   const ProtocolObserver& observer;
   std::ostream& log;
   StabilityGuard guard;
+  std::size_t stage_index = 0;
+  bool periodic_rows = true;  // rows every output.every steps (off inside a strain path)
 
-  void emit_row(const std::string& name) {
-    if (observer.on_row) observer.on_row(name, sim.state, measure(sim.state));
+  void emit_row(const std::string& name, const PathPoint& at = {}) {
+    if (observer.on_row) observer.on_row(name, sim.state, measure(sim.state), at);
   }
 
   void step_block(std::int64_t n, const std::string& name, std::int64_t& stage_steps) {
@@ -55,39 +84,155 @@ struct StageRunner {
       if (guard.check_every > 0 && sim.state.step % guard.check_every == 0) guard.check(sim.state, sim.physics);
       advance(sim.state, sim.physics);
       ++stage_steps;
-      if (scene.output.every > 0 && sim.state.step % scene.output.every == 0) emit_row(name);
+      if (periodic_rows && scene.output.every > 0 && sim.state.step % scene.output.every == 0)
+        emit_row(name);
     }
   }
 
-  StageResult operator()(const CompressStage& st) {
-    StageResult r;
-    r.stage = "compress";
-    sim.physics.damping = st.damping.value_or(scene.damping);
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw InputError(scene.file.string() + ": key 'stages[" + std::to_string(stage_index) + "]." +
+                     key + "': " + what);
+  }
+
+  // Stress servo on the cell to `target` (one pass); true when the stop criterion was met.
+  bool servo(const CompressStage& st, const Vec3& target, StageResult& r, Progress& progress) {
     // Default servo speed: a strain of 1e-5 per step at full error.
     const double rate_max = st.strain_rate > 0.0 ? st.strain_rate : 1e-5 / sim.physics.time_step;
-    Progress progress(log, "compress");
     const int block = 20;
-    while (r.steps < st.max_steps) {
+    bool converged = false;
+    const std::int64_t start = r.steps;
+    while (r.steps - start < st.max_steps) {
       const Measures m = measure(sim.state);
       bool done = m.unbalanced_force_ratio < st.unbalanced_force;
       Mat3 L = Mat3::Zero();
       for (int a = 0; a < 3; ++a) {
-        const double target = st.target_stress[a];
-        const double error = (target - m.stress(a, a)) / target;
+        const double error = (target[a] - m.stress(a, a)) / target[a];
         done = done && std::abs(error) < st.tolerance;
         // Proportional servo: full rate far from the target, slower as the stress approaches.
         L(a, a) = -rate_max * std::clamp(error, -1.0, 1.0);
       }
       progress.maybe_print(sim.state, r.steps, m);
       if (done) {
-        r.converged = true;
+        converged = true;
         break;
       }
       sim.state.cell.velocity_gradient = L;
       step_block(block, "compress", r.steps);
     }
     sim.state.cell.velocity_gradient.setZero();
+    return converged;
+  }
+
+  // pre_stress targets, then target_stress.
+  bool servo_all(const CompressStage& st, StageResult& r, Progress& progress) {
+    bool ok = true;
+    for (const Vec3& t : st.pre_stress) ok = servo(st, t, r, progress) && ok;
+    return servo(st, st.target_stress, r, progress) && ok;
+  }
+
+  StageResult operator()(const CompressStage& st) {
+    StageResult r;
+    r.stage = "compress";
+    sim.physics.damping = st.damping.value_or(scene.damping);
+    Progress progress(log, "compress");
+    if (!st.target_porosity) {
+      r.converged = servo_all(st, r, progress);
+      return r;
+    }
+    tune_friction(st, r, progress);
     return r;
+  }
+
+  // Published workflow: the compression is repeated from the state at the stage start with a
+  // lowered friction μ_c; after each, the scene's friction is restored and the servo brings the
+  // packing back to target_stress, so the porosity found is the one the stage ends with. The
+  // porosity increases with μ_c: the first trial is bracketed by μ_c = 0 or the scene's μ, then
+  // regula falsi (Illinois) on μ_c until |n − target| < porosity_tolerance.
+  void tune_friction(const CompressStage& st, StageResult& r, Progress& progress) {
+    const double real = friction_coefficient(sim.physics.law);
+    if (!std::isfinite(real)) fail("target_porosity", "needs a contact law with friction (tangential part)");
+    const double target = *st.target_porosity;
+    const double mu_real = std::atan(real);
+    const State start = sim.state;
+    State best;
+    double best_error = std::numeric_limits<double>::infinity();
+    bool best_converged = false;
+    int trials = 0;
+    const auto trial = [&](double mu) {
+      ++trials;
+      const State previous_counters = counters(sim.state);
+      sim.state = start;
+      // Step counter, time and the energy put in by the cell accumulate across trials (the
+      // stability guard compares the kinetic energy with the latter).
+      restore_counters(sim.state, previous_counters);
+      set_friction_coefficient(sim.physics.law, std::tan(mu));
+      bool ok = servo_all(st, r, progress);
+      set_friction_coefficient(sim.physics.law, real);
+      ok = servo(st, st.target_stress, r, progress) && ok;
+      const double n = measure(sim.state).porosity;
+      log << "[compress] friction trial " << trials << ": mu_c " << fmt(mu) << " rad, n " << fmt(n)
+          << " (target " << fmt(target) << ")" << (ok ? "" : ", servo stopped at max_steps") << "\n";
+      if (std::abs(n - target) < best_error) {
+        best_error = std::abs(n - target);
+        best = sim.state;
+        best_converged = ok;
+      }
+      return n;
+    };
+    const auto finish = [&](bool hit) {
+      const State previous_counters = counters(sim.state);
+      sim.state = best;
+      restore_counters(sim.state, previous_counters);
+      r.converged = hit && best_converged;
+    };
+    double lo = 0.0, hi = mu_real;
+    double mu0 = st.friction_angle.value_or(0.5 * mu_real);
+    mu0 = std::clamp(mu0, 0.0, mu_real);
+    double n0 = trial(mu0);
+    if (std::abs(n0 - target) < st.porosity_tolerance) return finish(true);
+    double n_lo, n_hi;
+    if (n0 > target) {
+      hi = mu0;
+      n_hi = n0;
+      n_lo = mu0 == 0.0 ? n0 : trial(0.0);
+      if (std::abs(n_lo - target) < st.porosity_tolerance) return finish(true);
+      if (n_lo > target)
+        fail("target_porosity", fmt(target) + " is not reachable: the densest packing of this "
+                                "size distribution and stress (friction 0) has n = " + fmt(n_lo));
+    } else {
+      lo = mu0;
+      n_lo = n0;
+      n_hi = mu0 == mu_real ? n0 : trial(mu_real);
+      if (std::abs(n_hi - target) < st.porosity_tolerance) return finish(true);
+      if (n_hi < target)
+        fail("target_porosity", fmt(target) + " is not reachable: the loosest packing of this "
+                                "workflow (the scene's friction " + fmt(mu_real) + " rad) has n = " + fmt(n_hi));
+    }
+    int side = 0;  // Illinois: halve the weight of an end kept twice
+    double w_lo = 1.0, w_hi = 1.0;
+    while (trials < st.max_trials) {
+      double mu = lo + (target - n_lo) * w_lo * (hi - lo) / ((n_hi - target) * w_hi + (target - n_lo) * w_lo);
+      if (!std::isfinite(mu) || n_hi <= n_lo) mu = 0.5 * (lo + hi);  // non-monotone noise
+      mu = std::clamp(mu, lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo));
+      const double n = trial(mu);
+      if (std::abs(n - target) < st.porosity_tolerance) return finish(true);
+      if (n > target) {
+        hi = mu;
+        n_hi = n;
+        w_hi = 1.0;
+        if (side == -1) w_lo *= 0.5;
+        side = -1;
+      } else {
+        lo = mu;
+        n_lo = n;
+        w_lo = 1.0;
+        if (side == 1) w_hi *= 0.5;
+        side = 1;
+      }
+    }
+    log << "[compress] friction tuning: no trial within porosity_tolerance after " << trials
+        << " trials; keeping the closest (|n - target| = " << fmt(best_error) << ")\n";
+    finish(false);
   }
 
   StageResult operator()(const RelaxStage& st) {
@@ -96,16 +241,20 @@ struct StageRunner {
     sim.physics.damping = st.damping.value_or(scene.damping);
     sim.state.cell.velocity_gradient.setZero();
     Progress progress(log, "relax");
-    while (r.steps < st.max_steps) {
-      const Measures m = measure(sim.state);
-      progress.maybe_print(sim.state, r.steps, m);
-      if (m.contacts > 0 && m.unbalanced_force_ratio < st.unbalanced_force) {
-        r.converged = true;
-        break;
-      }
-      step_block(100, "relax", r.steps);
-    }
+    r.converged = relax(st.unbalanced_force, st.max_steps, "relax", r, progress);
     return r;
+  }
+
+  bool relax(double ratio, std::int64_t max_steps, const std::string& name, StageResult& r,
+             Progress& progress, const std::string& detail = "") {
+    const std::int64_t start = r.steps;
+    while (true) {
+      const Measures m = measure(sim.state);
+      progress.maybe_print(sim.state, r.steps, m, false, detail);
+      if (m.contacts > 0 && m.unbalanced_force_ratio < ratio) return true;
+      if (r.steps - start >= max_steps) return false;
+      step_block(100, name, r.steps);
+    }
   }
 
   StageResult operator()(const RunStage& st) {
@@ -130,6 +279,77 @@ struct StageRunner {
     r.converged = true;
     return r;
   }
+
+  // Oedometric path: L = diag(0, 0, L_zz) while straining (lateral strains exactly zero), the
+  // last step of each increment sized so that h_zz = h0 (1 − e_a) to round-off; then L = 0 and
+  // relaxation with the relaxing damping. One row per increment, after relaxation.
+  StageResult operator()(const StrainPathStage& st) {
+    StageResult r;
+    r.stage = "strain_path";
+    r.converged = true;
+    periodic_rows = false;
+    Progress progress(log, "strain_path");
+    const double dt = sim.physics.time_step;
+    const double rate = st.strain_rate > 0.0 ? st.strain_rate : 1e-6 / dt;
+    const double h0 = sim.state.cell.h(2, 2);
+    const std::vector<int> branch = strain_path_branches(st.points);
+    std::vector<bool> written(st.checkpoints.size(), false);
+    const double base = st.points.front();  // e_a of the state at the stage start
+    const auto detail = [&](std::size_t q) {
+      return " e_a " + fmt(st.points[q], "%.5f") + " (" + std::to_string(q) + "/" +
+             std::to_string(st.points.size() - 1) + ", branch " + std::to_string(branch[q]) + ")";
+    };
+    const auto record = [&](std::size_t q) {
+      sim.physics.damping = st.relaxing_damping;
+      sim.state.cell.velocity_gradient.setZero();
+      if (!relax(st.unbalanced_force, st.max_relax_steps, "strain_path", r, progress, detail(q))) {
+        r.converged = false;
+        log << "[strain_path] warning: increment " << q << " not relaxed below "
+            << st.unbalanced_force << " after " << st.max_relax_steps << " steps\n";
+      }
+      const PathPoint at{base + 1.0 - sim.state.cell.h(2, 2) / h0, branch[q]};
+      emit_row("strain_path", at);
+      if (st.checkpoint_every > 0 && q > 0 && q % static_cast<std::size_t>(st.checkpoint_every) == 0 &&
+          observer.on_checkpoint) {
+        char name[64];
+        std::snprintf(name, sizeof name, "path_%04zu_b%d_e%.5f", q, branch[q], st.points[q]);
+        observer.on_checkpoint(name, sim.state);
+      }
+      for (std::size_t c = 0; c < st.checkpoints.size(); ++c) {
+        const StrainCheckpoint& cp = st.checkpoints[c];
+        // A turning point ends one branch and starts the next: it belongs to both.
+        const bool on_branch =
+            cp.branch == branch[q] || (q + 1 < branch.size() && cp.branch == branch[q + 1]);
+        if (written[c] || !on_branch || std::abs(cp.axial_strain - st.points[q]) > 1e-12)
+          continue;
+        written[c] = true;
+        if (observer.on_checkpoint) observer.on_checkpoint(cp.name, sim.state);
+      }
+    };
+    const auto height = [&](double e) { return h0 * (1.0 - (e - base)); };
+    record(0);
+    for (std::size_t q = 1; q < st.points.size(); ++q) {
+      sim.physics.damping = st.straining_damping;
+      const double target = height(st.points[q]);
+      const double total = std::log(target / sim.state.cell.h(2, 2));  // logarithmic strain
+      const auto steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(std::abs(total) / (rate * dt))));
+      const double per_step = (std::exp(total / static_cast<double>(steps)) - 1.0) / dt;
+      for (std::int64_t k = 0; k < steps; ++k) {
+        // h_zz ← h_zz (1 + Δt L_zz); the last step closes the remaining gap exactly.
+        const double l = k + 1 == steps ? (target / sim.state.cell.h(2, 2) - 1.0) / dt : per_step;
+        sim.state.cell.velocity_gradient.setZero();
+        sim.state.cell.velocity_gradient(2, 2) = l;
+        step_block(1, "strain_path", r.steps);
+      }
+      sim.state.cell.velocity_gradient.setZero();
+      record(q);
+    }
+    for (std::size_t c = 0; c < st.checkpoints.size(); ++c)
+      if (!written[c])
+        log << "[strain_path] warning: checkpoint " << st.checkpoints[c].name << " not reached\n";
+    periodic_rows = true;
+    return r;
+  }
 };
 
 }  // namespace
@@ -141,9 +361,42 @@ std::string stage_name(const Stage& stage) {
         if constexpr (std::is_same_v<T, CompressStage>) return "compress";
         else if constexpr (std::is_same_v<T, RelaxStage>) return "relax";
         else if constexpr (std::is_same_v<T, RunStage>) return "run";
+        else if constexpr (std::is_same_v<T, StrainPathStage>) return "strain_path";
         else return "checkpoint";
       },
       stage);
+}
+
+double friction_coefficient(const ContactLawVariant& law) {
+  return std::visit(
+      [](const auto& l) {
+        using L = std::decay_t<decltype(l)>;
+        if constexpr (L::has_tangential) return l.tangential.friction_coefficient;
+        else return std::numeric_limits<double>::quiet_NaN();
+      },
+      law);
+}
+
+void set_friction_coefficient(ContactLawVariant& law, double coefficient) {
+  std::visit(
+      [coefficient](auto& l) {
+        using L = std::decay_t<decltype(l)>;
+        if constexpr (L::has_tangential) l.tangential.friction_coefficient = coefficient;
+      },
+      law);
+}
+
+std::vector<int> strain_path_branches(const std::vector<double>& points) {
+  std::vector<int> branch(points.size(), 1);
+  int b = 1;
+  double direction = 0.0;
+  for (std::size_t k = 1; k < points.size(); ++k) {
+    const double d = points[k] - points[k - 1];
+    if (d != 0.0 && direction != 0.0 && (d > 0.0) != (direction > 0.0)) ++b;
+    if (d != 0.0) direction = d;
+    branch[k] = b;
+  }
+  return branch;
 }
 
 std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::size_t first_stage,
@@ -153,9 +406,11 @@ std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::
   runner.guard.energy_growth = scene.guard.energy_growth;
   std::vector<StageResult> results;
   for (std::size_t k = first_stage; k < scene.stages.size(); ++k) {
+    runner.stage_index = k;
     StageResult r = std::visit(runner, scene.stages[k]);
     r.final = measure(sim.state);
-    if (r.stage != "checkpoint") runner.emit_row(r.stage);
+    // A strain path has recorded its rows already.
+    if (r.stage != "checkpoint" && r.stage != "strain_path") runner.emit_row(r.stage);
     log << "[" << r.stage << "] " << (r.converged ? "done" : "stopped at max_steps") << " after "
         << r.steps << " steps: p " << r.final.mean_stress << " Pa, n " << r.final.porosity
         << ", unbalanced " << r.final.unbalanced_force_ratio << "\n";

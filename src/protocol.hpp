@@ -11,9 +11,17 @@
 
 namespace granwave {
 
+// Where a row sits on a strain path: branch 0 outside strain_path stages.
+struct PathPoint {
+  double axial_strain = 0.0;  // e_a = 1 − h_zz/h0 [-], h0 at the start of the strain_path stage
+  int branch = 0;             // load/unload segment, from 1 [-]
+};
+
 struct ProtocolObserver {
-  // A row of the time series (every output.every steps and at the end of each stage).
-  std::function<void(const std::string& stage, const State&, const Measures&)> on_row;
+  // A row of the time series (every output.every steps, at the end of each stage and, in a
+  // strain_path stage, only after every relaxed increment).
+  std::function<void(const std::string& stage, const State&, const Measures&, const PathPoint&)>
+      on_row;
   // A checkpoint stage, or the end of a stage (name "stage_<k>") for resuming.
   std::function<void(const std::string& name, const State&)> on_checkpoint;
   // Called after stage k finished (k counts from 0).
@@ -33,5 +41,13 @@ std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::
                                       const ProtocolObserver& observer, std::ostream& log);
 
 std::string stage_name(const Stage& stage);
+
+// tan μ of the tangential part of a law; NaN when the law has no tangential part.
+double friction_coefficient(const ContactLawVariant& law);
+// Sets tan μ of the tangential part (no effect on a law without one).
+void set_friction_coefficient(ContactLawVariant& law, double coefficient);
+
+// Branch of each point of a strain path: 1 for the start, +1 at every reversal of direction.
+std::vector<int> strain_path_branches(const std::vector<double>& points);
 
 }  // namespace granwave

@@ -48,6 +48,12 @@ struct ImportPacking {
   std::optional<Mat3> cell;    // cell vectors (columns) [m] when not in the file
 };
 
+// Start from a checkpoint written by `granwave run` (HDF5, read by the I/O layer): positions,
+// velocities, contacts with their history and the cell are kept.
+struct CheckpointPacking {
+  std::filesystem::path file;  // checkpoint .h5
+};
+
 struct TimeStepSettings {
   std::string estimate = "p_wave";  // p_wave | stiffness | fixed
   double fraction = 0.1;            // Δt = fraction × estimate [-]
@@ -65,7 +71,17 @@ struct CompressStage {
   double tolerance = 0.01;            // relative stress error to stop [-]
   double unbalanced_force = 1.0e-3;   // ratio to stop [-]
   std::optional<double> damping;      // λ during the stage [-]
-  std::int64_t max_steps = 1000000;
+  std::int64_t max_steps = 1000000;   // per servo pass [-]
+  // Servo targets reached first, in order (e.g. isotropic 5 MPa before the anisotropic state).
+  std::vector<Vec3> pre_stress;       // [Pa]
+  // Friction tuning (published workflow): when set, the compression from the state at the stage
+  // start is repeated with a lowered friction angle, chosen by bisection/secant so that the final
+  // porosity (after restoring the scene's friction and re-servoing to target_stress) is within
+  // porosity_tolerance of target_porosity.
+  std::optional<double> target_porosity;    // n [-]
+  double porosity_tolerance = 0.002;        // |n − target| to stop [-]
+  std::optional<double> friction_angle;     // first trial μ_c [rad]; default half the scene's
+  std::int64_t max_trials = 10;             // compressions before giving up [-]
 };
 
 struct RelaxStage {
@@ -84,7 +100,46 @@ struct CheckpointStage {
   std::string name;  // file name (in the output folder) without extension
 };
 
-using Stage = std::variant<CompressStage, RelaxStage, RunStage, CheckpointStage>;
+// A checkpoint on a strain path, keyed by (branch, e_a): branch counts the load/unload
+// segments from 1; e_a is inserted into the path as an exact strain point.
+struct StrainCheckpoint {
+  int branch = 1;             // [-]
+  double axial_strain = 0.0;  // e_a [-]
+  std::string name;           // file name; default state_b<branch>_e<e_a>
+};
+
+// Oedometric strain path (SCIENCE §4): ε_xx = ε_yy = 0 (L_xx = L_yy = 0), h_zz = h0 (1 − e_a)
+// reached exactly at the end of each increment, each increment followed by relaxation.
+struct StrainPathStage {
+  std::vector<double> points;          // e_a after each increment, first = start [-] (resolved)
+  std::vector<double> turning_points;  // as written in the case (empty when from a file) [-]
+  double increment = 0.0;              // max |Δe_a| per increment for turning points [-]
+  std::filesystem::path strain_file;   // record with columns e_a p q n (empty: none)
+  std::filesystem::path compare_file;  // record overlaid on the plot (strain_file by default);
+                                       // may be absent (the plot then says so and skips it)
+  double strain_rate = 0.0;            // |ε̇_zz| while straining [1/s]; 0: 1e-6 per step
+  double straining_damping = 0.2;      // λ while straining [-]
+  double relaxing_damping = 0.9;       // λ while relaxing [-]
+  double unbalanced_force = 1.0e-5;    // relax each increment below this ratio [-]
+  std::int64_t max_relax_steps = 1000000;  // per increment [-]
+  std::vector<StrainCheckpoint> checkpoints;
+  std::int64_t checkpoint_every = 0;   // also a checkpoint every N increments (0: none) [-]
+};
+
+using Stage = std::variant<CompressStage, RelaxStage, RunStage, CheckpointStage, StrainPathStage>;
+
+// One row of a measured record (obsdata.dat format), converted to SI.
+struct MeasuredPoint {
+  double axial_strain;  // e_a [-]
+  double mean_stress;   // p [Pa]
+  double deviatoric_stress;  // q = σ_a − σ_r [Pa]
+  double porosity;      // n [-]
+};
+
+// Reads whitespace-separated rows `e_a p q n` (p, q in MPa), `#` comments. Throws InputError
+// `<file>:<line>: ...` on a row with other than 4 columns, text in a number field, a non-finite
+// value or |e_a| > 0.5.
+std::vector<MeasuredPoint> read_measured_record(const std::filesystem::path& file);
 
 struct OutputSettings {
   std::int64_t every = 0;            // steps between rows of the time series; 0: end of stages
@@ -95,7 +150,7 @@ struct Scene {
   std::filesystem::path file;  // the case file it came from
   std::string name;
   std::uint64_t seed = 0;
-  std::variant<GeneratePacking, ImportPacking> packing;
+  std::variant<GeneratePacking, ImportPacking, CheckpointPacking> packing;
   Material material;
   NormalPart normal = HertzNormal{0.0};
   TangentialPart tangential = NoTangential{};

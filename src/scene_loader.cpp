@@ -1,10 +1,14 @@
 // Case-file parsing (the only user of yaml-cpp): YAML → typed Scene, checked once at the edge.
 // Every error is one line `<file>: key '<a.b.c>': <what>` listing the valid keys or values.
 #include "packing.hpp"
+#include "protocol.hpp"
 #include "scene.hpp"
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -293,13 +297,34 @@ DiameterDistribution parse_diameter(const Parser& p, const YAML::Node& n, const 
   return d;
 }
 
-std::variant<GeneratePacking, ImportPacking> parse_packing(const Parser& p, const YAML::Node& n) {
+std::filesystem::path existing_file(const Parser& p, const YAML::Node& n, const std::string& key,
+                                    const std::string& what) {
+  const std::string file = p.string(n, key);
+  if (file.empty()) p.fail(key, "must not be empty");
+  // Relative paths are taken from the working directory (the CLI runs from the repository root).
+  std::error_code ec;
+  std::filesystem::path abs = std::filesystem::absolute(file, ec);
+  if (ec || !std::filesystem::is_regular_file(abs, ec))
+    p.fail(key, "no such file '" + abs.string() + "' (from '" + file +
+                    "', relative to the working directory)" + what);
+  return abs;
+}
+
+std::variant<GeneratePacking, ImportPacking, CheckpointPacking>
+parse_packing(const Parser& p, const YAML::Node& n) {
   const std::string key = "packing";
-  p.check_keys(n, key, {"generate", "import"});
+  p.check_keys(n, key, {"generate", "import", "checkpoint"});
   const YAML::Node gen = n["generate"];
   const YAML::Node imp = n["import"];
-  if (gen.IsDefined() == imp.IsDefined())
-    p.fail(key, "exactly one of generate, import is required");
+  const YAML::Node chk = n["checkpoint"];
+  if (int(gen.IsDefined()) + int(imp.IsDefined()) + int(chk.IsDefined()) != 1)
+    p.fail(key, "exactly one of generate, import, checkpoint is required");
+  if (chk.IsDefined()) {
+    const std::string k = "packing.checkpoint";
+    p.check_keys(chk, k, {"file"});
+    return CheckpointPacking{existing_file(p, p.required(chk, k, "file"), k + ".file",
+                                           "; run the case that writes it first")};
+  }
   if (gen.IsDefined()) {
     const std::string k = "packing.generate";
     p.check_keys(gen, k, {"count", "solid_fraction", "diameter"});
@@ -321,14 +346,7 @@ std::variant<GeneratePacking, ImportPacking> parse_packing(const Parser& p, cons
       p.fail(k + ".cell", "the cell vectors are degenerate (volume " + std::to_string(v) + ")");
     im.cell = h;
   }
-  const std::string file = p.string(p.required(imp, k, "file"), k + ".file");
-  if (file.empty()) p.fail(k + ".file", "must not be empty");
-  // Relative paths are taken from the working directory (the CLI runs from the repository root).
-  std::error_code ec;
-  im.file = std::filesystem::absolute(file, ec);
-  if (ec || !std::filesystem::is_regular_file(im.file, ec))
-    p.fail(k + ".file", "no such file '" + im.file.string() + "' (from '" + file +
-                            "', relative to the working directory)");
+  im.file = existing_file(p, p.required(imp, k, "file"), k + ".file", "");
   return im;
 }
 
@@ -428,26 +446,174 @@ std::optional<double> stage_damping(const Parser& p, const YAML::Node& n, const 
   return std::nullopt;
 }
 
+// Equal sub-increments of at most `increment` between turning points (both ends included).
+std::vector<double> path_from_turning_points(const std::vector<double>& turning, double increment) {
+  std::vector<double> out{turning.front()};
+  for (std::size_t s = 1; s < turning.size(); ++s) {
+    const double a = turning[s - 1], b = turning[s];
+    const auto count = static_cast<long>(std::ceil(std::abs(b - a) / increment - 1e-9));
+    for (long k = 1; k <= count; ++k)
+      out.push_back(k == count ? b : a + (b - a) * static_cast<double>(k) / static_cast<double>(count));
+  }
+  return out;
+}
+
+std::string strain_label(double e) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4f", e);
+  return buf;
+}
+
+StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const std::string& k,
+                                  const std::string& context,
+                                  std::set<std::string>& checkpoint_names) {
+  p.check_keys(n, k,
+               {"stage", "turning_points", "increment", "strain_file", "compare_file",
+                "strain_rate", "straining_damping", "relaxing_damping", "unbalanced_force",
+                "max_relax_steps", "checkpoints", "checkpoint_every"},
+               context);
+  StrainPathStage st;
+  const YAML::Node tp = n["turning_points"];
+  const YAML::Node sf = n["strain_file"];
+  if (tp.IsDefined() == sf.IsDefined())
+    p.fail(k, "exactly one of turning_points, strain_file is required for stage 'strain_path'");
+  const auto check_strain = [&](double e, const std::string& key, const std::string& text) {
+    if (!(std::abs(e) <= 0.5)) p.fail(key, "axial strain must lie in [-0.5, 0.5], got '" + text + "'");
+  };
+  if (tp.IsDefined()) {
+    st.turning_points = p.numbers(tp, k + ".turning_points");
+    if (st.turning_points.size() < 2) p.fail(k + ".turning_points", "needs at least 2 points");
+    for (std::size_t i = 0; i < st.turning_points.size(); ++i)
+      check_strain(st.turning_points[i], k + ".turning_points[" + std::to_string(i) + "]",
+                   tp[i].Scalar());
+    st.increment = p.positive(p.required(n, k, "increment", " with turning_points"),
+                              k + ".increment");
+    st.points = path_from_turning_points(st.turning_points, st.increment);
+  } else {
+    if (n["increment"].IsDefined()) p.fail(k + ".increment", "only valid with turning_points");
+    st.strain_file = existing_file(p, sf, k + ".strain_file",
+                                   "; the measured record is needed for its strain points (or "
+                                   "give turning_points instead)");
+    std::vector<MeasuredPoint> record;
+    try {
+      record = read_measured_record(st.strain_file);
+    } catch (const InputError& e) {
+      p.fail(k + ".strain_file", e.what());
+    }
+    if (record.size() < 2) p.fail(k + ".strain_file", "needs at least 2 rows");
+    // e_a is counted from the stage start: the first row is the starting state.
+    for (const MeasuredPoint& m : record) st.points.push_back(m.axial_strain - record.front().axial_strain);
+    st.points.front() = 0.0;
+    st.compare_file = st.strain_file;
+  }
+  if (const YAML::Node v = n["compare_file"]; v.IsDefined()) {
+    // Only overlaid on the plot: an absent record is skipped with a message by the CLI.
+    const std::string file = p.string(v, k + ".compare_file");
+    if (file.empty()) p.fail(k + ".compare_file", "must not be empty");
+    std::error_code ec;
+    st.compare_file = std::filesystem::absolute(file, ec);
+    if (std::filesystem::is_regular_file(st.compare_file, ec)) {
+      try {
+        read_measured_record(st.compare_file);
+      } catch (const InputError& e) {
+        p.fail(k + ".compare_file", e.what());
+      }
+    }
+  }
+  if (const YAML::Node v = n["checkpoint_every"]; v.IsDefined())
+    st.checkpoint_every = p.positive_integer(v, k + ".checkpoint_every");
+  if (const YAML::Node v = n["strain_rate"]; v.IsDefined())
+    st.strain_rate = p.non_negative(v, k + ".strain_rate");
+  if (const YAML::Node v = n["straining_damping"]; v.IsDefined())
+    st.straining_damping = damping_coefficient(p, v, k + ".straining_damping");
+  if (const YAML::Node v = n["relaxing_damping"]; v.IsDefined())
+    st.relaxing_damping = damping_coefficient(p, v, k + ".relaxing_damping");
+  if (const YAML::Node v = n["unbalanced_force"]; v.IsDefined())
+    st.unbalanced_force = p.positive(v, k + ".unbalanced_force");
+  if (const YAML::Node v = n["max_relax_steps"]; v.IsDefined())
+    st.max_relax_steps = p.positive_integer(v, k + ".max_relax_steps");
+
+  if (const YAML::Node c = n["checkpoints"]; c.IsDefined()) {
+    if (!c.IsSequence()) p.fail(k + ".checkpoints", "expected a list, got " + kind(c));
+    // Insert each checkpoint strain as an exact point of its branch.
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const std::string ck = k + ".checkpoints[" + std::to_string(i) + "]";
+      p.check_keys(c[i], ck, {"branch", "axial_strain", "name"});
+      StrainCheckpoint cp;
+      cp.branch = static_cast<int>(p.positive_integer(p.required(c[i], ck, "branch"), ck + ".branch"));
+      const YAML::Node e = p.required(c[i], ck, "axial_strain");
+      cp.axial_strain = p.number(e, ck + ".axial_strain");
+      check_strain(cp.axial_strain, ck + ".axial_strain", e.Scalar());
+      cp.name = "state_b" + std::to_string(cp.branch) + "_e" + strain_label(cp.axial_strain);
+      if (const YAML::Node nm = c[i]["name"]; nm.IsDefined()) cp.name = p.string(nm, ck + ".name");
+      if (cp.name.empty() || cp.name.find_first_of("/\\") != std::string::npos)
+        p.fail(ck + ".name", "must be a plain file name, got '" + cp.name + "'");
+      if (!checkpoint_names.insert(cp.name).second)
+        p.fail(ck + ".name", "duplicate checkpoint name '" + cp.name + "'");
+      const std::vector<int> branch = strain_path_branches(st.points);
+      bool inserted = false;
+      for (std::size_t q = 1; q < st.points.size() && !inserted; ++q) {
+        if (branch[q] != cp.branch) continue;
+        const double a = st.points[q - 1], b = st.points[q];
+        const double lo = std::min(a, b), hi = std::max(a, b);
+        if (cp.axial_strain < lo || cp.axial_strain > hi) continue;
+        inserted = true;
+        if (std::abs(cp.axial_strain - a) <= 1e-12 || std::abs(cp.axial_strain - b) <= 1e-12)
+          continue;  // already a point
+        st.points.insert(st.points.begin() + static_cast<std::ptrdiff_t>(q), cp.axial_strain);
+      }
+      if (!inserted) {
+        const int last = branch.back();
+        p.fail(ck + ".axial_strain", "'" + e.Scalar() + "' is not on branch " +
+                                         std::to_string(cp.branch) + " of the path (branches 1.." +
+                                         std::to_string(last) + ")");
+      }
+      st.checkpoints.push_back(cp);
+    }
+  }
+  return st;
+}
+
 Stage parse_stage(const Parser& p, const YAML::Node& n, const std::string& k,
                   std::set<std::string>& checkpoint_names) {
   p.expect_map(n, k);
   const std::string type =
-      p.choice(p.required(n, k, "stage"), k + ".stage", {"compress", "relax", "run", "checkpoint"});
+      p.choice(p.required(n, k, "stage"), k + ".stage",
+               {"compress", "relax", "run", "checkpoint", "strain_path"});
   const std::string context = " for stage '" + type + "'";
   if (type == "compress") {
     p.check_keys(n, k,
                  {"stage", "target_stress", "strain_rate", "tolerance", "unbalanced_force",
-                  "damping", "max_steps"},
+                  "damping", "max_steps", "pre_stress", "target_porosity", "porosity_tolerance",
+                  "friction_angle", "max_trials"},
                  context);
     CompressStage c;
-    const YAML::Node t = p.required(n, k, "target_stress", context);
     // A single number is an isotropic target.
-    c.target_stress = t.IsScalar() ? Vec3::Constant(p.number(t, k + ".target_stress"))
-                                   : p.vec3(t, k + ".target_stress");
-    for (int a = 0; a < 3; ++a)
-      if (!(c.target_stress[a] > 0.0))
-        p.fail(k + ".target_stress",
-               "must be > 0 (compression positive), got " + std::to_string(c.target_stress[a]));
+    const auto stress = [&](const YAML::Node& t, const std::string& key) {
+      const Vec3 v = t.IsScalar() ? Vec3::Constant(p.number(t, key)) : p.vec3(t, key);
+      for (int a = 0; a < 3; ++a)
+        if (!(v[a] > 0.0))
+          p.fail(key, "must be > 0 (compression positive), got " + std::to_string(v[a]));
+      return v;
+    };
+    c.target_stress = stress(p.required(n, k, "target_stress", context), k + ".target_stress");
+    if (const YAML::Node v = n["pre_stress"]; v.IsDefined()) {
+      if (!v.IsSequence()) p.fail(k + ".pre_stress", "expected a list of targets, got " + kind(v));
+      for (std::size_t i = 0; i < v.size(); ++i)
+        c.pre_stress.push_back(stress(v[i], k + ".pre_stress[" + std::to_string(i) + "]"));
+    }
+    if (const YAML::Node v = n["target_porosity"]; v.IsDefined())
+      c.target_porosity = p.in_range(v, k + ".target_porosity", 0.26, 1.0, false,
+                                     "(0.26, 1) (no sphere packing is denser than n = 0.26)");
+    if (const YAML::Node v = n["porosity_tolerance"]; v.IsDefined())
+      c.porosity_tolerance = p.in_range(v, k + ".porosity_tolerance", 0.0, 0.1, false, "(0, 0.1)");
+    if (const YAML::Node v = n["friction_angle"]; v.IsDefined())
+      c.friction_angle = friction_angle(p, v, k + ".friction_angle");
+    if (const YAML::Node v = n["max_trials"]; v.IsDefined())
+      c.max_trials = p.positive_integer(v, k + ".max_trials");
+    for (const char* name : {"porosity_tolerance", "friction_angle", "max_trials"})
+      if (n[name].IsDefined() && !c.target_porosity)
+        p.fail(child_key(k, name), "only valid with target_porosity");
     if (const YAML::Node v = n["strain_rate"]; v.IsDefined())
       c.strain_rate = p.non_negative(v, k + ".strain_rate");
     if (const YAML::Node v = n["tolerance"]; v.IsDefined())
@@ -478,6 +644,7 @@ Stage parse_stage(const Parser& p, const YAML::Node& n, const std::string& k,
     r.damping = stage_damping(p, n, k);
     return r;
   }
+  if (type == "strain_path") return parse_strain_path(p, n, k, context, checkpoint_names);
   p.check_keys(n, k, {"stage", "name"}, context);
   CheckpointStage c;
   c.name = p.string(p.required(n, k, "name", context), k + ".name");
@@ -546,6 +713,39 @@ Scene parse_scene(const Parser& p, const YAML::Node& root, const std::filesystem
 }
 
 } // namespace
+
+std::vector<MeasuredPoint> read_measured_record(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::ifstream in(file);
+  if (!in) throw InputError(name + ": cannot open measured record (no such file)");
+  std::vector<MeasuredPoint> out;
+  std::string line;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    const std::string where = name + ":" + std::to_string(line_no) + ": ";
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    std::istringstream ss(line);
+    std::vector<std::string> tokens;
+    for (std::string t; ss >> t;) tokens.push_back(t);
+    if (tokens.empty()) continue;
+    if (tokens.size() != 4)
+      throw InputError(where + "expected 4 columns (e_a p q n), got " +
+                       std::to_string(tokens.size()));
+    double v[4];
+    for (int c = 0; c < 4; ++c) {
+      std::string_view t = tokens[static_cast<std::size_t>(c)];
+      if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+      const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v[c]);
+      if (t.empty() || ec != std::errc{} || end != t.data() + t.size() || !std::isfinite(v[c]))
+        throw InputError(where + "column " + std::to_string(c + 1) + ": not a finite number: '" +
+                         tokens[static_cast<std::size_t>(c)] + "'");
+    }
+    if (!(std::abs(v[0]) <= 0.5))
+      throw InputError(where + "axial strain above 50 %: '" + tokens[0] + "'");
+    out.push_back({v[0], v[1] * 1e6, v[2] * 1e6, v[3]});  // MPa → Pa
+  }
+  if (out.empty()) throw InputError(name + ": no data rows");
+  return out;
+}
 
 Scene load_scene(const std::filesystem::path& file) {
   const std::string name = file.string();

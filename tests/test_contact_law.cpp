@@ -286,6 +286,40 @@ TYPED_TEST(ContactLawProperties, CoulombAndRollingCaps) {
   }
 }
 
+TYPED_TEST(ContactLawProperties, StoredEnergyIsThatOfTheCappedSprings) {
+  // The elastic energy of a contact is U_n(δ) + ½|F_s|²/k_t + ½|M_r|²/k_m + ½M_t²/k_tw with the
+  // stored (capped) force and moments: what a cap removes has been dissipated. Checked both
+  // below the caps (generic motion) and at both caps (huge slip and rolling).
+  for (const bool at_caps : {false, true}) {
+    State s = make_pair(base_overlap);
+    set_motion(s);
+    if (at_caps) {
+      const Vec3 tangent = normal0.cross(Vec3::UnitX()).normalized();
+      const Vec3 roll_axis = normal0.cross(tangent);
+      s.particles.velocity[1] = 100.0 * tangent;
+      s.particles.angular_velocity[0] = -1.0e6 * roll_axis;
+      s.particles.angular_velocity[1] = 1.0e6 * roll_axis;
+    }
+    prepare(s, this->physics);
+    compute_forces(s, this->physics);
+    const ContactList& c = s.contacts;
+    const double d = c.overlap[0];
+    double u = hertz<TypeParam> ? ref::hertz_potential_energy(e_star, r_star, d)
+                                : 0.5 * linear_normal * d * d;
+    if constexpr (TypeParam::has_tangential) {
+      u += 0.5 * c.shear_force[0].squaredNorm() / c.tangential_stiffness[0];
+    }
+    if constexpr (TypeParam::has_rolling) {
+      u += 0.5 * c.rolling_moment[0].squaredNorm() / rolling_stiffness;
+    }
+    if constexpr (TypeParam::has_twisting) {
+      u += 0.5 * c.twisting_moment[0] * c.twisting_moment[0] / twisting_stiffness;
+    }
+    // Same closed forms in another order: a few ulp.
+    EXPECT_NEAR(c.potential_energy[0] / u, 1.0, 1e-12) << (at_caps ? "at the caps" : "below");
+  }
+}
+
 TYPED_TEST(ContactLawProperties, HistoryResetWhenThePairSeparates) {
   State s = make_pair(base_overlap);
   set_motion(s);
@@ -357,6 +391,48 @@ TYPED_TEST(ContactLawProperties, StiffnessesAndEnergyMatchTheFormulas) {
     }
     // Force along +n on j (repulsive).
     EXPECT_NEAR((c.force[0] - f * normal0).norm(), 0.0, 1e-12 * f);
+  }
+}
+
+TYPED_TEST(ContactLawProperties, HistoryCorotatesWithARigidRotation) {
+  State s = make_pair(base_overlap);
+  set_motion(s);
+  prepare(s, this->physics);
+  for (int k = 0; k < 5; ++k)
+    compute_forces(s, this->physics); // builds a stored history
+  const ContactList& c = s.contacts;
+  const Vec3 shear0 = c.shear_force[0];
+  const Vec3 rolling0 = c.rolling_moment[0];
+  const double twisting0 = c.twisting_moment[0];
+  // The pair turns rigidly by 1e-3 rad per step about a generic axis (positions set exactly,
+  // v = Ω × (x − c), ω = Ω): no relative motion at the contact, so the stored force and
+  // moments must turn with the contact frame and keep their size.
+  const double angle = 1e-3;
+  const Vec3 axis = Vec3(0.3, -0.5, 0.8).normalized();
+  const Vec3 omega = angle / time_step * axis;
+  const Mat3 step = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+  const Vec3 centre = 0.5 * (s.particles.position[0] + s.particles.position[1]);
+  Mat3 total = Mat3::Identity();
+  const int steps = 1000; // 1 rad in all
+  for (int k = 0; k < steps; ++k) {
+    for (std::size_t p = 0; p < 2; ++p) {
+      s.particles.position[p] = centre + step * (s.particles.position[p] - centre);
+      s.particles.velocity[p] = omega.cross(s.particles.position[p] - centre);
+      s.particles.angular_velocity[p] = omega;
+    }
+    total = step * total;
+    compute_forces(s, this->physics);
+  }
+  // The kernel turns the history by the first-order rotation (n_old × n + ½Δt(ω_i+ω_j)·n n)
+  // and projects it back onto the tangent plane: O(θ²) per step, θ = 1e-3, so ≈ 1000·θ²/2 =
+  // 5e-4 after 1 rad; measured 4.7e-4 (shear), 4.8e-4 (rolling). 2e-3 catches a wrong sign or a
+  // missing spin term (errors of order 1).
+  const double tolerance = 2e-3;
+  EXPECT_LE((c.shear_force[0] - total * shear0).norm(), tolerance * shear0.norm());
+  EXPECT_LE((c.rolling_moment[0] - total * rolling0).norm(), tolerance * rolling0.norm());
+  EXPECT_EQ(c.twisting_moment[0], twisting0); // no relative spin: no increment at all
+  if constexpr (TypeParam::has_tangential) {
+    EXPECT_GT(shear0.norm(), 0.0);
   }
 }
 

@@ -448,7 +448,7 @@ const std::vector<ErrorCase> error_cases = {
      {"key 'packing.import.cell'", "degenerate"}},
     {"stage_unknown",
      {{"stages", "[{stage: compres}]"}},
-     {"key 'stages[0].stage'", "'compres' (valid: compress, relax, run, checkpoint)"}},
+     {"key 'stages[0].stage'", "'compres' (valid: compress, relax, run, checkpoint, strain_path)"}},
     {"stage_missing_type", {{"stages", "[{steps: 10}]"}}, {"key 'stages[0].stage'", "missing"}},
     {"stage_unknown_key",
      {{"stages", "[{stage: relax, stepz: 10}]"}},
@@ -475,6 +475,37 @@ const std::vector<ErrorCase> error_cases = {
     {"stage_max_steps",
      {{"stages", stage_prefix + "max_steps: 0}]"}},
      {"stages[0].max_steps", "'0'"}},
+    {"stage_target_porosity_range",
+     {{"stages", stage_prefix + "target_porosity: 0.2}]"}},
+     {"stages[0].target_porosity", "'0.2'", "(0.26, 1)"}},
+    {"stage_porosity_tolerance_alone",
+     {{"stages", stage_prefix + "porosity_tolerance: 0.002}]"}},
+     {"stages[0].porosity_tolerance", "only valid with target_porosity"}},
+    {"stage_pre_stress_negative",
+     {{"stages", stage_prefix + "pre_stress: [-5e6]}]"}},
+     {"stages[0].pre_stress[0]", "must be > 0"}},
+    {"strain_path_no_points",
+     {{"stages", "[{stage: strain_path}]"}},
+     {"key 'stages[0]'", "exactly one of turning_points, strain_file"}},
+    {"strain_path_no_increment",
+     {{"stages", "[{stage: strain_path, turning_points: [0, 0.01]}]"}},
+     {"stages[0].increment", "missing"}},
+    {"strain_path_strain_above_half",
+     {{"stages", "[{stage: strain_path, turning_points: [0, 0.6], increment: 0.1}]"}},
+     {"stages[0].turning_points[1]", "[-0.5, 0.5]", "'0.6'"}},
+    {"strain_path_file_absent",
+     {{"stages", "[{stage: strain_path, strain_file: /nonexistent/obsdata.dat}]"}},
+     {"stages[0].strain_file", "no such file '/nonexistent/obsdata.dat'", "measured record"}},
+    {"strain_path_checkpoint_off_branch",
+     {{"stages", "[{stage: strain_path, turning_points: [0, 0.01, 0.005], increment: 0.001, "
+                 "checkpoints: [{branch: 2, axial_strain: 0.002}]}]"}},
+     {"stages[0].checkpoints[0].axial_strain", "'0.002'", "not on branch 2"}},
+    {"strain_path_unknown_key",
+     {{"stages", "[{stage: strain_path, turning_points: [0, 0.01], increment: 0.001, rate: 1}]"}},
+     {"stages[0].rate", "valid: stage, turning_points"}},
+    {"packing_checkpoint_absent",
+     {{"packing", "{checkpoint: {file: /nonexistent/rv.h5}}"}},
+     {"packing.checkpoint.file", "/nonexistent/rv.h5", "run the case that writes it first"}},
     {"stage_run_steps_missing", {{"stages", "[{stage: run}]"}}, {"stages[0].steps", "missing"}},
     {"stage_run_gradient",
      {{"stages", "[{stage: run, steps: 1, velocity_gradient: [[0,0,0],[0,0,0],[0,0,x]]}]"}},
@@ -551,6 +582,67 @@ TEST(LoadScene, MissingCaseFile) {
               std::string::npos)
         << e.what();
   }
+}
+
+// The measured record (obsdata.dat format): bad rows name file, line and value.
+TEST(LoadScene, StrainFileRowsAreChecked) {
+  TempDir dir;
+  const std::string base = compose({"x", {}, {}});
+  for (const auto& [rows, fragments] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"#e_a p q n\n0 5.6 1.8 0.39\n0.01 7 3\n", {"data.dat:3:", "expected 4 columns", "got 3"}},
+           {"0 5.6 1.8 0.39\n0.01 7 abc 0.38\n", {"data.dat:2:", "column 3", "'abc'"}},
+           {"0 5.6 1.8 0.39\n0.7 7 3 0.38\n", {"data.dat:2:", "above 50 %", "'0.7'"}},
+           {"0 5.6 1.8 0.39 1\n", {"data.dat:1:", "got 5"}}}) {
+    const auto data = dir.write("data.dat", rows);
+    const auto file = dir.write(
+        "c.yaml", base + "stages: [{stage: strain_path, strain_file: " + data.string() + "}]\n");
+    try {
+      load_scene(file);
+      ADD_FAILURE() << "no InputError for " << rows;
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+      EXPECT_NE(msg.find("stages[0].strain_file"), std::string::npos) << msg;
+      for (const auto& f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << f << " | " << msg;
+    }
+  }
+}
+
+TEST(LoadScene, StrainPathFromTurningPointsAndFile) {
+  TempDir dir;
+  const std::string base = compose({"x", {}, {}});
+  const Scene s = load_scene(dir.write(
+      "t.yaml", base + "stages: [{stage: strain_path, turning_points: [0, 0.01, 0.004], "
+                       "increment: 0.004, checkpoints: [{branch: 1, axial_strain: 0.001}]}]\n"));
+  const auto& p = std::get<StrainPathStage>(s.stages[0]);
+  // 0 → 0.01 in 3 equal steps, 0.01 → 0.004 in 2, plus the inserted checkpoint strain.
+  const std::vector<double> expect = {0.0, 0.001, 0.01 / 3, 0.02 / 3, 0.01, 0.007, 0.004};
+  ASSERT_EQ(p.points.size(), expect.size());
+  for (std::size_t k = 0; k < expect.size(); ++k) EXPECT_NEAR(p.points[k], expect[k], 1e-15);
+  EXPECT_EQ(p.checkpoints.at(0).name, "state_b1_e0.0010");
+
+  const auto data = dir.write("d.dat", "# e_a p q n\n1e-7 5.5873 1.79 0.391\n0.0005 6.1 2.9 0.3907\n");
+  const Scene f = load_scene(dir.write(
+      "f.yaml", base + "stages: [{stage: strain_path, strain_file: " + data.string() + "}]\n"));
+  const auto& q = std::get<StrainPathStage>(f.stages[0]);
+  ASSERT_EQ(q.points.size(), 2u);
+  EXPECT_EQ(q.points[0], 0.0);
+  EXPECT_NEAR(q.points[1], 0.0005 - 1e-7, 1e-18);
+  EXPECT_EQ(q.compare_file, data);
+  const auto record = read_measured_record(data);
+  EXPECT_DOUBLE_EQ(record.at(0).mean_stress, 5.5873e6);  // MPa → Pa
+}
+
+TEST(LoadScene, GlassBeadCasesLoad) {
+  const Scene rv = load_scene("cases/glass_beads/rv.yaml");
+  const auto& c = std::get<CompressStage>(rv.stages.at(0));
+  EXPECT_EQ(c.target_porosity, 0.391);
+  EXPECT_EQ(c.target_stress, Vec3(4.99e6, 4.99e6, 6.78e6));
+  if (!std::filesystem::exists("out/glass_beads_rv/rv.h5"))
+    GTEST_SKIP() << "out/glass_beads_rv/rv.h5 absent (run cases/glass_beads/rv.yaml): "
+                    "oedometer.yaml not loaded";
+  const Scene oe = load_scene("cases/glass_beads/oedometer.yaml");
+  EXPECT_EQ(std::get<StrainPathStage>(oe.stages.at(0)).checkpoints.size(), 4u);
 }
 
 TEST(LoadScene, DemoCaseLoads) {

@@ -4,5 +4,9 @@ add_library(granwave_verification
   check_report.cpp
   references.cpp
   collision_checks.cpp
+  lattice.cpp
+  lattice_checks.cpp
+  emt.cpp
+  emt_checks.cpp
 )
 target_link_libraries(granwave_verification PUBLIC granwave_core granwave_io)

@@ -4,6 +4,8 @@
 
 #include "granwave_version.hpp"
 #include "verification/collision_checks.hpp"
+#include "verification/emt_checks.hpp"
+#include "verification/lattice_checks.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -173,6 +175,18 @@ const std::vector<Check>& all_checks() {
        "dt = 1.5 x stiffness critical value stopped by the guard, 0.5 x runs; 1D Hertz chain: "
        "2/omega_max estimators exact, guard at 1.01 x and 0.99 x",
        stability_guard_check},
+      {"lattice_mode_projection",
+       "seeded Bloch eigenmodes of periodic FCC (k_n; k_n, k_t, k_r, k_tw) and SC crystals with "
+       "linear springs at overlap 1e-6 R: Verlet-corrected omega vs the 6x6 Bloch matrix",
+       lattice_mode_projection_check},
+      {"lattice_stability",
+       "FCC crystal with rotations: dt = 0.99 / 1.01 x 2/omega_max (Bloch, rotational optical "
+       "branch) bounded / stopped by the guard",
+       lattice_stability_check},
+      {"emt_pressure_identity",
+       "jittered monodisperse Hertz packing: P = (1/3V) sum F_c.l_c vs Love-Weber (1e-10) and "
+       "vs phi_s Z <F_n>/(4 pi R^2) (delta/2R)",
+       emt_pressure_identity_check},
   };
   return checks;
 }

@@ -1,0 +1,96 @@
+// `granwave calibrate CASE.yaml [--resume] [--out DIR]`: Bayesian calibration by iterated SIS
+// (calibration/, SCIENCE §8). Model dem_oedometer runs the oedometric DEM scene per sample;
+// offline re-weights runs made earlier or by another code.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "calibration/calibration_case.hpp"
+#include "calibration/dem_oedometer_model.hpp"
+#include "src/scene.hpp"
+
+namespace granwave::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* calibrate_help =
+    "usage: granwave calibrate CASE.yaml [--out DIR] [--resume]\n\n"
+    "Calibrates the case's parameters against a measured record (iterated sequential importance\n"
+    "sampling). Output folder (default out/<case name>):\n"
+    "  iterations.csv / .h5         per iteration: σ, ESS, posterior mean, CoV, best sample\n"
+    "  iter_KKK/samples.csv / .h5   parameters, misfit, relative RMS errors, weights\n"
+    "  iter_KKK/observables.csv/.h5 per-sample observables at the data points\n"
+    "  iter_KKK/*.png               pair plot coloured by weight, ensemble band over the data\n"
+    "  runs/iter_KKK/run_NNNNN.txt  every finished forward run (for --resume)\n"
+    "Model types: dem_oedometer (scene: a checkpoint packing + servo + strain_path through the\n"
+    "data points); offline (parameter_table + observables pattern with {index}).\n";
+
+void plot(const fs::path& iter_dir, const calibration::DataSpec& data) {
+  const fs::path script = fs::path(GRANWAVE_SOURCE_DIR) / "calibration" / "plot_calibration.py";
+  std::string obs, scales;
+  for (std::size_t k = 0; k < data.observables.size(); ++k) {
+    obs += (k ? "," : "") + data.observables[k];
+    const std::string& u = data.units[k];
+    scales += std::string(k ? "," : "") + (u == "MPa" ? "1e6" : u == "kPa" ? "1e3" : "1");
+  }
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + iter_dir.string() + "' '" +
+                          data.file.string() + "' '" + data.control + "' '" + obs + "' '" + scales +
+                          "' > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0)
+    std::cerr << "granwave calibrate: warning: could not plot (needs /usr/bin/python3 with matplotlib)\n";
+}
+
+}  // namespace
+
+int calibrate_command(const std::vector<std::string>& args) {
+  const Options o = parse_options("calibrate", args, {"--out"}, {"--resume", "--help"});
+  if (o.has("--help")) {
+    std::cout << calibrate_help;
+    return 0;
+  }
+  if (o.positional.size() != 1) throw InputError("granwave calibrate: expected one case file (see --help)");
+  const calibration::CalibrationCase c = calibration::load_calibration_case(o.positional[0]);
+  const fs::path out = o.value("--out", (fs::path("out") / c.name).string());
+  if (!fs::exists(c.data.file)) {
+    std::cerr << "granwave calibrate: skipped: measured record " << c.data.file
+              << " is absent (set data.file in " << c.file.string() << ")\n";
+    return 0;
+  }
+  const calibration::Observations data = calibration::load_observations(c.data);
+  if (c.model.type == "offline") {
+    const calibration::OfflineRuns runs =
+        calibration::load_offline_runs(c.parameters, c.data, c.model.parameter_table, c.model.observables);
+    const calibration::IterationResult r = calibration::run_offline(c.parameters, data, runs, c.filter, out);
+    std::cout << "offline: " << runs.runs.size() << " runs (" << r.failed << " failed), sigma " << r.sigma
+              << ", ESS/N " << r.ess_fraction << "\n";
+    for (std::size_t j = 0; j < c.parameters.size(); ++j)
+      std::cout << "  " << c.parameters[j].name << ": mean " << r.mean(static_cast<Eigen::Index>(j)) << ", CoV "
+                << r.cov(static_cast<Eigen::Index>(j)) << "\n";
+    plot(out / "iter_000", c.data);
+    return 0;
+  }
+  if (fs::exists(out / "runs") && !o.has("--resume"))
+    throw InputError("granwave calibrate: " + (out / "runs").string() +
+                     " holds runs of an earlier calibration: pass --resume or choose another --out");
+  if (c.model.scene.empty()) throw InputError(c.file.string() + ": model.scene: missing (the oedometric scene)");
+  const calibration::ForwardModel model = calibration::make_dem_oedometer_model(c.model.scene, c.parameters, data);
+  const calibration::SisResult r = calibration::run_sis(c.parameters, data, model, c.filter, out);
+  std::cout << "calibration " << c.name << ": " << r.iterations.size() << " iterations, " << r.new_runs
+            << " new runs, " << r.loaded_runs << " read back, stopped: " << r.stop_reason << "\n";
+  if (!r.iterations.empty()) {
+    const auto& last = r.iterations.back();
+    for (std::size_t j = 0; j < c.parameters.size(); ++j)
+      std::cout << "  " << c.parameters[j].name << ": mean " << last.mean(static_cast<Eigen::Index>(j)) << ", CoV "
+                << last.cov(static_cast<Eigen::Index>(j)) << "\n";
+    char name[32];
+    std::snprintf(name, sizeof name, "iter_%03zu", last.iteration);
+    plot(out / name, c.data);
+  }
+  return 0;
+}
+
+}  // namespace granwave::app

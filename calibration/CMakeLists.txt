@@ -1,0 +1,19 @@
+# granwave_calibration: iterated sequential importance sampling over a named, bounded
+# parameter vector; knows nothing about DEM except in its one adapter file.
+# Links granwave_io for ResultsTable / write_text_atomic (file output only, no DEM headers) and
+# yaml-cpp privately for the calibration case file.
+add_library(granwave_calibration
+  halton.cpp
+  importance_weights.cpp
+  gaussian_mixture.cpp
+  sis.cpp
+  calibration_case.cpp
+)
+target_include_directories(granwave_calibration PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(granwave_calibration PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX granwave_io
+                      PRIVATE yaml-cpp)
+
+# The DEM adapter: the only file of calibration/ that includes src/ DEM headers. A target of its
+# own, so that the filter and its tests do not depend on the DEM core's API.
+add_library(granwave_calibration_dem dem_oedometer_model.cpp)
+target_link_libraries(granwave_calibration_dem PUBLIC granwave_calibration granwave_core granwave_scene granwave_io)

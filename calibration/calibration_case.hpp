@@ -1,0 +1,73 @@
+// The calibration case file (YAML) and the plain-text tables it points to: the measured record
+// and, for offline mode, a parameter table plus one observables file per run. Parsed and checked
+// here into typed structs; nothing downstream reads YAML.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "calibration/sis.hpp"
+
+namespace granwave::calibration {
+
+// A whitespace- or comma-separated numeric table whose first line names the columns (a leading
+// '#' is ignored). Throws std::runtime_error naming the file for a missing file, a ragged row or a
+// non-numeric value.
+struct TextTable {
+  std::vector<std::string> names;
+  Eigen::MatrixXd values;  // rows × columns
+  Eigen::Index column(const std::string& name) const;  // -1 if absent
+};
+TextTable read_text_table(const std::filesystem::path& file);
+
+struct DataSpec {
+  std::filesystem::path file = "../shared/data/glass_beads_oedometer/obsdata.dat";  // from the cwd
+  std::string control = "e_a";
+  std::vector<std::string> observables{"p", "q", "n"};
+  std::vector<std::string> units{"MPa", "MPa", "1"};  // as in the file; MPa, kPa → Pa at load
+  std::vector<double> covariance_factors{1.0, 1.0, 0.01};  // W_k as published (p, q, n)
+};
+
+struct ModelSpec {
+  std::string type = "offline";  // offline | dem_oedometer (the DEM adapter, not built yet)
+  std::filesystem::path parameter_table;  // offline: one row per run, columns named by parameter
+  std::string observables;                // offline: file pattern, "{index}" → row index
+  std::filesystem::path scene;            // dem_oedometer: the scene of the prepared RV
+};
+
+struct CalibrationCase {
+  std::filesystem::path file;
+  std::string name;
+  std::vector<Parameter> parameters;
+  DataSpec data;
+  ModelSpec model;
+  SisSettings filter;
+};
+
+// Throws granwave::InputError (one line: file, key, value and the valid keys) on any bad input.
+CalibrationCase load_calibration_case(const std::filesystem::path& file);
+
+// Reads the record of `spec` (columns by name) into SI units.
+Observations load_observations(const DataSpec& spec);
+
+// Offline mode: the runs listed in a parameter table, observables read from one file per run
+// (columns named as the data's observables, rows at the data's control points; SI units after
+// the same unit conversion as the data). A missing or bad file is a failed run with its reason.
+struct OfflineRuns {
+  Eigen::MatrixXd samples;  // N × d
+  std::vector<RunRecord> runs;
+};
+OfflineRuns load_offline_runs(const std::vector<Parameter>& parameters, const DataSpec& data,
+                              const std::filesystem::path& parameter_table,
+                              const std::string& observables_pattern);
+
+// The offline filter step: reweight() on the given runs (σ search uncapped, no proposal
+// correction) and the same outputs as an online iteration, in out/.
+IterationResult run_offline(const std::vector<Parameter>& parameters, const Observations& data,
+                            const OfflineRuns& runs, const SisSettings& settings,
+                            const std::filesystem::path& out);
+
+}  // namespace granwave::calibration

@@ -1,0 +1,75 @@
+# Glass beads: generate and equilibrate the representative volume (RV) at the record's first
+# state (SCIENCE §4, data/glass_beads_oedometer): σ_zz = 6.78 MPa, σ_xx = σ_yy = 4.99 MPa
+# (p 5.59, q 1.79 MPa, K0 0.74) at porosity n = 0.391, with the published parameters (§1).
+# Published workflow: loose random packing; stress servo on the cell (isotropic 5 MPa first,
+# then the anisotropic state) with the friction lowered and tuned by bisection/regula falsi
+# over repeated compressions from the loose state so the final porosity hits 0.391; the real
+# friction is restored (inside each trial, followed by a servo back to the target) and the packing
+# relaxed to an unbalanced force ratio of 1e-5. Writes out/glass_beads_rv/rv.h5, which
+# cases/glass_beads/oedometer.yaml starts from.
+#
+# Size switch: count 1000 (default, ~10 layers along z) or the paper's ~5,000 (~17 layers,
+# ≈ 0.78 mm): set `count: 5000` below (about 6x the wall time).
+#   granwave run cases/glass_beads/rv.yaml            → out/glass_beads_rv/
+name: glass_beads_rv
+seed: 2024
+
+packing:
+  generate:
+    count: 1000                      # spheres [-]; 5000 for the paper's RV (see above)
+    solid_fraction: 0.3              # loose initial solid fraction [-]
+    diameter:
+      distribution: lognormal        # truncated log-normal on [min, max] (SCIENCE §4)
+      min: 40.0e-6                   # [m]
+      max: 80.0e-6                   # [m]
+      number_mean: 45.9e-6           # number-mean diameter [m] (paper: 45.916 µm)
+
+material:
+  density: 2465.9                    # ρ_s [kg/m³]
+  young_modulus: 1.37e11             # E_c [Pa]
+  poisson_ratio: 0.2                 # ν_c [-]
+
+contact:
+  normal: hertz
+  tangential: {model: mindlin, friction_angle: 0.36}   # μ [rad]
+  rolling: {model: elastic_plastic, rolling_stiffness: 2.46e-6, rolling_friction: 0.4}  # k_m [N·m/rad], η_m
+  twisting: {model: elastic, twisting_stiffness: 2.46e-6}                               # k_tw = k_m
+
+damping: {model: cundall, coefficient: 0.2}   # λ while loading (SCIENCE §2)
+integrator: velocity_verlet
+
+# 0.3 × the P-wave estimate: below the stiffness-based critical step (3–4× larger, SCIENCE §2),
+# checked by the stability guard; the published 0.1 triples the wall time.
+timestep: {estimate: p_wave, fraction: 0.3}
+neighbors: {skin: 4.0e-6}            # Verlet skin [m]
+
+stages:
+  - stage: compress
+    pre_stress: [5.0e6]              # isotropic 5 MPa first [Pa]
+    target_stress: [4.99e6, 4.99e6, 6.78e6]   # σ_xx, σ_yy, σ_zz [Pa]
+    tolerance: 0.003                 # relative stress error per component [-]
+    unbalanced_force: 1.0e-3         # servo stop ratio [-]
+    strain_rate: 1.0e4               # max |ε̇| of the servo [1/s]
+    damping: 0.2
+    max_steps: 200000                # per servo pass [-]
+    target_porosity: 0.391           # n [-] of the record's first state
+    porosity_tolerance: 0.002        # [-]
+    friction_angle: 0.1              # first trial μ_c [rad]
+    max_trials: 8
+  - stage: compress                  # real friction: back onto the target, quasi-static
+    target_stress: [4.99e6, 4.99e6, 6.78e6]
+    tolerance: 0.003
+    unbalanced_force: 1.0e-4
+    strain_rate: 2.0e3
+    damping: 0.2
+    max_steps: 200000
+  - stage: relax
+    unbalanced_force: 1.0e-5         # SCIENCE §2
+    damping: 0.9
+    max_steps: 300000
+  - stage: checkpoint
+    name: rv
+
+output:
+  every: 5000
+  snapshots: none

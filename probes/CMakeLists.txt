@@ -1,0 +1,13 @@
+# granwave_probes: static and dynamic probes and their spectral analyses. Depends on
+# granwave_core; links FFTW (pkg-config) and NLopt.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(NLopt REQUIRED)
+
+add_library(granwave_probes
+  analysis.cpp
+  recorders.cpp
+  static_probe.cpp
+  dynamic_probe.cpp
+)
+target_link_libraries(granwave_probes PUBLIC granwave_core PRIVATE PkgConfig::FFTW3 NLopt::nlopt)

@@ -1,0 +1,201 @@
+// Dynamic probes (SCIENCE §6): column building, signals, the driven run with recorders.
+#include "probes/dynamic_probe.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+#include <tuple>
+
+#include "src/integrator.hpp"
+
+namespace granwave::probes {
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+// Same orientation rule as the neighbour list: i < j, or for a self-image the first non-zero
+// shift component positive.
+bool canonical(std::int32_t i, std::int32_t j, const IVec3& s) {
+  if (i != j) return i < j;
+  for (int a = 0; a < 3; ++a)
+    if (s[a] != 0) return s[a] > 0;
+  return false;
+}
+
+}  // namespace
+
+State build_column(const State& rv, const Physics& physics, int copies) {
+  if (copies < 1) throw std::invalid_argument("column: the number of RV copies must be ≥ 1");
+  const std::size_t n = rv.particles.size();
+  if (n == 0) throw std::invalid_argument("column: the RV has no particles");
+  State col;
+  col.cell = rv.cell;
+  col.cell.velocity_gradient.setZero();
+  col.cell.h.col(2) *= static_cast<double>(copies);
+  col.neighbors.skin = rv.neighbors.skin;
+  col.time = rv.time;
+  col.step = rv.step;
+  const Vec3 c3 = rv.cell.h.col(2);
+  Particles& p = col.particles;
+  p.resize(n * static_cast<std::size_t>(copies));
+  for (int c = 0; c < copies; ++c)
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t q = static_cast<std::size_t>(c) * n + k;
+      p.position[q] = rv.particles.position[k] + static_cast<double>(c) * c3;
+      p.velocity[q] = rv.particles.velocity[k];
+      p.angular_velocity[q] = rv.particles.angular_velocity[k];
+      p.force[q] = rv.particles.force[k];
+      p.torque[q] = rv.particles.torque[k];
+      p.radius[q] = rv.particles.radius[k];
+      p.mass[q] = rv.particles.mass[k];
+      p.inertia[q] = rv.particles.inertia[k];
+      p.motion[q] = rv.particles.motion[k];
+    }
+  const ContactList& in = rv.contacts;
+  ContactList& out = col.contacts;
+  for (int c = 0; c < copies; ++c)
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      if (!in.touching(k)) continue;  // the rebuild below finds the untouched candidates
+      const int target = c + in.shift[k].z();
+      const int copy_j = ((target % copies) + copies) % copies;
+      auto i = static_cast<std::int32_t>(static_cast<std::size_t>(c) * n + static_cast<std::size_t>(in.i[k]));
+      auto j = static_cast<std::int32_t>(static_cast<std::size_t>(copy_j) * n + static_cast<std::size_t>(in.j[k]));
+      IVec3 s(in.shift[k].x(), in.shift[k].y(), floor_div(target, copies));
+      out.push_back_key(i, j, s);
+      const std::size_t o = out.size() - 1;
+      const bool flip = !canonical(i, j, s);
+      const double sign = flip ? -1.0 : 1.0;
+      if (flip) {  // the same contact seen from j: vectors on j from i change sign
+        out.i[o] = j;
+        out.j[o] = i;
+        out.shift[o] = -s;
+      }
+      out.shear_force[o] = sign * in.shear_force[k];
+      out.rolling_moment[o] = sign * in.rolling_moment[k];
+      out.twisting_moment[o] = in.twisting_moment[k];  // (−M_t n)·(−n): unchanged
+      out.normal[o] = sign * in.normal[k];
+      out.overlap[o] = in.overlap[k];
+      out.branch[o] = sign * in.branch[k];
+      out.force[o] = sign * in.force[k];
+      out.torque_i[o] = flip ? in.torque_j[k] : in.torque_i[k];
+      out.torque_j[o] = flip ? in.torque_i[k] : in.torque_j[k];
+      out.normal_force[o] = in.normal_force[k];
+      out.normal_stiffness[o] = in.normal_stiffness[k];
+      out.tangential_stiffness[o] = in.tangential_stiffness[k];
+      out.potential_energy[o] = in.potential_energy[k];
+    }
+  rebuild(col.neighbors, col.particles, col.cell, col.contacts);
+  prepare(col, physics);
+  return col;
+}
+
+double signal_displacement(const Signal& signal, double t, double time_step) {
+  const double a = signal.amplitude;
+  if (signal.shape == SignalShape::impulse) return (t > 0.0 && t <= time_step * (1.0 + 1e-9)) ? a : 0.0;
+  const double w = 2.0 * pi * signal.frequency;
+  if (t < 0.0 || t > 1.0 / signal.frequency) return 0.0;
+  return signal.shape == SignalShape::cosine ? a * (1.0 - std::cos(w * t)) : a * std::sin(w * t);
+}
+
+double mean_overlap(const State& state) {
+  double sum = 0.0;
+  long count = 0;
+  for (std::size_t c = 0; c < state.contacts.size(); ++c)
+    if (state.contacts.touching(c) && state.contacts.overlap[c] > 0.0) {
+      sum += state.contacts.overlap[c];
+      ++count;
+    }
+  return count ? sum / static_cast<double>(count) : 0.0;
+}
+
+namespace {
+
+using Key = std::tuple<std::int32_t, std::int32_t, int, int, int>;
+
+// Keys of touching contacts that survive re-wrapping of particles by a rebuild: (i, j) and the
+// branch vector in cell units rounded to the nearest lattice vector (which image of j).
+std::map<Key, bool> touching_keys(const State& s) {
+  std::map<Key, bool> keys;
+  const Mat3 h_inv = s.cell.h.inverse();
+  for (std::size_t c = 0; c < s.contacts.size(); ++c) {
+    if (!(s.contacts.overlap[c] > 0.0)) continue;
+    const Vec3 f = h_inv * s.contacts.branch[c];
+    keys[{s.contacts.i[c], s.contacts.j[c], static_cast<int>(std::lround(f.x())),
+          static_cast<int>(std::lround(f.y())), static_cast<int>(std::lround(f.z()))}] = true;
+  }
+  return keys;
+}
+
+}  // namespace
+
+DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
+                                 const DynamicProbeSettings& settings) {
+  const double dt = physics.time_step;
+  if (!(dt > 0.0)) throw std::invalid_argument("dynamic probe: Δt must be > 0");
+  if (!(settings.layer_width > 0.0))
+    throw std::invalid_argument("dynamic probe: the layer width must be > 0");
+  const Signal& sig = settings.signal;
+  if (sig.shape != SignalShape::impulse && sig.frequency > 0.5 / dt)
+    throw std::invalid_argument("dynamic probe: signal frequency above the Nyquist of Δt");
+  if (sig.shape != SignalShape::impulse && !(sig.frequency > 0.0))
+    throw std::invalid_argument("dynamic probe: signal frequency must be > 0");
+  State s = column;
+  Physics undamped = physics;
+  undamped.damping = 0.0;
+  s.cell.velocity_gradient.setZero();
+  Particles& p = s.particles;
+  const double height = s.cell.h(2, 2);
+  const double w = settings.layer_width;
+  std::vector<std::size_t> source, fixed;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double z = p.position[k].z();
+    if (z < w) source.push_back(k);
+    else if (z >= height - w) fixed.push_back(k);
+  }
+  if (source.empty() || fixed.empty())
+    throw std::invalid_argument("dynamic probe: empty source or fixed layer");
+  for (std::size_t k : source) p.motion[k] = Motion::kinematic;
+  for (std::size_t k : fixed) {
+    p.motion[k] = Motion::kinematic;
+    p.velocity[k].setZero();
+    p.angular_velocity[k].setZero();
+  }
+  DynamicProbeResult r;
+  r.particles = p.size();
+  const double f_max = settings.max_frequency > 0.0 ? settings.max_frequency : 0.25 / dt;
+  r.sample_every = sampling_interval_steps(f_max, dt);
+  r.sample_interval = static_cast<double>(r.sample_every) * dt;
+  const auto layers = static_cast<std::size_t>(std::floor(height / w));
+  r.layers = LayerVelocityRecorder(p, 0.0, w, layers);
+  if (settings.max_mode > 0) r.modes.emplace(p, height, settings.max_mode);
+  const auto before = touching_keys(s);
+  const Vec3 dir = sig.direction.normalized();
+  for (std::int64_t step = 0; step < settings.steps; ++step) {
+    const double t = static_cast<double>(step) * dt;
+    // Velocity that moves the source from u(t) to u(t + Δt) exactly in this step's drift.
+    const double v = (signal_displacement(sig, t + dt, dt) - signal_displacement(sig, t, dt)) / dt;
+    r.max_source_speed = std::max(r.max_source_speed, std::abs(v));
+    for (std::size_t k : source) {
+      p.velocity[k] = v * dir;
+      p.angular_velocity[k].setZero();
+    }
+    if (step % r.sample_every == 0) {
+      r.layers.record(s);
+      if (r.modes) r.modes->record(s);
+    }
+    advance(s, undamped);
+  }
+  const auto after = touching_keys(s);
+  for (const auto& [k, v] : before)
+    if (!after.count(k)) ++r.contacts_opened;
+  for (const auto& [k, v] : after)
+    if (!before.count(k)) ++r.contacts_closed;
+  return r;
+}
+
+}  // namespace granwave::probes

@@ -1,0 +1,60 @@
+// Dynamic probes (SCIENCE §6): a column of N copies of an RV along its third cell vector with
+// every contact kept (those across the RV's z boundary become internal pairs between
+// neighbouring copies, copy N ↔ copy 1 through the column's periodic image), a source layer
+// driven by a signal (kinematic, rotations held, back at r0 after one period), the last layer
+// held, and the recorders of recorders.hpp sampling every M steps.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "probes/recorders.hpp"
+#include "src/physics.hpp"
+#include "src/state.hpp"
+
+namespace granwave::probes {
+
+// N copies of `rv` stacked along h.col(2); contact keys (i, j, shift) and their history map to
+// (i + c n, j + ((c + s_z) mod N) n, (s_x, s_y, ⌊(c + s_z)/N⌋)), so every branch vector and
+// force is unchanged. The neighbour list is rebuilt (histories carried) and forces evaluated.
+State build_column(const State& rv, const Physics& physics, int copies);
+
+enum class SignalShape { impulse, cosine, sine };
+
+struct Signal {
+  SignalShape shape = SignalShape::cosine;
+  double amplitude = 0.0;         // A [m]
+  double frequency = 0.0;         // f = ω/2π [Hz] (unused by the impulse)
+  Vec3 direction = Vec3::UnitZ(); // z: P wave, x: S wave
+};
+
+// Source displacement u(t) [m]: impulse A for 0 < t ≤ Δt; cosine A(1 − cos ωt) and sine
+// A sin ωt for 0 ≤ t ≤ 2π/ω; zero otherwise (held at r0 after the signal).
+double signal_displacement(const Signal& signal, double t, double time_step);
+
+struct DynamicProbeSettings {
+  Signal signal;
+  std::int64_t steps = 0;          // run length
+  double max_frequency = 0.0;      // highest frequency of interest [Hz] → sampling interval
+  double layer_width = 0.0;        // receiver layer width, also source/fixed layer width (d̄) [m]
+  int max_mode = 0;                // n_max of the spatial modes (0: no mode recorder)
+};
+
+struct DynamicProbeResult {
+  LayerVelocityRecorder layers;                 // layer 0 is the source
+  std::optional<SpatialModeRecorder> modes;
+  std::int64_t sample_every = 1;                // M [steps]
+  double sample_interval = 0.0;                 // M Δt [s]
+  double max_source_speed = 0.0;                // [m/s]
+  long contacts_opened = 0, contacts_closed = 0;  // touching status changed, start vs end
+  std::size_t particles = 0;
+};
+
+// Runs the probe on a copy of `column` (undamped: physics.damping is ignored). Throws
+// std::invalid_argument for a frequency above the Nyquist of Δt or a non-positive layer width.
+DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
+                                 const DynamicProbeSettings& settings);
+
+double mean_overlap(const State& state);  // ⟨δ⟩ over touching contacts [m]
+
+}  // namespace granwave::probes

@@ -1,0 +1,244 @@
+// Dynamic probe on Hertz–Mindlin FCC crystals (verification PackingSpec): the column keeps
+// every contact with its history (same stress, same force on every copy of a particle), the
+// undriven column stays at rest, and a low-frequency cosine P wave along [001] travels at the
+// plane-chain speed c_L = (a/2)√(2(k_n + k_t − f0/r)/m) (4 bonds to each neighbouring plane
+// at 45°; f0/r the pre-force term of the tilting bonds).
+#include "probes/dynamic_probe.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "probes/analysis.hpp"
+#include "src/contact_law.hpp"
+#include "src/integrator.hpp"
+#include "src/stress.hpp"
+#include "src/timestep.hpp"
+#include "verification/collision_checks.hpp"
+#include "verification/references.hpp"
+
+namespace granwave::probes {
+namespace {
+
+namespace ref = verification;
+
+// Forces are bit-identical for any thread count; one thread avoids OpenMP barriers, which cost
+// more than these small columns' work on a shared, loaded machine.
+class Threads : public ::testing::Environment {
+ public:
+  void SetUp() override { omp_set_num_threads(1); }
+};
+const auto* const threads = ::testing::AddGlobalTestEnvironment(new Threads);
+
+struct Crystal {
+  State state;
+  Physics physics;
+};
+
+Crystal crystal(double jitter, double spread, double speed, int cells = 2) {
+  ref::PackingSpec spec;
+  spec.cells = cells;
+  spec.jitter = jitter;
+  spec.spread = spread;
+  spec.speed = speed;
+  spec.spin = speed / spec.radius;
+  Crystal c;
+  c.state = ref::make_fcc_packing(spec);
+  const double e = 70.0e9, nu = 0.2;
+  const double g = ref::shear_modulus(e, nu);
+  c.physics.law = compose_contact_law(
+      HertzNormal{ref::effective_young_modulus(e, nu, e, nu)},
+      MindlinTangential{ref::effective_shear_modulus(g, nu, g, nu), std::tan(0.36)},
+      NoRolling{}, NoTwisting{});
+  prepare(c.state, c.physics);
+  c.physics.time_step = 0.2 * stiffness_time_step(c.state, c.physics.law);
+  prepare(c.state, c.physics);
+  return c;
+}
+
+TEST(Column, KeepsEveryContactAndItsHistory) {
+  Crystal c = crystal(5e-4, 0.5, 0.2);
+  StabilityGuard guard;
+  run_steps(c.state, c.physics, 50, guard);  // shear histories build up
+  const int copies = 3;
+  const State col = build_column(c.state, c.physics, copies);
+  const std::size_t n = c.state.particles.size();
+  ASSERT_EQ(col.particles.size(), copies * n);
+  EXPECT_EQ(measure(col).contacts, copies * measure(c.state).contacts);
+  const Mat3 s_rv = love_weber_stress(c.state), s_col = love_weber_stress(col);
+  EXPECT_LT((s_col - s_rv).norm(), 1e-10 * s_rv.norm());
+  double fmax = 0.0;
+  for (const Vec3& f : c.state.particles.force) fmax = std::max(fmax, f.norm());
+  for (int k = 0; k < copies; ++k)
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t q = k * n + i;
+      EXPECT_LT((col.particles.force[q] - c.state.particles.force[i]).norm(), 1e-9 * fmax) << q;
+      EXPECT_LT((col.particles.torque[q] - c.state.particles.torque[i]).norm(),
+                1e-9 * fmax * c.state.particles.radius[i]) << q;
+    }
+  EXPECT_THROW(build_column(c.state, c.physics, 0), std::invalid_argument);
+}
+
+struct ColumnSetup {
+  Crystal rv;
+  State column;
+  double a = 0.0;  // conventional cube edge [m]
+};
+
+// 3³ conventional cells per RV (108 spheres, 6 planes along z): wide enough in x, y for the
+// cell-list neighbour search (2 cells would fall back to the all-images search).
+ColumnSetup fcc_column(int copies) {
+  ColumnSetup s;
+  s.rv = crystal(0.0, 0.0, 0.0, 3);  // perfect crystal: forces balance by symmetry
+  s.a = s.rv.state.cell.h(0, 0) / 3.0;
+  s.column = build_column(s.rv.state, s.rv.physics, copies);
+  return s;
+}
+
+TEST(DynamicProbe, UndrivenColumnStaysAtRest) {
+  ColumnSetup s = fcc_column(4);
+  DynamicProbeSettings set;
+  set.signal = {SignalShape::cosine, 1e-2 * mean_overlap(s.column), 0.0, Vec3::UnitZ()};
+  set.signal.frequency = 0.02 / s.rv.physics.time_step;
+  set.steps = 600;
+  set.layer_width = 0.5 * s.a;
+  const DynamicProbeResult driven = dynamic_probe(s.column, s.rv.physics, set);
+  set.signal.amplitude = 0.0;
+  const DynamicProbeResult control = dynamic_probe(s.column, s.rv.physics, set);
+  double vmax = 0.0;
+  for (const auto& sample : control.layers.samples)
+    for (const Vec3& v : sample) vmax = std::max(vmax, v.norm());
+  EXPECT_GT(driven.max_source_speed, 0.0);
+  EXPECT_LT(vmax, 1e-2 * driven.max_source_speed);  // SCIENCE §6
+  EXPECT_LT(vmax, 1e-9 * driven.max_source_speed);  // a perfect crystal: round-off only
+  EXPECT_EQ(driven.contacts_opened + driven.contacts_closed, 0);
+  set.signal.frequency = 0.6 / s.rv.physics.time_step;
+  set.signal.amplitude = 1.0;
+  EXPECT_THROW(dynamic_probe(s.column, s.rv.physics, set), std::invalid_argument);  // > Nyquist
+}
+
+TEST(DynamicProbe, CosineTimeOfFlightMatchesPlaneChainSpeed) {
+  const int copies = 27;  // 162 planes along z
+  ColumnSetup s = fcc_column(copies);
+  const State& col = s.column;
+  // Plane-chain stiffness from the contacts as evaluated (all equal in the perfect crystal).
+  double kn = 0.0, kt = 0.0, f0 = 0.0, r = 0.0;
+  long count = 0;
+  for (std::size_t c = 0; c < col.contacts.size(); ++c)
+    if (col.contacts.touching(c)) {
+      kn += col.contacts.normal_stiffness[c];
+      kt += col.contacts.tangential_stiffness[c];
+      f0 += col.contacts.normal_force[c];
+      r += col.contacts.branch[c].norm();
+      ++count;
+    }
+  kn /= count, kt /= count, f0 /= count, r /= count;
+  const double m = col.particles.mass[0];
+  const double spacing = 0.5 * s.a;
+  const double K = 2.0 * (kn + kt - f0 / r);
+  const double c_l = spacing * std::sqrt(K / m);
+  const double omega_max = 2.0 * std::sqrt(K / m);  // chain zone-boundary frequency
+  const double dt = s.rv.physics.time_step;
+
+  DynamicProbeSettings set;
+  const double omega = 0.04 * omega_max;  // λ ≈ 2π/(0.02) … ≈ 78 planes
+  set.signal = {SignalShape::cosine, 1e-2 * mean_overlap(col), omega / (2 * std::numbers::pi),
+                Vec3::UnitZ()};
+  set.layer_width = spacing;
+  set.max_frequency = 4.0 * set.signal.frequency;
+  const double travel = 110 * spacing;  // receivers up to 110 planes, before the far-end echo
+  set.steps = static_cast<std::int64_t>((travel / c_l + 1.5 / set.signal.frequency) / dt);
+  const DynamicProbeResult res = dynamic_probe(col, s.rv.physics, set);
+  std::vector<std::vector<double>> receivers;
+  std::vector<double> distances;
+  for (std::size_t l = 1; l <= 110; ++l) {
+    receivers.push_back(res.layers.series(l, 2));
+    distances.push_back(static_cast<double>(l) * spacing);
+  }
+  const auto points = travel_velocities(res.layers.series(0, 2), receivers, distances,
+                                        res.sample_interval, 30 * spacing);
+  ASSERT_GT(points.size(), 50u);
+  // v(L) from a least-squares line t_a = L/v + t0 over the far half: removes the near-source
+  // delay, leaves dispersion (ω = 0.04 ω_max: (ω/ω_max)²/... ≪ 1 %).
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const std::size_t half = points.size() / 2;
+  for (std::size_t i = half; i < points.size(); ++i) {
+    sx += points[i].distance, sy += points[i].travel_time;
+    sxx += points[i].distance * points[i].distance, sxy += points[i].distance * points[i].travel_time;
+  }
+  const double nn = static_cast<double>(points.size() - half);
+  const double slope = (nn * sxy - sx * sy) / (nn * sxx - sx * sx);
+  const double v_fit = 1.0 / slope;
+  const double v_far = points.back().velocity;
+  std::printf("c_L %.2f m/s, time of flight: slope %.2f (%.3f %%), L/t_a at %.0f planes %.2f (%.3f %%), "
+              "%zu particles, %lld steps, sample every %lld\n",
+              c_l, v_fit, 100 * (v_fit / c_l - 1), points.back().distance / spacing, v_far,
+              100 * (v_far / c_l - 1), res.particles, static_cast<long long>(set.steps),
+              static_cast<long long>(res.sample_every));
+  EXPECT_NEAR(v_fit / c_l, 1.0, 1e-2);
+  EXPECT_NEAR(v_far / c_l, 1.0, 2e-2);
+  EXPECT_EQ(res.contacts_opened + res.contacts_closed, 0);
+}
+
+}  // namespace
+}  // namespace granwave::probes
+
+namespace granwave::probes {
+namespace {
+
+TEST(DynamicProbe, ImpulseSpectrumFollowsPlaneChainDispersion) {
+  // Impulse P wave, modes v_k(t) recorded on the fly, S_l(k, ω), Lorentzian fit per k against
+  // the chain ω(k) = ω_max |sin(k s/2)| over the first half of the zone. The held source and
+  // far layers make the column a fixed–fixed chain of 160 planes whose standing modes sit at
+  // ω_max sin(jπ/322) instead of ω_max sin(nπ/162): a ≲ 1/160 relative shift at small k.
+  const int copies = 27;
+  ColumnSetup s = fcc_column(copies);
+  const State& col = s.column;
+  double kn = 0.0, kt = 0.0, f0 = 0.0, r = 0.0;
+  long count = 0;
+  for (std::size_t c = 0; c < col.contacts.size(); ++c)
+    if (col.contacts.touching(c)) {
+      kn += col.contacts.normal_stiffness[c];
+      kt += col.contacts.tangential_stiffness[c];
+      f0 += col.contacts.normal_force[c];
+      r += col.contacts.branch[c].norm();
+      ++count;
+    }
+  kn /= count, kt /= count, f0 /= count, r /= count;
+  const double m = col.particles.mass[0];
+  const double spacing = 0.5 * s.a;
+  const double omega_max = 2.0 * std::sqrt(2.0 * (kn + kt - f0 / r) / m);
+  const double dt = s.rv.physics.time_step;
+  const int planes = 6 * copies;
+  DynamicProbeSettings set;
+  set.signal = {SignalShape::impulse, 1e-2 * mean_overlap(col), 0.0, Vec3::UnitZ()};
+  set.layer_width = spacing;
+  set.max_frequency = omega_max / (2 * std::numbers::pi);
+  set.max_mode = planes / 4;  // first half of the zone k ≤ π/(2s)
+  set.steps = static_cast<std::int64_t>(800.0 / omega_max / dt);
+  const DynamicProbeResult res = dynamic_probe(col, s.rv.physics, set);
+  ASSERT_TRUE(res.modes.has_value());
+  const Spectrum sl = spectrum(res.modes->wavenumber, res.modes->component_records(2),
+                               res.sample_interval, Window::hann, 4 * res.modes->time.size());
+  const double dw = 2 * std::numbers::pi / (res.sample_interval * res.modes->time.size());
+  const Dispersion d = dispersion(sl, 2.0 * dw);
+  double worst = 0.0;
+  for (std::size_t n = 4; n < d.wavenumber.size(); ++n) {
+    const double exact = omega_max * std::sin(0.5 * d.wavenumber[n] * spacing);
+    worst = std::max(worst, std::abs(d.frequency[n] / exact - 1.0));
+    EXPECT_NEAR(d.frequency[n] / exact, 1.0, 2e-2) << n;
+  }
+  const double c_l = spacing * omega_max / 2.0;
+  // The lowest 4 modes complete too few periods in the record to be resolved: fit from n = 5.
+  const std::vector<double> k5(d.wavenumber.begin() + 4, d.wavenumber.end());
+  const std::vector<double> w5(d.frequency.begin() + 4, d.frequency.end());
+  const double v0 = long_wavelength_velocity(k5, w5, 12);
+  std::printf("impulse: %zu modes, %zu samples, worst |ω/ω_chain − 1| (n ≥ 5) %.3f %%, "
+              "v0 %.2f vs c_L %.2f (%.3f %%)\n",
+              d.wavenumber.size(), res.modes->time.size(), 100 * worst, v0, c_l,
+              100 * (v0 / c_l - 1));
+  EXPECT_NEAR(v0 / c_l, 1.0, 2e-2);
+}
+
+}  // namespace
+}  // namespace granwave::probes

@@ -1,0 +1,114 @@
+// Static probe on a simple cubic lattice of linear springs, where the affine moduli have a
+// closed form: C11 = k_n/a (the pre-force terms of the shortened bond and of the volume change
+// cancel) and, with spins held, C44 = σ_xz/(2ε_xz) = k_t/a − f0/a² (f0 = k_n δ0 the pre-force,
+// whose direction tilts with the z bond). A centre-symmetric lattice does not relax under
+// axial strain, so the relaxed M equals the affine one. Plus plateau detection on synthetic
+// curves.
+#include "probes/static_probe.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <limits>
+
+#include "src/contact_law.hpp"
+#include "src/integrator.hpp"
+#include "src/stress.hpp"
+#include "src/timestep.hpp"
+
+namespace granwave::probes {
+namespace {
+
+struct Lattice {
+  State state;
+  Physics physics;
+  double a, kn, kt, f0;
+};
+
+// n³ simple cubic lattice, spacing a, radii a/2 + δ0/2 (every nearest pair overlaps by δ0).
+Lattice simple_cubic(int n, double kt_over_kn) {
+  Lattice l;
+  l.a = 1e-4;
+  l.kn = 1e5;
+  l.kt = kt_over_kn * l.kn;
+  const double overlap = 1e-4 * l.a;  // above every probe extension ξ a (contacts stay closed)
+  l.f0 = l.kn * overlap;
+  l.state.cell.h = (n * l.a) * Mat3::Identity();
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        l.state.particles.add_sphere(l.a * Vec3(i + 0.5, j + 0.5, k + 0.5), 0.5 * (l.a + overlap),
+                                     2500.0);
+  l.state.neighbors.skin = 0.05 * l.a;
+  l.physics.law = compose_contact_law(LinearNormal{l.kn},
+                                      LinearTangential{l.kt, std::numeric_limits<double>::infinity()},
+                                      NoRolling{}, NoTwisting{});
+  prepare(l.state, l.physics);
+  l.physics.time_step = 0.2 * stiffness_time_step(l.state, l.physics.law);
+  prepare(l.state, l.physics);
+  return l;
+}
+
+TEST(StaticProbe, AffineModuliOfSimpleCubicSprings) {
+  Lattice l = simple_cubic(3, 0.6);
+  RelaxSettings settings;
+  settings.max_steps = 0;  // affine part only here
+  const Mat3 sigma0 = love_weber_stress(l.state);
+  EXPECT_NEAR(sigma0(2, 2), l.f0 / (l.a * l.a), 1e-9 * l.f0 / (l.a * l.a));  // δ0 = 2R − a: ε a/δ0 ≈ 1e-12
+  const double xi = 1e-6;
+  for (StrainMode mode : {StrainMode::axial_zz, StrainMode::shear_xz, StrainMode::shear_yz}) {
+    const auto plus = static_probe(l.state, l.physics, mode, xi, settings, sigma0);
+    const auto minus = static_probe(l.state, l.physics, mode, -xi, settings, sigma0);
+    const int a = mode == StrainMode::axial_zz ? 2 : (mode == StrainMode::shear_xz ? 0 : 1);
+    const double factor = mode == StrainMode::axial_zz ? 1.0 : 0.5;
+    EXPECT_NEAR(plus.strain, xi, 1e-15);
+    // Central difference: O(ξ²) terms cancel; round-off of positions ~ε|x|/(ξ a) ≈ 1e-9.
+    const double modulus = factor *
+        (plus.affine_stress_change(a, 2) - minus.affine_stress_change(a, 2)) / (plus.strain - minus.strain);
+    const double expected = mode == StrainMode::axial_zz ? l.kn / l.a : l.kt / l.a - l.f0 / (l.a * l.a);
+    EXPECT_NEAR(modulus / expected, 1.0, 1e-7) << to_string(mode);
+    // One-sided moduli differ only at O(ξ).
+    EXPECT_NEAR(plus.affine_modulus / expected, 1.0, 1e-5) << to_string(mode);
+  }
+}
+
+TEST(StaticProbe, RelaxedAxialModulusOfALatticeEqualsAffine) {
+  Lattice l = simple_cubic(3, 0.6);
+  RelaxSettings settings;
+  settings.unbalanced_force = 1e-9;
+  settings.max_steps = 20000;
+  const DegradationCurve d =
+      degradation_curve(l.state, l.physics, StrainMode::axial_zz, {1e-7, 1e-6, 1e-5}, settings);
+  ASSERT_EQ(d.modulus.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(d.affine_modulus[i] / (l.kn / l.a), 1.0, 1e-6) << i << " relaxed " << d.modulus[i] << " steps " << d.modulus_plus[i];
+    EXPECT_NEAR(d.modulus[i] / d.affine_modulus[i], 1.0, 1e-5);
+  }
+  EXPECT_TRUE(d.plateau.found);
+  EXPECT_NEAR(d.velocity, std::sqrt(d.plateau.modulus / d.bulk_density), 1e-9 * d.velocity);
+  EXPECT_LT(d.noise_floor, 1e-9 * l.f0 / (l.a * l.a));
+}
+
+TEST(StaticProbe, LogSpacing) {
+  const auto xi = log_spaced(1e-8, 1e-4, 4);
+  ASSERT_EQ(xi.size(), 17u);
+  EXPECT_DOUBLE_EQ(xi.front(), 1e-8);
+  EXPECT_NEAR(xi.back(), 1e-4, 1e-18);
+  EXPECT_NEAR(xi[4], 1e-7, 1e-20);
+}
+
+TEST(Plateau, FirstFlatRunAfterNoise) {
+  // Noisy at small ξ, flat between 1e-7 and 1e-6, degrading above.
+  const std::vector<double> xi = {1e-8, 3e-8, 1e-7, 2e-7, 5e-7, 1e-6, 3e-6, 1e-5};
+  const std::vector<double> m = {1.3, 0.7, 1.001, 0.998, 1.002, 0.996, 0.95, 0.8};
+  const Plateau p = detect_plateau(xi, m, {0.01, 3});
+  ASSERT_TRUE(p.found);
+  EXPECT_EQ(p.first, 2u);
+  EXPECT_EQ(p.last, 5u);
+  EXPECT_DOUBLE_EQ(p.from, 1e-7);
+  EXPECT_DOUBLE_EQ(p.to, 1e-6);
+  EXPECT_NEAR(p.modulus, (1.001 + 0.998 + 1.002 + 0.996) / 4, 1e-15);
+  EXPECT_FALSE(detect_plateau(xi, {1, 2, 3, 4, 5, 6, 7, 8}).found);
+}
+
+}  // namespace
+}  // namespace granwave::probes

@@ -1,0 +1,183 @@
+// Tests of src/protocol: the oedometric strain path keeps the lateral strains exactly zero, hits
+// h_zz = h0 (1 − e_a) to round-off at every increment, records only relaxed rows and writes the
+// (branch, e_a) checkpoints; lowering the friction during compression densifies the packing
+// and the friction tuning moves the porosity to its target. Small packings (≤ 200 spheres).
+#include "src/protocol.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "src/build_state.hpp"
+#include "src/scene.hpp"
+
+namespace granwave {
+namespace {
+
+std::filesystem::path write_case(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("granwave_test_protocol_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / name;
+  std::ofstream(file) << text;
+  return file;
+}
+
+const std::string head = R"(
+name: t
+seed: 11
+packing:
+  generate: {count: 150, solid_fraction: 0.3,
+             diameter: {distribution: lognormal, min: 40.0e-6, max: 80.0e-6, number_mean: 45.9e-6}}
+material: {density: 2465.9, young_modulus: 1.37e11, poisson_ratio: 0.2}
+contact:
+  normal: hertz
+  tangential: {model: mindlin, friction_angle: 0.36}
+  rolling: {model: elastic_plastic, rolling_stiffness: 2.46e-6, rolling_friction: 0.4}
+  twisting: {model: elastic, twisting_stiffness: 2.46e-6}
+damping: {model: cundall, coefficient: 0.2}
+timestep: {estimate: p_wave, fraction: 0.3}
+neighbors: {skin: 4.0e-6}
+)";
+
+const std::string compress_stage =
+    "  - {stage: compress, target_stress: 5.0e6, tolerance: 0.02, unbalanced_force: 1e-3, "
+    "strain_rate: 1e4, damping: 0.2, max_steps: 100000}\n";
+
+// A compressed, relaxed packing shared by the strain-path tests.
+const Simulation& compressed() {
+  static const Simulation sim = [] {
+    const Scene s = load_scene(write_case(
+        "compress.yaml", head + "stages:\n" + compress_stage +
+                             "  - {stage: relax, unbalanced_force: 1e-4, damping: 0.9, max_steps: 100000}\n"));
+    std::ostringstream log;
+    Simulation out = build_simulation(s, log);
+    run_protocol(s, out, 0, ProtocolObserver{}, log);
+    return out;
+  }();
+  return sim;
+}
+
+struct Row {
+  Mat3 h;
+  double ratio;
+  PathPoint at;
+};
+
+TEST(StrainPath, LateralStrainZeroHeightExactRowsRelaxedCheckpoints) {
+  const Scene s = load_scene(write_case(
+      "path.yaml", head + R"(stages:
+  - stage: strain_path
+    turning_points: [0.0, 0.002, 0.001, 0.0015]
+    increment: 5.0e-4
+    unbalanced_force: 1.0e-4
+    strain_rate: 5.0e3
+    checkpoints:
+      - {branch: 1, axial_strain: 0.0003}
+      - {branch: 3, axial_strain: 0.001}
+      - {branch: 2, axial_strain: 0.0015}
+)"));
+  const auto& path = std::get<StrainPathStage>(s.stages[0]);
+  // 4 up + 2 down + 1 up, plus the inserted 0.0003 (0.0015 on branch 2 is a point already).
+  ASSERT_EQ(path.points.size(), 1u + 5 + 2 + 1);
+
+  Simulation sim = compressed();
+  const Mat3 h0 = sim.state.cell.h;
+  std::vector<Row> rows;
+  std::vector<std::string> checkpoints;
+  ProtocolObserver obs;
+  obs.on_row = [&](const std::string&, const State& st, const Measures& m, const PathPoint& at) {
+    rows.push_back({st.cell.h, m.unbalanced_force_ratio, at});
+  };
+  obs.on_checkpoint = [&](const std::string& name, const State&) { checkpoints.push_back(name); };
+  std::ostringstream log;
+  const auto results = run_protocol(s, sim, 0, obs, log);
+  EXPECT_TRUE(results.at(0).converged) << log.str();
+
+  ASSERT_EQ(rows.size(), path.points.size());
+  const std::vector<int> branch = strain_path_branches(path.points);
+  for (std::size_t q = 0; q < rows.size(); ++q) {
+    const Row& r = rows[q];
+    // L_xx = L_yy = 0 exactly: the lateral cell vectors do not change by a single bit.
+    EXPECT_EQ(r.h(0, 0), h0(0, 0)) << q;
+    EXPECT_EQ(r.h(1, 1), h0(1, 1)) << q;
+    EXPECT_EQ(r.h.col(0), h0.col(0)) << q;
+    EXPECT_EQ(r.h.col(1), h0.col(1)) << q;
+    const double target = h0(2, 2) * (1.0 - path.points[q]);
+    EXPECT_NEAR(r.h(2, 2), target, 1e-15 * h0(2, 2)) << q;
+    EXPECT_LT(r.ratio, 1e-4) << q;
+    EXPECT_NEAR(r.at.axial_strain, path.points[q], 1e-15) << q;
+    EXPECT_EQ(r.at.branch, branch[q]) << q;
+  }
+  EXPECT_EQ(checkpoints,
+            (std::vector<std::string>{"state_b1_e0.0003", "state_b2_e0.0015", "state_b3_e0.0010"}));
+}
+
+double compressed_porosity(double friction_angle) {
+  const Scene s = load_scene(write_case("c.yaml", head + "stages:\n" + compress_stage));
+  std::ostringstream log;
+  Simulation sim = build_simulation(s, log);
+  set_friction_coefficient(sim.physics.law, std::tan(friction_angle));
+  run_protocol(s, sim, 0, ProtocolObserver{}, log);
+  return measure(sim.state).porosity;
+}
+
+TEST(FrictionTuning, SetAndReadFriction) {
+  Physics ph;
+  ph.law = compose_contact_law(HertzNormal{1.0}, MindlinTangential{1.0, 0.5}, NoRolling{},
+                               NoTwisting{});
+  EXPECT_EQ(friction_coefficient(ph.law), 0.5);
+  set_friction_coefficient(ph.law, 0.1);
+  EXPECT_EQ(friction_coefficient(ph.law), 0.1);
+  ph.law = compose_contact_law(HertzNormal{1.0}, NoTangential{}, NoRolling{}, NoTwisting{});
+  EXPECT_TRUE(std::isnan(friction_coefficient(ph.law)));
+}
+
+TEST(FrictionTuning, LowerFrictionDensifiesAndTuningHitsTarget) {
+  const double n_low = compressed_porosity(0.0);
+  const double n_high = compressed_porosity(0.36);
+  // Monotone relation the tuning relies on.
+  EXPECT_LT(n_low + 0.005, n_high) << n_low << " " << n_high;
+
+  const double target = 0.5 * (n_low + n_high);
+  const Scene s = load_scene(write_case(
+      "tune.yaml",
+      head + "stages:\n  - {stage: compress, target_stress: 5.0e6, tolerance: 0.02, "
+             "unbalanced_force: 1e-3, strain_rate: 1e4, damping: 0.2, max_steps: 100000, "
+             "target_porosity: " + std::to_string(target) + ", porosity_tolerance: 0.003, "
+             "max_trials: 6}\n"));
+  std::ostringstream log;
+  Simulation sim = build_simulation(s, log);
+  const auto results = run_protocol(s, sim, 0, ProtocolObserver{}, log);
+  const double n = measure(sim.state).porosity;
+  EXPECT_LT(std::abs(n - target), 0.003) << log.str();
+  EXPECT_TRUE(results.at(0).converged) << log.str();
+  // The scene's friction is restored.
+  EXPECT_DOUBLE_EQ(friction_coefficient(sim.physics.law), std::tan(0.36));
+}
+
+TEST(FrictionTuning, UnreachableTargetIsOneLineError) {
+  const Scene s = load_scene(write_case(
+      "unreach.yaml",
+      head + "stages:\n  - {stage: compress, target_stress: 5.0e6, tolerance: 0.02, "
+             "unbalanced_force: 1e-3, strain_rate: 1e4, damping: 0.2, max_steps: 100000, "
+             "target_porosity: 0.27, friction_angle: 0.0}\n"));
+  std::ostringstream log;
+  Simulation sim = build_simulation(s, log);
+  try {
+    run_protocol(s, sim, 0, ProtocolObserver{}, log);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("stages[0].target_porosity"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("not reachable"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+}
+
+}  // namespace
+}  // namespace granwave
