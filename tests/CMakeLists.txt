@@ -4,8 +4,10 @@ include(GoogleTest)
 function(granwave_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE granwave_core granwave_scene granwave_io granwave_verification GTest::gtest_main)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60
-                       WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  # One OpenMP thread per test: ctest runs tests side by side, and oversubscribed OpenMP
+  # barriers are slower by 10-100x. Thread-count tests set their own counts.
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=1
+                       DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endfunction()
 granwave_test(test_checkpoint unit test_checkpoint.cpp)
 granwave_test(test_results_writer unit test_results_writer.cpp)
@@ -34,3 +36,4 @@ granwave_test(test_protocol unit test_protocol.cpp)
 granwave_test(test_emt unit ${CMAKE_SOURCE_DIR}/verification/test_emt.cpp)
 granwave_test(test_dynamic_probe unit ${CMAKE_SOURCE_DIR}/probes/test_dynamic_probe.cpp)
 target_link_libraries(test_dynamic_probe PRIVATE granwave_probes)
+granwave_test(test_threads unit test_threads.cpp)

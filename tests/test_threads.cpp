@@ -1,0 +1,61 @@
+// Results are bit-identical for any OpenMP thread count, on a system large enough that every
+// parallel loop of the step really runs in parallel (above parallel_threshold).
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "src/integrator.hpp"
+#include "src/packing.hpp"
+
+namespace granwave {
+namespace {
+
+TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
+  GeneratePacking g;
+  g.count = 2000;
+  g.diameter.distribution = "uniform";
+  g.diameter.min = 40e-6;
+  g.diameter.max = 80e-6;
+  g.solid_fraction = 0.45;
+  const Packing packing = generate_loose_packing(g, 5);
+  State start;
+  start.cell = packing.cell;
+  for (std::size_t k = 0; k < packing.radius.size(); ++k)
+    start.particles.add_sphere(packing.position[k], packing.radius[k], 2500.0);
+  start.neighbors.skin = 4e-6;
+  const double e = 70e9, nu = 0.2, shear = e / (2 * (1 + nu));
+  Physics ph;
+  ph.law = compose_contact_law(HertzNormal{e / (2 * (1 - nu * nu))},
+                               MindlinTangential{shear / (2 * (2 - nu)), 0.4},
+                               ElasticPlasticRolling{5e-6, 0.4}, ElasticTwisting{5e-6});
+  ph.damping = 0.2;
+  ph.time_step = 1e-9;
+  start.cell.velocity_gradient = -2e4 * Mat3::Identity();  // compress: contacts form and slide
+  prepare(start, ph);
+
+  const int threads = omp_get_max_threads();
+  State one = start;
+  State two = start;
+  omp_set_num_threads(1);
+  for (int k = 0; k < 400; ++k) advance(one, ph);
+  omp_set_num_threads(2);
+  for (int k = 0; k < 400; ++k) advance(two, ph);
+  omp_set_num_threads(threads);
+
+  ASSERT_GE(one.contacts.size(), static_cast<std::size_t>(parallel_threshold));
+  ASSERT_GE(one.particles.size(), static_cast<std::size_t>(parallel_threshold));
+  long touching = 0;
+  for (std::size_t c = 0; c < one.contacts.size(); ++c) touching += one.contacts.overlap[c] > 0.0;
+  EXPECT_GT(touching, 100);
+  EXPECT_EQ(one.particles.position, two.particles.position);
+  EXPECT_EQ(one.particles.velocity, two.particles.velocity);
+  EXPECT_EQ(one.particles.angular_velocity, two.particles.angular_velocity);
+  EXPECT_EQ(one.particles.force, two.particles.force);
+  EXPECT_EQ(one.particles.torque, two.particles.torque);
+  EXPECT_EQ(one.contacts.shear_force, two.contacts.shear_force);
+  EXPECT_EQ(one.contacts.rolling_moment, two.contacts.rolling_moment);
+  EXPECT_EQ(one.cell.h, two.cell.h);
+  EXPECT_EQ(one.boundary_work, two.boundary_work);
+}
+
+}  // namespace
+}  // namespace granwave
