@@ -29,7 +29,8 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	$(GRANWAVE) run cases/demo/periodic_packing.yaml --out out/demo
+	$(GRANWAVE) run cases/demo/rv_small.yaml --out out/demo/rv
+	$(GRANWAVE) run cases/demo/oedometer_small.yaml --out out/demo/oedometer
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
