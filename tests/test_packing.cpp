@@ -1,11 +1,10 @@
 // Tests of src/packing: diameter sampling statistics, loose packing generation (no overlap,
-// exact solid fraction, speed), text round trip and every rejected input.
+// exact solid fraction), text round trip and every rejected input.
 #include "src/packing.hpp"
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <limits>
