@@ -62,7 +62,13 @@ Simulation build_simulation(const Scene& scene, std::ostream& log) {
   Packing packing = std::visit(
       [&](const auto& spec) -> Packing {
         using T = std::decay_t<decltype(spec)>;
-        if constexpr (std::is_same_v<T, GeneratePacking>) return generate_loose_packing(spec, scene.seed);
+        if constexpr (std::is_same_v<T, GeneratePacking>) {
+          try {
+            return generate_loose_packing(spec, scene.seed);
+          } catch (const InputError& e) {  // the generator does not know the case file
+            throw InputError(scene.file.string() + ": key 'packing.generate': " + e.what());
+          }
+        }
         else if constexpr (std::is_same_v<T, ImportPacking>) return read_packing_text(spec.file, spec.cell);
         else
           throw InputError(scene.file.string() + ": key 'packing.checkpoint': a checkpoint is read "

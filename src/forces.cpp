@@ -22,6 +22,7 @@ template <class Law>
   const double rj = p.radius[j];
   const double overlap = ri + rj - distance;
   c.overlap[k] = overlap;
+  c.branch[k] = d;
   if (overlap <= 0.0) {
     if (c.normal[k].squaredNorm() > 0.0) {  // just separated: reset history and outputs
       c.normal[k].setZero();
@@ -36,10 +37,8 @@ template <class Law>
       c.tangential_stiffness[k] = 0.0;
       c.potential_energy[k] = 0.0;
     }
-    c.branch[k] = d;
     return;
   }
-  c.branch[k] = d;
   const Vec3 n = (1.0 / distance) * d;
   const Vec3& wi = p.angular_velocity[i];
   const Vec3& wj = p.angular_velocity[j];
