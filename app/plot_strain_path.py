@@ -1,5 +1,6 @@
-"""Plots p and q against the axial strain e_a on a strain path (rows of timeseries.csv with
-branch > 0), with the measured record (columns e_a p q n, MPa) overlaid when one is given."""
+"""Plots p', q and K0 against the axial strain e_a on a strain path (rows of timeseries.csv with
+branch > 0), one panel each, with the measured record (columns e_a p q n, MPa) overlaid when one
+is given; the record's K0 = σ_r/σ_a follows from σ_a = p + 2q/3, σ_r = p − q/3."""
 import csv
 import sys
 
@@ -16,7 +17,8 @@ def read_record(path):
             line = line.split("#")[0].split()
             if len(line) == 4:
                 rows.append([float(v) for v in line])
-    return rows
+    # e_a counted from the first row, as the strain_path stage counts it from its start.
+    return [[r[0] - rows[0][0]] + r[1:] for r in rows] if rows else rows
 
 
 def main(csv_path, png_path, record_path="-"):
@@ -25,20 +27,33 @@ def main(csv_path, png_path, record_path="-"):
     header, data = rows[0], [[float(v) for v in r] for r in rows[1:] if r]
     col = {name.split(" [")[0]: k for k, name in enumerate(header)}
     path = [r for r in data if r[col["branch"]] > 0]
-    e = [100.0 * r[col["axial_strain"]] for r in path]
-    fig, ax = plt.subplots(figsize=(7, 5))
-    ax.plot(e, [r[col["p"]] / 1e6 for r in path], "o-", ms=3, color="C0", label="p' (DEM)")
-    ax.plot(e, [r[col["q_signed"]] / 1e6 for r in path], "s-", ms=3, color="C1",
-            label="q = σ_a − σ_r (DEM)")
-    if record_path != "-":
-        rec = read_record(record_path)
-        ax.plot([100.0 * r[0] for r in rec], [r[1] for r in rec], "--", color="C0",
-                label="p' (measured)")
-        ax.plot([100.0 * r[0] for r in rec], [r[2] for r in rec], "--", color="C1",
-                label="q (measured)")
-    ax.set_xlabel("axial strain e_a [%]")
-    ax.set_ylabel("stress [MPa]")
-    ax.legend()
+    branches = sorted({int(r[col["branch"]]) for r in path})
+    rec = read_record(record_path) if record_path != "-" else []
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    panels = [("p", "mean stress p' [MPa]", lambda r: r[col["p"]] / 1e6, lambda m: m[1]),
+              ("q_signed", "deviatoric stress q = σ_a − σ_r [MPa]",
+               lambda r: r[col["q_signed"]] / 1e6, lambda m: m[2]),
+              ("K0", "K0 = σ_r / σ_a [-]", lambda r: r[col["K0"]],
+               lambda m: (m[1] - m[2] / 3.0) / (m[1] + 2.0 * m[2] / 3.0))]
+    for ax, (_, label, dem, measured) in zip(axes, panels):
+        if rec:
+            ax.plot([100.0 * m[0] for m in rec], [measured(m) for m in rec], "-", color="0.35",
+                    lw=1.5, label="measured record")
+        for k, b in enumerate(branches):
+            # A branch starts at the turning point that ends the previous one.
+            seg = [r for i, r in enumerate(path) if int(r[col["branch"]]) == b or
+                   (i + 1 < len(path) and int(path[i + 1][col["branch"]]) == b and
+                    int(r[col["branch"]]) == b - 1)]
+            ax.plot([100.0 * r[col["axial_strain"]] for r in seg], [dem(r) for r in seg],
+                    "o-", ms=3, lw=1.2, color=f"C{k}",
+                    label=f"DEM branch {b} ({'loading' if b % 2 else 'unloading'})")
+        ax.set_xlabel("axial strain e_a [%]")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8, loc="upper left")
+    fig.suptitle("oedometric path (ε_xx = ε_yy = 0): DEM after each relaxed increment" +
+                 (", measured record in grey" if rec else ""), fontsize=11)
     fig.tight_layout()
     fig.savefig(png_path, dpi=120)
 

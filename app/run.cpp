@@ -47,7 +47,8 @@ std::vector<Column> timeseries_columns() {
           {"K0", "1"},          {"porosity", "1"},       {"coordination", "1"},
           {"coordination_no_rattlers", "1"},             {"mean_overlap", "m"},
           {"unbalanced_force_ratio", "1"},               {"kinetic_energy", "J"},
-          {"axial_strain", "1"},                          {"branch", "1"}};
+          {"axial_strain", "1"},                          {"branch", "1"},
+          {"stress_skew", "Pa"},                          {"torque_identity_residual", "Pa"}};
 }
 
 std::vector<double> timeseries_row(const State& s, std::size_t stage, const Measures& m,
@@ -58,7 +59,9 @@ std::vector<double> timeseries_row(const State& s, std::size_t stage, const Meas
           g(0, 0), g(1, 1), g(2, 2), g(0, 1), g(0, 2), g(1, 2), m.mean_stress, m.deviatoric_stress,
           m.signed_deviatoric_stress, m.lateral_to_axial, m.porosity, m.coordination,
           m.coordination_without_rattlers, m.mean_overlap, m.unbalanced_force_ratio, m.kinetic_energy,
-          at.axial_strain, static_cast<double>(at.branch)};
+          at.axial_strain, static_cast<double>(at.branch),
+          // |ε:σ| and |ε:σ − (1/V) Σ_i τ_i|: the skew part of σ is the torque density (SCIENCE §3).
+          skew_axial(g).norm(), (skew_axial(g) - torque_density(s)).norm()};
 }
 
 // The measured record to overlay on the strain-path plot: the last strain_path stage's.
@@ -146,6 +149,14 @@ int run_command(const std::vector<std::string>& args) {
                      {{"scene_name", scene.name}, {"scene", meta.scene_text}, {"git_hash", git_hash},
                       {"created_by", meta.created_by}},
                      resume ? TableMode::append : TableMode::create);
+  // The killed run may have written rows of the stage it did not finish (and, killed between a
+  // stage's last row and its resume checkpoint, of that stage too): those stages run again.
+  if (resume) {
+    const std::size_t dropped = table.drop_rows_from("stage_index", static_cast<double>(first_stage));
+    if (dropped > 0)
+      std::cout << "dropped " << dropped << " rows of stages >= " << first_stage
+                << " from the interrupted run\n";
+  }
   std::size_t current_stage = first_stage;
   ProtocolObserver observer;
   observer.on_row = [&](const std::string&, const State& s, const Measures& m, const PathPoint& at) {

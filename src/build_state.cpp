@@ -51,9 +51,11 @@ TimeStepReport choose_time_step(const Scene& scene, const State& state, Physics&
 
 namespace {
 void print_time_step(const TimeStepReport& t, std::ostream& log) {
-  log << "time step: p_wave estimate " << t.p_wave << " s, stiffness estimate "
-      << (std::isfinite(t.stiffness) ? std::to_string(t.stiffness) + " s" : std::string("n/a (no contacts)"))
-      << "; using " << t.used << " s = " << t.fraction << " x " << t.basis << "\n";
+  log << "time step: p_wave estimate " << t.p_wave << " s, stiffness estimate ";
+  // std::to_string would print the nanosecond estimate as 0.000000.
+  if (std::isfinite(t.stiffness)) log << t.stiffness << " s";
+  else log << "n/a (no contacts)";
+  log << "; using " << t.used << " s = " << t.fraction << " x " << t.basis << "\n";
 }
 }  // namespace
 

@@ -146,8 +146,14 @@ struct StageRunner {
   // Published workflow: the compression is repeated from the state at the stage start with a
   // lowered friction μ_c; after each, the scene's friction is restored and the servo brings the
   // packing back to target_stress, so the porosity found is the one the stage ends with. The
-  // porosity increases with μ_c: the first trial is bracketed by μ_c = 0 or the scene's μ, then
-  // regula falsi (Illinois) on μ_c until |n − target| < porosity_tolerance.
+  // porosity increases with μ_c. The target is bracketed first, then regula falsi (Illinois) on
+  // μ_c until |n − target| < porosity_tolerance.
+  // Bracketing from below avoids μ_c = 0 as long as it can: a frictionless packing under the
+  // servo stays isostatic (Z ≈ 6) and keeps rearranging and compacting, its unbalanced force
+  // ratio stays near 0.1 and its servo passes run to max_steps (on the 1,000-sphere glass-bead
+  // RV: over 265,000 steps, against 81,000 for μ_c = 0.1). Lower trials step down along the
+  // secant instead; μ_c = 0 is only tried when that would fall below a tenth of the first trial,
+  // to tell an unreachable target.
   void tune_friction(const CompressStage& st, StageResult& r, Progress& progress) {
     const double real = friction_coefficient(sim.physics.law);
     if (!std::isfinite(real)) fail("target_porosity", "needs a contact law with friction (tangential part)");
@@ -166,12 +172,14 @@ struct StageRunner {
       // stability guard compares the kinetic energy with the latter).
       restore_counters(sim.state, previous_counters);
       set_friction_coefficient(sim.physics.law, std::tan(mu));
+      const std::int64_t steps_before = r.steps;
       bool ok = servo_all(st, r, progress);
       set_friction_coefficient(sim.physics.law, real);
       ok = servo(st, st.target_stress, r, progress) && ok;
       const double n = measure(sim.state).porosity;
       log << "[compress] friction trial " << trials << ": mu_c " << fmt(mu) << " rad, n " << fmt(n)
-          << " (target " << fmt(target) << ")" << (ok ? "" : ", servo stopped at max_steps") << "\n";
+          << " (target " << fmt(target) << "), " << (r.steps - steps_before) << " steps"
+          << (ok ? "" : ", servo stopped at max_steps") << "\n";
       if (std::abs(n - target) < best_error) {
         best_error = std::abs(n - target);
         best = sim.state;
@@ -185,25 +193,46 @@ struct StageRunner {
       restore_counters(sim.state, previous_counters);
       r.converged = hit && best_converged;
     };
-    double lo = 0.0, hi = mu_real;
-    double mu0 = st.friction_angle.value_or(0.5 * mu_real);
-    mu0 = std::clamp(mu0, 0.0, mu_real);
-    double n0 = trial(mu0);
-    if (std::abs(n0 - target) < st.porosity_tolerance) return finish(true);
-    double n_lo, n_hi;
+    const auto give_up = [&] {
+      log << "[compress] friction tuning: no trial within porosity_tolerance after " << trials
+          << " trials; keeping the closest (|n - target| = " << fmt(best_error) << ")\n";
+      finish(false);
+    };
+    const auto hit = [&](double n) { return std::abs(n - target) < st.porosity_tolerance; };
+    const double mu0 = std::clamp(st.friction_angle.value_or(0.5 * mu_real), 0.0, mu_real);
+    const double n0 = trial(mu0);
+    if (hit(n0)) return finish(true);
+    double lo = mu0, hi = mu0, n_lo = n0, n_hi = n0;
+    const auto unreachable_below = [&](double n) {
+      fail("target_porosity", fmt(target) + " is not reachable: the densest packing of this "
+                              "size distribution and stress (friction 0) has n = " + fmt(n));
+    };
     if (n0 > target) {
-      hi = mu0;
-      n_hi = n0;
-      n_lo = mu0 == 0.0 ? n0 : trial(0.0);
-      if (std::abs(n_lo - target) < st.porosity_tolerance) return finish(true);
-      if (n_lo > target)
-        fail("target_porosity", fmt(target) + " is not reachable: the densest packing of this "
-                                "size distribution and stress (friction 0) has n = " + fmt(n_lo));
+      if (mu0 == 0.0) unreachable_below(n0);
+      double mu = 0.5 * mu0;
+      while (true) {
+        if (mu < 0.1 * mu0) mu = 0.0;
+        if (trials >= st.max_trials) return give_up();
+        const double n = trial(mu);
+        if (hit(n)) return finish(true);
+        if (n < target) {
+          lo = mu;
+          n_lo = n;
+          break;
+        }
+        if (mu == 0.0) unreachable_below(n);
+        // Still too loose: along the secant through the two lowest trials, 1.5 times as far and
+        // at least 20 % lower, which brackets the target in one more trial when n(μ_c) is
+        // near linear.
+        const double slope = (n_hi - n) / (hi - mu);
+        hi = mu;
+        n_hi = n;
+        mu = slope > 0.0 ? std::clamp(mu - 1.5 * (n - target) / slope, 0.0, 0.8 * mu) : 0.0;
+      }
     } else {
-      lo = mu0;
-      n_lo = n0;
+      hi = mu_real;
       n_hi = mu0 == mu_real ? n0 : trial(mu_real);
-      if (std::abs(n_hi - target) < st.porosity_tolerance) return finish(true);
+      if (hit(n_hi)) return finish(true);
       if (n_hi < target)
         fail("target_porosity", fmt(target) + " is not reachable: the loosest packing of this "
                                 "workflow (the scene's friction " + fmt(mu_real) + " rad) has n = " + fmt(n_hi));
@@ -215,7 +244,7 @@ struct StageRunner {
       if (!std::isfinite(mu) || n_hi <= n_lo) mu = 0.5 * (lo + hi);  // non-monotone noise
       mu = std::clamp(mu, lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo));
       const double n = trial(mu);
-      if (std::abs(n - target) < st.porosity_tolerance) return finish(true);
+      if (hit(n)) return finish(true);
       if (n > target) {
         hi = mu;
         n_hi = n;
@@ -230,9 +259,7 @@ struct StageRunner {
         side = 1;
       }
     }
-    log << "[compress] friction tuning: no trial within porosity_tolerance after " << trials
-        << " trials; keeping the closest (|n - target| = " << fmt(best_error) << ")\n";
-    finish(false);
+    give_up();
   }
 
   StageResult operator()(const RelaxStage& st) {
@@ -327,6 +354,7 @@ struct StageRunner {
       }
     };
     const auto height = [&](double e) { return h0 * (1.0 - (e - base)); };
+    std::int64_t straining_steps = 0;
     record(0);
     for (std::size_t q = 1; q < st.points.size(); ++q) {
       sim.physics.damping = st.straining_damping;
@@ -334,6 +362,7 @@ struct StageRunner {
       const double total = std::log(target / sim.state.cell.h(2, 2));  // logarithmic strain
       const auto steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(std::abs(total) / (rate * dt))));
       const double per_step = (std::exp(total / static_cast<double>(steps)) - 1.0) / dt;
+      straining_steps += steps;
       for (std::int64_t k = 0; k < steps; ++k) {
         // h_zz ← h_zz (1 + Δt L_zz); the last step closes the remaining gap exactly.
         const double l = k + 1 == steps ? (target / sim.state.cell.h(2, 2) - 1.0) / dt : per_step;
@@ -347,6 +376,8 @@ struct StageRunner {
     for (std::size_t c = 0; c < st.checkpoints.size(); ++c)
       if (!written[c])
         log << "[strain_path] warning: checkpoint " << st.checkpoints[c].name << " not reached\n";
+    log << "[strain_path] " << st.points.size() - 1 << " increments: " << straining_steps
+        << " steps straining, " << r.steps - straining_steps << " relaxing\n";
     periodic_rows = true;
     return r;
   }

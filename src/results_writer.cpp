@@ -23,6 +23,20 @@ bool has_any(const std::string& text, const char* forbidden) {
   return text.find_first_of(forbidden) != std::string::npos;
 }
 
+// One CSV line (with its line end): the same digits as %.17g, independent of the C locale.
+std::string csv_line(const std::vector<std::vector<double>>& values, std::size_t row) {
+  std::string line;
+  char buffer[32];
+  for (std::size_t c = 0; c < values.size(); ++c) {
+    if (c > 0) line += ',';
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, values[c][row],
+                                      std::chars_format::general, 17);
+    line.append(buffer, result.ptr);
+  }
+  line += '\n';
+  return line;
+}
+
 }  // namespace
 
 void write_text_atomic(const std::filesystem::path& file, const std::string& text) {
@@ -166,23 +180,14 @@ void ResultsTable::append(const std::vector<double>& row) {
                                 std::to_string(row.size()) + " values, the table has " +
                                 std::to_string(columns_.size()) + " columns");
   }
-  std::string line;
-  char buffer[32];
-  for (std::size_t c = 0; c < row.size(); ++c) {
-    if (c > 0) line += ',';
-    // Same digits as %.17g, independent of the C locale.
-    const auto result =
-        std::to_chars(buffer, buffer + sizeof buffer, row[c], std::chars_format::general, 17);
-    line.append(buffer, result.ptr);
-  }
-  line += '\n';
-  csv_ << line;
+  for (std::size_t c = 0; c < row.size(); ++c) values_[c].push_back(row[c]);
+  csv_ << csv_line(values_, rows_);
   csv_.flush();
   if (!csv_) {
+    for (std::vector<double>& column : values_) column.pop_back();
     throw std::runtime_error("results table '" + name_ + "': cannot write '" +
                              csv_path().string() + "'");
   }
-  for (std::size_t c = 0; c < row.size(); ++c) values_[c].push_back(row[c]);
   ++rows_;
 
   const auto now = std::chrono::steady_clock::now();
@@ -190,6 +195,37 @@ void ResultsTable::append(const std::vector<double>& row) {
     write_hdf5();
     last_hdf5_write_ = now;
   }
+}
+
+std::size_t ResultsTable::drop_rows_from(const std::string& column, double first_dropped) {
+  const std::string table = "results table '" + name_ + "': ";
+  if (closed_) throw std::logic_error(table + "drop_rows_from after close");
+  const auto found = std::find_if(columns_.begin(), columns_.end(),
+                                  [&](const Column& c) { return c.name == column; });
+  if (found == columns_.end()) throw std::invalid_argument(table + "no column '" + column + "'");
+  const std::vector<double>& key = values_[static_cast<std::size_t>(found - columns_.begin())];
+  std::vector<std::vector<double>> kept(columns_.size());
+  for (std::size_t r = 0; r < rows_; ++r) {
+    if (key[r] >= first_dropped) continue;
+    for (std::size_t c = 0; c < columns_.size(); ++c) kept[c].push_back(values_[c][r]);
+  }
+  const std::size_t kept_rows = kept.front().size();
+  const std::size_t dropped = rows_ - kept_rows;
+  if (dropped == 0) return 0;
+
+  std::string text = header() + '\n';
+  for (std::size_t r = 0; r < kept_rows; ++r) text += csv_line(kept, r);
+  csv_.close();
+  // The CSV is the record a later resume reads back: replace it first; a kill before the HDF5
+  // file follows leaves a CSV that a resume reads and drops from again.
+  write_text_atomic(csv_path(), text);
+  values_ = std::move(kept);
+  rows_ = kept_rows;
+  csv_.open(csv_path(), std::ios::out | std::ios::app);
+  if (!csv_) throw std::runtime_error(table + "cannot write '" + csv_path().string() + "'");
+  write_hdf5();
+  last_hdf5_write_ = std::chrono::steady_clock::now();
+  return dropped;
 }
 
 void ResultsTable::close() {

@@ -1,7 +1,8 @@
 // Time-series results table: named columns with units, rows appended as the run goes.
 // Written as <dir>/<name>.csv (one flushed line per row, so a killed run keeps finished rows)
 // and <dir>/<name>.h5 (one 1-D dataset per column, replaced atomically). A resumed run can
-// continue the CSV of the killed one (TableMode::append).
+// continue the CSV of the killed one (TableMode::append) after dropping the rows it will repeat
+// (drop_rows_from).
 #pragma once
 
 #include <chrono>
@@ -50,6 +51,14 @@ class ResultsTable {
   // Throws std::invalid_argument if row.size() differs from the column count, std::logic_error
   // after close(), std::runtime_error on a write error.
   void append(const std::vector<double>& row);
+
+  // Drops every row whose value in `column` is >= `first_dropped` (a resumed run repeats the
+  // stages from the one it resumes, so their rows of the killed run must go) and replaces the
+  // CSV and the HDF5 file atomically by the rows kept. Returns the number of rows dropped; with
+  // none to drop the files are left as they are.
+  // Throws std::invalid_argument for an unknown column, std::logic_error after close(),
+  // std::runtime_error on a write error (the CSV then still holds all rows).
+  std::size_t drop_rows_from(const std::string& column, double first_dropped);
 
   // Writes the HDF5 file with all rows (atomically) and closes the CSV. Idempotent.
   void close();

@@ -137,8 +137,8 @@ struct MeasuredPoint {
 };
 
 // Reads whitespace-separated rows `e_a p q n` (p, q in MPa), `#` comments. Throws InputError
-// `<file>:<line>: ...` on a row with other than 4 columns, text in a number field, a non-finite
-// value or |e_a| > 0.5.
+// `<file>:<line>: ...` quoting the offending row or value on a row with other than 4 columns,
+// text in a number field, a non-finite value or |e_a| > 0.5.
 std::vector<MeasuredPoint> read_measured_record(const std::filesystem::path& file);
 
 struct OutputSettings {

@@ -727,9 +727,12 @@ std::vector<MeasuredPoint> read_measured_record(const std::filesystem::path& fil
     std::vector<std::string> tokens;
     for (std::string t; ss >> t;) tokens.push_back(t);
     if (tokens.empty()) continue;
-    if (tokens.size() != 4)
+    if (tokens.size() != 4) {
+      std::string row;
+      for (const std::string& t : tokens) row += (row.empty() ? "" : " ") + t;
       throw InputError(where + "expected 4 columns (e_a p q n), got " +
-                       std::to_string(tokens.size()));
+                       std::to_string(tokens.size()) + ": '" + row + "'");
+    }
     double v[4];
     for (int c = 0; c < 4; ++c) {
       std::string_view t = tokens[static_cast<std::size_t>(c)];
@@ -740,7 +743,7 @@ std::vector<MeasuredPoint> read_measured_record(const std::filesystem::path& fil
                          tokens[static_cast<std::size_t>(c)] + "'");
     }
     if (!(std::abs(v[0]) <= 0.5))
-      throw InputError(where + "axial strain above 50 %: '" + tokens[0] + "'");
+      throw InputError(where + "axial strain |e_a| above 50 %: '" + tokens[0] + "'");
     out.push_back({v[0], v[1] * 1e6, v[2] * 1e6, v[3]});  // MPa → Pa
   }
   if (out.empty()) throw InputError(name + ": no data rows");

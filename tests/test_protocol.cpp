@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <unistd.h>
 #include <vector>
 
@@ -138,7 +139,8 @@ TEST(FrictionTuning, SetAndReadFriction) {
 }
 
 TEST(FrictionTuning, LowerFrictionDensifiesAndTuningHitsTarget) {
-  const double n_low = compressed_porosity(0.0);
+  // 0.05 rad, not 0: a frictionless compression runs to max_steps (it never settles).
+  const double n_low = compressed_porosity(0.05);
   const double n_high = compressed_porosity(0.36);
   // Monotone relation the tuning relies on.
   EXPECT_LT(n_low + 0.005, n_high) << n_low << " " << n_high;
@@ -149,33 +151,45 @@ TEST(FrictionTuning, LowerFrictionDensifiesAndTuningHitsTarget) {
       head + "stages:\n  - {stage: compress, target_stress: 5.0e6, tolerance: 0.02, "
              "unbalanced_force: 1e-3, strain_rate: 1e4, damping: 0.2, max_steps: 100000, "
              "target_porosity: " + std::to_string(target) + ", porosity_tolerance: 0.003, "
-             "max_trials: 6}\n"));
+             "friction_angle: 0.36, max_trials: 6}\n"));
   std::ostringstream log;
   Simulation sim = build_simulation(s, log);
   const auto results = run_protocol(s, sim, 0, ProtocolObserver{}, log);
   const double n = measure(sim.state).porosity;
   EXPECT_LT(std::abs(n - target), 0.003) << log.str();
   EXPECT_TRUE(results.at(0).converged) << log.str();
+  // The first trial (the scene's friction) is too loose: the search steps down along the secant
+  // and brackets the target without the frictionless trial, whose servo passes never settle.
+  EXPECT_EQ(log.str().find("mu_c 0 rad"), std::string::npos) << log.str();
   // The scene's friction is restored.
   EXPECT_DOUBLE_EQ(friction_coefficient(sim.physics.law), std::tan(0.36));
 }
 
+// Below the frictionless packing (first trial at μ_c = 0) and above the packing at the scene's
+// friction (first trial at 0.36 rad): one trial each tells the target cannot be reached.
 TEST(FrictionTuning, UnreachableTargetIsOneLineError) {
-  const Scene s = load_scene(write_case(
-      "unreach.yaml",
-      head + "stages:\n  - {stage: compress, target_stress: 5.0e6, tolerance: 0.02, "
-             "unbalanced_force: 1e-3, strain_rate: 1e4, damping: 0.2, max_steps: 100000, "
-             "target_porosity: 0.27, friction_angle: 0.0}\n"));
-  std::ostringstream log;
-  Simulation sim = build_simulation(s, log);
-  try {
-    run_protocol(s, sim, 0, ProtocolObserver{}, log);
-    ADD_FAILURE() << "no InputError";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("stages[0].target_porosity"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("not reachable"), std::string::npos) << msg;
-    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  for (const auto& [porosity, first, fragment] :
+       {std::tuple{"0.27", "0.0", "densest packing"}, std::tuple{"0.6", "0.36", "loosest packing"}}) {
+    const Scene s = load_scene(write_case(
+        "unreach.yaml",
+        head + "stages:\n  - {stage: compress, target_stress: 5.0e6, tolerance: 0.02, "
+               "unbalanced_force: 1e-3, strain_rate: 1e4, damping: 0.2, max_steps: 100000, "
+               "target_porosity: " + porosity + ", friction_angle: " + first + "}\n"));
+    std::ostringstream log;
+    Simulation sim = build_simulation(s, log);
+    try {
+      run_protocol(s, sim, 0, ProtocolObserver{}, log);
+      ADD_FAILURE() << "no InputError for target_porosity " << porosity;
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("unreach.yaml: key 'stages[0].target_porosity': " + std::string(porosity) +
+                         " is not reachable"),
+                std::string::npos)
+          << msg;
+      EXPECT_NE(msg.find(fragment), std::string::npos) << msg;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+      EXPECT_EQ(log.str().find("friction trial 2"), std::string::npos) << log.str();
+    }
   }
 }
 

@@ -283,6 +283,54 @@ TEST_F(ResultsTableTest, AppendModeContinuesTheCsvOfAKilledRun) {
   H5Fclose(file);
 }
 
+// `granwave run --resume` at stage k: the killed run wrote rows of stage k (one cut off by the
+// kill); the resumed run drops every row of stage >= k before it runs stage k again. The files
+// must equal those of the uninterrupted run, byte for byte (CSV) and bit for bit (HDF5).
+TEST_F(ResultsTableTest, ResumeDropsTheRowsOfTheRepeatedStages) {
+  const std::vector<Column> staged = {{"stage_index", "1"}, {"time", "s"}, {"p", "Pa"}};
+  const std::vector<std::vector<double>> stage0 = {{0.0, 1.0, 5.0e6}, {0.0, 2.0, 5.1e6}};
+  const std::vector<std::vector<double>> stage1 = {{1.0, 3.0, 6.0e6}, {1.0, 4.0, 6.5e6}};
+  const std::vector<std::vector<double>> stage2 = {{2.0, 5.0, 7.0e6}};
+  const fs::path clean = dir_ / "clean";
+  {
+    ResultsTable table(clean, "series", staged, {});
+    for (const auto* rows : {&stage0, &stage1, &stage2})
+      for (const auto& row : *rows) table.append(row);
+  }
+  {
+    // Killed during stage 1, after its first row and in the middle of a second one.
+    ResultsTable table(dir_, "series", staged, {});
+    for (const auto& row : stage0) table.append(row);
+    table.append(stage1[0]);
+  }
+  std::ofstream(dir_ / "series.csv", std::ios::app) << "1,3.5,";
+  {
+    ResultsTable table(dir_, "series", staged, {}, TableMode::append);
+    EXPECT_EQ(table.rows(), stage0.size() + 1);
+    EXPECT_EQ(table.drop_rows_from("stage_index", 1.0), 1u);
+    EXPECT_EQ(table.rows(), stage0.size());
+    // Dropped before anything is appended: the CSV on disk holds stage 0 only.
+    EXPECT_EQ(read_lines(dir_ / "series.csv").size(), 1 + stage0.size());
+    EXPECT_EQ(table.drop_rows_from("stage_index", 1.0), 0u);
+    EXPECT_THROW(table.drop_rows_from("branch", 1.0), std::invalid_argument);
+    for (const auto* rows : {&stage1, &stage2})
+      for (const auto& row : *rows) table.append(row);
+  }
+  EXPECT_EQ(read_all(dir_ / "series.csv"), read_all(clean / "series.csv"));
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t resumed = H5Fopen((dir_ / "series.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t reference = H5Fopen((clean / "series.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(resumed, 0);
+  ASSERT_GE(reference, 0);
+  for (const Column& column : staged) {
+    const std::vector<double> got = read_column(resumed, column.name.c_str());
+    ASSERT_EQ(got.size(), stage0.size() + stage1.size() + stage2.size()) << column.name;
+    EXPECT_EQ(got, read_column(reference, column.name.c_str())) << column.name;
+  }
+  H5Fclose(resumed);
+  H5Fclose(reference);
+}
+
 TEST_F(ResultsTableTest, AppendModeWithAnotherHeaderThrowsAndKeepsTheFile) {
   {
     ResultsTable table(dir_, "series", columns, {});

@@ -2,6 +2,8 @@
 // fails with one line naming the file, the key and (for names) the valid choices.
 #include "src/scene.hpp"
 
+#include "src/protocol.hpp"  // strain_path_branches
+
 #include <cmath>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -589,10 +591,18 @@ TEST(LoadScene, StrainFileRowsAreChecked) {
   TempDir dir;
   const std::string base = compose({"x", {}, {}});
   for (const auto& [rows, fragments] : std::vector<std::pair<std::string, std::vector<std::string>>>{
-           {"#e_a p q n\n0 5.6 1.8 0.39\n0.01 7 3\n", {"data.dat:3:", "expected 4 columns", "got 3"}},
+           // A missing column (the record's own tab layout, trailing tabs included).
+           {"#\te_a\tp\tq\tn\n0\t5.6\t1.8\t0.39\t\t\n0.01\t7\t3\t\t\n",
+            {"data.dat:3:", "expected 4 columns", "got 3", "'0.01 7 3'"}},
+           // Rows with differing column counts: the first one that differs is named.
+           {"0 5.6 1.8 0.39\n0.005 6 2.5 0.389\n0.01 7 3 0.38 0.1\n",
+            {"data.dat:3:", "got 5", "'0.01 7 3 0.38 0.1'"}},
+           {"0 5.6 1.8 0.39 1\n", {"data.dat:1:", "got 5"}},
            {"0 5.6 1.8 0.39\n0.01 7 abc 0.38\n", {"data.dat:2:", "column 3", "'abc'"}},
+           {"0 5.6 1.8 0.39\n0.01 7 3.1x 0.38\n", {"data.dat:2:", "column 3", "'3.1x'"}},
+           {"0 5.6 1.8 0.39\n0.01 nan 3 0.38\n", {"data.dat:2:", "column 2", "'nan'"}},
            {"0 5.6 1.8 0.39\n0.7 7 3 0.38\n", {"data.dat:2:", "above 50 %", "'0.7'"}},
-           {"0 5.6 1.8 0.39 1\n", {"data.dat:1:", "got 5"}}}) {
+           {"0 5.6 1.8 0.39\n-0.51 7 3 0.38\n", {"data.dat:2:", "above 50 %", "'-0.51'"}}}) {
     const auto data = dir.write("data.dat", rows);
     const auto file = dir.write(
         "c.yaml", base + "stages: [{stage: strain_path, strain_file: " + data.string() + "}]\n");
@@ -643,6 +653,15 @@ TEST(LoadScene, GlassBeadCasesLoad) {
                     "oedometer.yaml not loaded";
   const Scene oe = load_scene("cases/glass_beads/oedometer.yaml");
   EXPECT_EQ(std::get<StrainPathStage>(oe.stages.at(0)).checkpoints.size(), 4u);
+  if (!std::filesystem::exists("../shared/data/glass_beads_oedometer/obsdata.dat"))
+    GTEST_SKIP() << "../shared/data/glass_beads_oedometer/obsdata.dat absent: "
+                    "oedometer_record.yaml not loaded";
+  const Scene rec = load_scene("cases/glass_beads/oedometer_record.yaml");
+  const auto& path = std::get<StrainPathStage>(rec.stages.at(0));
+  // The record's 101 strain points, none of them a probe strain, plus the 4 probe checkpoints.
+  EXPECT_EQ(path.points.size(), 101u + 4u);
+  EXPECT_EQ(path.points.front(), 0.0);
+  EXPECT_EQ(strain_path_branches(path.points).back(), 4);
 }
 
 TEST(LoadScene, DemoCaseLoads) {

@@ -5,8 +5,8 @@
 # states (branch, e_a) = (1, 0.11 %), (2, 1.68 %), (3, 1.09 %), (4, 1.62 %) and every 4th
 # increment. Run rv.yaml first:
 #   granwave run cases/glass_beads/rv.yaml && granwave run cases/glass_beads/oedometer.yaml
-# To follow the record's own 101 strain points instead, replace turning_points and increment
-# by `strain_file: ../shared/data/glass_beads_oedometer/obsdata.dat` (relative to the repo root).
+# The record's own 101 strain points instead (with the RMS error against it computable row by
+# row): oedometer_record.yaml, which names the record as strain_file.
 name: glass_beads_oedometer
 
 packing:

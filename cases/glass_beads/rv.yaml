@@ -6,10 +6,11 @@
 # over repeated compressions from the loose state so the final porosity hits 0.391; the real
 # friction is restored (inside each trial, followed by a servo back to the target) and the packing
 # relaxed to an unbalanced force ratio of 1e-5. Writes out/glass_beads_rv/rv.h5, which
-# cases/glass_beads/oedometer.yaml starts from.
+# cases/glass_beads/oedometer.yaml and oedometer_record.yaml start from.
 #
 # Size switch: count 1000 (default, ~10 layers along z) or the paper's ~5,000 (~17 layers,
-# ≈ 0.78 mm): set `count: 5000` below (about 6x the wall time).
+# ≈ 0.78 mm): set `count: 5000` below. A step costs about 5x the 1,000-sphere one; the tuned μ_c
+# differs between samples (n(μ_c) scatters by a few 1e-3), so expect three or more trials.
 #   granwave run cases/glass_beads/rv.yaml            → out/glass_beads_rv/
 name: glass_beads_rv
 seed: 2024
