@@ -1,4 +1,6 @@
-// `granwave verify`: runs the verification checks, prints one row per check, writes report.json.
+// `granwave verify`: runs the verification checks, prints one row per check and a summary, and
+// writes report.json, report.md, convergence.csv and convergence.png into the output folder.
+#include <cstdlib>
 #include <iostream>
 
 #include "app/commands.hpp"
@@ -6,15 +8,27 @@
 #include "verification/check_report.hpp"
 
 namespace granwave::app {
+namespace {
+
+std::string quoted(const std::filesystem::path& p) {
+  std::string out = "'";
+  for (const char c : p.string())
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+} // namespace
 
 int verify_command(const std::vector<std::string>& args) {
   const Options o = parse_options("verify", args, {"--only", "--json", "--out"}, {"--quick", "--help", "--list"});
   if (o.has("--help")) {
     std::cout << "usage: granwave verify [--quick] [--only NAME] [--json FILE] [--out DIR] [--list]\n\n"
                  "Runs the verification checks against analytical references and prints, per row:\n"
-                 "quantity, simulated, reference, relative error, tolerance, wall time, pass/fail.\n"
-                 "Writes DIR/report.json (default out/verify) and convergence data; --json FILE\n"
-                 "writes the report there too. Exit 1 when any row fails.\n";
+                 "quantity, simulated, reference, relative error, tolerance, wall time, pass/fail;\n"
+                 "then a summary per check and the convergence studies (observed order next to\n"
+                 "the expected one). Writes DIR/report.json, DIR/report.md, DIR/convergence.csv\n"
+                 "(error and wall time per level) and DIR/convergence.png (default DIR out/verify);\n"
+                 "--json FILE writes the JSON report there too. Exit 1 when any row fails.\n";
     return 0;
   }
   if (o.has("--list")) {
@@ -37,8 +51,24 @@ int verify_command(const std::vector<std::string>& args) {
   std::filesystem::create_directories(options.output_dir);
   const verification::Report report = verification::run_checks(options, only);
   verification::print_summary(report);
-  verification::write_report_json(options.output_dir / "report.json", report);
+  const std::filesystem::path& out = options.output_dir;
+  verification::write_report_json(out / "report.json", report);
+  verification::write_report_markdown(out / "report.md", report);
   if (!o.value("--json").empty()) verification::write_report_json(o.value("--json"), report);
+  if (!report.studies.empty()) {
+    verification::write_convergence_csv(out / "convergence.csv", report);
+    // The plot is a convenience: Debian's python3 with matplotlib; a missing one only warns.
+    const std::string cmd =
+        "/usr/bin/python3 " +
+        quoted(std::filesystem::path(GRANWAVE_SOURCE_DIR) / "verification" / "plot_convergence.py") +
+        " " + quoted(out / "convergence.csv") + " " + quoted(out / "convergence.png") +
+        " > /dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0)
+      std::cerr << "granwave verify: warning: could not plot convergence.png (needs /usr/bin/python3 "
+                   "with matplotlib)\n";
+  }
+  std::cout << "report: " << (out / "report.md").string() << ", " << (out / "report.json").string()
+            << "\n";
   return report.all_pass() ? 0 : 1;
 }
 

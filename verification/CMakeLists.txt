@@ -1,5 +1,6 @@
 # granwave_verification: analytical references (pure functions) and verification checks that
-# run the core against them. Depends on granwave_core (and granwave_io for restart checks).
+# run the core against them. Depends on granwave_core, granwave_io (atomic report files) and
+# granwave_scene (the scenes of cases/verification/).
 add_library(granwave_verification
   check_report.cpp
   references.cpp
@@ -8,5 +9,8 @@ add_library(granwave_verification
   lattice_checks.cpp
   emt.cpp
   emt_checks.cpp
+  extreme_checks.cpp
 )
-target_link_libraries(granwave_verification PUBLIC granwave_core granwave_io)
+target_link_libraries(granwave_verification PUBLIC granwave_core granwave_io granwave_scene)
+# The EMT check reads its scene from cases/verification/.
+target_compile_definitions(granwave_verification PRIVATE GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,19 +1,20 @@
-// Verification report: row constructors, the registry of checks, the console table and the
-// JSON report (hand-written, %.17g numbers, NaN/inf → null, written via <file>.tmp + rename).
+// Verification report: row constructors, the registry of checks, the console table, the JSON
+// and Markdown reports and convergence.csv (hand-written, %.17g numbers, NaN/inf → null, each
+// written via <file>.tmp + rename).
 #include "verification/check_report.hpp"
 
 #include "granwave_version.hpp"
+#include "src/results_writer.hpp"
 #include "verification/collision_checks.hpp"
 #include "verification/emt_checks.hpp"
+#include "verification/extreme_checks.hpp"
 #include "verification/lattice_checks.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
-#include <map>
 #include <omp.h>
 #include <sstream>
 #include <stdexcept>
@@ -158,6 +159,28 @@ CheckRow caught_row(std::string name, std::string quantity, bool caught, std::st
   return r;
 }
 
+namespace {
+// A check that has rows only.
+std::function<CheckResult(const CheckOptions&)>
+rows_only(std::vector<CheckRow> (*check)(const CheckOptions&)) {
+  return [check](const CheckOptions& o) { return CheckResult{check(o), {}}; };
+}
+} // namespace
+
+double ConvergenceStudy::observed_order() const {
+  double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+  for (const ConvergencePoint& p : points) {
+    const double x = std::log(p.parameter);
+    const double y = std::log(std::abs(p.error));
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  const double n = static_cast<double>(points.size());
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
 const std::vector<Check>& all_checks() {
   static const std::vector<Check> checks = {
       {"hertz_collision",
@@ -167,26 +190,43 @@ const std::vector<Check>& all_checks() {
       {"oblique_gross_sliding",
        "oblique Hertz-Mindlin impacts in gross sliding (two spheres, sphere-wall) vs rigid-body "
        "impulse results",
-       oblique_gross_sliding_check},
+       rows_only(oblique_gross_sliding_check)},
       {"energy_conservation",
        "undamped frictionless Hertz packing: total energy bounded at 0.05 x critical dt, O(dt^2)",
        energy_conservation_check},
       {"stability_guard",
        "dt = 1.5 x stiffness critical value stopped by the guard, 0.5 x runs; 1D Hertz chain: "
        "2/omega_max estimators exact, guard at 1.01 x and 0.99 x",
-       stability_guard_check},
+       rows_only(stability_guard_check)},
       {"lattice_mode_projection",
        "seeded Bloch eigenmodes of periodic FCC (k_n; k_n, k_t, k_r, k_tw) and SC crystals with "
        "linear springs at overlap 1e-6 R: Verlet-corrected omega vs the 6x6 Bloch matrix",
-       lattice_mode_projection_check},
+       rows_only(lattice_mode_projection_check)},
       {"lattice_stability",
-       "FCC crystal with rotations: dt = 0.99 / 1.01 x 2/omega_max (Bloch, rotational optical "
-       "branch) bounded / stopped by the guard",
-       lattice_stability_check},
+       "FCC crystals with rotations (linear springs with rolling and twisting; Hertz-Mindlin): "
+       "dt = 0.99 / 1.01 x 2/omega_max (Bloch eigen-solve) bounded / stopped by the guard",
+       rows_only(lattice_stability_check)},
       {"emt_pressure_identity",
        "jittered monodisperse Hertz packing: P = (1/3V) sum F_c.l_c vs Love-Weber (1e-10) and "
        "vs phi_s Z <F_n>/(4 pi R^2) (delta/2R)",
-       emt_pressure_identity_check},
+       rows_only(emt_pressure_identity_check)},
+      {"emt_packings",
+       "random isotropic Hertz-Mindlin packings at 0.1, 1, 10 MPa: affine moduli from the core vs "
+       "contact sums with pre-stress terms (1e-6), Born term (delta/R), P identity, relaxed K, G "
+       "vs Walton EMT, pressure exponent",
+       emt_packing_check},
+      {"scale_invariance",
+       "oblique Hertz-Mindlin impact in partial slip at E = 1e6..1e12 Pa, R = 1 um..10 mm: the "
+       "same dimensionless results",
+       rows_only(scale_invariance_check)},
+      {"extreme_contacts",
+       "size ratio 1:10 (head-on and gross sliding), friction angle 0 and 1.5 rad, overlap of "
+       "10 % of the radius against Hertz and rigid-body theory",
+       rows_only(extreme_contacts_check)},
+      {"unstable_lattice",
+       "frictionless simple cubic crystal: Bloch screen stops it (omega^2 < 0), DEM growth rate "
+       "of the unstable mode vs theory",
+       rows_only(unstable_lattice_check)},
   };
   return checks;
 }
@@ -217,19 +257,21 @@ Report run_checks(const CheckOptions& options, const std::string& only) {
   for (const Check& c : checks) {
     if (!only.empty() && c.name != only) continue;
     const auto check_start = std::chrono::steady_clock::now();
-    std::vector<CheckRow> rows;
+    CheckResult result;
     try {
-      rows = c.run(options);
+      result = c.run(options);
     } catch (const std::exception& e) {
       // A check that throws fails visibly instead of taking the whole report down.
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - check_start).count();
-      rows.push_back(caught_row(c.name, "unexpected_exception", false, e.what(), wall));
+      result.rows.push_back(caught_row(c.name, "unexpected_exception", false, e.what(), wall));
     }
-    for (const CheckRow& r : rows) {
+    for (const CheckRow& r : result.rows) {
       print_row(r);
       report.rows.push_back(r);
     }
+    for (ConvergenceStudy& study : result.studies)
+      report.studies.push_back(std::move(study));
   }
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
@@ -252,41 +294,115 @@ void write_report_json(const std::filesystem::path& file, const Report& report) 
       << ", \"pass\": " << (r.pass ? "true" : "false") << ", \"note\": " << json_string(r.note)
       << "}";
   }
-  o << (report.rows.empty() ? "]\n}\n" : "\n  ]\n}\n");
-
-  std::filesystem::path tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << o.str();
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  o << (report.rows.empty() ? "]" : "\n  ]") << ",\n  \"convergence\": [";
+  for (std::size_t k = 0; k < report.studies.size(); ++k) {
+    const ConvergenceStudy& c = report.studies[k];
+    o << (k ? ",\n    " : "\n    ") << "{\"study\": " << json_string(c.name)
+      << ", \"parameter\": " << json_string(c.parameter)
+      << ", \"expected_order\": " << json_number(c.expected_order)
+      << ", \"observed_order\": " << json_number(c.observed_order()) << ", \"points\": [";
+    for (std::size_t q = 0; q < c.points.size(); ++q)
+      o << (q ? ", " : "") << "{\"parameter_value\": " << json_number(c.points[q].parameter)
+        << ", \"rel_error\": " << json_number(c.points[q].error)
+        << ", \"wall_s\": " << json_number(c.points[q].wall_s) << "}";
+    o << "]}";
   }
-  std::filesystem::rename(tmp, file);
+  o << (report.studies.empty() ? "]\n}\n" : "\n  ]\n}\n");
+  write_text_atomic(file, o.str());
+}
+
+void write_convergence_csv(const std::filesystem::path& file, const Report& report) {
+  std::string text =
+      "study,parameter,parameter_value,rel_error,wall_s,expected_order,observed_order\n";
+  char line[512];
+  for (const ConvergenceStudy& c : report.studies)
+    for (const ConvergencePoint& p : c.points) {
+      std::snprintf(line, sizeof line, "%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g\n", c.name.c_str(),
+                    c.parameter.c_str(), p.parameter, p.error, p.wall_s, c.expected_order,
+                    c.observed_order());
+      text += line;
+    }
+  write_text_atomic(file, text);
+}
+
+namespace {
+
+struct CheckCounts {
+  int rows = 0, passed = 0;
+  double wall_s = 0.0; // longest run behind a row of the check [s]
+};
+
+// Per-check counts in report order.
+std::vector<std::pair<std::string, CheckCounts>> counts_by_check(const Report& report) {
+  std::vector<std::pair<std::string, CheckCounts>> out;
+  for (const CheckRow& r : report.rows) {
+    auto it = std::find_if(out.begin(), out.end(), [&](const auto& e) { return e.first == r.name; });
+    if (it == out.end()) it = out.insert(out.end(), {r.name, CheckCounts{}});
+    ++it->second.rows;
+    it->second.passed += r.pass;
+    // Rows of one run share its wall time, so the per-check figure is the longest run.
+    it->second.wall_s = std::max(it->second.wall_s, r.wall_s);
+  }
+  return out;
+}
+
+} // namespace
+
+void write_report_markdown(const std::filesystem::path& file, const Report& report) {
+  std::ostringstream o;
+  char line[512];
+  o << "# granwave verification report\n\n";
+  std::snprintf(line, sizeof line,
+                "%s mode, %d threads, git %s, wall time %.1f s: **%s** (%zu rows)\n\n",
+                report.mode.c_str(), report.threads, report.git.c_str(), report.wall_s,
+                report.all_pass() ? "all rows pass" : "some rows FAIL", report.rows.size());
+  o << line;
+  o << "## Summary\n\n| check | rows | pass | fail | longest run [s] | result |\n"
+       "|---|---|---|---|---|---|\n";
+  for (const auto& [name, c] : counts_by_check(report)) {
+    std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %.3f | %s |\n", name.c_str(), c.rows,
+                  c.passed, c.rows - c.passed, c.wall_s, c.passed == c.rows ? "PASS" : "FAIL");
+    o << line;
+  }
+  if (!report.studies.empty()) {
+    o << "\n## Convergence (error ∝ parameter^order; data in convergence.csv)\n\n"
+         "| study | parameter | levels | expected order | observed order | smallest error | "
+         "its wall time [s] |\n|---|---|---|---|---|---|---|\n";
+    for (const ConvergenceStudy& c : report.studies) {
+      const auto best = std::min_element(c.points.begin(), c.points.end(), [](auto& a, auto& b) {
+        return std::abs(a.error) < std::abs(b.error);
+      });
+      std::snprintf(line, sizeof line, "| %s | %s | %zu | %.2f | %.3f | %.2e | %.3f |\n",
+                    c.name.c_str(), c.parameter.c_str(), c.points.size(), c.expected_order,
+                    c.observed_order(), best == c.points.end() ? 0.0 : std::abs(best->error),
+                    best == c.points.end() ? 0.0 : best->wall_s);
+      o << line;
+    }
+  }
+  o << "\n## Rows\n\n| check | quantity | unit | simulated | reference | rel. error | tolerance | "
+       "wall [s] | result | note |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const CheckRow& r : report.rows) {
+    const std::string rel = std::isfinite(r.rel_error) ? format("%.2e", r.rel_error) : "-";
+    const std::string tol =
+        (r.kind == "compare" && std::isfinite(r.tolerance)) ? format("%.1e", r.tolerance) : "-";
+    std::string note = r.note;
+    std::replace(note.begin(), note.end(), '|', '/');
+    std::replace(note.begin(), note.end(), '\n', ' ');
+    o << "| " << r.name << " | " << r.quantity << " | " << r.unit << " | "
+      << format("%.8e", r.simulated) << " | " << reference_text(r) << " | " << rel << " | " << tol
+      << " | " << format("%.3f", r.wall_s) << " | " << (r.pass ? "PASS" : "FAIL") << " | "
+      << note << " |\n";
+  }
+  write_text_atomic(file, o.str());
 }
 
 void print_summary(const Report& report) {
-  struct Counts {
-    int rows = 0, passed = 0;
-    double wall_s = 0.0;
-  };
-  std::vector<std::string> order;
-  std::map<std::string, Counts> by_check;
-  for (const CheckRow& r : report.rows) {
-    if (!by_check.count(r.name)) order.push_back(r.name);
-    Counts& c = by_check[r.name];
-    ++c.rows;
-    c.passed += r.pass;
-    // Rows of one run share its wall time, so the per-check figure is the longest run.
-    c.wall_s = std::max(c.wall_s, r.wall_s);
-  }
   int rows = 0, passed = 0;
   std::printf("\nverification summary (%s mode, %d threads, git %s)\n", report.mode.c_str(),
               report.threads, report.git.c_str());
   std::printf("%-24s %6s %6s %6s %14s  %s\n", "check", "rows", "pass", "fail", "max_run_wall_s",
               "result");
-  for (const std::string& name : order) {
-    const Counts& c = by_check[name];
+  for (const auto& [name, c] : counts_by_check(report)) {
     rows += c.rows;
     passed += c.passed;
     std::printf("%-24s %6d %6d %6d %14.3f  %s\n", name.c_str(), c.rows, c.passed, c.rows - c.passed,
@@ -294,6 +410,17 @@ void print_summary(const Report& report) {
   }
   std::printf("%-24s %6d %6d %6d %14.3f  %s\n", "total (wall_s)", rows, passed, rows - passed,
               report.wall_s, report.all_pass() ? "PASS" : "FAIL");
+  if (!report.studies.empty()) {
+    std::printf("\nconvergence (error ∝ parameter^order)\n%-48s %-10s %6s %9s %9s %12s\n", "study",
+                "parameter", "levels", "expected", "observed", "total_wall_s");
+    for (const ConvergenceStudy& c : report.studies) {
+      double wall = 0.0;
+      for (const ConvergencePoint& p : c.points)
+        wall += p.wall_s;
+      std::printf("%-48s %-10s %6zu %9.2f %9.3f %12.3f\n", c.name.c_str(), c.parameter.c_str(),
+                  c.points.size(), c.expected_order, c.observed_order(), wall);
+    }
+  }
   std::fflush(stdout);
 }
 

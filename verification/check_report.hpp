@@ -39,10 +39,33 @@ struct CheckOptions {
   std::filesystem::path output_dir;  // where convergence.csv and plots go (may be empty)
 };
 
+// One level of a convergence study: the error of a quantity at one resolution and the wall
+// time that level cost.
+struct ConvergencePoint {
+  double parameter = 0.0; // the resolution parameter (Δt [s], particle count [-], ...)
+  double error = 0.0;     // relative error of the quantity [-] (its magnitude enters the order)
+  double wall_s = 0.0;    // [s]
+};
+
+// error ∝ parameter^expected_order in the asymptotic range (2 for Δt under velocity Verlet).
+struct ConvergenceStudy {
+  std::string name;      // check.quantity, e.g. hertz_collision.glass.delta_max
+  std::string parameter; // name and unit of the parameter, e.g. dt_s
+  double expected_order = 0.0;
+  std::vector<ConvergencePoint> points;
+  // Least-squares slope of log|error| against log parameter [-].
+  double observed_order() const;
+};
+
+struct CheckResult {
+  std::vector<CheckRow> rows;
+  std::vector<ConvergenceStudy> studies;
+};
+
 struct Check {
   std::string name;
   std::string description;
-  std::function<std::vector<CheckRow>(const CheckOptions&)> run;
+  std::function<CheckResult(const CheckOptions&)> run;
 };
 
 // Every check, in report order.
@@ -54,13 +77,21 @@ struct Report {
   int threads = 1;
   double wall_s = 0.0;
   std::vector<CheckRow> rows;
+  std::vector<ConvergenceStudy> studies;
   bool all_pass() const;
 };
 
 // Runs the checks whose name equals `only` (all when empty), printing one line per row.
 Report run_checks(const CheckOptions& options, const std::string& only);
-// {"git", "mode", "threads", "wall_s", "rows": [...]} written atomically.
+// {"git", "mode", "threads", "wall_s", "all_pass", "rows": [...], "convergence": [...]},
+// written atomically (temporary file and rename).
 void write_report_json(const std::filesystem::path& file, const Report& report);
+// The same content as a Markdown document: summary per check, convergence orders, every row.
+void write_report_markdown(const std::filesystem::path& file, const Report& report);
+// Columns study, parameter, parameter_value, rel_error, wall_s, expected_order, observed_order
+// (one line per level), written atomically.
+void write_convergence_csv(const std::filesystem::path& file, const Report& report);
+// Summary table per check, then the convergence studies (observed next to expected order).
 void print_summary(const Report& report);
 
 }  // namespace granwave::verification

@@ -11,7 +11,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -39,22 +38,6 @@ double parabola_peak(double ym, double y0, double yp) {
   const double a = 0.5 * (ym - 2.0 * y0 + yp);
   const double b = 0.5 * (yp - ym);
   return a != 0.0 ? y0 - b * b / (4.0 * a) : y0;
-}
-
-// Least-squares slope of log|error| against log Δt: the observed order of convergence.
-double observed_order(const std::vector<double>& dt, const std::vector<double>& error) {
-  const std::size_t n = dt.size();
-  double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double x = std::log(dt[k]);
-    const double y = std::log(std::abs(error[k]));
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  const double nn = static_cast<double>(n);
-  return (nn * sxy - sx * sy) / (nn * sxx - sx * sx);
 }
 
 // Samples of a two-body impact, one per step: the pair must be the only Verlet pair.
@@ -192,14 +175,10 @@ CollisionMeasurement measure_hertz_collision(const Material& material, double ra
   return m;
 }
 
-std::vector<CheckRow> hertz_collision_check(const CheckOptions& options) {
+CheckResult hertz_collision_check(const CheckOptions& options) {
   const std::string name = "hertz_collision";
-  std::vector<CheckRow> rows;
-  struct Level {
-    std::string label;
-    double dt, wall, error_overlap, error_force, error_time, error_restitution;
-  };
-  std::vector<Level> levels_out;
+  CheckResult result;
+  std::vector<CheckRow>& rows = result.rows;
 
   for (const HertzCase& hc : {glass_case, limestone_case}) {
     const std::string prefix = hc.label;
@@ -236,68 +215,36 @@ std::vector<CheckRow> hertz_collision_check(const CheckOptions& options) {
     rows.push_back(compare_row(name, prefix + ".contact_time_vs_table", "s", m.contact_time,
                                hc.contact_time, 1e-4, m.wall_s));
 
-    // Δt convergence: quick mode keeps glass with four levels.
+    // Δt convergence: quick mode keeps glass with three levels.
     if (options.quick && std::string(hc.label) != glass_case.label) continue;
     const std::vector<double> divisions = options.quick
-                                              ? std::vector<double>{20, 50, 100, 200}
+                                              ? std::vector<double>{50, 100, 200}
                                               : std::vector<double>{20, 50, 100, 200, 400};
-    std::vector<double> dts, e_overlap, e_force, e_time;
+    // Velocity Verlet is second order; the parabolic peak fit (error O(Δt⁴) at a symmetric
+    // maximum) and the interpolated start/end (exact on the free-flight side) do not lower it.
+    ConvergenceStudy overlap{name + "." + prefix + ".delta_max", "dt_s", 2.0, {}};
+    ConvergenceStudy force{name + "." + prefix + ".force_max", "dt_s", 2.0, {}};
+    ConvergenceStudy time{name + "." + prefix + ".contact_time", "dt_s", 2.0, {}};
     double wall = 0.0;
     for (const double division : divisions) {
       const CollisionMeasurement c =
           measure_hertz_collision(mat, chung_ooi_radius, chung_ooi_approach_speed, division);
-      const Level level{prefix,
-                        c.time_step,
-                        c.wall_s,
-                        c.max_overlap / ref.max_overlap - 1.0,
-                        c.max_force / ref.max_force - 1.0,
-                        c.contact_time / ref.contact_time - 1.0,
-                        c.restitution - 1.0};
-      levels_out.push_back(level);
-      dts.push_back(c.time_step);
-      e_overlap.push_back(level.error_overlap);
-      e_force.push_back(level.error_force);
-      e_time.push_back(level.error_time);
+      overlap.points.push_back({c.time_step, c.max_overlap / ref.max_overlap - 1.0, c.wall_s});
+      force.points.push_back({c.time_step, c.max_force / ref.max_force - 1.0, c.wall_s});
+      time.points.push_back({c.time_step, c.contact_time / ref.contact_time - 1.0, c.wall_s});
       wall += c.wall_s;
     }
-    // Velocity Verlet is second order; the parabolic peak fit (error O(Δt⁴) at a symmetric
-    // maximum) and the interpolated start/end (exact on the free-flight side) do not lower it.
     // ±0.3 leaves room for the higher-order terms at t_c/20 (formulas §3 table: local orders
     // 1.98 and 2.02) while rejecting first order. Measured 1.95 (δ_max), 1.94 (F_max), 1.99 (t_c).
-    rows.push_back(band_row(name, prefix + ".order_delta_max", "-", observed_order(dts, e_overlap),
-                            1.7, 2.3, wall));
-    rows.push_back(band_row(name, prefix + ".order_force_max", "-", observed_order(dts, e_force),
-                            1.7, 2.3, wall));
-    rows.push_back(band_row(name, prefix + ".order_contact_time", "-", observed_order(dts, e_time),
-                            1.7, 2.3, wall));
-  }
-
-  if (!options.output_dir.empty()) {
-    std::filesystem::create_directories(options.output_dir);
-    const std::filesystem::path file = options.output_dir / "convergence.csv";
-    std::filesystem::path tmp = file;
-    tmp += ".tmp";
-    {
-      std::ofstream out(tmp, std::ios::trunc);
-      out << "check,dt_s,quantity,rel_error,wall_s\n";
-      char line[256];
-      for (const Level& l : levels_out) {
-        const std::pair<const char*, double> q[] = {{"delta_max", l.error_overlap},
-                                                    {"force_max", l.error_force},
-                                                    {"contact_time", l.error_time},
-                                                    {"restitution", l.error_restitution}};
-        for (const auto& [quantity, error] : q) {
-          std::snprintf(line, sizeof line, "%s,%.17g,%s.%s,%.17g,%.17g\n", name.c_str(), l.dt,
-                        l.label.c_str(), quantity, error, l.wall);
-          out << line;
-        }
-      }
-      out.close();
-      if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    for (const ConvergenceStudy* study : {&overlap, &force, &time}) {
+      const std::string quantity = study->name.substr(name.size() + 1);
+      const std::string what = quantity.substr(quantity.find('.') + 1);
+      rows.push_back(band_row(name, prefix + ".order_" + what, "-", study->observed_order(),
+                              1.7, 2.3, wall));
+      result.studies.push_back(*study);
     }
-    std::filesystem::rename(tmp, file);
   }
-  return rows;
+  return result;
 }
 
 // ---- oblique_gross_sliding ---------------------------------------------------------------
@@ -461,6 +408,70 @@ std::vector<CheckRow> oblique_gross_sliding_check(const CheckOptions& options) {
   return rows;
 }
 
+// ---- general two-sphere impact -----------------------------------------------------------
+
+ImpactOutcome run_two_sphere_impact(const ImpactSetup& setup) {
+  const auto start = Clock::now();
+  const Material& mat = setup.material;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double r0 = setup.radius_0, r1 = setup.radius_1;
+  const double young_1 = setup.held ? inf : mat.young_modulus;
+  const double e_star =
+      effective_young_modulus(mat.young_modulus, mat.poisson_ratio, young_1, mat.poisson_ratio);
+  const double m0 = sphere_mass(r0, mat.density);
+  const double m1 = setup.held ? inf : sphere_mass(r1, mat.density);
+  const double approach = (setup.velocity_0 - setup.velocity_1).x();
+  ImpactOutcome o;
+  o.reference = hertz_impact(effective_mass(m0, m1), effective_radius(r0, r1), e_star, approach);
+  o.time_step = o.reference.contact_time / setup.steps_per_contact;
+
+  State s;
+  const double box = 20.0 * std::max(r0, r1);
+  s.cell.h = box * Mat3::Identity();
+  const Vec3 centre = Vec3::Constant(0.5 * box);
+  const double gap = 0.37 * approach * o.time_step;
+  s.particles.add_sphere(centre, r0, mat.density);
+  s.particles.add_sphere(centre + (r0 + r1 + gap) * Vec3::UnitX(), r1, mat.density);
+  s.particles.velocity[0] = setup.velocity_0;
+  s.particles.angular_velocity[0] = setup.spin_0;
+  if (setup.held) {
+    s.particles.motion[1] = Motion::kinematic;
+  } else {
+    s.particles.velocity[1] = setup.velocity_1;
+    s.particles.angular_velocity[1] = setup.spin_1;
+  }
+  s.neighbors.skin = 0.1 * std::min(r0, r1);
+  Physics ph;
+  const double friction = std::tan(setup.friction_angle);
+  if (std::isfinite(setup.friction_angle)) {
+    const double g = shear_modulus(mat.young_modulus, mat.poisson_ratio);
+    const double g_star = effective_shear_modulus(g, mat.poisson_ratio, setup.held ? inf : g,
+                                                  mat.poisson_ratio);
+    ph.law = compose_contact_law(HertzNormal{e_star}, MindlinTangential{g_star, friction},
+                                 NoRolling{}, NoTwisting{});
+  } else {
+    ph.law = compose_contact_law(HertzNormal{e_star}, NoTangential{}, NoRolling{}, NoTwisting{});
+  }
+  ph.time_step = o.time_step;
+  prepare(s, ph);
+  const ImpactRecord r =
+      run_impact(s, ph, std::isfinite(friction) ? friction : 0.0,
+                 static_cast<std::int64_t>(4.0 * setup.steps_per_contact) + 10);
+  const ImpactTimes t = impact_times(r);
+  const std::size_t k = t.peak;
+  o.max_overlap = parabola_peak(r.overlap[k - 1], r.overlap[k], r.overlap[k + 1]);
+  o.max_force = parabola_peak(r.normal_force[k - 1], r.normal_force[k], r.normal_force[k + 1]);
+  o.contact_time = t.end - t.start;
+  o.velocity_0 = s.particles.velocity[0];
+  o.velocity_1 = s.particles.velocity[1];
+  o.spin_0 = s.particles.angular_velocity[0];
+  o.spin_1 = s.particles.angular_velocity[1];
+  o.sliding_fraction = static_cast<double>(r.sliding_steps) /
+                       static_cast<double>(std::max<std::int64_t>(r.touching_steps, 1));
+  o.wall_s = seconds_since(start);
+  return o;
+}
+
 // ---- packings ----------------------------------------------------------------------------
 
 State make_fcc_packing(const PackingSpec& spec) {
@@ -560,9 +571,10 @@ PackingRun run_packing(HertzPacking h, double fraction, std::int64_t steps) {
 
 } // namespace
 
-std::vector<CheckRow> energy_conservation_check(const CheckOptions& options) {
+CheckResult energy_conservation_check(const CheckOptions& options) {
   const std::string name = "energy_conservation";
-  std::vector<CheckRow> rows;
+  CheckResult result;
+  std::vector<CheckRow>& rows = result.rows;
   const auto start = Clock::now();
   HertzPacking h = hertz_packing();
 
@@ -607,13 +619,16 @@ std::vector<CheckRow> energy_conservation_check(const CheckOptions& options) {
   rows.push_back(compare_row(name, "final_rel_energy_error", "-",
                              std::abs(coarse.final_energy_error), 0.0, tolerance, coarse.wall_s));
   // Halving Δt must divide the energy error by 4: observed order log2(ratio) in 2 ± 0.3.
-  rows.push_back(band_row(name, "energy_error_order", "-",
-                          std::log2(coarse.max_energy_error / fine.max_energy_error), 1.7, 2.3,
+  ConvergenceStudy study{name + ".max_rel_energy_error", "dt_s", 2.0, {}};
+  study.points.push_back({0.05 * h.critical, coarse.max_energy_error, coarse.wall_s});
+  study.points.push_back({0.025 * h.critical, fine.max_energy_error, fine.wall_s});
+  rows.push_back(band_row(name, "energy_error_order", "-", study.observed_order(), 1.7, 2.3,
                           coarse.wall_s + fine.wall_s));
+  result.studies.push_back(study);
   // Pairwise equal and opposite forces keep Σ m v = 0 to rounding (1e-12 of Σ m|v|).
   rows.push_back(
       compare_row(name, "max_rel_momentum", "-", coarse.max_momentum, 0.0, 1e-12, coarse.wall_s));
-  return rows;
+  return result;
 }
 
 // ---- stability_guard ---------------------------------------------------------------------

@@ -12,6 +12,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <tuple>
 
 namespace granwave::verification {
 namespace {
@@ -241,55 +242,86 @@ std::vector<CheckRow> lattice_stability_check(const CheckOptions& options) {
   spec.tangential_ratio = 0.8;
   spec.rolling_ratio = 0.2;
   spec.twisting_ratio = 0.12;
-  const auto start = Clock::now();
-  const Crystal crystal = make_crystal(spec);
-  const std::vector<Vec3> qs = supercell_wavevectors(spec.cells, crystal.cube_edge, crystal.period);
-  const MaxFrequency top = max_frequency(crystal.lattice, qs);
-  const double critical = 2.0 / top.frequency;
-  (void)options;
-  rows.push_back(compare_row(name, "core_stiffness_time_step", "s",
-                             stiffness_time_step(crystal.state, crystal.physics.law), critical,
-                             1e-3, seconds_since(start)));
-  for (const double factor : {0.99, 1.01}) {
-    const auto run_start = Clock::now();
-    Crystal c = crystal;
-    const BlochModes modes = bloch_modes(c.lattice, top.wavevector);
-    const Pattern w = standing_wave(c.state.particles, modes.amplitude.col(5), top.wavevector);
-    seed(c.state, w, top.frequency, 1e-2 * spec.overlap * spec.radius);
-    c.physics.time_step = factor * critical;
-    prepare(c.state, c.physics);
-    const double a0 = projection(c.state.particles, w);
-    const std::int64_t steps = options.quick ? 500 : 2000;
-    // Unguarded: the top mode's velocity under VV. At ωΔt = 1.98 VV is stable and the
-    // synchronised speed never exceeds its initial value; at 2.02 |λ| = 1.33 per step.
-    double growth = 0.0;
-    {
-      Crystal u = c;
-      for (std::int64_t k = 0; k < steps && growth < 1e6; ++k) {
-        advance(u.state, u.physics);
-        const double ratio = std::abs(projection(u.state.particles, w) / a0);
-        growth = std::isfinite(ratio) ? std::max(growth, ratio) : inf;
+  const Crystal linear = make_crystal(spec);
+
+  // The same FCC crystal with Hertz–Mindlin contacts at δ₀ = 1e-4 R: E* and G* chosen so that
+  // k_n = 2E*a and k_t = 8G*a (a = √(R*δ₀)) equal the linear springs, no rolling or twisting.
+  // Its linear dynamics are the Bloch matrix with these tangents, ℓ = R − δ₀/2 and the Hertz
+  // pre-force F₀ = (2/3) k_n δ₀ (stored F_s = 0 at equilibrium, so its rotation adds nothing).
+  CrystalSpec hertz_spec = spec;
+  hertz_spec.overlap = 1e-4;
+  hertz_spec.rolling_ratio = 0.0;
+  hertz_spec.twisting_ratio = 0.0;
+  Crystal hertz = make_crystal(hertz_spec);
+  {
+    const double overlap = hertz_spec.overlap * hertz_spec.radius;
+    const double a = std::sqrt(0.5 * hertz_spec.radius * overlap);
+    const double kn = hertz_spec.normal_stiffness, kt = hertz_spec.tangential_ratio * kn;
+    hertz.physics.law = compose_contact_law(HertzNormal{kn / (2.0 * a)},
+                                            MindlinTangential{kt / (8.0 * a), inf}, NoRolling{},
+                                            NoTwisting{});
+    hertz.lattice.springs.normal_force = 2.0 / 3.0 * kn * overlap;
+    prepare(hertz.state, hertz.physics);
+  }
+
+  for (const auto& [label, crystal, amplitude] :
+       {std::tuple<std::string, const Crystal*, double>{"", &linear, 1e-2},
+        std::tuple<std::string, const Crystal*, double>{"hertz_mindlin.", &hertz, 1e-3}}) {
+    const auto start = Clock::now();
+    const std::vector<Vec3> qs =
+        supercell_wavevectors(crystal->cells, crystal->cube_edge, crystal->period);
+    const MaxFrequency top = max_frequency(crystal->lattice, qs);
+    const double critical = 2.0 / top.frequency;
+    // The core's power iteration leaves out the geometric term, O(δ₀/R) ≤ 1e-4 here: 1e-3.
+    rows.push_back(compare_row(name, label + "core_stiffness_time_step", "s",
+                               stiffness_time_step(crystal->state, crystal->physics.law),
+                               critical, 1e-3, seconds_since(start)));
+    const double overlap =
+        crystal->lattice.springs.normal_force / crystal->lattice.springs.normal_stiffness;
+    for (const double factor : {0.99, 1.01}) {
+      const auto run_start = Clock::now();
+      Crystal c = *crystal;
+      const BlochModes modes = bloch_modes(c.lattice, top.wavevector);
+      const Pattern w = standing_wave(c.state.particles, modes.amplitude.col(5), top.wavevector);
+      // Displacement amplitude·δ₀ (Hertz: 1e-3, so k_n stays within 5e-4 and ω_max within
+      // 2.5e-4 of the linearisation, far inside the 1 % margin).
+      seed(c.state, w, top.frequency, amplitude * overlap);
+      c.physics.time_step = factor * critical;
+      prepare(c.state, c.physics);
+      const double a0 = projection(c.state.particles, w);
+      const std::int64_t steps = options.quick ? 500 : 2000;
+      // Unguarded: the top mode's velocity under VV. At ωΔt = 1.98 VV is stable and the
+      // synchronised speed never exceeds its initial value; at 2.02 |λ| = 1.33 per step.
+      double growth = 0.0;
+      {
+        Crystal u = c;
+        for (std::int64_t k = 0; k < steps && growth < 1e6; ++k) {
+          advance(u.state, u.physics);
+          const double ratio = std::abs(projection(u.state.particles, w) / a0);
+          growth = std::isfinite(ratio) ? std::max(growth, ratio) : inf;
+        }
       }
-    }
-    StabilityGuard guard;
-    std::string message = "run finished without a StabilityError";
-    bool stopped = false;
-    try {
-      run_steps(c.state, c.physics, steps, guard);
-    } catch (const StabilityError& e) {
-      message = e.what();
-      stopped = message.find("stability guard") != std::string::npos;
-    }
-    const double wall = seconds_since(run_start);
-    if (factor < 1.0) {
-      rows.push_back(band_row(name, "dt_0.99x_mode_growth", "-", growth, 0.5, 1.05, wall));
-      CheckRow r = compare_row(name, "dt_0.99x_guard_passes", "-", stopped ? 0.0 : 1.0, 1.0, 0.0,
-                               wall);
-      if (stopped) r.note = message;
-      rows.push_back(r);
-    } else {
-      rows.push_back(band_row(name, "dt_1.01x_unguarded_growth", "-", growth, 1e3, inf, wall));
-      rows.push_back(caught_row(name, "dt_1.01x_stopped", stopped, message, wall));
+      StabilityGuard guard;
+      std::string message = "run finished without a StabilityError";
+      bool stopped = false;
+      try {
+        run_steps(c.state, c.physics, steps, guard);
+      } catch (const StabilityError& e) {
+        message = e.what();
+        stopped = message.find("stability guard") != std::string::npos;
+      }
+      const double wall = seconds_since(run_start);
+      if (factor < 1.0) {
+        rows.push_back(band_row(name, label + "dt_0.99x_mode_growth", "-", growth, 0.5, 1.05, wall));
+        CheckRow r = compare_row(name, label + "dt_0.99x_guard_passes", "-", stopped ? 0.0 : 1.0,
+                                 1.0, 0.0, wall);
+        if (stopped) r.note = message;
+        rows.push_back(r);
+      } else {
+        rows.push_back(
+            band_row(name, label + "dt_1.01x_unguarded_growth", "-", growth, 1e3, inf, wall));
+        rows.push_back(caught_row(name, label + "dt_1.01x_stopped", stopped, message, wall));
+      }
     }
   }
   return rows;

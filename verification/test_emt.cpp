@@ -2,6 +2,9 @@
 // verification_formulas §2 ([NUM] emt.cpp, 7 digits: 1e-6 relative covers rounding) and the
 // algebraic identities stated there (rounding only).
 #include "verification/emt.hpp"
+#include "verification/emt_checks.hpp"
+#include "verification/lattice.hpp"
+#include "verification/lattice_checks.hpp"
 #include "verification/references.hpp"
 
 #include <cmath>
@@ -77,6 +80,41 @@ TEST(Emt, ContactLevelFormAndOverlap) {
   expect_relative(c.bulk, hm.bulk, 1e-12);
   expect_relative(c.shear_rough, hm.shear_rough, 1e-12);
   expect_relative(c.shear_smooth, hm.shear_smooth, 1e-12);
+}
+
+// The isotropic projection returns K and G of an isotropic tensor, λδ_ijδ_kl + G(δ_ikδ_jl +
+// δ_ilδ_jk), to rounding.
+TEST(AffineModuli, IsotropicProjectionOfAnIsotropicTensor) {
+  const double bulk = 3.1e8, shear = 1.7e8, lame = bulk - 2.0 * shear / 3.0;
+  ModuliMatrix c;
+  for (int mode = 0; mode < 6; ++mode) {
+    const Mat3 e = unit_strain(mode);
+    const Mat3 sigma = lame * e.trace() * Mat3::Identity() + 2.0 * shear * e;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        c(3 * i + j, mode) = sigma(i, j);
+  }
+  const IsotropicModuli iso = isotropic_projection(c);
+  expect_relative(iso.bulk, bulk, 1e-14);
+  expect_relative(iso.shear, shear, 1e-14);
+}
+
+// Born moduli of an FCC crystal summed over its contacts against the closed forms of
+// formulas §1c (C₁₁ = 2(k_n+k_t)/A, C₁₂ = (k_n−k_t)/A, C₄₄ = (k_n+k_t)/A). Affine and relaxed
+// constants coincide here: by inversion symmetry a symmetric strain puts no net torque or force
+// on any sphere. The crystal's bond is 2R − δ₀ with δ₀ = 1e-6 R, the closed forms use the same
+// A, so only rounding remains (1e-12).
+TEST(AffineModuli, BornTermOfFccCrystalEqualsClosedForms) {
+  CrystalSpec spec;
+  spec.tangential_ratio = 0.8;
+  const Crystal crystal = make_crystal(spec);
+  const ModuliMatrix born = affine_moduli_from_contacts(crystal.state, false);
+  const double kn = spec.normal_stiffness, kt = spec.tangential_ratio * kn;
+  const CubicElasticConstants c = fcc_elastic_constants(kn, kt, crystal.cube_edge);
+  expect_relative(born(0, 0), c.c11, 1e-12); // σ_xx from ε_xx
+  expect_relative(born(0, 1), c.c12, 1e-12); // σ_xx from ε_yy
+  expect_relative(born(1, 5), c.c44, 1e-12); // σ_xy from the xy mode (ε_xy = ε_yx = ½)
+  expect_relative(born(8, 2), c.c11, 1e-12); // σ_zz from ε_zz
 }
 
 } // namespace

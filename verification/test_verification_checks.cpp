@@ -3,7 +3,10 @@
 #include "verification/check_report.hpp"
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
+#include <iterator>
 #include <omp.h>
 #include <stdexcept>
 
@@ -47,6 +50,53 @@ TEST(VerificationChecks, EnergyConservation) {
 }
 TEST(VerificationChecks, StabilityGuard) {
   expect_check_passes("stability_guard");
+}
+TEST(VerificationChecks, ScaleInvariance) {
+  expect_check_passes("scale_invariance");
+}
+TEST(VerificationChecks, ExtremeContacts) {
+  expect_check_passes("extreme_contacts");
+}
+TEST(VerificationChecks, UnstableLattice) {
+  expect_check_passes("unstable_lattice");
+}
+TEST(VerificationChecks, EmtPackings) {
+  expect_check_passes("emt_packings");
+}
+
+// The report files: JSON and Markdown carry every row and the convergence studies, and
+// convergence.csv has one line per level.
+TEST(VerificationChecks, ReportFilesCarryRowsAndStudies) {
+  omp_set_num_threads(1);
+  CheckOptions options;
+  options.quick = true;
+  const Report report = run_checks(options, "hertz_collision");
+  ASSERT_FALSE(report.studies.empty());
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "granwave_test_verification_report";
+  std::filesystem::create_directories(dir);
+  write_report_json(dir / "report.json", report);
+  write_report_markdown(dir / "report.md", report);
+  write_convergence_csv(dir / "convergence.csv", report);
+  const auto read = [](const std::filesystem::path& f) {
+    std::ifstream in(f);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string json = read(dir / "report.json");
+  const std::string markdown = read(dir / "report.md");
+  const std::string csv = read(dir / "convergence.csv");
+  for (const CheckRow& r : report.rows) {
+    EXPECT_NE(json.find("\"" + r.quantity + "\""), std::string::npos) << r.quantity;
+    EXPECT_NE(markdown.find("| " + r.quantity + " |"), std::string::npos) << r.quantity;
+  }
+  std::size_t levels = 0;
+  for (const ConvergenceStudy& c : report.studies) {
+    levels += c.points.size();
+    EXPECT_NE(json.find("\"" + c.name + "\""), std::string::npos) << c.name;
+  }
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), levels + 1);
+  EXPECT_FALSE(std::filesystem::exists(dir / "report.json.tmp"));
+  std::filesystem::remove_all(dir);
 }
 
 } // namespace
