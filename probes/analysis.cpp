@@ -21,6 +21,7 @@ double first_peak_time(const std::vector<double>& signal, double interval, doubl
   for (double v : signal) top = std::max(top, polarity * v);
   if (!(top > 0.0)) return -1.0;
   const double level = fraction * top;
+  if (polarity * signal[0] >= level && polarity * signal[0] > polarity * signal[1]) return 0.0;
   for (std::size_t j = 1; j + 1 < n; ++j) {
     const double a = polarity * signal[j - 1], b = polarity * signal[j], c = polarity * signal[j + 1];
     if (b >= level && b >= a && b > c) {

@@ -13,7 +13,9 @@ namespace granwave::probes {
 
 // Time of the first major peak of `signal` sampled at `interval` [s]: the first local maximum
 // of s·signal (s = `polarity`, ±1) that reaches `fraction` × max(s·signal), refined by a
-// parabola through the three samples around it. Returns a negative value when there is none.
+// parabola through the three samples around it. A record that starts at its major peak (the
+// source record of an impulse, which lasts one step) has it at t = 0. Returns a negative value
+// when there is none.
 double first_peak_time(const std::vector<double>& signal, double interval, double polarity = 1.0,
                        double fraction = 0.5);
 

@@ -2,6 +2,7 @@
 #include "probes/dynamic_probe.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -157,39 +158,62 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
     if (z < w) source.push_back(k);
     else if (z >= height - w) fixed.push_back(k);
   }
-  if (source.empty() || fixed.empty())
+  const bool held = settings.boundary == ColumnBoundary::held;
+  if (source.empty() || (held && fixed.empty()))
     throw std::invalid_argument("dynamic probe: empty source or fixed layer");
+  const std::vector<Motion> motion = p.motion;
   for (std::size_t k : source) p.motion[k] = Motion::kinematic;
-  for (std::size_t k : fixed) {
-    p.motion[k] = Motion::kinematic;
-    p.velocity[k].setZero();
-    p.angular_velocity[k].setZero();
-  }
+  if (held)
+    for (std::size_t k : fixed) {
+      p.motion[k] = Motion::kinematic;
+      p.velocity[k].setZero();
+      p.angular_velocity[k].setZero();
+    }
   DynamicProbeResult r;
   r.particles = p.size();
   const double f_max = settings.max_frequency > 0.0 ? settings.max_frequency : 0.25 / dt;
   r.sample_every = sampling_interval_steps(f_max, dt);
   r.sample_interval = static_cast<double>(r.sample_every) * dt;
   const auto layers = static_cast<std::size_t>(std::floor(height / w));
-  r.layers = LayerVelocityRecorder(p, 0.0, w, layers);
+  if (settings.record_layers) r.layers = LayerVelocityRecorder(p, 0.0, w, layers);
   if (settings.max_mode > 0) r.modes.emplace(p, height, settings.max_mode);
   const auto before = touching_keys(s);
   const Vec3 dir = sig.direction.normalized();
+  // The source is back at r0 with zero velocity from this time on (impulse: up one step, back
+  // the next).
+  const double signal_end = sig.shape == SignalShape::impulse ? 2.0 * dt : 1.0 / sig.frequency;
+  bool driving = true;
+  using clock = std::chrono::steady_clock;
+  const auto run_start = clock::now();
+  clock::duration recording{};
   for (std::int64_t step = 0; step < settings.steps; ++step) {
     const double t = static_cast<double>(step) * dt;
-    // Velocity that moves the source from u(t) to u(t + Δt) exactly in this step's drift.
-    const double v = (signal_displacement(sig, t + dt, dt) - signal_displacement(sig, t, dt)) / dt;
-    r.max_source_speed = std::max(r.max_source_speed, std::abs(v));
-    for (std::size_t k : source) {
-      p.velocity[k] = v * dir;
-      p.angular_velocity[k].setZero();
+    if (driving && !held && t >= signal_end * (1.0 - 1e-12)) {
+      for (std::size_t k : source) {
+        p.motion[k] = motion[k];
+        p.velocity[k].setZero();
+      }
+      driving = false;
+    }
+    if (driving) {
+      // Velocity that moves the source from u(t) to u(t + Δt) exactly in this step's drift.
+      const double v = (signal_displacement(sig, t + dt, dt) - signal_displacement(sig, t, dt)) / dt;
+      r.max_source_speed = std::max(r.max_source_speed, std::abs(v));
+      for (std::size_t k : source) {
+        p.velocity[k] = v * dir;
+        p.angular_velocity[k].setZero();
+      }
     }
     if (step % r.sample_every == 0) {
-      r.layers.record(s);
+      const auto t0 = clock::now();
+      if (settings.record_layers) r.layers.record(s);
       if (r.modes) r.modes->record(s);
+      recording += clock::now() - t0;
     }
     advance(s, undamped);
   }
+  r.run_seconds = std::chrono::duration<double>(clock::now() - run_start).count();
+  r.recording_seconds = std::chrono::duration<double>(recording).count();
   const auto after = touching_keys(s);
   for (const auto& [k, v] : before)
     if (!after.count(k)) ++r.contacts_opened;

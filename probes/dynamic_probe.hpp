@@ -1,8 +1,18 @@
 // Dynamic probes (SCIENCE §6): a column of N copies of an RV along its third cell vector with
 // every contact kept (those across the RV's z boundary become internal pairs between
 // neighbouring copies, copy N ↔ copy 1 through the column's periodic image), a source layer
-// driven by a signal (kinematic, rotations held, back at r0 after one period), the last layer
-// held, and the recorders of recorders.hpp sampling every M steps.
+// driven by a signal (kinematic, rotations held, back at r0 after one period), and the
+// recorders of recorders.hpp sampling every M steps.
+//
+// Two boundary treatments, one per kind of analysis:
+// - held (SCIENCE §6, time domain): the source layer stays held at r0 after the signal and the
+//   last layer is held, which blocks the wrap-around path. The free part is then a fixed–fixed
+//   column whose standing modes sin(jπz/L') (L' = L − d̄) do not coincide with the probed plane
+//   waves e^{−ikz}, k = 2πn/L: each v_k(t) mixes several of them (shifted by ≈ π/L), which
+//   biases a Lorentzian fit of S(k, ω) by ~1 % on a 160-plane crystal column.
+// - periodic (frequency domain): the source layer is released after the signal and no layer is
+//   held, so the column evolves as the periodic ring of length L, whose normal modes are
+//   exactly the plane waves of k = 2πn/L: one line per k in S(k, ω).
 #pragma once
 
 #include <cstdint>
@@ -32,12 +42,16 @@ struct Signal {
 // A sin ωt for 0 ≤ t ≤ 2π/ω; zero otherwise (held at r0 after the signal).
 double signal_displacement(const Signal& signal, double t, double time_step);
 
+enum class ColumnBoundary { held, periodic };
+
 struct DynamicProbeSettings {
   Signal signal;
+  ColumnBoundary boundary = ColumnBoundary::held;
   std::int64_t steps = 0;          // run length
   double max_frequency = 0.0;      // highest frequency of interest [Hz] → sampling interval
   double layer_width = 0.0;        // receiver layer width, also source/fixed layer width (d̄) [m]
   int max_mode = 0;                // n_max of the spatial modes (0: no mode recorder)
+  bool record_layers = true;       // per-layer velocities (time-domain analyses)
 };
 
 struct DynamicProbeResult {
@@ -48,6 +62,8 @@ struct DynamicProbeResult {
   double max_source_speed = 0.0;                // [m/s]
   long contacts_opened = 0, contacts_closed = 0;  // touching status changed, start vs end
   std::size_t particles = 0;
+  double run_seconds = 0.0;        // wall time of the whole run [s]
+  double recording_seconds = 0.0;  // of which in the recorders [s]
 };
 
 // Runs the probe on a copy of `column` (undamped: physics.damping is ignored). Throws

@@ -41,6 +41,17 @@ TEST(TravelTime, FirstMajorPeakNotTheLargest) {
   EXPECT_NEAR(first_peak_time(v, dt), 5e-6, 1e-2 * dt);
 }
 
+TEST(TravelTime, RecordStartingAtItsPeak) {
+  // The sampled source velocity of an impulse: A/Δt in the first sample, −A/Δt in the next.
+  EXPECT_EQ(first_peak_time({5.0, -5.0, 0.0, 0.0}, 1e-9), 0.0);
+  EXPECT_EQ(first_peak_time({-5.0, 5.0, 0.0, 0.0}, 1e-9, -1.0), 0.0);
+  // A start below the major peak is not taken for it.
+  const double dt = 1e-8;
+  auto v = gaussian_pulse(3000, dt, 5e-6, 1e-7, 1.0);
+  v[0] = 0.4;
+  EXPECT_NEAR(first_peak_time(v, dt), 5e-6, 1e-2 * dt);
+}
+
 TEST(TravelTime, VelocitiesOfDelayedPulsesSkipTheFirstRV) {
   const double dt = 2e-9, c = 1500.0, width = 5e-8;  // 1500 m/s, a 20 MHz-ish pulse
   const std::size_t n = 6000;

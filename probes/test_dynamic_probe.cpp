@@ -1,8 +1,10 @@
 // Dynamic probe on Hertz–Mindlin FCC crystals (verification PackingSpec): the column keeps
 // every contact with its history (same stress, same force on every copy of a particle), the
-// undriven column stays at rest, and a low-frequency cosine P wave along [001] travels at the
+// undriven column stays at rest, a low-frequency cosine P wave along [001] travels at the
 // plane-chain speed c_L = (a/2)√(2(k_n + k_t − f0/r)/m) (4 bonds to each neighbouring plane
-// at 45°; f0/r the pre-force term of the tilting bonds).
+// at 45°; f0/r the pre-force term of the tilting bonds; equal to the Bloch long-wavelength
+// limit of verification_formulas §1c), and the impulse spectra S_l, S_t of the periodic column
+// follow the Bloch branches over the first half of the zone.
 #include "probes/dynamic_probe.hpp"
 
 #include <cmath>
@@ -15,6 +17,7 @@
 #include "src/stress.hpp"
 #include "src/timestep.hpp"
 #include "verification/collision_checks.hpp"
+#include "verification/lattice.hpp"
 #include "verification/references.hpp"
 
 namespace granwave::probes {
@@ -186,59 +189,112 @@ TEST(DynamicProbe, CosineTimeOfFlightMatchesPlaneChainSpeed) {
 namespace granwave::probes {
 namespace {
 
-TEST(DynamicProbe, ImpulseSpectrumFollowsPlaneChainDispersion) {
-  // Impulse P wave, modes v_k(t) recorded on the fly, S_l(k, ω), Lorentzian fit per k against
-  // the chain ω(k) = ω_max |sin(k s/2)| over the first half of the zone. The held source and
-  // far layers make the column a fixed–fixed chain of 160 planes whose standing modes sit at
-  // ω_max sin(jπ/322) instead of ω_max sin(nπ/162): a ≲ 1/160 relative shift at small k.
-  const int copies = 27;
-  ColumnSetup s = fcc_column(copies);
+// The column as a Bravais lattice for the Bloch matrix of verification_formulas §1c: springs of
+// the contacts as evaluated (all equal in the perfect crystal), lever ℓ = |d|/2 = R − δ/2 and
+// the pre-force F₀ (geometric stiffness −F₀/r (I − nn)).
+ref::SphereLattice column_lattice(const ColumnSetup& s) {
   const State& col = s.column;
-  double kn = 0.0, kt = 0.0, f0 = 0.0, r = 0.0;
+  ref::LatticeSprings springs;
   long count = 0;
   for (std::size_t c = 0; c < col.contacts.size(); ++c)
     if (col.contacts.touching(c)) {
-      kn += col.contacts.normal_stiffness[c];
-      kt += col.contacts.tangential_stiffness[c];
-      f0 += col.contacts.normal_force[c];
-      r += col.contacts.branch[c].norm();
+      springs.normal_stiffness += col.contacts.normal_stiffness[c];
+      springs.tangential_stiffness += col.contacts.tangential_stiffness[c];
+      springs.normal_force += col.contacts.normal_force[c];
+      springs.lever_arm += 0.5 * col.contacts.branch[c].norm();
       ++count;
     }
-  kn /= count, kt /= count, f0 /= count, r /= count;
-  const double m = col.particles.mass[0];
-  const double spacing = 0.5 * s.a;
-  const double omega_max = 2.0 * std::sqrt(2.0 * (kn + kt - f0 / r) / m);
+  springs.normal_stiffness /= count;
+  springs.tangential_stiffness /= count;
+  springs.normal_force /= count;
+  springs.lever_arm /= count;
+  return ref::fcc_lattice(s.a, col.particles.mass[0], col.particles.inertia[0], springs);
+}
+
+// ω of the acoustic branch of q ẑ polarised along `axis` (z: longitudinal, x: transverse): the
+// lowest mode whose displacement is mostly along that axis.
+double acoustic_branch(const ref::SphereLattice& lattice, double q, int axis) {
+  const ref::BlochModes m = ref::bloch_modes(lattice, q * Vec3::UnitZ());
+  for (int b = 0; b < 6; ++b) {
+    const auto u = m.amplitude.col(b);
+    if (std::abs(u(axis)) * std::abs(u(axis)) > 0.5 * u.head(3).squaredNorm()) return m.frequency[b];
+  }
+  return -1.0;
+}
+
+struct SpectrumCase {
+  int axis;  // source direction and recorded component: z (S_l) or x (S_t)
+  const char* name;
+};
+
+// Impulse P and S waves on the periodic column (ColumnBoundary::periodic: after the one-step
+// impulse nothing is held, so the column's normal modes are exactly the plane waves of the
+// recorded k_n = 2πn/L), modes v_k(t) recorded on the fly, S(k, ω), Lorentzian fit per k
+// against the Bloch branch of §1c at the same k_n over the first half of the zone
+// (k ≤ π/(2s), s = A/2 the plane spacing: n ≤ planes/4), corrected for the velocity-Verlet
+// dispersion ω̃ = (2/Δt) arcsin(ωΔt/2) of §1a.
+class ImpulseSpectrum : public ::testing::TestWithParam<SpectrumCase> {};
+
+TEST_P(ImpulseSpectrum, FollowsBlochBranchOverHalfTheZone) {
+  const SpectrumCase sc = GetParam();
+  const int copies = 27;  // 162 planes
+  ColumnSetup s = fcc_column(copies);
+  const State& col = s.column;
+  const ref::SphereLattice lattice = column_lattice(s);
   const double dt = s.rv.physics.time_step;
+  const double spacing = 0.5 * s.a;
   const int planes = 6 * copies;
+  // Highest frequency of the crystal (rotations included) sets the sampling: no branch aliases.
+  double omega_top = 0.0;
+  for (double q = 0.0; q <= std::numbers::pi / spacing; q += 0.05 * std::numbers::pi / spacing)
+    omega_top = std::max(omega_top, ref::bloch_modes(lattice, q * Vec3::UnitZ()).frequency[5]);
+  const double omega_l_max = acoustic_branch(lattice, std::numbers::pi / spacing, 2);
+
   DynamicProbeSettings set;
-  set.signal = {SignalShape::impulse, 1e-2 * mean_overlap(col), 0.0, Vec3::UnitZ()};
+  set.signal = {SignalShape::impulse, 1e-2 * mean_overlap(col), 0.0, Vec3::Unit(sc.axis)};
+  set.boundary = ColumnBoundary::periodic;
   set.layer_width = spacing;
-  set.max_frequency = omega_max / (2 * std::numbers::pi);
-  set.max_mode = planes / 4;  // first half of the zone k ≤ π/(2s)
-  set.steps = static_cast<std::int64_t>(800.0 / omega_max / dt);
+  set.record_layers = false;
+  set.max_frequency = omega_top / (2 * std::numbers::pi);
+  set.max_mode = planes / 4;
+  // Record length 800/ω_L,max: the lowest mode (ω₁ ≈ ω_L,max π/324 for P, ≈ 0.7 of it for S)
+  // completes about one period, the others more; one undamped line per k is located to a small
+  // fraction of a bin by the symmetric fit even so.
+  const double record = 800.0 / omega_l_max;
+  set.steps = static_cast<std::int64_t>(record / dt);
   const DynamicProbeResult res = dynamic_probe(col, s.rv.physics, set);
   ASSERT_TRUE(res.modes.has_value());
-  const Spectrum sl = spectrum(res.modes->wavenumber, res.modes->component_records(2),
-                               res.sample_interval, Window::hann, 4 * res.modes->time.size());
-  const double dw = 2 * std::numbers::pi / (res.sample_interval * res.modes->time.size());
-  const Dispersion d = dispersion(sl, 2.0 * dw);
+  const std::size_t samples = res.modes->time.size();
+  const Spectrum sp = spectrum(res.modes->wavenumber, res.modes->component_records(sc.axis),
+                               res.sample_interval, Window::hann, 8 * samples);
+  const double dw = 2 * std::numbers::pi / (res.sample_interval * static_cast<double>(samples));
+  const Dispersion d = dispersion(sp, 2.0 * dw);
   double worst = 0.0;
-  for (std::size_t n = 4; n < d.wavenumber.size(); ++n) {
-    const double exact = omega_max * std::sin(0.5 * d.wavenumber[n] * spacing);
+  for (std::size_t n = 0; n < d.wavenumber.size(); ++n) {
+    const double exact = ref::verlet_observed_frequency(
+        acoustic_branch(lattice, d.wavenumber[n], sc.axis), dt);
     worst = std::max(worst, std::abs(d.frequency[n] / exact - 1.0));
-    EXPECT_NEAR(d.frequency[n] / exact, 1.0, 2e-2) << n;
+    // 1 % (the target). Expected error: a single undamped line per k, whose Hann
+    // window is symmetric about it, so only the tails of the folded negative-frequency image
+    // and of the DC bins shift the fitted centre: ≲ 4e-4 measured at the lowest k, less above.
+    EXPECT_NEAR(d.frequency[n] / exact, 1.0, 1e-2) << sc.name << " n = " << n + 1;
   }
-  const double c_l = spacing * omega_max / 2.0;
-  // The lowest 4 modes complete too few periods in the record to be resolved: fit from n = 5.
-  const std::vector<double> k5(d.wavenumber.begin() + 4, d.wavenumber.end());
-  const std::vector<double> w5(d.frequency.begin() + 4, d.frequency.end());
-  const double v0 = long_wavelength_velocity(k5, w5, 12);
-  std::printf("impulse: %zu modes, %zu samples, worst |ω/ω_chain − 1| (n ≥ 5) %.3f %%, "
-              "v0 %.2f vs c_L %.2f (%.3f %%)\n",
-              d.wavenumber.size(), res.modes->time.size(), 100 * worst, v0, c_l,
-              100 * (v0 / c_l - 1));
-  EXPECT_NEAR(v0 / c_l, 1.0, 2e-2);
+  const double c0 = ref::long_wavelength_speeds(lattice, Vec3::UnitZ())[sc.axis == 2 ? 2 : 0];
+  const double v0 = long_wavelength_velocity(d.wavenumber, d.frequency, 12);
+  std::printf("%s impulse: %zu modes (k ≤ π/2s), %zu samples, %lld steps, worst |ω/ω_Bloch − 1| "
+              "%.3f %%, v0 %.2f vs c %.2f m/s (%.3f %%)\n",
+              sc.name, d.wavenumber.size(), samples, static_cast<long long>(set.steps),
+              100 * worst, v0, c0, 100 * (v0 / c0 - 1));
+  // The fit c(k) = v0 + b k² over the first 12 modes (k s ≤ 0.47): the O(k⁴) term of the
+  // branch, (ks)⁴/1920 ≈ 3e-5 relative, plus the fit errors above.
+  EXPECT_NEAR(v0 / c0, 1.0, 1e-2);
+  EXPECT_EQ(res.contacts_opened + res.contacts_closed, 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Fcc001, ImpulseSpectrum,
+                         ::testing::Values(SpectrumCase{2, "longitudinal"},
+                                           SpectrumCase{0, "transverse"}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace granwave::probes

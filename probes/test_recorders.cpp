@@ -2,7 +2,6 @@
 // single plane waves; layer velocities; the sampling interval from the Nyquist rule.
 #include "probes/recorders.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <numbers>
@@ -73,23 +72,17 @@ TEST(SpatialModes, PlaneWaveLandsInItsMode) {
   for (int n = 1; n <= 8; ++n) EXPECT_NEAR(std::abs(m[n - 1][2]), n == 3 ? N / 2.0 : 0.0, 1e-9);
 }
 
-TEST(SpatialModes, FastTransformIsCheaperAtColumnSize) {
+TEST(SpatialModes, FastTransformMatchesDirectSumAtColumnSize) {
   // An 11×RV column: ~55,000 particles, n_max ~ 100 modes (k up to π/d̄ over 190 d̄).
   const double L = 8.6e-3;
   const Cloud c = random_cloud(55000, L, 9);
   SpatialModeTransform fast(c.z, L, 100);
-  using clock = std::chrono::steady_clock;
-  auto t0 = clock::now();
   const auto a = fast(c.v);
-  auto t1 = clock::now();
   const auto b = spatial_modes_direct(c.z, c.v, L, 100);
-  auto t2 = clock::now();
-  const double t_fast = std::chrono::duration<double>(t1 - t0).count();
-  const double t_direct = std::chrono::duration<double>(t2 - t1).count();
-  RecordProperty("fast_s", std::to_string(t_fast));
-  RecordProperty("direct_s", std::to_string(t_direct));
-  std::printf("modes of 55000 particles, n_max 100: fast %.2e s, direct %.2e s\n", t_fast, t_direct);
-  EXPECT_LT(std::abs(a[99][0] - b[99][0]), 1e-8);
+  // Sums of 55,000 terms in [−½, ½] (|v_k| ~ √(N/12) ≈ 70): 1e-8 absolute is ~1.5e-10
+  // relative, above the ~1e-12 of the spreading kernel and the n_max ε of the recurrence.
+  for (std::size_t n = 0; n < 100; ++n)
+    for (int ax = 0; ax < 3; ++ax) EXPECT_LT(std::abs(a[n][ax] - b[n][ax]), 1e-8) << n << " " << ax;
 }
 
 TEST(LayerRecorder, MassWeightedVelocities) {
