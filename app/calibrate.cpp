@@ -1,10 +1,13 @@
 // `granwave calibrate CASE.yaml [--resume] [--out DIR]`: Bayesian calibration by iterated SIS
 // (calibration/, SCIENCE §8). Model dem_oedometer runs the oedometric DEM scene per sample;
 // offline re-weights runs made earlier or by another code.
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "app/commands.hpp"
@@ -27,7 +30,10 @@ const char* calibrate_help =
     "  iter_KKK/*.png               pair plot coloured by weight, ensemble band over the data\n"
     "  runs/iter_KKK/run_NNNNN.txt  every finished forward run (for --resume)\n"
     "Model types: dem_oedometer (scene: a checkpoint packing + servo + strain_path through the\n"
-    "data points); offline (parameter_table + observables pattern with {index}).\n";
+    "data points); offline (parameter_table + observables pattern with {index}); linear (matrix:\n"
+    "y = A θ, closed-form posterior, for checking the filter).\n"
+    "Across processes: mpirun -np K granwave-mpi calibrate CASE.yaml (same options; --out on a\n"
+    "file system every rank sees).\n";
 
 void plot(const fs::path& iter_dir, const calibration::DataSpec& data) {
   const fs::path script = fs::path(GRANWAVE_SOURCE_DIR) / "calibration" / "plot_calibration.py";
@@ -46,22 +52,25 @@ void plot(const fs::path& iter_dir, const calibration::DataSpec& data) {
 
 }  // namespace
 
-int calibrate_command(const std::vector<std::string>& args) {
+int calibrate_command(const std::vector<std::string>& args, const ProcessGroup& group) {
   const Options o = parse_options("calibrate", args, {"--out"}, {"--resume", "--help"});
+  const bool lead = group.rank == 0;  // the rank that prints, plots and writes the outputs
   if (o.has("--help")) {
-    std::cout << calibrate_help;
+    if (lead) std::cout << calibrate_help;
     return 0;
   }
   if (o.positional.size() != 1) throw InputError("granwave calibrate: expected one case file (see --help)");
   const calibration::CalibrationCase c = calibration::load_calibration_case(o.positional[0]);
   const fs::path out = o.value("--out", (fs::path("out") / c.name).string());
   if (!fs::exists(c.data.file)) {
-    std::cerr << "granwave calibrate: skipped: measured record " << c.data.file
-              << " is absent (set data.file in " << c.file.string() << ")\n";
+    if (lead)
+      std::cerr << "granwave calibrate: skipped: measured record " << c.data.file
+                << " is absent (set data.file in " << c.file.string() << ")\n";
     return 0;
   }
   const calibration::Observations data = calibration::load_observations(c.data);
   if (c.model.type == "offline") {
+    if (!lead) return 0;  // no forward runs to share out
     const calibration::OfflineRuns runs =
         calibration::load_offline_runs(c.parameters, c.data, c.model.parameter_table, c.model.observables);
     const calibration::IterationResult r = calibration::run_offline(c.parameters, data, runs, c.filter, out);
@@ -76,16 +85,42 @@ int calibrate_command(const std::vector<std::string>& args) {
   if (fs::exists(out / "runs") && !o.has("--resume"))
     throw InputError("granwave calibrate: " + (out / "runs").string() +
                      " holds runs of an earlier calibration: pass --resume or choose another --out");
-  if (c.model.scene.empty()) throw InputError(c.file.string() + ": model.scene: missing (the oedometric scene)");
-  const calibration::ForwardModel model = calibration::make_dem_oedometer_model(c.model.scene, c.parameters, data);
-  const calibration::SisResult r = calibration::run_sis(c.parameters, data, model, c.filter, out);
+  calibration::ForwardModel model;
+  if (c.model.type == "linear") {
+    model = calibration::make_linear_model(c, data);
+  } else {
+    if (c.model.scene.empty()) throw InputError(c.file.string() + ": model.scene: missing (the oedometric scene)");
+    model = calibration::make_dem_oedometer_model(c.model.scene, c.parameters, data);
+  }
+  if (const char* kill_after = std::getenv("GRANWAVE_CALIBRATE_KILL_AFTER_RUNS")) {
+    // Crash test: the process kills itself (SIGKILL: no unwinding, no flushing) when it starts
+    // forward run n + 1, so that a resume can be checked against a real mid-iteration kill.
+    const auto n = std::strtoull(kill_after, nullptr, 10);
+    auto calls = std::make_shared<std::atomic<unsigned long long>>(0);
+    model = [model, n, calls](const Eigen::VectorXd& theta) {
+      if (calls->fetch_add(1) >= n) std::raise(SIGKILL);
+      return model(theta);
+    };
+  }
+  calibration::SisSettings settings = c.filter;
+  settings.rank = group.rank;
+  settings.ranks = group.ranks;
+  settings.barrier = group.barrier;
+  // No rank may create out/runs before every rank has made the check above.
+  if (group.ranks > 1) group.barrier();
+  const calibration::SisResult r = calibration::run_sis(c.parameters, data, model, settings, out);
+  if (!lead) return 0;
   std::cout << "calibration " << c.name << ": " << r.iterations.size() << " iterations, " << r.new_runs
-            << " new runs, " << r.loaded_runs << " read back, stopped: " << r.stop_reason << "\n";
+            << " new runs" << (group.ranks > 1 ? " on rank 0" : "") << ", " << r.loaded_runs
+            << " read back, stopped: " << r.stop_reason << "\n";
   if (!r.iterations.empty()) {
     const auto& last = r.iterations.back();
-    for (std::size_t j = 0; j < c.parameters.size(); ++j)
-      std::cout << "  " << c.parameters[j].name << ": mean " << last.mean(static_cast<Eigen::Index>(j)) << ", CoV "
-                << last.cov(static_cast<Eigen::Index>(j)) << "\n";
+    for (std::size_t j = 0; j < c.parameters.size(); ++j) {
+      const auto jj = static_cast<Eigen::Index>(j);
+      std::cout << "  " << c.parameters[j].name << ": mean " << last.mean(jj) << ", CoV " << last.cov(jj)
+                << ", 90 % [" << last.lower90(jj) << ", " << last.upper90(jj) << "] " << c.parameters[j].unit
+                << "\n";
+    }
     char name[32];
     std::snprintf(name, sizeof name, "iter_%03zu", last.iteration);
     plot(out / name, c.data);

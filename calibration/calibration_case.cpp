@@ -1,6 +1,7 @@
 // Calibration case loader, text tables and offline mode.
 #include "calibration/calibration_case.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -52,13 +53,16 @@ void check_keys(const YAML::Node& node, const fs::path& file, const std::string&
   }
 }
 
+// node[key] as T, or fallback when absent; `where` is the node's own key path ("filter", ...),
+// for the error message.
 template <class T>
-T get(const YAML::Node& node, const fs::path& file, const std::string& key, T fallback) {
+T get(const YAML::Node& node, const fs::path& file, const std::string& key, T fallback,
+      const std::string& where = "") {
   if (!node[key]) return fallback;
   try {
     return node[key].as<T>();
   } catch (const YAML::Exception&) {
-    bad(file, key, "bad value '" + YAML::Dump(node[key]) + "'");
+    bad(file, (where.empty() ? "" : where + ".") + key, "bad value '" + YAML::Dump(node[key]) + "'");
   }
 }
 
@@ -142,12 +146,13 @@ CalibrationCase load_calibration_case(const fs::path& file) {
   c.name = get<std::string>(root, file, "name", file.stem().string());
   c.filter.seed = get<std::uint64_t>(root, file, "seed", 1);
   c.filter.threads = get<int>(root, file, "threads", 0);
+  if (c.filter.threads < 0) bad(file, "threads", "must be ≥ 0 (0: the OpenMP default)");
 
   if (const YAML::Node d = root["data"]) {
     check_keys(d, file, "data", {"file", "control", "observables", "units", "covariance_factors"});
-    c.data.file = get<std::string>(d, file, "file", c.data.file.string());
-    c.data.control = get<std::string>(d, file, "control", c.data.control);
-    const auto observables = get<std::vector<std::string>>(d, file, "observables", c.data.observables);
+    c.data.file = get<std::string>(d, file, "file", c.data.file.string(), "data");
+    c.data.control = get<std::string>(d, file, "control", c.data.control, "data");
+    const auto observables = get<std::vector<std::string>>(d, file, "observables", c.data.observables, "data");
     if (observables != c.data.observables) {
       c.data.units.assign(observables.size(), "1");
       c.data.covariance_factors.assign(observables.size(), 1.0);
@@ -166,7 +171,7 @@ CalibrationCase load_calibration_case(const fs::path& file) {
             bad(file, key, "unknown unit '" + u + "' (valid: MPa, kPa, Pa, 1)");
           c.data.units[k] = u;
         } else {
-          const double f = get<double>(m, file, c.data.observables[k], 1.0);
+          const double f = get<double>(m, file, c.data.observables[k], 1.0, std::string("data.") + what);
           if (!(f > 0.0) || !std::isfinite(f)) bad(file, key, "must be > 0");
           c.data.covariance_factors[k] = f;
         }
@@ -184,8 +189,8 @@ CalibrationCase load_calibration_case(const fs::path& file) {
     if (q.name.empty()) bad(file, "parameters[].name", "missing");
     if (!seen.insert(q.name).second) bad(file, "parameters[].name", "duplicate '" + q.name + "'");
     if (!p["lower"] || !p["upper"]) bad(file, "parameters." + q.name, "needs lower and upper");
-    q.lower = get<double>(p, file, "lower", 0.0);
-    q.upper = get<double>(p, file, "upper", 0.0);
+    q.lower = get<double>(p, file, "lower", 0.0, "parameters." + q.name);
+    q.upper = get<double>(p, file, "upper", 0.0, "parameters." + q.name);
     q.unit = get<std::string>(p, file, "unit", "1");
     if (!(q.lower < q.upper)) bad(file, "parameters." + q.name, "needs lower < upper");
     c.parameters.push_back(q);
@@ -197,38 +202,84 @@ CalibrationCase load_calibration_case(const fs::path& file) {
                 "em_regularisation", "proposal_inflation", "proposal_correction", "correction_guard", "mean_tolerance",
                 "cov_tolerance", "halton_skip"});
     SisSettings& s = c.filter;
-    s.samples = get<std::size_t>(f, file, "samples", s.samples);
-    s.target_ess = get<double>(f, file, "target_ess", s.target_ess);
-    s.sigma_min = get<double>(f, file, "sigma_min", s.sigma_min);
-    s.max_iterations = get<std::size_t>(f, file, "max_iterations", s.max_iterations);
-    s.max_runs = get<std::size_t>(f, file, "max_runs", s.max_runs);
-    s.max_components = get<std::size_t>(f, file, "max_components", s.max_components);
-    s.em_regularisation = get<double>(f, file, "em_regularisation", s.em_regularisation);
-    s.proposal_inflation = get<double>(f, file, "proposal_inflation", s.proposal_inflation);
-    s.proposal_correction = get<bool>(f, file, "proposal_correction", s.proposal_correction);
-    s.correction_guard = get<double>(f, file, "correction_guard", s.correction_guard);
-    s.mean_tolerance = get<double>(f, file, "mean_tolerance", s.mean_tolerance);
-    s.cov_tolerance = get<double>(f, file, "cov_tolerance", s.cov_tolerance);
-    s.halton_skip = get<std::uint64_t>(f, file, "halton_skip", s.halton_skip);
+    s.samples = get<std::size_t>(f, file, "samples", s.samples, "filter");
+    s.target_ess = get<double>(f, file, "target_ess", s.target_ess, "filter");
+    s.sigma_min = get<double>(f, file, "sigma_min", s.sigma_min, "filter");
+    s.max_iterations = get<std::size_t>(f, file, "max_iterations", s.max_iterations, "filter");
+    s.max_runs = get<std::size_t>(f, file, "max_runs", s.max_runs, "filter");
+    s.max_components = get<std::size_t>(f, file, "max_components", s.max_components, "filter");
+    s.em_regularisation = get<double>(f, file, "em_regularisation", s.em_regularisation, "filter");
+    s.proposal_inflation = get<double>(f, file, "proposal_inflation", s.proposal_inflation, "filter");
+    s.proposal_correction = get<bool>(f, file, "proposal_correction", s.proposal_correction, "filter");
+    s.correction_guard = get<double>(f, file, "correction_guard", s.correction_guard, "filter");
+    s.mean_tolerance = get<double>(f, file, "mean_tolerance", s.mean_tolerance, "filter");
+    s.cov_tolerance = get<double>(f, file, "cov_tolerance", s.cov_tolerance, "filter");
+    s.halton_skip = get<std::uint64_t>(f, file, "halton_skip", s.halton_skip, "filter");
     if (!(s.target_ess > 0.0 && s.target_ess < 1.0)) bad(file, "filter.target_ess", "must be in (0, 1)");
     if (s.samples < 2) bad(file, "filter.samples", "must be ≥ 2");
+    const auto at_least = [&](const char* key, double value, int lowest, bool strict) {
+      if (!std::isfinite(value) || value < lowest || (strict && value == lowest))
+        bad(file, std::string("filter.") + key,
+            "'" + YAML::Dump(f[key]) + "' must be " + (strict ? "> " : "≥ ") + std::to_string(lowest));
+    };
+    at_least("sigma_min", s.sigma_min, 0, false);
+    at_least("em_regularisation", s.em_regularisation, 0, false);
+    at_least("proposal_inflation", s.proposal_inflation, 0, true);
+    at_least("correction_guard", s.correction_guard, 0, true);
+    at_least("mean_tolerance", s.mean_tolerance, 0, false);
+    at_least("cov_tolerance", s.cov_tolerance, 0, false);
+    at_least("max_iterations", static_cast<double>(s.max_iterations), 1, false);
+    at_least("max_components", static_cast<double>(s.max_components), 1, false);
+    if (s.max_runs < s.samples) bad(file, "filter.max_runs", "must be ≥ filter.samples (one iteration)");
   }
 
   const YAML::Node m = root["model"];
-  if (!m) bad(file, "model", "missing (valid types: offline, dem_oedometer)");
-  check_keys(m, file, "model", {"type", "parameter_table", "observables", "scene"});
-  c.model.type = get<std::string>(m, file, "type", "");
+  if (!m) bad(file, "model", "missing (valid types: offline, dem_oedometer, linear)");
+  check_keys(m, file, "model", {"type", "parameter_table", "observables", "scene", "matrix"});
+  c.model.type = get<std::string>(m, file, "type", "", "model");
   if (c.model.type == "offline") {
     if (!m["parameter_table"] || !m["observables"])
       bad(file, "model", "offline needs parameter_table and observables");
-    c.model.parameter_table = get<std::string>(m, file, "parameter_table", "");
-    c.model.observables = get<std::string>(m, file, "observables", "");
+    c.model.parameter_table = get<std::string>(m, file, "parameter_table", "", "model");
+    c.model.observables = get<std::string>(m, file, "observables", "", "model");
   } else if (c.model.type == "dem_oedometer") {
-    c.model.scene = get<std::string>(m, file, "scene", "");
+    c.model.scene = get<std::string>(m, file, "scene", "", "model");
+  } else if (c.model.type == "linear") {
+    const auto rows = get<std::vector<std::vector<double>>>(m, file, "matrix", {}, "model");
+    if (rows.empty()) bad(file, "model.matrix", "linear needs a matrix (one row per data value)");
+    c.model.matrix.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(c.parameters.size()));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (rows[i].size() != c.parameters.size())
+        bad(file, "model.matrix[" + std::to_string(i) + "]",
+            "has " + std::to_string(rows[i].size()) + " entries, expected one per parameter (" +
+                std::to_string(c.parameters.size()) + ")");
+      for (std::size_t j = 0; j < rows[i].size(); ++j) {
+        if (!std::isfinite(rows[i][j]))
+          bad(file, "model.matrix[" + std::to_string(i) + "][" + std::to_string(j) + "]", "must be finite");
+        c.model.matrix(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[i][j];
+      }
+    }
   } else {
-    bad(file, "model.type", "unknown '" + c.model.type + "' (valid: offline, dem_oedometer)");
+    bad(file, "model.type", "unknown '" + c.model.type + "' (valid: offline, dem_oedometer, linear)");
   }
   return c;
+}
+
+ForwardModel make_linear_model(const CalibrationCase& c, const Observations& data) {
+  const Eigen::Index t = data.values.rows();
+  const Eigen::Index k = data.values.cols();
+  if (c.model.matrix.rows() != t * k || c.model.matrix.cols() != static_cast<Eigen::Index>(c.parameters.size()))
+    bad(c.file, "model.matrix",
+        "has " + std::to_string(c.model.matrix.rows()) + " rows, the data " + c.data.file.string() + " has " +
+            std::to_string(t) + " points × " + std::to_string(k) + " observables = " + std::to_string(t * k));
+  const Eigen::MatrixXd a = c.model.matrix;
+  return [a, t, k](const Eigen::VectorXd& theta) {
+    const Eigen::VectorXd y = a * theta;
+    Eigen::MatrixXd out(t, k);
+    for (Eigen::Index i = 0; i < t; ++i)
+      for (Eigen::Index j = 0; j < k; ++j) out(i, j) = y(i * k + j);
+    return out;
+  };
 }
 
 OfflineRuns load_offline_runs(const std::vector<Parameter>& parameters, const DataSpec& data,

@@ -32,10 +32,14 @@ struct DataSpec {
 };
 
 struct ModelSpec {
-  std::string type = "offline";  // offline | dem_oedometer (the DEM adapter, not built yet)
+  std::string type = "offline";  // offline | dem_oedometer | linear
   std::filesystem::path parameter_table;  // offline: one row per run, columns named by parameter
   std::string observables;                // offline: file pattern, "{index}" → row index
   std::filesystem::path scene;            // dem_oedometer: the scene of the prepared RV
+  // linear: y_tk = Σ_j A(t·K + k, j) θ_j, in the data's SI units. A forward model with a
+  // closed-form posterior, to check the filter and its process, thread and resume machinery
+  // without DEM.
+  Eigen::MatrixXd matrix;  // (T·K) × d
 };
 
 struct CalibrationCase {
@@ -52,6 +56,10 @@ CalibrationCase load_calibration_case(const std::filesystem::path& file);
 
 // Reads the record of `spec` (columns by name) into SI units.
 Observations load_observations(const DataSpec& spec);
+
+// The forward model of a `linear` case; throws granwave::InputError naming model.matrix when its
+// shape is not (T·K) × d for the data.
+ForwardModel make_linear_model(const CalibrationCase& c, const Observations& data);
 
 // Offline mode: the runs listed in a parameter table, observables read from one file per run
 // (columns named as the data's observables, rows at the data's control points; SI units after

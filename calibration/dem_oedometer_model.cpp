@@ -29,7 +29,9 @@ ForwardModel make_dem_oedometer_model(const std::filesystem::path& scene_file,
     for (const auto& p : parameters) v.push_back(p.name);
     return v;
   }();
-  const Eigen::VectorXd strains = data.control;
+  // The strain path counts e_a from its starting state (a strain_file's first row is shifted to
+  // 0): the data's strain points are matched the same way.
+  const Eigen::VectorXd strains = (data.control.array() - data.control(0)).matrix();
   const std::vector<std::string> observables = data.names;
   return [scene, initial, names, strains, observables](const Eigen::VectorXd& theta) {
     Scene s = *scene;

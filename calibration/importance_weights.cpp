@@ -1,9 +1,12 @@
 // Likelihood, log-space weights, ESS and the σ search (SCIENCE §8).
 #include "calibration/importance_weights.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
+#include <vector>
 
 namespace granwave::calibration {
 
@@ -87,6 +90,9 @@ SigmaSearch search_sigma(const Eigen::VectorXd& misfits, double target, double s
   double log_hi = std::log(hi);
   while (log_hi - log_lo > 1e-13) {
     const double mid = 0.5 * (log_lo + log_hi);
+    // Near log(1e-300) ≈ −690 adjacent doubles are 1.1e-13 apart: when the target is reached
+    // only as σ → 0 (target ≤ 1/N), the interval cannot shrink below 1e-13.
+    if (mid <= log_lo || mid >= log_hi) break;
     if (ess(std::exp(mid)) < target)
       log_lo = mid;
     else
@@ -95,6 +101,22 @@ SigmaSearch search_sigma(const Eigen::VectorXd& misfits, double target, double s
   result.sigma = std::exp(0.5 * (log_lo + log_hi));
   result.ess_fraction = ess(result.sigma);
   return result;
+}
+
+double weighted_quantile(const Eigen::VectorXd& values, const Eigen::VectorXd& weights, double p) {
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(values.size()));
+  std::iota(order.begin(), order.end(), Eigen::Index{0});
+  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return values(a) < values(b); });
+  double cumulative = 0.0;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    cumulative += weights(order[i]);
+    if (i + 1 < order.size() && values(order[i + 1]) == values(order[i])) continue;  // a tie
+    if (cumulative >= p && cumulative > 0.0) return values(order[i]);
+  }
+  // Round-off: the weights sum to 1 − ε < p; the largest value with weight.
+  for (std::size_t i = order.size(); i-- > 0;)
+    if (weights(order[i]) > 0.0) return values(order[i]);
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace granwave::calibration

@@ -32,6 +32,11 @@ double effective_sample_fraction(const Eigen::VectorXd& weights);
 Eigen::VectorXd log_weights(const Eigen::VectorXd& misfits, double sigma,
                             const Eigen::VectorXd& log_correction);
 
+// The weighted p-quantile: the smallest value x_i with Σ_{x_j ≤ x_i} w_j ≥ p (no
+// interpolation: the ensemble is the posterior's discrete approximation). Ties are summed.
+// Weights normalised, p in [0, 1]; NaN if every weight is 0.
+double weighted_quantile(const Eigen::VectorXd& values, const Eigen::VectorXd& weights, double p);
+
 struct SigmaSearch {
   double sigma = 0.0;
   double ess_fraction = 0.0;  // at the returned σ
@@ -42,7 +47,8 @@ struct SigmaSearch {
 // 1e-300 and sigma_max (the previous iteration's σ, or +∞ for none: the upper end is then
 // 1e6 · max e). ESS grows with σ (weights flatten), so when even σ = sigma_max gives less than
 // the target, sigma_max is returned with capped = true. Bisection stops at a relative width of
-// 1e-13 in σ.
+// 1e-13 in σ, or at the resolution of log σ in doubles (a target ≤ 1/N is met only as σ → 0:
+// then σ ≈ 1e-300 and the best sample takes all the weight).
 SigmaSearch search_sigma(const Eigen::VectorXd& misfits, double target, double sigma_max,
                          const Eigen::VectorXd& log_correction);
 

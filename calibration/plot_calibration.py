@@ -47,9 +47,13 @@ def main():
     plt.close(fig)
 
     onames, o = read_csv(f"{it_dir}/observables.csv")
+    # As the C++ reader: the first line names the columns ('#' optional), then whitespace- or
+    # comma-separated rows.
     with open(data_file) as f:
-        header = f.readline().lstrip("#").split()
-    measured = np.loadtxt(data_file, comments="#", ndmin=2)
+        lines = [line.replace(",", " ").split() for line in f]
+    header = [h for h in lines[0] if h != "#"]
+    header[0] = header[0].lstrip("#") or header[0]
+    measured = np.array([[float(v) for v in row] for row in lines[1:] if row], ndmin=2)
     n = int(o[:, 0].max()) + 1
     steps = int(o[:, 1].max()) + 1
     x = o[:steps, 2]

@@ -197,6 +197,12 @@ IterationResult reweight(const std::vector<Parameter>& parameters, const Observa
   for (Eigen::Index i = 0; i < n; ++i)
     var += r.weights(i) * (samples.row(i).transpose() - r.mean).array().square().matrix();
   r.cov = (var.array().sqrt() / r.mean.array().abs()).matrix();
+  r.lower90.resize(d);
+  r.upper90.resize(d);
+  for (Eigen::Index j = 0; j < d; ++j) {
+    r.lower90(j) = weighted_quantile(samples.col(j), r.weights, 0.05);
+    r.upper90(j) = weighted_quantile(samples.col(j), r.weights, 0.95);
+  }
   r.weights.maxCoeff(&r.best);
   return r;
 }
@@ -394,7 +400,7 @@ void write_iteration_outputs(const std::vector<Parameter>& parameters, const Obs
   {
     std::vector<Column> columns{{"iteration", "1"}, {"samples", "1"}, {"failed", "1"}, {"sigma", "1"},
                                 {"ess_fraction", "1"}, {"correction_used", "1"}};
-    for (const char* what : {"mean_", "cov_", "best_"})
+    for (const char* what : {"mean_", "cov_", "best_", "q05_", "q95_"})
       for (const auto& p : parameters) columns.push_back({what + p.name, std::string(what) == "cov_" ? "1" : p.unit});
     ResultsTable table(out, "iterations", columns, attributes);
     for (const auto& r : iterations) {
@@ -404,6 +410,8 @@ void write_iteration_outputs(const std::vector<Parameter>& parameters, const Obs
       for (std::size_t j = 0; j < d; ++j) row.push_back(r.mean(static_cast<Eigen::Index>(j)));
       for (std::size_t j = 0; j < d; ++j) row.push_back(r.cov(static_cast<Eigen::Index>(j)));
       for (std::size_t j = 0; j < d; ++j) row.push_back(r.parameters(r.best, static_cast<Eigen::Index>(j)));
+      for (std::size_t j = 0; j < d; ++j) row.push_back(r.lower90(static_cast<Eigen::Index>(j)));
+      for (std::size_t j = 0; j < d; ++j) row.push_back(r.upper90(static_cast<Eigen::Index>(j)));
       table.append(row);
     }
     table.close();

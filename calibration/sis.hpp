@@ -86,6 +86,8 @@ struct IterationResult {
   std::size_t failed = 0;
   Eigen::VectorXd mean;              // weighted posterior mean
   Eigen::VectorXd cov;               // coefficient of variation sd/|mean|
+  Eigen::VectorXd lower90;           // weighted 5 % quantile (weighted_quantile)
+  Eigen::VectorXd upper90;           // weighted 95 % quantile: [lower90, upper90] holds 90 %
   Eigen::Index best = 0;             // highest-weight sample
 };
 

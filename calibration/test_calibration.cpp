@@ -94,6 +94,35 @@ TEST(ImportanceWeights, SigmaSearchExact) {
   EXPECT_NEAR(s3.sigma / exact - 1.0, 0.0, 1e-12);
 }
 
+TEST(ImportanceWeights, SigmaSearchEndsWhenTargetNeedsSigmaToZero) {
+  // N = 4, target 1/4: ESS/N > 1/4 for every σ > 0 (distinct misfits), reached only as σ → 0.
+  // The search must end (bisection down to the resolution of log σ near 1e-300) and give the
+  // best sample all the weight.
+  const Eigen::VectorXd misfits = Eigen::Vector4d(0.3, 0.1, 0.7, 0.2);
+  const SigmaSearch s = search_sigma(misfits, 0.25, std::numeric_limits<double>::infinity(),
+                                     Eigen::VectorXd::Zero(4));
+  EXPECT_LT(s.sigma, 1e-290);
+  const Eigen::VectorXd w = normalise_log_weights(log_weights(misfits, s.sigma, Eigen::VectorXd::Zero(4)));
+  EXPECT_EQ(w(1), 1.0);
+  EXPECT_EQ(s.ess_fraction, 0.25);
+}
+
+TEST(ImportanceWeights, WeightedQuantileExact) {
+  // Values 1..5 with weights 0.1, 0.2, 0.4, 0.2, 0.1: cumulative 0.1, 0.3, 0.7, 0.9, 1.0.
+  const Eigen::VectorXd x = (Eigen::VectorXd(5) << 3.0, 1.0, 5.0, 2.0, 4.0).finished();
+  const Eigen::VectorXd w = (Eigen::VectorXd(5) << 0.4, 0.1, 0.1, 0.2, 0.2).finished();
+  EXPECT_EQ(weighted_quantile(x, w, 0.05), 1.0);
+  EXPECT_EQ(weighted_quantile(x, w, 0.3), 2.0);  // cumulative 0.3 at 2 exactly
+  EXPECT_EQ(weighted_quantile(x, w, 0.5), 3.0);
+  EXPECT_EQ(weighted_quantile(x, w, 0.95), 5.0);
+  // Zero-weight values are never returned; ties are summed before the comparison.
+  const Eigen::VectorXd y = (Eigen::VectorXd(4) << 0.0, 2.0, 2.0, 9.0).finished();
+  const Eigen::VectorXd v = (Eigen::VectorXd(4) << 0.0, 0.3, 0.3, 0.4).finished();
+  EXPECT_EQ(weighted_quantile(y, v, 0.05), 2.0);
+  EXPECT_EQ(weighted_quantile(y, v, 0.6), 2.0);
+  EXPECT_EQ(weighted_quantile(y, v, 0.61), 9.0);
+}
+
 TEST(GaussianMixture, EmRecoversTwoComponents) {
   GaussianMixture truth;
   truth.weights = Eigen::Vector2d(0.3, 0.7);
@@ -302,7 +331,7 @@ TEST(Sis, OneAndTwoThreadsBitIdentical) {
 }
 
 // Two ranks emulated by two std::threads sharing the output folder, with std::barrier standing
-// in for MPI_Barrier: the same results as one process (the MPI executable is not built yet).
+// in for MPI_Barrier: the same results as one process (with real MPI ranks: test_cli.sh mpi).
 TEST(Sis, TwoRanksMatchOneProcess) {
   const Observations data = awkward_data();
   auto model = [](const Eigen::VectorXd& t) { return awkward_model(t, nullptr); };
@@ -381,6 +410,54 @@ TEST(CalibrationCase, UnknownKeyFailsWithValidKeys) {
     EXPECT_NE(m.find("target_ess"), std::string::npos);
     EXPECT_EQ(m.find('\n'), std::string::npos);
   }
+}
+
+TEST(CalibrationCase, BadFilterValueNamesItsKey) {
+  const fs::path dir = scratch("bad_filter");
+  std::ofstream(dir / "c.yaml") << "name: x\nparameters:\n  - {name: a, lower: 0, upper: 1}\n"
+                                   "filter: {samples: 10, proposal_inflation: -2}\n"
+                                   "model: {type: offline, parameter_table: p, observables: o}\n";
+  std::ofstream(dir / "d.yaml") << "name: x\nparameters:\n  - {name: a, lower: 0, upper: 1}\n"
+                                   "filter: {samples: ten}\nmodel: {type: offline, parameter_table: p, observables: o}\n";
+  for (const auto& [name, expected] : {std::pair{"c.yaml", "c.yaml: filter.proposal_inflation: '-2' must be > 0"},
+                                       std::pair{"d.yaml", "d.yaml: filter.samples: bad value 'ten'"}}) {
+    try {
+      load_calibration_case(dir / name);
+      ADD_FAILURE() << "no error for " << name;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(CalibrationCase, LinearModelAndItsShapeCheck) {
+  const fs::path dir = scratch("linear_case");
+  std::ofstream(dir / "d.txt") << "x y z\n0 1 2\n1 3 4\n";
+  const std::string head = "name: x\ndata: {file: " + (dir / "d.txt").string() +
+                           ", control: x, observables: [y, z], covariance_factors: {y: 1, z: 1}}\n"
+                           "parameters:\n  - {name: a, lower: 0, upper: 1}\n  - {name: b, lower: 0, upper: 1}\n";
+  std::ofstream(dir / "ok.yaml") << head << "model: {type: linear, matrix: [[1, 0], [0, 1], [1, 1], [2, -1]]}\n";
+  const CalibrationCase c = load_calibration_case(dir / "ok.yaml");
+  const Eigen::MatrixXd y = make_linear_model(c, load_observations(c.data))(Eigen::Vector2d(0.25, 0.5));
+  // Rows t·K + k of A: (t, k) = (0, y), (0, z), (1, y), (1, z); exact in binary.
+  ASSERT_EQ(y.rows(), 2);
+  ASSERT_EQ(y.cols(), 2);
+  EXPECT_EQ(y(0, 0), 0.25);
+  EXPECT_EQ(y(0, 1), 0.5);
+  EXPECT_EQ(y(1, 0), 0.75);
+  EXPECT_EQ(y(1, 1), 0.0);
+  std::ofstream(dir / "short.yaml") << head << "model: {type: linear, matrix: [[1, 0], [0, 1], [1, 1]]}\n";
+  const CalibrationCase bad = load_calibration_case(dir / "short.yaml");
+  try {
+    make_linear_model(bad, load_observations(bad.data));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("short.yaml: model.matrix: has 3 rows"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos);
+  }
+  std::ofstream(dir / "ragged.yaml") << head << "model: {type: linear, matrix: [[1, 0], [0]]}\n";
+  EXPECT_THROW(load_calibration_case(dir / "ragged.yaml"), InputError);
 }
 
 TEST(CalibrationCase, LoadsMeasuredRecordInPascal) {
