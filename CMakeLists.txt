@@ -33,6 +33,14 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Git QUIET)
+# OpenMPI (optional): granwave-mpi, the calibration with its runs shared over MPI ranks.
+option(GRANWAVE_MPI "Build granwave-mpi when MPI is found" ON)
+if(GRANWAVE_MPI)
+  find_package(MPI COMPONENTS C)
+  if(NOT MPI_C_FOUND)
+    message(STATUS "MPI not found: granwave-mpi is not built (Debian: libopenmpi-dev)")
+  endif()
+endif()
 
 # Version and git hash for provenance (granwave --version, output attributes).
 set(GRANWAVE_GIT_HASH "unknown")

@@ -9,11 +9,23 @@ add_executable(granwave
   verify.cpp
   bench.cpp
   calibrate.cpp
+  probe.cpp
 )
 target_compile_definitions(granwave PRIVATE GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(granwave PRIVATE granwave_core granwave_scene granwave_io granwave_verification
                       granwave_calibration granwave_calibration_dem granwave_app_bench_packing)
+target_link_libraries(granwave PRIVATE granwave_probe_case)
 
 # Google Benchmark of the contact kernel alone (compute_forces on the bench packing).
 add_executable(granwave_bench_kernel bench_kernel.cpp)
 target_link_libraries(granwave_bench_kernel PRIVATE granwave_core granwave_app_bench_packing benchmark::benchmark)
+
+# granwave-mpi: the calibrate command across MPI ranks (calibrate_mpi.cpp); granwave needs no MPI.
+if(MPI_C_FOUND)
+  add_executable(granwave-mpi calibrate_mpi.cpp calibrate.cpp options.cpp)
+  # The C API only: without these, mpi.h pulls in the deprecated C++ bindings (libmpi_cxx).
+  target_compile_definitions(granwave-mpi PRIVATE GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  target_link_libraries(granwave-mpi PRIVATE granwave_core granwave_scene granwave_io granwave_calibration
+                        granwave_calibration_dem MPI::MPI_C)
+endif()

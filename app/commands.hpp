@@ -1,6 +1,7 @@
 // Subcommands of the granwave program; each parses its own options and returns an exit code.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -9,7 +10,14 @@ namespace granwave::app {
 int run_command(const std::vector<std::string>& args);
 int verify_command(const std::vector<std::string>& args);
 int bench_command(const std::vector<std::string>& args);
-int calibrate_command(const std::vector<std::string>& args);
+int probe_command(const std::vector<std::string>& args);
+// The processes sharing one calibration: MPI ranks under granwave-mpi, one process otherwise.
+struct ProcessGroup {
+  int rank = 0;
+  int ranks = 1;
+  std::function<void()> barrier;  // returns once every rank has called it (MPI_Barrier)
+};
+int calibrate_command(const std::vector<std::string>& args, const ProcessGroup& group = {});
 
 // Small option parser shared by the commands: throws InputError on unknown options.
 struct Options {

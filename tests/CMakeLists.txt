@@ -36,4 +36,19 @@ granwave_test(test_protocol unit test_protocol.cpp)
 granwave_test(test_emt unit ${CMAKE_SOURCE_DIR}/verification/test_emt.cpp)
 granwave_test(test_dynamic_probe unit ${CMAKE_SOURCE_DIR}/probes/test_dynamic_probe.cpp)
 target_link_libraries(test_dynamic_probe PRIVATE granwave_probes)
+granwave_test(test_probe_case unit ${CMAKE_SOURCE_DIR}/probes/test_probe_case.cpp)
+target_link_libraries(test_probe_case PRIVATE granwave_probe_case)
 granwave_test(test_threads unit test_threads.cpp)
+# End-to-end `granwave calibrate` on the linear model (calibration/test_cli.sh): SIGKILL
+# mid-iteration and --resume; 2 MPI ranks (granwave-mpi) against 1 process. Exit 77: skipped.
+if(TARGET granwave-mpi)
+  set(granwave_mpi_file $<TARGET_FILE:granwave-mpi>)
+else()
+  set(granwave_mpi_file granwave-mpi-not-built)
+endif()
+add_test(NAME calibration_cli_kill_resume
+         COMMAND bash ${CMAKE_SOURCE_DIR}/calibration/test_cli.sh kill $<TARGET_FILE:granwave>)
+add_test(NAME calibration_cli_mpi
+         COMMAND bash ${CMAKE_SOURCE_DIR}/calibration/test_cli.sh mpi $<TARGET_FILE:granwave> ${granwave_mpi_file})
+set_tests_properties(calibration_cli_kill_resume calibration_cli_mpi PROPERTIES
+                     LABELS unit ENVIRONMENT OMP_NUM_THREADS=1 SKIP_RETURN_CODE 77)
