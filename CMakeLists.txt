@@ -16,10 +16,17 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(GRANWAVE_WERROR)
   add_compile_options(-Werror)
 endif()
-# Release: sqrt vectorises only without errno; no fast-math (results must stay IEEE-exact).
-add_compile_options($<$<CONFIG:Release>:-fno-math-errno>)
+# Release: the contact loop vectorises only when sqrt sets no errno and when the compiler may
+# evaluate a division or sqrt whose result a select discards (no trapping FP exceptions: the
+# code never enables traps). Neither changes a result; no fast-math (results stay IEEE-exact).
+add_compile_options($<$<CONFIG:Release>:-fno-math-errno> $<$<CONFIG:Release>:-fno-trapping-math>)
+# No fused multiply-add contraction: a + b·c rounds the same in vector and scalar code and in
+# the generic and the -march=native build, so a contact's force has the same bits on any path.
+add_compile_options(-ffp-contract=off)
 if(GRANWAVE_NATIVE)
-  add_compile_options(-march=native)
+  # GCC 12's own AVX-512 intrinsic headers raise a false -Wmaybe-uninitialized (GCC bug 105593)
+  # wherever Eigen uses them.
+  add_compile_options(-march=native -Wno-maybe-uninitialized)
 endif()
 if(GRANWAVE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -38,12 +38,17 @@ test: build
 verify: build
 	$(GRANWAVE) verify --out out/verify
 
-bench: build
-	$(GRANWAVE) bench --json out/bench/bench.json
-	$(BUILD)/app/granwave_bench_kernel
+# Benchmarks run a build tuned for this machine (-march=native: AVX2/AVX-512 for the contact
+# loop); the default build stays generic x86-64 so its binaries run anywhere.
+NATIVE_BUILD ?= build-native
+bench: deps
+	cmake -S . -B $(NATIVE_BUILD) -DCMAKE_BUILD_TYPE=Release -DGRANWAVE_NATIVE=ON $(CMAKE_ARGS)
+	cmake --build $(NATIVE_BUILD) -j $(JOBS) --target granwave granwave_bench_kernel
+	$(NATIVE_BUILD)/app/granwave bench --json out/bench/bench.json
+	$(NATIVE_BUILD)/app/granwave_bench_kernel
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf $(BUILD) build-asan
+	rm -rf $(BUILD) $(NATIVE_BUILD) build-asan

@@ -1,6 +1,7 @@
 // `granwave bench`: times the DEM step on a dense periodic packing (2,000 glass-like spheres at
-// about 5 MPa, and its 2×2×2 copy of 16,000), cell fixed and deforming, on 1 and 2 threads.
-// The packing is made once by servo compression and cached in out/bench/.
+// about 5 MPa, and its 2×2×2 copy of 16,000), cell fixed and deforming, on 1 and 2 threads; its
+// 4³ and 8³ copies (128,000 and 1,024,000) for a few steps. The packing is made once by servo
+// compression and cached in out/bench/.
 #include <omp.h>
 
 #include <chrono>
@@ -32,11 +33,28 @@ struct BenchRun {
   double bytes_per_particle;
 };
 
+template <class T>
+double bytes_of(const std::vector<T>& v) {
+  return static_cast<double>(v.size() * sizeof(T));
+}
+
+// Memory the step touches: particle, contact and neighbour-list arrays, per particle [bytes].
 double state_bytes_per_particle(const State& s) {
-  const double n = static_cast<double>(s.particles.size());
-  const double particle = 5 * sizeof(Vec3) + 3 * sizeof(double) + 1;
-  const double contact = 2 * 4 + sizeof(IVec3) + 7 * sizeof(Vec3) + 6 * sizeof(double) + 2 * 4;
-  return particle + contact * static_cast<double>(s.contacts.size()) / n + sizeof(Vec3);
+  const Particles& p = s.particles;
+  const ContactList& c = s.contacts;
+  const NeighborList& nl = s.neighbors;
+  const double bytes = bytes_of(p.position) + bytes_of(p.velocity) + bytes_of(p.angular_velocity) +
+                       bytes_of(p.force) + bytes_of(p.torque) + bytes_of(p.radius) +
+                       bytes_of(p.mass) + bytes_of(p.inertia) + bytes_of(p.motion) +
+                       bytes_of(c.i) + bytes_of(c.j) + bytes_of(c.shift) + bytes_of(c.shear_force) +
+                       bytes_of(c.rolling_moment) + bytes_of(c.twisting_moment) +
+                       bytes_of(c.normal) + bytes_of(c.overlap) + bytes_of(c.branch) +
+                       bytes_of(c.force) + bytes_of(c.torque_i) + bytes_of(c.torque_j) +
+                       bytes_of(c.normal_force) + bytes_of(c.normal_stiffness) +
+                       bytes_of(c.tangential_stiffness) + bytes_of(c.potential_energy) +
+                       bytes_of(nl.reference_position) + bytes_of(nl.offset) +
+                       bytes_of(nl.contact_of);
+  return bytes / static_cast<double>(p.size());
 }
 
 BenchRun time_run(const Simulation& base, int threads, bool deforming, std::int64_t steps) {
@@ -65,28 +83,37 @@ int bench_command(const std::vector<std::string>& args) {
     std::cout << "usage: granwave bench [--json FILE] [--steps N] [--quick]\n\n"
                  "Times DEM steps (full model: Hertz, Mindlin, Coulomb, rolling, twisting, Cundall\n"
                  "damping 0.2) on a dense packing of 2,000 spheres at ~5 MPa and its 2x2x2 copy,\n"
-                 "cell fixed and deforming, on 1 and 2 threads. The packing is cached in out/bench.\n"
-                 "--quick: fewer steps.\n";
+                 "cell fixed and deforming, on 1 and 2 threads; then its 4x4x4 and 8x8x8 copies\n"
+                 "(128,000 and 1,024,000 spheres, about 1 GB) for a few steps, to show the cost\n"
+                 "per particle-step stays flat. The packing is cached in out/bench.\n"
+                 "--quick: fewer steps, no 128k/1M runs.\n";
     return 0;
   }
-  const std::int64_t steps = std::stoll(o.value("--steps", o.has("--quick") ? "200" : "2000"));
+  const bool quick = o.has("--quick");
+  const std::int64_t steps = std::stoll(o.value("--steps", quick ? "200" : "2000"));
   const fs::path cache = "out/bench";
-  const Simulation small = bench_simulation(cache, 1, std::cout);
-  const Simulation large = bench_simulation(cache, 2, std::cout);
   std::vector<BenchRun> runs;
   std::printf("%10s %8s %10s %8s %10s %16s %12s %12s\n", "particles", "threads", "cell", "steps",
               "wall_s", "particle_steps/s", "ns/p-step", "bytes/p");
-  for (const Simulation* sim : {&small, &large}) {
-    for (bool deforming : {false, true}) {
-      for (int threads : {1, 2}) {
-        const std::int64_t n_steps = sim == &small ? steps : std::max<std::int64_t>(steps / 8, 20);
-        const BenchRun r = time_run(*sim, threads, deforming, n_steps);
-        std::printf("%10zu %8d %10s %8lld %10.3f %16.4g %12.1f %12.0f\n", r.n_particles, r.threads,
-                    r.cell.c_str(), static_cast<long long>(r.steps), r.wall_s, r.particle_steps_per_s,
-                    r.ns_per_particle_step, r.bytes_per_particle);
-        std::fflush(stdout);
-        runs.push_back(r);
-      }
+  const auto report = [&](const BenchRun& r) {
+    std::printf("%10zu %8d %10s %8lld %10.3f %16.4g %12.1f %12.0f\n", r.n_particles, r.threads,
+                r.cell.c_str(), static_cast<long long>(r.steps), r.wall_s, r.particle_steps_per_s,
+                r.ns_per_particle_step, r.bytes_per_particle);
+    std::fflush(stdout);
+    runs.push_back(r);
+  };
+  // 2,000 and 16,000 spheres: fixed and deforming cell, 1 and 2 threads.
+  for (int copies : {1, 2}) {
+    const Simulation sim = bench_simulation(cache, copies, std::cout);
+    const std::int64_t n_steps = copies == 1 ? steps : std::max<std::int64_t>(steps / 8, 20);
+    for (bool deforming : {false, true})
+      for (int threads : {1, 2}) report(time_run(sim, threads, deforming, n_steps));
+  }
+  // Linearity in N: 128,000 and 1,024,000 spheres (4³ and 8³ copies), a few steps each.
+  if (!quick) {
+    for (int copies : {4, 8}) {
+      const Simulation sim = bench_simulation(cache, copies, std::cout);
+      for (int threads : {1, 2}) report(time_run(sim, threads, false, copies == 4 ? 40 : 10));
     }
   }
   const std::string json_file = o.value("--json");

@@ -12,7 +12,7 @@ namespace granwave::app {
 // angle atan(0.4), k_m = k_tw = 5e-6 N·m/rad, η_m 0.4, Cundall 0.2, compressed to ~5 MPa.
 Scene bench_scene();
 
-// The packing replicated `copies` times along each axis (1: 2,000 spheres; 2: 16,000), with
+// The packing replicated `copies` times along each axis (2,000 × copies³ spheres), with
 // forces evaluated and the time step set. Reads the cached packing from `cache_dir` or makes it.
 Simulation bench_simulation(const std::filesystem::path& cache_dir, int copies, std::ostream& log);
 

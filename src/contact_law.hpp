@@ -11,23 +11,36 @@
 
 namespace granwave {
 
-// Kinematics of one touching contact during one step, already expressed in the new contact
-// frame; all increments are over the step.
+// A 3-vector as three plain doubles: the contact loop works on one contact per SIMD lane, so
+// its arithmetic is written on scalars the compiler vectorises across contacts.
+struct Triple {
+  double x, y, z;
+};
+inline Triple operator+(Triple a, Triple b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Triple operator-(Triple a, Triple b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Triple operator*(double s, Triple a) { return {s * a.x, s * a.y, s * a.z}; }
+inline double dot(Triple a, Triple b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Triple cross(Triple a, Triple b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+// Kinematics of one contact during one step, already expressed in the new contact frame; all
+// increments are over the step. For a pair that does not touch, overlap and contact radius
+// are 0 and the kernel discards the response.
 struct ContactGeometry {
-  Vec3 normal;                    // n, unit, from i to j
-  double overlap;                 // δ > 0 [m]
+  Triple normal;                  // n, unit, from i to j
+  double overlap;                 // δ ≥ 0 [m]
   double radius_i, radius_j;      // R_i, R_j [m]
-  double effective_radius;        // R* = R_i R_j / (R_i + R_j) [m]
   double contact_radius;          // a = √(R* δ) [m], the Hertz contact radius
-  Vec3 tangential_displacement;   // Δu_s [m], relative displacement of j's contact point
-  Vec3 rolling_increment;         // Δθ_r [rad], tangent-plane part of (ω_j − ω_i) Δt
+  Triple tangential_displacement; // Δu_s [m], relative displacement of j's contact point
+  Triple rolling_increment;       // Δθ_r [rad], tangent-plane part of (ω_j − ω_i) Δt
   double twisting_increment;      // Δθ_t [rad], n · (ω_j − ω_i) Δt
 };
 
 // Stored incremental quantities of a contact, rotated into the current contact plane.
 struct ContactHistory {
-  Vec3 shear_force;        // F_s [N] on j
-  Vec3 rolling_moment;     // M_r [N·m] on j
+  Triple shear_force;      // F_s [N] on j
+  Triple rolling_moment;   // M_r [N·m] on j
   double twisting_moment;  // M_t [N·m] on j about n
 };
 
@@ -38,6 +51,26 @@ struct ContactResponse {
   double potential_energy;      // U [J], elastic energy stored in the contact
   ContactHistory history;       // updated stored force and moments
 };
+
+// Scales v back onto the sphere |v| ≤ limit. Branch-free: the quotient is computed for every
+// contact and kept by a select, so the contact loop vectorises (a branch would guard the
+// division, which the compiler may not speculate).
+inline Triple cap_magnitude(Triple v, double limit) {
+  const double magnitude2 = dot(v, v);
+  const double shrink = limit / std::sqrt(magnitude2);
+  const double scale = magnitude2 > limit * limit ? shrink : 1.0;
+  return scale * v;
+}
+
+// max(x, 0) on values (std::max takes references, which keeps the response in memory and the
+// contact loop from vectorising).
+inline double positive_part(double x) { return x > 0.0 ? x : 0.0; }
+
+// ½ m² / k, or 0 for a zero stiffness (a part switched off by its parameter), branch-free.
+inline double spring_energy(double m2, double stiffness) {
+  const double energy = 0.5 * m2 / stiffness;
+  return stiffness > 0.0 ? energy : 0.0;
+}
 
 // ---- normal parts --------------------------------------------------------------------------
 
@@ -63,47 +96,37 @@ struct LinearNormal {
 
 // ---- tangential parts ----------------------------------------------------------------------
 
-// Coulomb cap |F_s| ≤ tan(μ) F_n; returns true when the contact slides.
-inline bool apply_coulomb_cap(Vec3& shear_force, double normal_force, double friction_coefficient) {
-  const double limit = friction_coefficient * std::max(normal_force, 0.0);
-  const double magnitude2 = shear_force.squaredNorm();
-  if (magnitude2 > limit * limit) {
-    shear_force *= limit / std::sqrt(magnitude2);
-    return true;
-  }
-  return false;
-}
-
-// Incremental Mindlin (no-slip stiffness) with Coulomb cap: ΔF_s = −8 G* a Δu_s.
+// Incremental Mindlin (no-slip stiffness) with Coulomb cap |F_s| ≤ tan(μ) F_n:
+// ΔF_s = −8 G* a Δu_s.
 struct MindlinTangential {
   double effective_shear_modulus;  // G* = G / (2 (2 − ν)) for identical materials [Pa]
   double friction_coefficient;     // tan μ (μ is the friction angle) [-]
   void evaluate(const ContactGeometry& g, const ContactHistory& h, ContactResponse& r) const {
     const double k = 8.0 * effective_shear_modulus * g.contact_radius;
     r.tangential_stiffness = k;
-    r.history.shear_force = h.shear_force - k * g.tangential_displacement;
-    apply_coulomb_cap(r.history.shear_force, r.normal_force, friction_coefficient);
-    r.potential_energy += 0.5 * r.history.shear_force.squaredNorm() / k;
+    r.history.shear_force = cap_magnitude(h.shear_force - k * g.tangential_displacement,
+                                          friction_coefficient * positive_part(r.normal_force));
+    r.potential_energy += 0.5 * dot(r.history.shear_force, r.history.shear_force) / k;
   }
 };
 
-// Linear tangential spring with Coulomb cap (for verification).
+// Linear tangential spring with Coulomb cap (for verification). An infinite coefficient means
+// no cap: the limit is then ∞ (or NaN at F_n = 0), and neither compares below |F_s|².
 struct LinearTangential {
   double stiffness;             // k_t [N/m]
   double friction_coefficient;  // tan μ [-]; infinity for no cap
   void evaluate(const ContactGeometry& g, const ContactHistory& h, ContactResponse& r) const {
     r.tangential_stiffness = stiffness;
-    r.history.shear_force = h.shear_force - stiffness * g.tangential_displacement;
-    if (std::isfinite(friction_coefficient))
-      apply_coulomb_cap(r.history.shear_force, r.normal_force, friction_coefficient);
-    r.potential_energy += 0.5 * r.history.shear_force.squaredNorm() / stiffness;
+    r.history.shear_force = cap_magnitude(h.shear_force - stiffness * g.tangential_displacement,
+                                          friction_coefficient * positive_part(r.normal_force));
+    r.potential_energy += 0.5 * dot(r.history.shear_force, r.history.shear_force) / stiffness;
   }
 };
 
 struct NoTangential {
   void evaluate(const ContactGeometry&, const ContactHistory&, ContactResponse& r) const {
     r.tangential_stiffness = 0.0;
-    r.history.shear_force.setZero();
+    r.history.shear_force = {0.0, 0.0, 0.0};
   }
 };
 
@@ -114,19 +137,17 @@ struct ElasticPlasticRolling {
   double stiffness;  // k_m [N·m/rad]
   double friction;   // η_m [-]
   void evaluate(const ContactGeometry& g, const ContactHistory& h, ContactResponse& r) const {
-    r.history.rolling_moment = h.rolling_moment - stiffness * g.rolling_increment;
-    const double limit =
-        friction * std::max(r.normal_force, 0.0) * 0.5 * (g.radius_i + g.radius_j);
-    const double m2 = r.history.rolling_moment.squaredNorm();
-    if (m2 > limit * limit) r.history.rolling_moment *= limit / std::sqrt(m2);
-    if (stiffness > 0.0)
-      r.potential_energy += 0.5 * r.history.rolling_moment.squaredNorm() / stiffness;
+    r.history.rolling_moment = cap_magnitude(
+        h.rolling_moment - stiffness * g.rolling_increment,
+        friction * positive_part(r.normal_force) * 0.5 * (g.radius_i + g.radius_j));
+    r.potential_energy +=
+        spring_energy(dot(r.history.rolling_moment, r.history.rolling_moment), stiffness);
   }
 };
 
 struct NoRolling {
   void evaluate(const ContactGeometry&, const ContactHistory&, ContactResponse& r) const {
-    r.history.rolling_moment.setZero();
+    r.history.rolling_moment = {0.0, 0.0, 0.0};
   }
 };
 
@@ -136,9 +157,9 @@ struct NoRolling {
 struct ElasticTwisting {
   double stiffness;  // k_tw [N·m/rad]
   void evaluate(const ContactGeometry& g, const ContactHistory& h, ContactResponse& r) const {
-    r.history.twisting_moment = h.twisting_moment - stiffness * g.twisting_increment;
-    if (stiffness > 0.0)
-      r.potential_energy += 0.5 * r.history.twisting_moment * r.history.twisting_moment / stiffness;
+    const double m = h.twisting_moment - stiffness * g.twisting_increment;
+    r.history.twisting_moment = m;
+    r.potential_energy += spring_energy(m * m, stiffness);
   }
 };
 

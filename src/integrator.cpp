@@ -19,17 +19,24 @@ inline double sign(double v) { return static_cast<double>((v > 0.0) - (v < 0.0))
 template <bool Damped>
 void kick(Particles& p, double dt, double lambda) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  // Plain doubles (x, y, z of particle k at 3k..3k+2): straight-line code the compiler vectorises.
+  // Plain doubles (x, y, z of particle k at 3k..3k+2) and selects instead of branches: the
+  // compiler vectorises the loop across particles.
   double* v = p.velocity.data()->data();
   double* w = p.angular_velocity.data()->data();
   const double* f = p.force.data()->data();
   const double* t = p.torque.data()->data();
+  const double* mass = p.mass.data();
+  const double* inertia = p.inertia.data();
+  const Motion* motion = p.motion.data();
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
-    if (p.motion[k] == Motion::kinematic) continue;
-    const double dv = dt / p.mass[k];
-    const double dw = dt / p.inertia[k];
-    for (std::ptrdiff_t a = 3 * k; a < 3 * k + 3; ++a) {
+    // Kinematic particles get a zero increment (their velocities stay as prescribed).
+    const bool free = motion[k] == Motion::free;
+    const double dv = free ? dt / mass[k] : 0.0;
+    const double dw = free ? dt / inertia[k] : 0.0;
+    // The three components written out (no inner loop), so the loop over k is the one the
+    // compiler vectorises.
+    const auto update = [&](std::ptrdiff_t a) {
       double fa = f[a];
       double ta = t[a];
       if constexpr (Damped) {
@@ -38,7 +45,10 @@ void kick(Particles& p, double dt, double lambda) {
       }
       v[a] += dv * fa;
       w[a] += dw * ta;
-    }
+    };
+    update(3 * k);
+    update(3 * k + 1);
+    update(3 * k + 2);
   }
 }
 
@@ -57,10 +67,16 @@ double drift(State& s, double dt) {
   double kinematic_work = 0.0;
   for (std::ptrdiff_t k = 0; k < n; ++k)
     if (p.motion[k] == Motion::kinematic) kinematic_work -= p.force[k].dot(p.velocity[k]) * dt;
+  const bool deforming = !L.isZero(0.0);
+  if (deforming) {
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-  for (std::ptrdiff_t k = 0; k < n; ++k) p.position[k] += dt * (p.velocity[k] + L * p.position[k]);
+    for (std::ptrdiff_t k = 0; k < n; ++k) p.position[k] += dt * (p.velocity[k] + L * p.position[k]);
+  } else {
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+    for (std::ptrdiff_t k = 0; k < n; ++k) p.position[k] += dt * p.velocity[k];
+  }
   double cell_work = 0.0;
-  if (!L.isZero(0.0)) {
+  if (deforming) {
     // The cell's work −V σ:L Δt enters only the guard's energy budget, so it is sampled every
     // cell_work_interval steps (rectangle rule) instead of paying a serial contact sum per step.
     if (s.step % cell_work_interval == 0) {

@@ -11,14 +11,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "parallel.hpp"
 #include "physics.hpp"
 #include "state.hpp"
 
 namespace granwave {
-
-// Loops shorter than this run on one thread: below it, thread start-up and barriers cost more
-// than the work (and much more when the machine's other core is busy).
-inline constexpr std::ptrdiff_t parallel_threshold = 1024;
 
 // Evaluates every contact of the Verlet list and gathers F, τ per particle (fixed order).
 // Uses particle velocities as the ones that moved positions over the last step of length

@@ -7,6 +7,8 @@
 #include <numeric>
 #include <tuple>
 
+#include "parallel.hpp"
+
 namespace granwave {
 namespace {
 
@@ -107,8 +109,10 @@ bool needs_rebuild(const NeighborList& list, const Particles& particles, const P
   if (list.reference_position.size() != n) return true;
   const Mat3 affine = cell.h * list.reference_h.inverse();
   const double distortion = (affine - Mat3::Identity()).norm();  // Frobenius ≥ spectral norm
-  double max_u2 = 0.0;
-  for (std::size_t k = 0; k < n; ++k)
+  double max_u2 = 0.0;  // a maximum is exact in any order: the same for any thread count
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) reduction(max : max_u2) if (count >= parallel_threshold)
+  for (std::ptrdiff_t k = 0; k < count; ++k)
     max_u2 = std::max(max_u2, (particles.position[k] - affine * list.reference_position[k]).squaredNorm());
   const double reach = 2.0 * std::sqrt(max_u2) + distortion * (2.0 * list.max_radius + list.skin);
   return reach >= list.skin;

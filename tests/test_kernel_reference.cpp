@@ -1,0 +1,218 @@
+// The vectorised contact kernel against a plain scalar reference written here from the
+// formulas (SCIENCE §1: Hertz or linear normal, Mindlin or linear tangential with the Coulomb
+// cap, elastic–plastic rolling, elastic twisting; history rotated with the contact frame), on
+// a dense random packing with random velocities, spins and history, for all 24 laws.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "src/integrator.hpp"
+#include "src/packing.hpp"
+
+namespace granwave {
+namespace {
+
+struct Reference {
+  Vec3 force, torque_i, torque_j, shear_force, rolling_moment, normal;
+  double twisting_moment = 0.0, normal_force = 0.0, normal_stiffness = 0.0,
+         tangential_stiffness = 0.0, energy = 0.0, overlap = 0.0;
+};
+
+Vec3 capped(const Vec3& v, double limit) {
+  return v.norm() > limit ? Vec3(v * (limit / v.norm())) : v;
+}
+
+// One contact evaluated the straightforward way, with Eigen vectors and branches.
+Reference reference_contact(const State& s, std::size_t k, const NormalPart& normal,
+                            const TangentialPart& tangential, const RollingPart& rolling,
+                            const TwistingPart& twisting, double dt) {
+  const Particles& p = s.particles;
+  const ContactList& c = s.contacts;
+  const int i = c.i[k], j = c.j[k];
+  const Vec3 d = p.position[j] + s.cell.h * c.shift[k].cast<double>() - p.position[i];
+  const double ri = p.radius[i], rj = p.radius[j];
+  Reference r;
+  r.overlap = ri + rj - d.norm();
+  r.force = r.torque_i = r.torque_j = r.shear_force = r.rolling_moment = r.normal = Vec3::Zero();
+  if (r.overlap <= 0.0) return r;
+  const double delta = r.overlap;
+  const Vec3 n = d.normalized();
+  r.normal = n;
+  const double a = std::sqrt(ri * rj / (ri + rj) * delta);
+  const Vec3 wi = p.angular_velocity[i], wj = p.angular_velocity[j];
+  const Vec3 rotation = c.normal[k].cross(n) + 0.5 * dt * (wi + wj).dot(n) * n;
+  const auto rotate = [&](Vec3 v) {
+    v += rotation.cross(v);
+    return Vec3(v - v.dot(n) * n);
+  };
+  if (const auto* h = std::get_if<HertzNormal>(&normal)) {
+    r.normal_stiffness = 2 * h->effective_modulus * a;
+    r.normal_force = 4.0 / 3.0 * h->effective_modulus * std::sqrt(ri * rj / (ri + rj)) *
+                     std::pow(delta, 1.5);
+    r.energy = 8.0 / 15.0 * h->effective_modulus * std::sqrt(ri * rj / (ri + rj)) *
+               std::pow(delta, 2.5);
+  } else {
+    const double kn = std::get<LinearNormal>(normal).stiffness;
+    r.normal_stiffness = kn;
+    r.normal_force = kn * delta;
+    r.energy = 0.5 * kn * delta * delta;
+  }
+  const double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
+  if (!std::holds_alternative<NoTangential>(tangential)) {
+    double kt = 0.0, mu = 0.0;
+    if (const auto* m = std::get_if<MindlinTangential>(&tangential)) {
+      kt = 8 * m->effective_shear_modulus * a;
+      mu = m->friction_coefficient;
+    } else {
+      kt = std::get<LinearTangential>(tangential).stiffness;
+      mu = std::get<LinearTangential>(tangential).friction_coefficient;
+    }
+    const Vec3 v = p.velocity[j] - p.velocity[i] + s.cell.velocity_gradient * d -
+                   (li * wi + lj * wj).cross(n);
+    const Vec3 du = dt * (v - v.dot(n) * n);
+    Vec3 fs = rotate(c.shear_force[k]) - kt * du;
+    if (std::isfinite(mu)) fs = capped(fs, mu * r.normal_force);
+    r.shear_force = fs;
+    r.tangential_stiffness = kt;
+    r.energy += 0.5 * fs.squaredNorm() / kt;
+  }
+  const Vec3 spin = wj - wi;
+  Vec3 moment = Vec3::Zero();
+  if (const auto* roll = std::get_if<ElasticPlasticRolling>(&rolling)) {
+    const Vec3 increment = dt * (spin - spin.dot(n) * n);
+    r.rolling_moment = capped(rotate(c.rolling_moment[k]) - roll->stiffness * increment,
+                              roll->friction * r.normal_force * 0.5 * (ri + rj));
+    r.energy += 0.5 * r.rolling_moment.squaredNorm() / roll->stiffness;
+    moment += r.rolling_moment;
+  }
+  if (const auto* twist = std::get_if<ElasticTwisting>(&twisting)) {
+    r.twisting_moment = c.twisting_moment[k] - twist->stiffness * dt * spin.dot(n);
+    r.energy += 0.5 * r.twisting_moment * r.twisting_moment / twist->stiffness;
+    moment += r.twisting_moment * n;
+  }
+  r.force = r.normal_force * n + r.shear_force;
+  r.torque_i = -li * n.cross(r.shear_force) - moment;
+  r.torque_j = -lj * n.cross(r.shear_force) + moment;
+  return r;
+}
+
+class KernelReference : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    GeneratePacking g;
+    g.count = 400;
+    g.diameter.distribution = "uniform";
+    g.diameter.min = 40e-6;
+    g.diameter.max = 80e-6;
+    g.solid_fraction = 0.45;
+    const Packing packing = generate_loose_packing(g, 11);
+    // Shrink the cell so that about half of the candidate pairs overlap (up to a few % of R).
+    state_ = new State;
+    state_->cell = packing.cell;
+    state_->cell.h *= 0.82;
+    for (std::size_t k = 0; k < packing.radius.size(); ++k)
+      state_->particles.add_sphere(0.82 * packing.position[k], packing.radius[k], 2500.0);
+    state_->neighbors.skin = 8e-6;
+    rebuild(state_->neighbors, state_->particles, state_->cell, state_->contacts);
+    std::mt19937_64 random(3);
+    std::normal_distribution<double> gauss;
+    const auto vec = [&](double scale) { return Vec3(scale * Vec3(gauss(random), gauss(random), gauss(random))); };
+    Particles& p = state_->particles;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      p.velocity[k] = vec(0.05);
+      p.angular_velocity[k] = vec(2e3);
+    }
+    state_->cell.velocity_gradient = vec(1e2) * vec(1.0).transpose();
+    // History: a previous normal tilted from the present one, stored force and moments in its
+    // tangent plane, of magnitudes that put some contacts beyond their caps.
+    ContactList& c = state_->contacts;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      const Vec3 d = p.position[c.j[k]] + state_->cell.h * c.shift[k].cast<double>() - p.position[c.i[k]];
+      const Vec3 n_old = (d.normalized() + vec(0.02)).normalized();
+      const auto tangent = [&](const Vec3& v) { return Vec3(v - v.dot(n_old) * n_old); };
+      c.normal[k] = n_old;
+      c.shear_force[k] = tangent(vec(0.3));
+      c.rolling_moment[k] = tangent(vec(3e-6));
+      c.twisting_moment[k] = 3e-6 * gauss(random);
+    }
+  }
+  static void TearDownTestSuite() { delete state_; }
+  static State* state_;
+};
+State* KernelReference::state_ = nullptr;
+
+TEST_F(KernelReference, AllLawsMatchTheScalarReferenceToRoundOff) {
+  const double e = 70e9, nu = 0.2, shear = e / (2 * (1 + nu));
+  const std::vector<NormalPart> normals = {HertzNormal{e / (2 * (1 - nu * nu))}, LinearNormal{2e5}};
+  const std::vector<TangentialPart> tangentials = {
+      MindlinTangential{shear / (2 * (2 - nu)), 0.4}, LinearTangential{1.6e5, 0.5},
+      LinearTangential{1.6e5, std::numeric_limits<double>::infinity()}, NoTangential{}};
+  const std::vector<RollingPart> rollings = {ElasticPlasticRolling{5e-6, 0.4}, NoRolling{}};
+  const std::vector<TwistingPart> twistings = {ElasticTwisting{5e-6}, NoTwisting{}};
+  const double dt = 2e-8;
+  int touching = 0, capped_shear = 0;
+  double worst = 0.0;
+  for (const auto& normal : normals)
+    for (const auto& tangential : tangentials)
+      for (const auto& rolling : rollings)
+        for (const auto& twisting : twistings) {
+          State s = *state_;
+          Physics ph;
+          ph.law = compose_contact_law(normal, tangential, rolling, twisting);
+          ph.time_step = dt;
+          compute_forces(s, ph);
+          for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+            const Reference r = reference_contact(*state_, k, normal, tangential, rolling, twisting, dt);
+            const ContactList& c = s.contacts;
+            // Round-off bound: both paths evaluate the same formulas in a different order
+            // (pow vs products, Eigen vs scalar reductions) over ~100 operations, each with
+            // relative error ≤ ε/2; 1e-12 of each quantity's own scale is far above that
+            // accumulation (~1e-14) and far below any modelling difference (≥ 1e-6).
+            const double f_scale = std::max(r.normal_force, 1e-30);
+            const double m_scale = f_scale * (s.particles.radius[c.i[k]] + s.particles.radius[c.j[k]]);
+            const auto close = [&](const Vec3& a, const Vec3& b, double scale) {
+              const double err = (a - b).lpNorm<Eigen::Infinity>() / scale;
+              worst = std::max(worst, err);
+              return err <= 1e-12;
+            };
+            // |d| may differ in its last bit (Eigen's norm may sum the squares in another
+            // order); a pair within that of touching is classified either way, so skip it.
+            const double reach = s.particles.radius[c.i[k]] + s.particles.radius[c.j[k]];
+            EXPECT_NEAR(c.overlap[k], r.overlap, 1e-14 * reach) << k;
+            if (std::abs(r.overlap) < 1e-14 * reach) continue;
+            if (r.overlap <= 0.0) {
+              EXPECT_EQ(c.force[k], Vec3::Zero());
+              EXPECT_EQ(c.shear_force[k], Vec3::Zero());
+              EXPECT_EQ(c.normal[k], Vec3::Zero());
+              EXPECT_EQ(c.potential_energy[k], 0.0);
+              continue;
+            }
+            ++touching;
+            if (!std::holds_alternative<NoTangential>(tangential) &&
+                r.shear_force.norm() < (*state_).contacts.shear_force[k].norm() * 0.999)
+              ++capped_shear;
+            EXPECT_TRUE(close(c.force[k], r.force, f_scale)) << k;
+            EXPECT_TRUE(close(c.shear_force[k], r.shear_force, f_scale)) << k;
+            EXPECT_TRUE(close(c.torque_i[k], r.torque_i, m_scale)) << k;
+            EXPECT_TRUE(close(c.torque_j[k], r.torque_j, m_scale)) << k;
+            EXPECT_TRUE(close(c.rolling_moment[k], r.rolling_moment, m_scale)) << k;
+            EXPECT_TRUE(close(c.normal[k], r.normal, 1.0)) << k;
+            EXPECT_NEAR(c.twisting_moment[k], r.twisting_moment, 1e-12 * m_scale) << k;
+            EXPECT_NEAR(c.normal_force[k], r.normal_force, 1e-12 * f_scale) << k;
+            EXPECT_NEAR(c.normal_stiffness[k], r.normal_stiffness, 1e-12 * r.normal_stiffness) << k;
+            EXPECT_NEAR(c.tangential_stiffness[k], r.tangential_stiffness,
+                        1e-12 * r.tangential_stiffness + 1e-300) << k;
+            EXPECT_NEAR(c.potential_energy[k], r.energy, 1e-12 * r.energy) << k;
+          }
+        }
+  // The packing really exercises the kernel: many touching pairs, some at the Coulomb cap.
+  EXPECT_GT(touching, 24 * 200);
+  EXPECT_GT(capped_shear, 100);
+  std::printf("largest relative difference to the scalar reference: %.3g\n", worst);
+}
+
+}  // namespace
+}  // namespace granwave
