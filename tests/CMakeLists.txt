@@ -39,6 +39,7 @@ target_link_libraries(test_dynamic_probe PRIVATE granwave_probes)
 granwave_test(test_probe_case unit ${CMAKE_SOURCE_DIR}/probes/test_probe_case.cpp)
 target_link_libraries(test_probe_case PRIVATE granwave_probe_case)
 granwave_test(test_threads unit test_threads.cpp)
+granwave_test(test_kernel_reference unit test_kernel_reference.cpp)
 # End-to-end `granwave calibrate` on the linear model (calibration/test_cli.sh): SIGKILL
 # mid-iteration and --resume; 2 MPI ranks (granwave-mpi) against 1 process. Exit 77: skipped.
 if(TARGET granwave-mpi)
