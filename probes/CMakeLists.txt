@@ -12,6 +12,6 @@ add_library(granwave_probes
 )
 target_link_libraries(granwave_probes PUBLIC granwave_core PRIVATE PkgConfig::FFTW3 NLopt::nlopt)
 
-# granwave_probe_case: the PROBES.yaml of `granwave probe` (yaml-cpp, like granwave_scene).
+# granwave_probe_case: the PROBES.yaml of `granwave probe` (read with granwave_scene's YamlReader).
 add_library(granwave_probe_case probe_case.cpp)
-target_link_libraries(granwave_probe_case PUBLIC granwave_probes PRIVATE yaml-cpp)
+target_link_libraries(granwave_probe_case PUBLIC granwave_probes PRIVATE granwave_scene)

@@ -1,6 +1,8 @@
 // Probe-case parsing: YAML → typed ProbeCase, checked once at the edge.
 #include "probes/probe_case.hpp"
 
+#include "src/yaml_reader.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -30,99 +32,13 @@ bool DynamicProbeCase::wants(Analysis a) const {
 
 namespace {
 
-using Names = std::vector<std::string>;
-
-std::string join(const Names& names) {
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
-std::string describe(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
-    default: return "nothing";
-  }
-}
-
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw InputError(file_ + ": key '" + key + "': " + what);
-  }
-
-  void keys(const YAML::Node& n, const std::string& key, const Names& valid) const {
-    if (!n.IsMap()) fail(key, "expected a map, got " + describe(n));
-    std::set<std::string> seen;
-    for (const auto& kv : n) {
-      const std::string name = kv.first.Scalar();
-      const std::string full = key.empty() ? name : key + "." + name;
-      if (std::find(valid.begin(), valid.end(), name) == valid.end())
-        fail(full, "unknown key (valid: " + join(valid) + ")");
-      if (!seen.insert(name).second) fail(full, "duplicate key");
-    }
-  }
-
-  YAML::Node required(const YAML::Node& map, const std::string& key, const std::string& name) const {
-    const YAML::Node n = map[name];
-    if (!n.IsDefined()) fail(key.empty() ? name : key + "." + name, "missing required key");
-    return n;
-  }
-
-  std::string text(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(key, "expected a string, got " + describe(n));
-    return n.Scalar();
-  }
-
-  std::string choice(const YAML::Node& n, const std::string& key, const Names& valid) const {
-    const std::string v = text(n, key);
-    if (std::find(valid.begin(), valid.end(), v) == valid.end())
-      fail(key, "unknown value '" + v + "' (valid: " + join(valid) + ")");
-    return v;
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(key, "expected a number, got " + describe(n));
-    std::string_view t = n.Scalar();
-    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (t.empty() || ec != std::errc{} || end != t.data() + t.size())
-      fail(key, "expected a number, got '" + n.Scalar() + "'");
-    if (!std::isfinite(v)) fail(key, "must be finite, got '" + n.Scalar() + "'");
-    return v;
-  }
-
-  double positive(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
-    if (!(v > 0.0)) fail(key, "must be > 0, got '" + n.Scalar() + "'");
-    return v;
-  }
-
-  std::int64_t positive_integer(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
-    if (v != std::floor(v) || std::abs(v) > 9.0e15) fail(key, "expected an integer, got '" + n.Scalar() + "'");
-    if (!(v > 0.0)) fail(key, "must be > 0, got '" + n.Scalar() + "'");
-    return static_cast<std::int64_t>(v);
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
-
 bool plain_name(const std::string& s) {
   return !s.empty() && s != "." && s != ".." && s.find_first_of("/\\ ") == std::string::npos;
 }
 
-RelaxSettings parse_relax(const Reader& r, const YAML::Node& n, const std::string& key,
+RelaxSettings parse_relax(const YamlReader& r, const YAML::Node& n, const std::string& key,
                           RelaxSettings out) {
-  r.keys(n, key, {"unbalanced_force", "damping", "max_steps", "check_every"});
+  r.check_keys(n, key, {"unbalanced_force", "damping", "max_steps", "check_every"});
   if (const YAML::Node v = n["unbalanced_force"]; v.IsDefined())
     out.unbalanced_force = r.positive(v, key + ".unbalanced_force");
   if (const YAML::Node v = n["damping"]; v.IsDefined()) {
@@ -136,8 +52,8 @@ RelaxSettings parse_relax(const Reader& r, const YAML::Node& n, const std::strin
   return out;
 }
 
-StaticProbeCase parse_static(const Reader& r, const YAML::Node& n) {
-  r.keys(n, "static", {"modes", "magnitudes", "relax", "plateau"});
+StaticProbeCase parse_static(const YamlReader& r, const YAML::Node& n) {
+  r.check_keys(n, "static", {"modes", "magnitudes", "relax", "plateau"});
   StaticProbeCase s;
   const YAML::Node modes = r.required(n, "static", "modes");
   if (!modes.IsSequence() || modes.size() == 0) r.fail("static.modes", "expected a non-empty list");
@@ -148,7 +64,7 @@ StaticProbeCase parse_static(const Reader& r, const YAML::Node& n) {
                                       : (m == "shear_xz" ? StrainMode::shear_xz : StrainMode::shear_yz));
   }
   const YAML::Node mag = r.required(n, "static", "magnitudes");
-  r.keys(mag, "static.magnitudes", {"from", "to", "per_decade"});
+  r.check_keys(mag, "static.magnitudes", {"from", "to", "per_decade"});
   const double from = r.positive(r.required(mag, "static.magnitudes", "from"), "static.magnitudes.from");
   const double to = r.positive(r.required(mag, "static.magnitudes", "to"), "static.magnitudes.to");
   if (!(to >= from)) r.fail("static.magnitudes.to", "must be >= from, got '" + mag["to"].Scalar() + "'");
@@ -158,7 +74,7 @@ StaticProbeCase parse_static(const Reader& r, const YAML::Node& n) {
   s.magnitudes = log_spaced(from, to, static_cast<int>(per_decade));
   if (const YAML::Node v = n["relax"]; v.IsDefined()) s.relax = parse_relax(r, v, "static.relax", s.relax);
   if (const YAML::Node v = n["plateau"]; v.IsDefined()) {
-    r.keys(v, "static.plateau", {"tolerance", "min_points"});
+    r.check_keys(v, "static.plateau", {"tolerance", "min_points"});
     if (const YAML::Node t = v["tolerance"]; t.IsDefined())
       s.plateau.tolerance = r.positive(t, "static.plateau.tolerance");
     if (const YAML::Node m = v["min_points"]; m.IsDefined())
@@ -167,16 +83,16 @@ StaticProbeCase parse_static(const Reader& r, const YAML::Node& n) {
   return s;
 }
 
-DynamicProbeCase parse_dynamic(const Reader& r, const YAML::Node& n, const std::string& key) {
-  r.keys(n, key, {"name", "copies", "signal", "analyses", "duration", "max_frequency", "max_mode",
+DynamicProbeCase parse_dynamic(const YamlReader& r, const YAML::Node& n, const std::string& key) {
+  r.check_keys(n, key, {"name", "copies", "signal", "analyses", "duration", "max_frequency", "max_mode",
                   "layer_width"});
   DynamicProbeCase d;
-  d.name = r.text(r.required(n, key, "name"), key + ".name");
+  d.name = r.string(r.required(n, key, "name"), key + ".name");
   if (!plain_name(d.name)) r.fail(key + ".name", "must be a plain file name, got '" + d.name + "'");
   d.copies = static_cast<int>(r.positive_integer(r.required(n, key, "copies"), key + ".copies"));
   const std::string sk = key + ".signal";
   const YAML::Node sig = r.required(n, key, "signal");
-  r.keys(sig, sk, {"shape", "frequency", "polarisation", "amplitude"});
+  r.check_keys(sig, sk, {"shape", "frequency", "polarisation", "amplitude"});
   const std::string shape = r.choice(r.required(sig, sk, "shape"), sk + ".shape", {"impulse", "cosine", "sine"});
   d.shape = shape == "impulse" ? SignalShape::impulse
                                : (shape == "cosine" ? SignalShape::cosine : SignalShape::sine);
@@ -221,21 +137,21 @@ ProbeCase load_probe_case(const std::filesystem::path& file) {
     throw InputError(name + ": YAML error at line " + std::to_string(e.mark.line + 1) + ", column " +
                      std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
-  const Reader r(name);
+  const YamlReader r(name);
   if (!root.IsMap()) throw InputError(name + ": expected a map of keys at the top level");
   try {
-    r.keys(root, "", {"name", "scene", "checkpoints", "threads", "relax", "static", "dynamic"});
+    r.check_keys(root, "", {"name", "scene", "checkpoints", "threads", "relax", "static", "dynamic"});
     ProbeCase c;
     c.file = file;
-    c.name = r.text(r.required(root, "", "name"), "name");
+    c.name = r.string(r.required(root, "", "name"), "name");
     if (!plain_name(c.name)) r.fail("name", "must be a plain folder name, got '" + c.name + "'");
-    c.scene = r.text(r.required(root, "", "scene"), "scene");
+    c.scene = r.string(r.required(root, "", "scene"), "scene");
     const YAML::Node cps = r.required(root, "", "checkpoints");
     if (!cps.IsSequence() || cps.size() == 0) r.fail("checkpoints", "expected a non-empty list of checkpoint files");
     std::set<std::string> stems;
     for (std::size_t i = 0; i < cps.size(); ++i) {
       const std::string k = "checkpoints[" + std::to_string(i) + "]";
-      c.checkpoints.emplace_back(r.text(cps[i], k));
+      c.checkpoints.emplace_back(r.string(cps[i], k));
       if (!stems.insert(c.checkpoints.back().stem().string()).second)
         r.fail(k, "two checkpoints named '" + c.checkpoints.back().stem().string() +
                       "' (their results would share a folder)");

@@ -14,9 +14,9 @@ add_library(granwave_core
 target_include_directories(granwave_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(granwave_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 
-# granwave_scene: case-file parsing (the only user of yaml-cpp).
-add_library(granwave_scene scene_loader.cpp)
-target_link_libraries(granwave_scene PUBLIC granwave_core PRIVATE yaml-cpp)
+# granwave_scene: case-file parsing (the checked YAML reader and the scene loader).
+add_library(granwave_scene scene_loader.cpp yaml_reader.cpp)
+target_link_libraries(granwave_scene PUBLIC granwave_core yaml-cpp)
 
 # granwave_io: HDF5 checkpoints, results tables, XDMF sidecars, CSV (the only user of HDF5).
 add_library(granwave_io checkpoint.cpp results_writer.cpp hdf5_support.cpp)

@@ -3,6 +3,7 @@
 #include "packing.hpp"
 #include "protocol.hpp"
 #include "scene.hpp"
+#include "yaml_reader.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -22,34 +23,6 @@
 namespace granwave {
 namespace {
 
-using Names = std::vector<std::string>;
-
-std::string join(const Names& names) {
-  std::string out;
-  for (const auto& n : names)
-    out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
-std::string child_key(const std::string& parent, const std::string& name) {
-  return parent.empty() ? name : parent + "." + name;
-}
-
-std::string kind(const YAML::Node& n) {
-  switch (n.Type()) {
-  case YAML::NodeType::Null:
-    return "null";
-  case YAML::NodeType::Scalar:
-    return "'" + n.Scalar() + "'";
-  case YAML::NodeType::Sequence:
-    return "a list";
-  case YAML::NodeType::Map:
-    return "a map";
-  default:
-    return "nothing";
-  }
-}
-
 // A model slot: `name` or `{model: name, parameters...}`.
 struct Slot {
   std::string model;
@@ -58,139 +31,10 @@ struct Slot {
   std::string key; // key of the slot, e.g. contact.tangential
 };
 
-class Parser {
+// The scene's reader: the checked YAML reads plus the contact-law model slots.
+class Parser : public YamlReader {
 public:
-  explicit Parser(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw InputError(file_ + ": key '" + key + "': " + what);
-  }
-
-  void expect_map(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsMap()) fail(key, "expected a map, got " + kind(n));
-  }
-
-  // n must be a map whose keys are all in `valid` (each once).
-  void check_keys(const YAML::Node& n, const std::string& key, const Names& valid,
-                  const std::string& context = "") const {
-    expect_map(n, key);
-    std::set<std::string> seen;
-    for (const auto& kv : n) {
-      if (!kv.first.IsScalar()) fail(key, "keys must be plain names, got " + kind(kv.first));
-      const std::string name = kv.first.Scalar();
-      if (std::find(valid.begin(), valid.end(), name) == valid.end())
-        fail(child_key(key, name), "unknown key" + context + " (valid: " + join(valid) + ")");
-      if (!seen.insert(name).second) fail(child_key(key, name), "duplicate key");
-    }
-  }
-
-  YAML::Node required(const YAML::Node& map, const std::string& key, const std::string& name,
-                      const std::string& context = "") const {
-    const YAML::Node n = map[name];
-    if (!n.IsDefined()) fail(child_key(key, name), "missing required key" + context);
-    return n;
-  }
-
-  std::string string(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(key, "expected a string, got " + kind(n));
-    return n.Scalar();
-  }
-
-  std::string choice(const YAML::Node& n, const std::string& key, const Names& valid) const {
-    const std::string v = string(n, key);
-    if (std::find(valid.begin(), valid.end(), v) == valid.end())
-      fail(key, "unknown value '" + v + "' (valid: " + join(valid) + ")");
-    return v;
-  }
-
-  // A plain (unquoted) finite number; YAML's .nan/.inf are recognised to be rejected clearly.
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Tag() == "!") fail(key, "expected a number, got " + kind(n));
-    std::string_view t = n.Scalar();
-    static const std::set<std::string_view> special = {".nan",  ".NaN",  ".NAN",  ".inf",
-                                                       ".Inf",  ".INF",  "+.inf", "+.Inf",
-                                                       "+.INF", "-.inf", "-.Inf", "-.INF"};
-    if (special.count(t)) fail(key, "must be finite, got '" + n.Scalar() + "'");
-    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (t.empty() || ec != std::errc{} || end != t.data() + t.size())
-      fail(key, "expected a number, got '" + n.Scalar() + "'");
-    if (!std::isfinite(v)) fail(key, "must be finite, got '" + n.Scalar() + "'");
-    return v;
-  }
-
-  double positive(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
-    if (!(v > 0.0)) fail(key, "must be > 0, got '" + n.Scalar() + "'");
-    return v;
-  }
-  double non_negative(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
-    if (!(v >= 0.0)) fail(key, "must be >= 0, got '" + n.Scalar() + "'");
-    return v;
-  }
-  // lo < v < hi, or lo <= v < hi when lo_closed.
-  double in_range(const YAML::Node& n, const std::string& key, double lo, double hi, bool lo_closed,
-                  const std::string& range_text) const {
-    const double v = number(n, key);
-    if (!((lo_closed ? v >= lo : v > lo) && v < hi))
-      fail(key, "must lie in " + range_text + ", got '" + n.Scalar() + "'");
-    return v;
-  }
-
-  std::int64_t integer(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Tag() == "!") fail(key, "expected an integer, got " + kind(n));
-    std::string_view t = n.Scalar();
-    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
-    std::int64_t v = 0;
-    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (!t.empty() && ec == std::errc{} && end == t.data() + t.size()) return v;
-    // Also accept an exactly integral number such as 2e5.
-    const double d = number(n, key);
-    if (d != std::floor(d) || std::abs(d) > 9.0e15)
-      fail(key, "expected an integer, got '" + n.Scalar() + "'");
-    return static_cast<std::int64_t>(d);
-  }
-  std::int64_t positive_integer(const YAML::Node& n, const std::string& key) const {
-    const std::int64_t v = integer(n, key);
-    if (v <= 0) fail(key, "must be > 0, got '" + n.Scalar() + "'");
-    return v;
-  }
-
-  std::uint64_t unsigned_integer(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Tag() == "!") fail(key, "expected an integer, got " + kind(n));
-    const std::string& t = n.Scalar();
-    if (!t.empty() && t.front() == '-') fail(key, "must be >= 0, got '" + t + "'");
-    std::uint64_t v = 0;
-    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (t.empty() || ec != std::errc{} || end != t.data() + t.size())
-      fail(key, "expected an unsigned 64-bit integer, got '" + t + "'");
-    return v;
-  }
-
-  std::vector<double> numbers(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsSequence()) fail(key, "expected a list of numbers, got " + kind(n));
-    std::vector<double> out;
-    for (std::size_t i = 0; i < n.size(); ++i)
-      out.push_back(number(n[i], key + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-
-  Vec3 vec3(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsSequence() || n.size() != 3) fail(key, "expected a list of 3 numbers, got " + kind(n));
-    const std::vector<double> v = numbers(n, key);
-    return {v[0], v[1], v[2]};
-  }
-
-  // Three rows of three numbers; row i of the YAML is row i of the returned matrix.
-  Mat3 mat3_rows(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsSequence() || n.size() != 3) fail(key, "expected 3 rows of 3 numbers, got " + kind(n));
-    Mat3 m;
-    for (int i = 0; i < 3; ++i)
-      m.row(i) = vec3(n[i], key + "[" + std::to_string(i) + "]").transpose();
-    return m;
-  }
+  using YamlReader::YamlReader;
 
   // Reads a model slot; `valid` maps each model name to its allowed keys besides `model`.
   Slot slot(const YAML::Node& n, const std::string& key,
@@ -206,7 +50,7 @@ public:
       s.map = n;
       s.has_map = true;
     } else {
-      fail(key, "expected a model name or a map with 'model', got " + kind(n) +
+      fail(key, "expected a model name or a map with 'model', got " + describe(n) +
                     " (valid models: " + join(models) + ")");
     }
     for (const auto& [m, keys] : valid) {
@@ -230,8 +74,6 @@ public:
     return n;
   }
 
-private:
-  std::string file_;
 };
 
 constexpr double half_pi = 0.5 * std::numbers::pi;
@@ -534,7 +376,7 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
     st.max_relax_steps = p.positive_integer(v, k + ".max_relax_steps");
 
   if (const YAML::Node c = n["checkpoints"]; c.IsDefined()) {
-    if (!c.IsSequence()) p.fail(k + ".checkpoints", "expected a list, got " + kind(c));
+    if (!c.IsSequence()) p.fail(k + ".checkpoints", "expected a list, got " + describe(c));
     // Insert each checkpoint strain as an exact point of its branch.
     for (std::size_t i = 0; i < c.size(); ++i) {
       const std::string ck = k + ".checkpoints[" + std::to_string(i) + "]";
@@ -598,7 +440,7 @@ Stage parse_stage(const Parser& p, const YAML::Node& n, const std::string& k,
     };
     c.target_stress = stress(p.required(n, k, "target_stress", context), k + ".target_stress");
     if (const YAML::Node v = n["pre_stress"]; v.IsDefined()) {
-      if (!v.IsSequence()) p.fail(k + ".pre_stress", "expected a list of targets, got " + kind(v));
+      if (!v.IsSequence()) p.fail(k + ".pre_stress", "expected a list of targets, got " + describe(v));
       for (std::size_t i = 0; i < v.size(); ++i)
         c.pre_stress.push_back(stress(v[i], k + ".pre_stress[" + std::to_string(i) + "]"));
     }
@@ -694,7 +536,7 @@ Scene parse_scene(const Parser& p, const YAML::Node& root, const std::filesystem
       s.guard.energy_growth = p.positive(g, "guard.energy_growth");
   }
   if (const YAML::Node v = root["stages"]; v.IsDefined()) {
-    if (!v.IsSequence()) p.fail("stages", "expected a list of stages, got " + kind(v));
+    if (!v.IsSequence()) p.fail("stages", "expected a list of stages, got " + describe(v));
     std::set<std::string> checkpoint_names;
     for (std::size_t i = 0; i < v.size(); ++i)
       s.stages.push_back(
@@ -765,7 +607,7 @@ Scene load_scene(const std::filesystem::path& file) {
                      ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   if (!root.IsMap())
-    throw InputError(name + ": expected a map of keys at the top level, got " + kind(root));
+    throw InputError(name + ": expected a map of keys at the top level, got " + describe(root));
   const Parser parser(name);
   try {
     return parse_scene(parser, root, file);
