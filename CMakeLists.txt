@@ -24,9 +24,9 @@ add_compile_options($<$<CONFIG:Release>:-fno-math-errno> $<$<CONFIG:Release>:-fn
 # the generic and the -march=native build, so a contact's force has the same bits on any path.
 add_compile_options(-ffp-contract=off)
 if(GRANWAVE_NATIVE)
-  # GCC 12's own AVX-512 intrinsic headers raise a false -Wmaybe-uninitialized (GCC bug 105593)
-  # wherever Eigen uses them.
-  add_compile_options(-march=native -Wno-maybe-uninitialized)
+  # GCC 12 raises false -Wmaybe-uninitialized (GCC bug 105593, in its own AVX-512 intrinsic
+  # headers) and -Warray-bounds (Eigen's guarded 8-wide packet loads) wherever Eigen uses AVX-512.
+  add_compile_options(-march=native -Wno-maybe-uninitialized -Wno-array-bounds)
 endif()
 if(GRANWAVE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
