@@ -6,9 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
-#include <string>
 #include <ostream>
+#include <string>
+#include <tuple>
 
 #include "integrator.hpp"
 
@@ -43,6 +45,11 @@ class Progress {
   Clock::time_point last_ = Clock::now();
   std::int64_t last_steps_ = 0;
 };
+
+// CPU time of the process (all threads) since `start` [s].
+double cpu_seconds_since(std::clock_t start) {
+  return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+}
 
 std::string fmt(double v, const char* f = "%.6g") {
   char buf[64];
@@ -111,6 +118,20 @@ struct StageRunner {
         // Proportional servo: full rate far from the target, slower as the stress approaches.
         L(a, a) = -rate_max * std::clamp(error, -1.0, 1.0);
       }
+      if (st.target_shear_stress) {
+        // The same gain on the shear components, relative to the mean target (a shear target is
+        // usually 0). A symmetric rate, so the cell deforms without rotating: σ_ab falls as
+        // L_ab + L_ba grows (compression positive), hence the sign as on the diagonal. σ_ab is
+        // the symmetric part; the skew part is the torque density, which no strain controls.
+        const double scale = target.mean();
+        const std::tuple<int, int, int> components[] = {{1, 2, 0}, {0, 2, 1}, {0, 1, 2}};
+        for (const auto& [a, b, k] : components) {
+          const double shear = 0.5 * (m.stress(a, b) + m.stress(b, a));
+          const double error = ((*st.target_shear_stress)[k] - shear) / scale;
+          done = done && std::abs(error) < st.tolerance;
+          L(a, b) = L(b, a) = -0.5 * rate_max * std::clamp(error, -1.0, 1.0);
+        }
+      }
       progress.maybe_print(sim.state, r.steps, m);
       if (done) {
         converged = true;
@@ -144,10 +165,16 @@ struct StageRunner {
   }
 
   // Published workflow: the compression is repeated from the state at the stage start with a
-  // lowered friction μ_c; after each, the scene's friction is restored and the servo brings the
-  // packing back to target_stress, so the porosity found is the one the stage ends with. The
-  // porosity increases with μ_c. The target is bracketed first, then regula falsi (Illinois) on
-  // μ_c until |n − target| < porosity_tolerance.
+  // lowered friction μ_c, then the scene's friction is restored and the servo brings the packing
+  // to target_stress, so the porosity found is the one the stage ends with. With pre_stress
+  // targets, μ_c only acts up to them: the way from the last one to target_stress is taken with
+  // the real friction, so the contacts carry the shear forces of that (deviatoric) loading as
+  // the specimen's did. Reached at μ_c instead, they stay at |F_s| ≈ tan μ_c F_n, far from
+  // sliding, and the first loading after it is too stiff (1,000-sphere glass-bead RV: K0 0.379
+  // against the record's 0.418 at e_a = 1.69 %, q 24 % RMS above the record; with the real
+  // friction from 5 MPa on, K0 0.420 and 1.6 % at n 0.398). The porosity increases with μ_c.
+  // The target is bracketed first, then regula falsi (Illinois) on μ_c until
+  // |n − target| < porosity_tolerance.
   // Bracketing from below avoids μ_c = 0 as long as it can: a frictionless packing under the
   // servo stays isostatic (Z ≈ 6) and keeps rearranging and compacting, its unbalanced force
   // ratio stays near 0.1 and its servo passes run to max_steps (on the 1,000-sphere glass-bead
@@ -173,12 +200,16 @@ struct StageRunner {
       restore_counters(sim.state, previous_counters);
       set_friction_coefficient(sim.physics.law, std::tan(mu));
       const std::int64_t steps_before = r.steps;
-      bool ok = servo_all(st, r, progress);
+      const std::clock_t cpu_before = std::clock();
+      bool ok = true;
+      for (const Vec3& t : st.pre_stress) ok = servo(st, t, r, progress) && ok;
+      if (st.pre_stress.empty()) ok = servo(st, st.target_stress, r, progress) && ok;
       set_friction_coefficient(sim.physics.law, real);
       ok = servo(st, st.target_stress, r, progress) && ok;
       const double n = measure(sim.state).porosity;
       log << "[compress] friction trial " << trials << ": mu_c " << fmt(mu) << " rad, n " << fmt(n)
-          << " (target " << fmt(target) << "), " << (r.steps - steps_before) << " steps"
+          << " (target " << fmt(target) << "), " << (r.steps - steps_before) << " steps ("
+          << fmt(cpu_seconds_since(cpu_before), "%.1f") << " s CPU)"
           << (ok ? "" : ", servo stopped at max_steps") << "\n";
       if (std::abs(n - target) < best_error) {
         best_error = std::abs(n - target);
@@ -231,6 +262,7 @@ struct StageRunner {
       }
     } else {
       hi = mu_real;
+      if (mu0 != mu_real && trials >= st.max_trials) return give_up();
       n_hi = mu0 == mu_real ? n0 : trial(mu_real);
       if (hit(n_hi)) return finish(true);
       if (n_hi < target)
@@ -355,8 +387,11 @@ struct StageRunner {
     };
     const auto height = [&](double e) { return h0 * (1.0 - (e - base)); };
     std::int64_t straining_steps = 0;
+    double straining_cpu = 0.0;
+    const std::clock_t cpu_start = std::clock();
     record(0);
     for (std::size_t q = 1; q < st.points.size(); ++q) {
+      const std::clock_t straining_start = std::clock();
       sim.physics.damping = st.straining_damping;
       const double target = height(st.points[q]);
       const double total = std::log(target / sim.state.cell.h(2, 2));  // logarithmic strain
@@ -371,13 +406,16 @@ struct StageRunner {
         step_block(1, "strain_path", r.steps);
       }
       sim.state.cell.velocity_gradient.setZero();
+      straining_cpu += cpu_seconds_since(straining_start);
       record(q);
     }
     for (std::size_t c = 0; c < st.checkpoints.size(); ++c)
       if (!written[c])
         log << "[strain_path] warning: checkpoint " << st.checkpoints[c].name << " not reached\n";
     log << "[strain_path] " << st.points.size() - 1 << " increments: " << straining_steps
-        << " steps straining, " << r.steps - straining_steps << " relaxing\n";
+        << " steps straining (" << fmt(straining_cpu, "%.1f") << " s CPU), "
+        << r.steps - straining_steps << " relaxing ("
+        << fmt(cpu_seconds_since(cpu_start) - straining_cpu, "%.1f") << " s CPU)\n";
     periodic_rows = true;
     return r;
   }
@@ -438,13 +476,16 @@ std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::
   std::vector<StageResult> results;
   for (std::size_t k = first_stage; k < scene.stages.size(); ++k) {
     runner.stage_index = k;
+    const std::clock_t cpu_start = std::clock();
     StageResult r = std::visit(runner, scene.stages[k]);
+    r.cpu_seconds = cpu_seconds_since(cpu_start);
     r.final = measure(sim.state);
     // A strain path has recorded its rows already.
     if (r.stage != "checkpoint" && r.stage != "strain_path") runner.emit_row(r.stage);
     log << "[" << r.stage << "] " << (r.converged ? "done" : "stopped at max_steps") << " after "
-        << r.steps << " steps: p " << r.final.mean_stress << " Pa, n " << r.final.porosity
-        << ", unbalanced " << r.final.unbalanced_force_ratio << "\n";
+        << r.steps << " steps (" << fmt(r.cpu_seconds, "%.1f") << " s CPU): p "
+        << r.final.mean_stress << " Pa, n " << r.final.porosity << ", unbalanced "
+        << r.final.unbalanced_force_ratio << "\n";
     results.push_back(r);
     if (observer.on_stage_done) observer.on_stage_done(k, sim.state);
   }

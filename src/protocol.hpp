@@ -32,6 +32,7 @@ struct StageResult {
   std::string stage;
   std::int64_t steps = 0;
   bool converged = false;  // the stop criterion was met (not max_steps)
+  double cpu_seconds = 0.0;  // CPU time of the stage, all threads [s]
   Measures final;
 };
 

@@ -74,6 +74,10 @@ struct CompressStage {
   std::int64_t max_steps = 1000000;   // per servo pass [-]
   // Servo targets reached first, in order (e.g. isotropic 5 MPa before the anisotropic state).
   std::vector<Vec3> pre_stress;       // [Pa]
+  // When set, every servo pass of the stage also drives the shear stresses σ_yz, σ_xz, σ_xy (in
+  // that order) to these values by the symmetric shear rates of the cell, stopping when each is
+  // within tolerance × the mean of the diagonal target; unset, the shear stresses are free [Pa].
+  std::optional<Vec3> target_shear_stress;
   // Friction tuning (published workflow): when set, the compression from the state at the stage
   // start is repeated with a lowered friction angle, chosen by bisection/secant so that the final
   // porosity (after restoring the scene's friction and re-servoing to target_stress) is within

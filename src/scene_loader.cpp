@@ -426,8 +426,8 @@ Stage parse_stage(const Parser& p, const YAML::Node& n, const std::string& k,
   if (type == "compress") {
     p.check_keys(n, k,
                  {"stage", "target_stress", "strain_rate", "tolerance", "unbalanced_force",
-                  "damping", "max_steps", "pre_stress", "target_porosity", "porosity_tolerance",
-                  "friction_angle", "max_trials"},
+                  "damping", "max_steps", "pre_stress", "target_shear_stress", "target_porosity",
+                  "porosity_tolerance", "friction_angle", "max_trials"},
                  context);
     CompressStage c;
     // A single number is an isotropic target.
@@ -444,6 +444,10 @@ Stage parse_stage(const Parser& p, const YAML::Node& n, const std::string& k,
       for (std::size_t i = 0; i < v.size(); ++i)
         c.pre_stress.push_back(stress(v[i], k + ".pre_stress[" + std::to_string(i) + "]"));
     }
+    // Shear targets may have either sign; a single number applies to all three.
+    if (const YAML::Node v = n["target_shear_stress"]; v.IsDefined())
+      c.target_shear_stress = v.IsScalar() ? Vec3::Constant(p.number(v, k + ".target_shear_stress"))
+                                           : p.vec3(v, k + ".target_shear_stress");
     if (const YAML::Node v = n["target_porosity"]; v.IsDefined())
       c.target_porosity = p.in_range(v, k + ".target_porosity", 0.26, 1.0, false,
                                      "(0.26, 1) (no sphere packing is denser than n = 0.26)");

@@ -1,7 +1,8 @@
 // Tests of src/protocol: the oedometric strain path keeps the lateral strains exactly zero, hits
 // h_zz = h0 (1 − e_a) to round-off at every increment, records only relaxed rows and writes the
-// (branch, e_a) checkpoints; lowering the friction during compression densifies the packing
-// and the friction tuning moves the porosity to its target. Small packings (≤ 200 spheres).
+// (branch, e_a) checkpoints; the compress servo drives the shear stresses to their targets;
+// lowering the friction during compression densifies the packing and the friction tuning moves
+// the porosity to its target. Small packings (≤ 200 spheres).
 #include "src/protocol.hpp"
 
 #include <cmath>
@@ -116,6 +117,50 @@ TEST(StrainPath, LateralStrainZeroHeightExactRowsRelaxedCheckpoints) {
   }
   EXPECT_EQ(checkpoints,
             (std::vector<std::string>{"state_b1_e0.0003", "state_b2_e0.0015", "state_b3_e0.0010"}));
+}
+
+// The servo with target_shear_stress drives the shear stresses of a sheared packing to zero;
+// without it they stay. The packing is first sheared at a fixed rate (ε_xz, ε_yz, ε_xy of a few
+// 1e-4), which leaves shear stresses above 5 % of p (checked); 0.01 is the stage's tolerance
+// relative to the mean target, the servo's own stop criterion.
+TEST(CompressServo, ShearStressesDrivenToTheTarget) {
+  const std::string shear_run =
+      "  - {stage: run, steps: 2000, damping: 0.2, velocity_gradient: "
+      "[[0, 1.0e2, 2.0e2], [1.0e2, 0, -1.5e2], [2.0e2, -1.5e2, 0]]}\n";
+  const std::string servo =
+      "  - {stage: compress, target_stress: [4.0e6, 4.0e6, 5.0e6], tolerance: 0.01, "
+      "unbalanced_force: 1e-3, strain_rate: 1e4, damping: 0.2, max_steps: 100000";
+  const auto shear_stress = [](const Mat3& sigma) {
+    return Vec3(0.5 * (sigma(1, 2) + sigma(2, 1)), 0.5 * (sigma(0, 2) + sigma(2, 0)),
+                0.5 * (sigma(0, 1) + sigma(1, 0)));
+  };
+  const double tolerance = 0.01 * (4.0e6 + 4.0e6 + 5.0e6) / 3.0;
+  for (const bool controlled : {false, true}) {
+    const Scene s = load_scene(write_case(
+        "shear.yaml", head + "stages:\n" + shear_run + servo +
+                          (controlled ? ", target_shear_stress: 0.0}\n" : "}\n")));
+    Simulation sim = compressed();
+    std::ostringstream log;
+    std::vector<Vec3> shear;  // after the shear run, after the servo
+    ProtocolObserver obs;
+    obs.on_stage_done = [&](std::size_t, const State& st) {
+      shear.push_back(shear_stress(measure(st).stress));
+    };
+    const auto results = run_protocol(s, sim, 0, obs, log);
+    ASSERT_EQ(shear.size(), 2u);
+    // The test would pass trivially without a sheared start.
+    EXPECT_GT(shear[0].cwiseAbs().maxCoeff(), 5.0 * tolerance) << shear[0].transpose();
+    const Measures m = measure(sim.state);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(m.stress(a, a), a == 2 ? 5.0e6 : 4.0e6, 0.01 * 5.0e6) << a;
+    EXPECT_TRUE(results.at(1).converged) << log.str();
+    if (controlled) {
+      EXPECT_LT(shear[1].cwiseAbs().maxCoeff(), tolerance) << shear[1].transpose();
+    } else {
+      // The diagonal servo leaves most of the shear stress where it was.
+      EXPECT_GT(shear[1].cwiseAbs().maxCoeff(), 2.0 * tolerance) << shear[1].transpose();
+    }
+  }
 }
 
 double compressed_porosity(double friction_angle) {

@@ -55,7 +55,7 @@ timestep: {estimate: p_wave, fraction: 0.3}
 neighbors: {skin: 4.0e-6}
 guard: {check_every: 50, energy_growth: 100}
 stages:
-  - {stage: compress, target_stress: [5e6, 5e6, 6e6], strain_rate: 0.5, tolerance: 0.01, unbalanced_force: 1e-3, damping: 0.2, max_steps: 200000}
+  - {stage: compress, target_stress: [5e6, 5e6, 6e6], strain_rate: 0.5, tolerance: 0.01, unbalanced_force: 1e-3, damping: 0.2, max_steps: 200000, target_shear_stress: [1e3, -2e3, 0]}
   - {stage: relax, unbalanced_force: 1e-5, damping: 0.9, max_steps: 1e5}
   - {stage: run, steps: 1000, velocity_gradient: [[0,0,0],[0,0,2.0],[0,0,-1.0]], damping: 0.0}
   - {stage: checkpoint, name: final}
@@ -110,6 +110,7 @@ TEST(LoadScene, FullCase) {
   EXPECT_EQ(c.unbalanced_force, 1e-3);
   EXPECT_EQ(c.damping, 0.2);
   EXPECT_EQ(c.max_steps, 200000);
+  EXPECT_EQ(c.target_shear_stress, Vec3(1e3, -2e3, 0.0));
   const auto& x = std::get<RelaxStage>(s.stages[1]);
   EXPECT_EQ(x.unbalanced_force, 1e-5);
   EXPECT_EQ(x.damping, 0.9);
@@ -483,6 +484,12 @@ const std::vector<ErrorCase> error_cases = {
     {"stage_porosity_tolerance_alone",
      {{"stages", stage_prefix + "porosity_tolerance: 0.002}]"}},
      {"stages[0].porosity_tolerance", "only valid with target_porosity"}},
+    {"stage_shear_target_nan",
+     {{"stages", stage_prefix + "target_shear_stress: [0, .nan, 0]}]"}},
+     {"stages[0].target_shear_stress", "'.nan'"}},
+    {"stage_shear_target_two",
+     {{"stages", stage_prefix + "target_shear_stress: [0, 0]}]"}},
+     {"stages[0].target_shear_stress", "3 numbers"}},
     {"stage_pre_stress_negative",
      {{"stages", stage_prefix + "pre_stress: [-5e6]}]"}},
      {"stages[0].pre_stress[0]", "must be > 0"}},

@@ -37,6 +37,7 @@ stages:
   - stage: compress
     pre_stress: [5.0e6]              # isotropic 5 MPa first [Pa]
     target_stress: [4.99e6, 4.99e6, 6.78e6]   # σ_xx, σ_yy, σ_zz [Pa]
+    target_shear_stress: 0.0         # σ_yz, σ_xz, σ_xy driven to 0 too [Pa]
     tolerance: 0.003                 # relative stress error per component [-]
     unbalanced_force: 1.0e-3         # servo stop ratio [-]
     strain_rate: 1.0e4               # max |ε̇| of the servo [1/s]
@@ -48,6 +49,7 @@ stages:
     max_trials: 8
   - stage: compress                  # real friction: back onto the target, quasi-static
     target_stress: [4.99e6, 4.99e6, 6.78e6]
+    target_shear_stress: 0.0
     tolerance: 0.003
     unbalanced_force: 1.0e-4
     strain_rate: 2.0e3

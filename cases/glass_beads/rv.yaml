@@ -1,12 +1,14 @@
 # Glass beads: generate and equilibrate the representative volume (RV) at the record's first
 # state (SCIENCE §4, data/glass_beads_oedometer): σ_zz = 6.78 MPa, σ_xx = σ_yy = 4.99 MPa
 # (p 5.59, q 1.79 MPa, K0 0.74) at porosity n = 0.391, with the published parameters (§1).
-# Published workflow: loose random packing; stress servo on the cell (isotropic 5 MPa first,
-# then the anisotropic state) with the friction lowered and tuned by bisection/regula falsi
-# over repeated compressions from the loose state so the final porosity hits 0.391; the real
-# friction is restored (inside each trial, followed by a servo back to the target) and the packing
-# relaxed to an unbalanced force ratio of 1e-5. Writes out/glass_beads_rv/rv.h5, which
-# cases/glass_beads/oedometer.yaml and oedometer_record.yaml start from.
+# Published workflow: loose random packing; stress servo on the cell to the isotropic 5 MPa of
+# the specimen with the friction lowered and tuned by bisection/regula falsi over repeated
+# compressions from the loose state, so that the final porosity hits 0.391; within each trial
+# the real friction is restored from there on, so the way to the anisotropic state (σ_zz up to
+# 6.78 MPa) mobilises it as in the specimen, and the shear stresses are servoed to zero too;
+# then the packing is relaxed to an unbalanced force ratio of 1e-5. Writes
+# out/glass_beads_rv/rv.h5, which cases/glass_beads/oedometer.yaml and oedometer_record.yaml
+# start from.
 #
 # Size switch: count 1000 (default, ~10 layers along z) or the paper's ~5,000 (~17 layers,
 # ≈ 0.78 mm): set `count: 5000` below. A step costs about 5x the 1,000-sphere one; the tuned μ_c
@@ -48,6 +50,7 @@ stages:
   - stage: compress
     pre_stress: [5.0e6]              # isotropic 5 MPa first [Pa]
     target_stress: [4.99e6, 4.99e6, 6.78e6]   # σ_xx, σ_yy, σ_zz [Pa]
+    target_shear_stress: 0.0         # σ_yz, σ_xz, σ_xy driven to 0 too [Pa]
     tolerance: 0.003                 # relative stress error per component [-]
     unbalanced_force: 1.0e-3         # servo stop ratio [-]
     strain_rate: 1.0e4               # max |ε̇| of the servo [1/s]
@@ -55,10 +58,12 @@ stages:
     max_steps: 200000                # per servo pass [-]
     target_porosity: 0.391           # n [-] of the record's first state
     porosity_tolerance: 0.002        # [-]
-    friction_angle: 0.1              # first trial μ_c [rad]
+    # First trial μ_c [rad]; 1,000 spheres: n 0.3857 at 0.072, 0.3891 at 0.0808, 0.3978 at 0.0921
+    friction_angle: 0.081
     max_trials: 8
   - stage: compress                  # real friction: back onto the target, quasi-static
     target_stress: [4.99e6, 4.99e6, 6.78e6]
+    target_shear_stress: 0.0
     tolerance: 0.003
     unbalanced_force: 1.0e-4
     strain_rate: 2.0e3
