@@ -18,6 +18,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 #include <omp.h>
 
@@ -43,13 +44,17 @@ const char* probe_help =
     "Static and dynamic probes at the checkpoints listed in a probe case (keys: cases/README.md).\n"
     "Output folder (default out/<name>):\n"
     "  summary.csv / .h5          one row per state: p', ρ_b, moduli, v_p, v_s (static), v⁰\n"
-    "                             and time-domain speeds per dynamic probe, cost and wall times\n"
+    "                             and time-domain speeds per dynamic probe, the no-signal\n"
+    "                             control (<probe>_rest_ratio), cost and wall times\n"
     "  <state>/static_<mode>.*    degradation curve: modulus vs ξ (relaxed, affine, ±ξ)\n"
     "  <state>/<probe>_travel.*   time domain: travel time and v = L/t_a vs distance\n"
     "  <state>/<probe>_dispersion.*  ω(k), γ(k), phase and group velocity, fit quality\n"
     "  <state>/<probe>_spectrum.* S_l(k, ω), S_t(k, ω) (long form)\n"
     "  <state>/<probe>_vdos.*     D(ω), normalised\n"
     "  *.png                      spectra, v(L), v(k), normalised dispersion, vDOS, v vs p'\n"
+    "Before the dynamic probes of a state, each column runs without signal for its longest probe;\n"
+    "a probe stops with an error when that control exceeds 1e-2 × its source's peak speed.\n"
+    "Affine moduli: see the 'affine_modulus' attribute of static_<mode>.h5 and probes/README.md.\n"
     "--resume skips the states whose folder is complete.\n";
 
 double seconds_since(clock_type::time_point t0) {
@@ -143,6 +148,21 @@ std::map<std::string, std::string> attributes(const ProbeCase& pc, const fs::pat
           {"created_by", std::string("granwave ") + version_string}};
 }
 
+// What the affine columns are (probes/README.md, verification/affine_moduli.md).
+const char* affine_moduli_meaning =
+    "unrelaxed (affine) modulus of the same ±ξ increment: every particle held at the affine "
+    "position, spinning with the increment's rigid rotation W = (L - L^T)/2, contacts evaluated "
+    "once, no relaxation. The contacts see the symmetric strain only, so this is the modulus of "
+    "verification/affine_moduli.md (Born term plus pre-force terms of the contact sums, as the "
+    "verification rows check them) plus the turn of the pre-stress by W (G_xz: -(sigma_zz - "
+    "sigma_xx)/2, G_yz: -(sigma_zz - sigma_yy)/2; M_z: none)";
+
+std::map<std::string, std::string> static_attributes(const ProbeCase& pc, const fs::path& state) {
+  std::map<std::string, std::string> a = attributes(pc, state);
+  a["affine_modulus"] = affine_moduli_meaning;
+  return a;
+}
+
 void static_probes(const ProbeCase& pc, const State& base, const Physics& physics,
                    const fs::path& dir, const std::string& tag, Summary& sum) {
   const StaticProbeCase& sp = *pc.static_probes;
@@ -155,7 +175,7 @@ void static_probes(const ProbeCase& pc, const State& base, const Physics& physic
     ResultsTable t(dir, "static_" + m,
                    {{"xi", "1"}, {"modulus", "Pa"}, {"affine_modulus", "Pa"}, {"modulus_plus", "Pa"},
                     {"modulus_minus", "Pa"}, {"degradation", "1"}},
-                   attributes(pc, tag));
+                   static_attributes(pc, tag));
     for (std::size_t i = 0; i < d.magnitude.size(); ++i)
       t.append({d.magnitude[i], d.modulus[i], d.affine_modulus[i], d.modulus_plus[i], d.modulus_minus[i],
                 d.degradation.empty() ? std::numeric_limits<double>::quiet_NaN() : d.degradation[i]});
@@ -194,8 +214,83 @@ double slope_speed(const std::vector<TravelPoint>& points) {
   return (n * sxx - sx * sx) / (n * sxy - sx * sy);
 }
 
+// Highest frequency present by default: 0.05/Δt lies above the crystal-like ω_max ≈ 2/Δt_crit
+// of these packings (Δt ≈ 0.3 × the P-wave estimate, Δt_crit ≈ 3–4 × that estimate).
+double all_frequencies(double time_step) { return 0.05 / time_step; }
+
+// The runs of one dynamic probe: time domain (held column) and/or frequency domain (the case's
+// spectral_boundary), each with its length from the static speed estimate unless the case
+// sets a duration.
+struct PlannedRun {
+  bool time_domain = true;
+  ColumnBoundary boundary = ColumnBoundary::held;
+  std::int64_t steps = 0;
+};
+
+std::vector<PlannedRun> planned_runs(const DynamicProbeCase& dp, double rv_height, double speed_p,
+                                     double speed_s, double time_step) {
+  const double length = rv_height * static_cast<double>(dp.copies);
+  const double speed = dp.polarisation == Polarisation::P ? speed_p : speed_s;  // a lower bound
+  const double period = dp.shape == SignalShape::impulse ? 0.0 : 1.0 / dp.frequency;
+  std::vector<PlannedRun> runs;
+  // Until the wave, faster than the static estimate, has reached the far end.
+  if (dp.wants(Analysis::time_domain))
+    runs.push_back({true, ColumnBoundary::held,
+                    static_cast<std::int64_t>(dp.duration.value_or(1.2 * length / speed + period) / time_step)});
+  // The lowest mode (ω₁ ≈ 2π v/L) completes ≈ 8 periods.
+  if (dp.wants(Analysis::dispersion) || dp.wants(Analysis::vdos))
+    runs.push_back({false, dp.spectral_boundary,
+                    static_cast<std::int64_t>(dp.duration.value_or(8.0 * length / speed + period) / time_step)});
+  return runs;
+}
+
+// No-signal control (SCIENCE §6): the column of each (N_RV, boundary, layer width) that a probe
+// runs on, without a signal, for the longest run on it; the highest free-particle speed seen.
+using ControlKey = std::tuple<int, ColumnBoundary, double>;
+struct Control {
+  std::int64_t steps = 0;
+  double max_speed = 0.0;  // [m/s]
+  double seconds = 0.0;    // wall time [s]
+};
+
+ControlKey control_key(const DynamicProbeCase& dp, const PlannedRun& run, double dbar) {
+  return {dp.copies, run.boundary, dp.layer_width.value_or(dbar)};
+}
+
+std::map<ControlKey, Control> no_signal_controls(const ProbeCase& pc, const State& base, const Physics& physics,
+                                                 double speed_p, double speed_s, const std::string& tag) {
+  const double dbar = mean_diameter(base);
+  std::map<ControlKey, Control> controls;
+  for (const DynamicProbeCase& dp : pc.dynamic_probes)
+    for (const PlannedRun& run : planned_runs(dp, base.cell.h(2, 2), speed_p, speed_s, physics.time_step)) {
+      Control& c = controls[control_key(dp, run, dbar)];
+      c.steps = std::max(c.steps, run.steps);
+    }
+  for (auto& [key, c] : controls) {
+    const auto t0 = clock_type::now();
+    const auto& [copies, boundary, width] = key;
+    const State column = build_column(base, physics, copies);
+    DynamicProbeSettings set;
+    set.signal = {SignalShape::impulse, 0.0, 0.0, Vec3::UnitZ()};  // source at rest, held as the boundary requires
+    set.boundary = boundary;
+    set.steps = c.steps;
+    set.max_frequency = all_frequencies(physics.time_step);
+    set.layer_width = width;
+    set.record_layers = false;
+    set.track_max_speed = true;
+    c.max_speed = dynamic_probe(column, physics, set).max_particle_speed;
+    c.seconds = seconds_since(t0);
+    say(tag + ": no-signal control, " + std::to_string(copies) + " × RV " +
+        (boundary == ColumnBoundary::held ? "held" : "periodic") + " column, " +
+        std::to_string(column.particles.size()) + " particles, " + std::to_string(c.steps) +
+        " steps: max particle speed " + fmt(c.max_speed, 3) + " m/s, " + fmt(c.seconds, 3) + " s");
+  }
+  return controls;
+}
+
 void dynamic_probe_of_state(const ProbeCase& pc, const DynamicProbeCase& dp, const State& base,
                             const Physics& physics, double speed_p, double speed_s,
+                            const std::map<ControlKey, Control>& controls,
                             const fs::path& dir, const std::string& tag, Summary& sum) {
   const auto t_all = clock_type::now();
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -206,12 +301,20 @@ void dynamic_probe_of_state(const ProbeCase& pc, const DynamicProbeCase& dp, con
   const double dbar = mean_diameter(base);
   const double width = dp.layer_width.value_or(dbar);
   const int axis = dp.polarisation == Polarisation::P ? 2 : 0;
-  const double speed = dp.polarisation == Polarisation::P ? speed_p : speed_s;  // a lower bound
-  const double period = dp.shape == SignalShape::impulse ? 0.0 : 1.0 / dp.frequency;
   Signal signal{dp.shape, dp.amplitude * mean_overlap(column), dp.frequency, Vec3::Unit(axis)};
-  // Highest frequency present by default: 0.05/Δt lies above the crystal-like ω_max ≈ 2/Δt_crit
-  // of these packings (Δt ≈ 0.3 × the P-wave estimate, Δt_crit ≈ 3–4 × that estimate).
-  const double f_all = 0.05 / dt;
+  const double f_all = all_frequencies(dt);
+  const std::vector<PlannedRun> runs = planned_runs(dp, rv_length, speed_p, speed_s, dt);
+  // The column must stay at rest without the signal: below 1e-2 × the source's peak speed
+  // (SCIENCE §6), checked before the probe runs.
+  const double source_speed = peak_source_speed(signal, dt);
+  double rest_speed = 0.0;
+  for (const PlannedRun& run : runs) rest_speed = std::max(rest_speed, controls.at(control_key(dp, run, dbar)).max_speed);
+  const double rest_ratio = rest_speed / source_speed;
+  if (!(rest_ratio <= 1e-2))
+    throw std::runtime_error(tag + ": " + dp.name + ": the column without signal is not at rest: its particles reach " +
+                             fmt(rest_speed, 3) + " m/s, " + fmt(rest_ratio, 3) +
+                             " × the source's peak speed " + fmt(source_speed, 3) +
+                             " m/s (SCIENCE §6 allows 1e-2); relax the state further (key 'relax')");
   DynamicTimes times;
   long changed = 0;
   double v_far = nan, v_fit = nan, v0 = nan;
@@ -223,8 +326,7 @@ void dynamic_probe_of_state(const ProbeCase& pc, const DynamicProbeCase& dp, con
     set.layer_width = width;
     set.max_frequency = dp.max_frequency.value_or(
         dp.shape == SignalShape::impulse ? f_all : std::min(f_all, 8.0 * dp.frequency));
-    // Until the wave, faster than the static estimate, has reached the far end.
-    set.steps = static_cast<std::int64_t>(dp.duration.value_or(1.2 * length / speed + period) / dt);
+    set.steps = runs.front().steps;
     const DynamicProbeResult r = dynamic_probe(column, physics, set);
     changed += r.contacts_opened + r.contacts_closed;
     times.dem += r.run_seconds - r.recording_seconds;
@@ -256,13 +358,12 @@ void dynamic_probe_of_state(const ProbeCase& pc, const DynamicProbeCase& dp, con
   if (dp.wants(Analysis::dispersion) || dp.wants(Analysis::vdos)) {
     DynamicProbeSettings set;
     set.signal = signal;
-    set.boundary = ColumnBoundary::periodic;
+    set.boundary = runs.back().boundary;
     set.layer_width = width;
     set.record_layers = false;
     set.max_frequency = dp.max_frequency.value_or(f_all);
     set.max_mode = dp.max_mode.value_or(std::max(1, static_cast<int>(length / (2.0 * dbar))));  // k d̄ ≤ π
-    // The lowest mode (ω₁ ≈ 2π v/L) completes ≈ 8 periods.
-    set.steps = static_cast<std::int64_t>(dp.duration.value_or(8.0 * length / speed + period) / dt);
+    set.steps = runs.back().steps;
     const DynamicProbeResult r = dynamic_probe(column, physics, set);
     changed += r.contacts_opened + r.contacts_closed;
     times.dem += r.run_seconds - r.recording_seconds;
@@ -328,6 +429,8 @@ void dynamic_probe_of_state(const ProbeCase& pc, const DynamicProbeCase& dp, con
   sum.add(p + "_v_far", "m/s", v_far);
   sum.add(p + "_v_slope", "m/s", v_fit);
   sum.add(p + "_contacts_changed", "1", static_cast<double>(changed));
+  sum.add(p + "_rest_speed", "m/s", rest_speed);
+  sum.add(p + "_rest_ratio", "1", rest_ratio);
   sum.add(p + "_dem_s", "s", times.dem);
   sum.add(p + "_recording_s", "s", times.recording);
   sum.add(p + "_analysis_s", "s", times.analysis);
@@ -345,6 +448,11 @@ Summary probe_state(const ProbeCase& pc, LoadedState& ls, std::size_t index, con
   if (!relaxed.converged)
     warn(tag + ": base relaxation stopped at unbalanced force ratio " + fmt(relaxed.unbalanced_force_ratio, 3) +
          " after " + std::to_string(relaxed.steps) + " steps (target " + fmt(pc.base_relax.unbalanced_force, 3) + ")");
+  // Relaxation stops on the force balance, not on the velocities: rattlers (no contact, so no
+  // damping force) keep coasting — up to 0.23 m/s in the demo state at ε_a = 0.11 %, which the
+  // no-signal control reports as 0.16 × an impulse's peak source speed. Probes start at rest.
+  std::fill(base.particles.velocity.begin(), base.particles.velocity.end(), Vec3::Zero());
+  std::fill(base.particles.angular_velocity.begin(), base.particles.angular_velocity.end(), Vec3::Zero());
   prepare(base, physics);
   const Measures m = measure(base);
   Summary sum;
@@ -378,10 +486,13 @@ Summary probe_state(const ProbeCase& pc, LoadedState& ls, std::size_t index, con
   sum.add("speed_estimate_p", "m/s", speed_p);
   sum.add("speed_estimate_s", "m/s", speed_s);
   if (pc.static_probes) static_probes(pc, base, physics, dir, tag, sum);
+  const auto t_controls = clock_type::now();
+  const auto controls = no_signal_controls(pc, base, physics, speed_p, speed_s, tag);
+  sum.add("control_s", "s", seconds_since(t_controls));
   for (const DynamicProbeCase& dp : pc.dynamic_probes)
-    dynamic_probe_of_state(pc, dp, base, physics, speed_p, speed_s, dir, tag, sum);
+    dynamic_probe_of_state(pc, dp, base, physics, speed_p, speed_s, controls, dir, tag, sum);
   sum.add("wall_s", "s", seconds_since(t0));
-  ResultsTable t(dir, "summary", sum.columns, attributes(pc, ls.file));
+  ResultsTable t(dir, "summary", sum.columns, static_attributes(pc, ls.file));
   t.append(sum.values);
   t.close();
   return sum;
@@ -485,7 +596,7 @@ int probe_command(const std::vector<std::string>& args) {
 
   std::string list;
   for (const LoadedState& s : states) list += s.file.string() + "\n";
-  std::map<std::string, std::string> attrs = attributes(pc, "");
+  std::map<std::string, std::string> attrs = static_attributes(pc, "");
   attrs["checkpoints"] = list;
   ResultsTable summary(out, "summary", rows.front().columns, attrs);
   for (const Summary& r : rows) summary.append(r.values);

@@ -103,6 +103,17 @@ double signal_displacement(const Signal& signal, double t, double time_step) {
   return signal.shape == SignalShape::cosine ? a * (1.0 - std::cos(w * t)) : a * std::sin(w * t);
 }
 
+double peak_source_speed(const Signal& signal, double time_step) {
+  const double end = signal.shape == SignalShape::impulse ? 2.0 * time_step : 1.0 / signal.frequency;
+  double peak = 0.0;
+  for (std::int64_t n = 0; static_cast<double>(n) * time_step < end * (1.0 - 1e-12); ++n) {
+    const double t = static_cast<double>(n) * time_step;
+    peak = std::max(peak, std::abs(signal_displacement(signal, t + time_step, time_step) -
+                                   signal_displacement(signal, t, time_step)) / time_step);
+  }
+  return peak;
+}
+
 double mean_overlap(const State& state) {
   double sum = 0.0;
   long count = 0;
@@ -208,6 +219,10 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
       const auto t0 = clock::now();
       if (settings.record_layers) r.layers.record(s);
       if (r.modes) r.modes->record(s);
+      if (settings.track_max_speed)
+        for (std::size_t k = 0; k < p.size(); ++k)
+          if (p.motion[k] != Motion::kinematic)
+            r.max_particle_speed = std::max(r.max_particle_speed, p.velocity[k].norm());
       recording += clock::now() - t0;
     }
     advance(s, undamped);

@@ -42,6 +42,10 @@ struct Signal {
 // A sin ωt for 0 ≤ t ≤ 2π/ω; zero otherwise (held at r0 after the signal).
 double signal_displacement(const Signal& signal, double t, double time_step);
 
+// Highest source speed |u(t + Δt) − u(t)|/Δt over the steps of the signal [m/s]: the scale of
+// the no-signal control's tolerance (SCIENCE §6).
+double peak_source_speed(const Signal& signal, double time_step);
+
 enum class ColumnBoundary { held, periodic };
 
 struct DynamicProbeSettings {
@@ -52,6 +56,7 @@ struct DynamicProbeSettings {
   double layer_width = 0.0;        // receiver layer width, also source/fixed layer width (d̄) [m]
   int max_mode = 0;                // n_max of the spatial modes (0: no mode recorder)
   bool record_layers = true;       // per-layer velocities (time-domain analyses)
+  bool track_max_speed = false;    // max |v_i| of the free particles at the samples (controls)
 };
 
 struct DynamicProbeResult {
@@ -60,6 +65,7 @@ struct DynamicProbeResult {
   std::int64_t sample_every = 1;                // M [steps]
   double sample_interval = 0.0;                 // M Δt [s]
   double max_source_speed = 0.0;                // [m/s]
+  double max_particle_speed = 0.0;  // max |v_i| of the free particles over the samples [m/s]
   long contacts_opened = 0, contacts_closed = 0;  // touching status changed, start vs end
   std::size_t particles = 0;
   double run_seconds = 0.0;        // wall time of the whole run [s]

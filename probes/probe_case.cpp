@@ -85,7 +85,7 @@ StaticProbeCase parse_static(const YamlReader& r, const YAML::Node& n) {
 
 DynamicProbeCase parse_dynamic(const YamlReader& r, const YAML::Node& n, const std::string& key) {
   r.check_keys(n, key, {"name", "copies", "signal", "analyses", "duration", "max_frequency", "max_mode",
-                  "layer_width"});
+                  "layer_width", "spectral_boundary"});
   DynamicProbeCase d;
   d.name = r.string(r.required(n, key, "name"), key + ".name");
   if (!plain_name(d.name)) r.fail(key + ".name", "must be a plain file name, got '" + d.name + "'");
@@ -121,6 +121,10 @@ DynamicProbeCase parse_dynamic(const YamlReader& r, const YAML::Node& n, const s
   if (const YAML::Node v = n["max_mode"]; v.IsDefined())
     d.max_mode = static_cast<int>(r.positive_integer(v, key + ".max_mode"));
   if (const YAML::Node v = n["layer_width"]; v.IsDefined()) d.layer_width = r.positive(v, key + ".layer_width");
+  if (const YAML::Node v = n["spectral_boundary"]; v.IsDefined())
+    d.spectral_boundary = r.choice(v, key + ".spectral_boundary", {"periodic", "held"}) == "periodic"
+                              ? ColumnBoundary::periodic
+                              : ColumnBoundary::held;
   return d;
 }
 

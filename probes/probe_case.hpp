@@ -44,6 +44,10 @@ struct DynamicProbeCase {
   std::optional<double> max_frequency;  // highest frequency of interest [Hz] → sampling
   std::optional<int> max_mode;          // n_max of k_n = 2πn/L [-]
   std::optional<double> layer_width;    // d̄ of source, fixed and receiver layers [m]
+  // Column of the frequency-domain run (dispersion, vdos): periodic (default: its normal modes
+  // are the recorded plane waves, probes/README.md) or held (SCIENCE §6's source and far layer
+  // held). The time-domain run is always held.
+  ColumnBoundary spectral_boundary = ColumnBoundary::periodic;
 
   bool wants(Analysis a) const;
 };

@@ -91,32 +91,37 @@ int nice_size(int n) {  // smallest 2^a 3^b 5^c ≥ n, even: fast FFTW sizes
 SpatialModeTransform::SpatialModeTransform(const std::vector<double>& z, double length,
                                            int max_mode, int spread)
     : max_mode_(max_mode), spread_(spread) {
-  if (max_mode < 1 || !(length > 0.0))
-    throw std::invalid_argument("spatial modes: need n_max ≥ 1 and a positive length");
+  if (max_mode < 1 || !(length > 0.0) || spread < 1)
+    throw std::invalid_argument("spatial modes: need n_max ≥ 1, a positive length and spread ≥ 1");
   constexpr double R = 2.0;
   grid_ = nice_size(std::max(static_cast<int>(R) * (2 * max_mode + 1), 4 * spread));
   const double M = grid_ / R;
   tau_ = pi * spread / (M * M * R * (R - 0.5));
   const double h = 2.0 * pi / grid_;
+  const int width = 2 * spread;
   first_.resize(z.size());
-  weight_.resize(z.size() * 2 * static_cast<std::size_t>(spread));
+  weight_.resize(z.size() * static_cast<std::size_t>(width));
   for (std::size_t i = 0; i < z.size(); ++i) {
     double x = 2.0 * pi * z[i] / length;
     x -= 2.0 * pi * std::floor(x / (2.0 * pi));  // in [0, 2π)
-    const int m = static_cast<int>(std::floor(x / h));
-    const int start = m - spread + 1;
-    first_[i] = start;
-    for (int q = 0; q < 2 * spread; ++q) {
+    const int m = std::min(static_cast<int>(std::floor(x / h)), grid_ - 1);
+    const int start = m - spread + 1;  // ≥ −spread + 1: stored shifted by one period if < 0
+    first_[i] = start < 0 ? start + grid_ : start;
+    for (int q = 0; q < width; ++q) {
       const double d = x - h * (start + q);
-      weight_[i * 2 * spread + q] = std::exp(-d * d / (4.0 * tau_));
+      weight_[i * static_cast<std::size_t>(width) + static_cast<std::size_t>(q)] = std::exp(-d * d / (4.0 * tau_));
     }
   }
   deconvolution_.resize(static_cast<std::size_t>(max_mode) + 1);
   for (int n = 0; n <= max_mode; ++n)
     deconvolution_[n] = std::sqrt(pi / tau_) * std::exp(n * n * tau_) / grid_;
-  real_ = fftw_alloc_real(static_cast<std::size_t>(grid_));
-  complex_ = fftw_alloc_complex(static_cast<std::size_t>(grid_ / 2 + 1));
-  plan_ = fftw_plan_dft_r2c_1d(grid_, real_, static_cast<fftw_complex*>(complex_), FFTW_ESTIMATE);
+  // Three interleaved components per grid point, `width` points past the period that are
+  // folded back before the transform (no wrap test in the spreading loop).
+  real_ = fftw_alloc_real(3 * static_cast<std::size_t>(grid_ + width));
+  complex_ = fftw_alloc_complex(3 * static_cast<std::size_t>(grid_ / 2 + 1));
+  const int n[] = {grid_};
+  plan_ = fftw_plan_many_dft_r2c(1, n, 3, real_, nullptr, 3, 1, static_cast<fftw_complex*>(complex_),
+                                 nullptr, 3, 1, FFTW_ESTIMATE);
 }
 
 SpatialModeTransform::~SpatialModeTransform() {
@@ -128,24 +133,26 @@ SpatialModeTransform::~SpatialModeTransform() {
 std::vector<ModeVector> SpatialModeTransform::operator()(const std::vector<Vec3>& velocity) {
   std::vector<ModeVector> modes(static_cast<std::size_t>(max_mode_), ModeVector{});
   auto* out = static_cast<fftw_complex*>(complex_);
-  const int width = 2 * spread_;
-  for (int a = 0; a < 3; ++a) {
-    std::fill(real_, real_ + grid_, 0.0);
-    for (std::size_t i = 0; i < first_.size(); ++i) {
-      const double c = velocity[i][a];
-      const double* w = &weight_[i * width];
-      int g = first_[i];
-      if (g < 0) g += grid_;
-      for (int q = 0; q < width; ++q) {
-        real_[g] += c * w[q];
-        if (++g == grid_) g = 0;
-      }
+  const std::size_t width = 2 * static_cast<std::size_t>(spread_);
+  std::fill(real_, real_ + 3 * (static_cast<std::size_t>(grid_) + width), 0.0);
+  // One pass over the particles for the three components: each kernel weight is read once.
+  for (std::size_t i = 0; i < first_.size(); ++i) {
+    const double cx = velocity[i].x(), cy = velocity[i].y(), cz = velocity[i].z();
+    const double* w = &weight_[i * width];
+    double* g = real_ + 3 * static_cast<std::size_t>(first_[i]);
+    for (std::size_t q = 0; q < width; ++q, g += 3) {
+      g[0] += cx * w[q];
+      g[1] += cy * w[q];
+      g[2] += cz * w[q];
     }
-    fftw_execute(static_cast<fftw_plan>(plan_));  // Σ_j f_j e^{−2πi jn/M_r}
-    for (int n = 1; n <= max_mode_; ++n)
-      modes[static_cast<std::size_t>(n - 1)][a] =
-          deconvolution_[n] * std::complex<double>(out[n][0], out[n][1]);
   }
+  for (std::size_t j = 0; j < 3 * width; ++j) real_[j] += real_[3 * static_cast<std::size_t>(grid_) + j];
+  fftw_execute(static_cast<fftw_plan>(plan_));  // per component: Σ_j f_j e^{−2πi jn/M_r}
+  for (int n = 1; n <= max_mode_; ++n)
+    for (int a = 0; a < 3; ++a) {
+      const fftw_complex& c = out[3 * n + a];
+      modes[static_cast<std::size_t>(n - 1)][a] = deconvolution_[n] * std::complex<double>(c[0], c[1]);
+    }
   return modes;
 }
 

@@ -49,11 +49,14 @@ std::vector<ModeVector> spatial_modes_direct(const std::vector<double>& z,
 // Gaussian spreading of each v_i onto a periodic grid of M_r = 2·M points (M ≥ 2 n_max + 1,
 // oversampling R = 2, kernel exp(−x²/4τ) over 2·`spread` points, τ = π·spread/(M² R(R−½))),
 // an FFTW real-to-complex transform per component, deconvolution by √(π/τ) e^{n²τ}/M_r.
-// O(N·spread + M_r log M_r) per sample; spread = 12 gives ≈ 1e-12 relative error.
+// O(N·spread + M_r log M_r) per sample, the three components spread in one pass. Error
+// relative to Σ|v_i| (measured, 11,000 particles, 52 modes): spread 6: 2e-8, 8: 3e-10,
+// 12: 5e-14. The default 8 is, for 11,000 particles, 3e-8 of an incoherent mode's amplitude
+// √N|v| (and less of a coherent one), far below any feature of S(k, ω), at 0.6 of the cost of 12.
 // The kernel weights depend only on z⁰ (SCIENCE §6) and are computed once.
 class SpatialModeTransform {
  public:
-  SpatialModeTransform(const std::vector<double>& z, double length, int max_mode, int spread = 12);
+  SpatialModeTransform(const std::vector<double>& z, double length, int max_mode, int spread = 8);
   ~SpatialModeTransform();
   SpatialModeTransform(const SpatialModeTransform&) = delete;
   SpatialModeTransform& operator=(const SpatialModeTransform&) = delete;

@@ -61,7 +61,8 @@ struct Run {
   RelaxOutcome relaxation;
 };
 
-// Copy, hold every particle, map cell and positions by ∇u over n steps, release, relax.
+// Copy, hold every particle (spinning with the increment's rotation), map cell and positions
+// by ∇u over n steps, release at rest, relax.
 Run probe_run(const State& base, const Physics& physics, const Mat3& gradient,
               const RelaxSettings& settings) {
   if (!(physics.time_step > 0.0)) throw std::invalid_argument("static probe: Δt must be > 0");
@@ -86,8 +87,18 @@ Run probe_run(const State& base, const Physics& physics, const Mat3& gradient,
     step_gradient(a, a) = std::pow(1.0 + gradient(a, a), 1.0 / static_cast<double>(n)) - 1.0;
   if (!gradient.isZero(0.0)) {
     s.cell.velocity_gradient = step_gradient / dt;
+    // Particles spin with the rigid rotation of the increment, Ω = axial vector of
+    // W = ½(L − Lᵀ): the contacts see the strain ε = ½(L + Lᵀ) and the rotation only turns the
+    // pre-stress (σ → σ + Wσ − σW), so the affine moduli are those of verification/
+    // affine_moduli.md (symmetric ε, spins zero) plus that turn. Held spins would instead
+    // load the tangential springs with the rotation (SC springs: C44 = k_t/a − f0/a², not
+    // k_t/2a − f0/a²).
+    const Mat3 w = 0.5 * (s.cell.velocity_gradient - s.cell.velocity_gradient.transpose());
+    const Vec3 spin(w(2, 1), w(0, 2), w(1, 0));
+    std::fill(p.angular_velocity.begin(), p.angular_velocity.end(), spin);
     for (std::int64_t k = 0; k < n; ++k) advance(s, held);
     s.cell.velocity_gradient.setZero();
+    std::fill(p.angular_velocity.begin(), p.angular_velocity.end(), Vec3::Zero());
   }
   run.applied = s.cell.h * h0.inverse() - Mat3::Identity();
   run.affine_stress = love_weber_stress(s);

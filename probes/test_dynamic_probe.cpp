@@ -222,21 +222,19 @@ double acoustic_branch(const ref::SphereLattice& lattice, double q, int axis) {
   return -1.0;
 }
 
-struct SpectrumCase {
-  int axis;  // source direction and recorded component: z (S_l) or x (S_t)
-  const char* name;
-};
-
-// Impulse P and S waves on the periodic column (ColumnBoundary::periodic: after the one-step
-// impulse nothing is held, so the column's normal modes are exactly the plane waves of the
-// recorded k_n = 2πn/L), modes v_k(t) recorded on the fly, S(k, ω), Lorentzian fit per k
+// Impulse P and S waves, modes v_k(t) recorded on the fly, S(k, ω), Lorentzian fit per k
 // against the Bloch branch of §1c at the same k_n over the first half of the zone
 // (k ≤ π/(2s), s = A/2 the plane spacing: n ≤ planes/4), corrected for the velocity-Verlet
 // dispersion ω̃ = (2/Δt) arcsin(ωΔt/2) of §1a.
-class ImpulseSpectrum : public ::testing::TestWithParam<SpectrumCase> {};
+struct ImpulseFit {
+  double worst = 0.0;  // max_n |ω_n/ω_Bloch − 1| [-]
+  double v0 = 0.0, c0 = 0.0;  // fitted long-wavelength limit and the lattice's [m/s]
+  std::size_t modes = 0, samples = 0;
+  std::int64_t steps = 0;
+  long contacts_changed = 0;
+};
 
-TEST_P(ImpulseSpectrum, FollowsBlochBranchOverHalfTheZone) {
-  const SpectrumCase sc = GetParam();
+ImpulseFit impulse_fit(int axis, ColumnBoundary boundary) {
   const int copies = 27;  // 162 planes
   ColumnSetup s = fcc_column(copies);
   const State& col = s.column;
@@ -251,8 +249,8 @@ TEST_P(ImpulseSpectrum, FollowsBlochBranchOverHalfTheZone) {
   const double omega_l_max = acoustic_branch(lattice, std::numbers::pi / spacing, 2);
 
   DynamicProbeSettings set;
-  set.signal = {SignalShape::impulse, 1e-2 * mean_overlap(col), 0.0, Vec3::Unit(sc.axis)};
-  set.boundary = ColumnBoundary::periodic;
+  set.signal = {SignalShape::impulse, 1e-2 * mean_overlap(col), 0.0, Vec3::Unit(axis)};
+  set.boundary = boundary;
   set.layer_width = spacing;
   set.record_layers = false;
   set.max_frequency = omega_top / (2 * std::numbers::pi);
@@ -263,38 +261,73 @@ TEST_P(ImpulseSpectrum, FollowsBlochBranchOverHalfTheZone) {
   const double record = 800.0 / omega_l_max;
   set.steps = static_cast<std::int64_t>(record / dt);
   const DynamicProbeResult res = dynamic_probe(col, s.rv.physics, set);
-  ASSERT_TRUE(res.modes.has_value());
-  const std::size_t samples = res.modes->time.size();
-  const Spectrum sp = spectrum(res.modes->wavenumber, res.modes->component_records(sc.axis),
-                               res.sample_interval, Window::hann, 8 * samples);
-  const double dw = 2 * std::numbers::pi / (res.sample_interval * static_cast<double>(samples));
+  EXPECT_TRUE(res.modes.has_value());
+  ImpulseFit fit;
+  if (!res.modes) return fit;
+  fit.samples = res.modes->time.size();
+  fit.steps = set.steps;
+  const Spectrum sp = spectrum(res.modes->wavenumber, res.modes->component_records(axis),
+                               res.sample_interval, Window::hann, 8 * fit.samples);
+  const double dw = 2 * std::numbers::pi / (res.sample_interval * static_cast<double>(fit.samples));
   const Dispersion d = dispersion(sp, 2.0 * dw);
-  double worst = 0.0;
+  fit.modes = d.wavenumber.size();
   for (std::size_t n = 0; n < d.wavenumber.size(); ++n) {
-    const double exact = ref::verlet_observed_frequency(
-        acoustic_branch(lattice, d.wavenumber[n], sc.axis), dt);
-    worst = std::max(worst, std::abs(d.frequency[n] / exact - 1.0));
-    // 1 % (the target). Expected error: a single undamped line per k, whose Hann
-    // window is symmetric about it, so only the tails of the folded negative-frequency image
-    // and of the DC bins shift the fitted centre: ≲ 4e-4 measured at the lowest k, less above.
-    EXPECT_NEAR(d.frequency[n] / exact, 1.0, 1e-2) << sc.name << " n = " << n + 1;
+    const double exact = ref::verlet_observed_frequency(acoustic_branch(lattice, d.wavenumber[n], axis), dt);
+    fit.worst = std::max(fit.worst, std::abs(d.frequency[n] / exact - 1.0));
   }
-  const double c0 = ref::long_wavelength_speeds(lattice, Vec3::UnitZ())[sc.axis == 2 ? 2 : 0];
-  const double v0 = long_wavelength_velocity(d.wavenumber, d.frequency, 12);
+  fit.c0 = ref::long_wavelength_speeds(lattice, Vec3::UnitZ())[axis == 2 ? 2 : 0];
+  fit.v0 = long_wavelength_velocity(d.wavenumber, d.frequency, 12);
+  fit.contacts_changed = res.contacts_opened + res.contacts_closed;
+  return fit;
+}
+
+struct SpectrumCase {
+  int axis;  // source direction and recorded component: z (S_l) or x (S_t)
+  const char* name;
+};
+
+// The periodic column (ColumnBoundary::periodic: after the one-step impulse nothing is held, so
+// the column's normal modes are exactly the plane waves of the recorded k_n = 2πn/L).
+class ImpulseSpectrum : public ::testing::TestWithParam<SpectrumCase> {};
+
+TEST_P(ImpulseSpectrum, FollowsBlochBranchOverHalfTheZone) {
+  const SpectrumCase sc = GetParam();
+  const ImpulseFit fit = impulse_fit(sc.axis, ColumnBoundary::periodic);
   std::printf("%s impulse: %zu modes (k ≤ π/2s), %zu samples, %lld steps, worst |ω/ω_Bloch − 1| "
               "%.3f %%, v0 %.2f vs c %.2f m/s (%.3f %%)\n",
-              sc.name, d.wavenumber.size(), samples, static_cast<long long>(set.steps),
-              100 * worst, v0, c0, 100 * (v0 / c0 - 1));
+              sc.name, fit.modes, fit.samples, static_cast<long long>(fit.steps), 100 * fit.worst,
+              fit.v0, fit.c0, 100 * (fit.v0 / fit.c0 - 1));
+  ASSERT_GT(fit.modes, 30u);
+  // 1 % (the target). Expected error: a single undamped line per k, whose Hann window
+  // is symmetric about it, so only the tails of the folded negative-frequency image and of the
+  // DC bins shift the fitted centre: ≲ 4e-4 measured at the lowest k, less above.
+  EXPECT_LT(fit.worst, 1e-2) << sc.name;
   // The fit c(k) = v0 + b k² over the first 12 modes (k s ≤ 0.47): the O(k⁴) term of the
   // branch, (ks)⁴/1920 ≈ 3e-5 relative, plus the fit errors above.
-  EXPECT_NEAR(v0 / c0, 1.0, 1e-2);
-  EXPECT_EQ(res.contacts_opened + res.contacts_closed, 0);
+  EXPECT_NEAR(fit.v0 / fit.c0, 1.0, 1e-2);
+  EXPECT_EQ(fit.contacts_changed, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Fcc001, ImpulseSpectrum,
                          ::testing::Values(SpectrumCase{2, "longitudinal"},
                                            SpectrumCase{0, "transverse"}),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// Why the frequency-domain run uses the periodic column (probes/README.md): with SCIENCE §6's
+// held source and far layers the free part is a fixed–fixed column of L' = L − 2 s whose
+// standing modes sin(jπz/L') are not the recorded plane waves, so every v_k(t) mixes several
+// lines and the fitted ω(k) is biased. The same impulse, record and fit as above, held.
+TEST(ImpulseSpectrumHeld, StandingModesBiasTheFittedBranch) {
+  const ImpulseFit fit = impulse_fit(2, ColumnBoundary::held);
+  std::printf("longitudinal impulse, held column: %zu modes, worst |ω/ω_Bloch − 1| %.3f %%, v0 %.2f vs "
+              "c %.2f m/s (%.3f %%)\n",
+              fit.modes, 100 * fit.worst, fit.v0, fit.c0, 100 * (fit.v0 / fit.c0 - 1));
+  ASSERT_GT(fit.modes, 30u);
+  // Standing modes j and j ± 1 lie ≈ π/L' on either side of k_n = 2πn/L: the fitted centre is
+  // pulled by a fraction of their spacing δω ≈ c π/L, i.e. δω/ω ≈ 1/(2n) at the lowest k —
+  // above the ≲ 4e-4 of the periodic column by far; the worst k must show it (≥ 0.2 %).
+  EXPECT_GT(fit.worst, 2e-3);
+}
 
 }  // namespace
 }  // namespace granwave::probes

@@ -51,7 +51,7 @@ TEST_F(ProbeCaseFile, FullCase) {
       "dynamic:\n"
       "  - {name: s_imp, copies: 22, signal: {shape: impulse, polarisation: S, amplitude: 2.0e-2},\n"
       "     analyses: [dispersion, vdos], duration: 1.0e-5, max_frequency: 5.0e6, max_mode: 12,\n"
-      "     layer_width: 5.0e-5}\n"
+      "     layer_width: 5.0e-5, spectral_boundary: held}\n"
       "  - {name: p_sine, copies: 11, signal: {shape: sine, frequency: 1.9e5}, analyses: [time_domain]}\n"));
   EXPECT_EQ(c.name, "t");
   EXPECT_EQ(c.checkpoints.size(), 1u);
@@ -72,12 +72,14 @@ TEST_F(ProbeCaseFile, FullCase) {
   EXPECT_TRUE(s.wants(Analysis::dispersion) && s.wants(Analysis::vdos) && !s.wants(Analysis::time_domain));
   EXPECT_DOUBLE_EQ(*s.duration, 1e-5);
   EXPECT_EQ(*s.max_mode, 12);
+  EXPECT_EQ(s.spectral_boundary, ColumnBoundary::held);
   const DynamicProbeCase& p = c.dynamic_probes[1];
   EXPECT_EQ(p.shape, SignalShape::sine);
   EXPECT_DOUBLE_EQ(p.frequency, 1.9e5);
   EXPECT_EQ(p.polarisation, Polarisation::P);   // default
   EXPECT_DOUBLE_EQ(p.amplitude, 1e-2);          // SCIENCE §6 default
   EXPECT_FALSE(p.duration.has_value());
+  EXPECT_EQ(p.spectral_boundary, ColumnBoundary::periodic);  // default (probes/README.md)
 }
 
 TEST_F(ProbeCaseFile, BadInputNamesFileKeyAndValue) {
@@ -96,6 +98,9 @@ TEST_F(ProbeCaseFile, BadInputNamesFileKeyAndValue) {
   EXPECT_NE(e.find("an impulse has no frequency"), std::string::npos) << e;
   e = error_of(head + "dynamic:\n  - {name: p, copies: 11, signal: {shape: impulse}, analyses: [movie]}\n");
   EXPECT_NE(e.find("key 'dynamic[0].analyses[0]': unknown value 'movie'"), std::string::npos) << e;
+  e = error_of(head + "dynamic:\n  - {name: p, copies: 11, signal: {shape: impulse}, analyses: [vdos], spectral_boundary: open}\n");
+  EXPECT_NE(e.find("key 'dynamic[0].spectral_boundary': unknown value 'open' (valid: periodic, held)"),
+            std::string::npos) << e;
   e = error_of(head + "dynamic:\n  - {name: p, copies: 11, signal: {shape: impulse, amplitude: 1.5}, analyses: [vdos]}\n");
   EXPECT_NE(e.find("dynamic[0].signal.amplitude"), std::string::npos) << e;
   e = error_of("name: t\nscene: s.yaml\ncheckpoints: [a/x.h5, b/x.h5]\n" + one_probe);

@@ -53,7 +53,14 @@ TEST(SpatialModes, FastTransformMatchesDirectSum) {
     double err = 0.0;
     for (int n = 0; n < n_max; ++n)
       for (int a = 0; a < 3; ++a) err = std::max(err, std::abs(modes[n][a] - direct[n][a]));
-    EXPECT_LT(err / scale, 1e-11) << "n_max " << n_max;  // spread 12: ≈ 1e-12 (Greengard–Lee)
+    // Default spread 8: ≈ 3e-10 of Σ|v_i| (Greengard–Lee: ~10^−spread); spread 12: ≈ 1e-13.
+    EXPECT_LT(err / scale, 2e-9) << "n_max " << n_max;
+    SpatialModeTransform fine(c.z, L, n_max, 12);
+    const auto exact = fine(c.v);
+    double err12 = 0.0;
+    for (int n = 0; n < n_max; ++n)
+      for (int a = 0; a < 3; ++a) err12 = std::max(err12, std::abs(exact[n][a] - direct[n][a]));
+    EXPECT_LT(err12 / scale, 1e-11) << "n_max " << n_max;
   }
 }
 
@@ -69,7 +76,8 @@ TEST(SpatialModes, PlaneWaveLandsInItsMode) {
   }
   SpatialModeTransform fast(z, L, 8);
   const auto m = fast(v);
-  for (int n = 1; n <= 8; ++n) EXPECT_NEAR(std::abs(m[n - 1][2]), n == 3 ? N / 2.0 : 0.0, 1e-9);
+  // The default spread's ≈ 3e-10 of Σ|v_i| = Σ|cos| ≈ 2N/π ≈ 163: ≈ 5e-8 (measured 5.4e-8).
+  for (int n = 1; n <= 8; ++n) EXPECT_NEAR(std::abs(m[n - 1][2]), n == 3 ? N / 2.0 : 0.0, 2e-7);
 }
 
 TEST(SpatialModes, FastTransformMatchesDirectSumAtColumnSize) {
@@ -79,10 +87,10 @@ TEST(SpatialModes, FastTransformMatchesDirectSumAtColumnSize) {
   SpatialModeTransform fast(c.z, L, 100);
   const auto a = fast(c.v);
   const auto b = spatial_modes_direct(c.z, c.v, L, 100);
-  // Sums of 55,000 terms in [−½, ½] (|v_k| ~ √(N/12) ≈ 70): 1e-8 absolute is ~1.5e-10
-  // relative, above the ~1e-12 of the spreading kernel and the n_max ε of the recurrence.
+  // Sums of 55,000 terms in [−½, ½] (Σ|v_i| ≈ 2e4, |v_k| ~ √(N/12) ≈ 70): the default spread's
+  // ≈ 3e-10 of Σ|v_i| is ≈ 7e-6 absolute, 1e-7 of a typical |v_k|; 4e-5 leaves a factor 5.
   for (std::size_t n = 0; n < 100; ++n)
-    for (int ax = 0; ax < 3; ++ax) EXPECT_LT(std::abs(a[n][ax] - b[n][ax]), 1e-8) << n << " " << ax;
+    for (int ax = 0; ax < 3; ++ax) EXPECT_LT(std::abs(a[n][ax] - b[n][ax]), 4e-5) << n << " " << ax;
 }
 
 TEST(LayerRecorder, MassWeightedVelocities) {

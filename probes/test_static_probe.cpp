@@ -1,9 +1,12 @@
 // Static probe on a simple cubic lattice of linear springs, where the affine moduli have a
 // closed form: C11 = k_n/a (the pre-force terms of the shortened bond and of the volume change
-// cancel) and, with spins held, C44 = σ_xz/(2ε_xz) = k_t/a − f0/a² (f0 = k_n δ0 the pre-force,
-// whose direction tilts with the z bond). A centre-symmetric lattice does not relax under
-// axial strain, so the relaxed M equals the affine one. Plus plateau detection on synthetic
-// curves.
+// cancel) and C44 = σ_xz/(2ε_xz) = k_t/2a − f0/a² (f0 = k_n δ0 the pre-force): the contact sums
+// of verification/affine_moduli.md for the symmetric strain ε_xz = ε_zx = −ξ — the Born term
+// k_t/2a, the tilt of the z bond's pre-force −f0/2a² and f ⊗ Δd of the x bond −f0/2a². The
+// probe's simple shear adds the rigid rotation W, which the particles follow (spins Ω(W)) and
+// which only turns the isotropic pre-stress (Wσ − σW = 0 here). A centre-symmetric lattice does
+// not relax under axial strain, so the relaxed M equals the affine one. Plus plateau detection
+// on synthetic curves.
 #include "probes/static_probe.hpp"
 
 #include <cmath>
@@ -14,6 +17,9 @@
 #include "src/integrator.hpp"
 #include "src/stress.hpp"
 #include "src/timestep.hpp"
+#include "verification/collision_checks.hpp"
+#include "verification/emt_checks.hpp"
+#include "verification/references.hpp"
 
 namespace granwave::probes {
 namespace {
@@ -64,10 +70,58 @@ TEST(StaticProbe, AffineModuliOfSimpleCubicSprings) {
     // Central difference: O(ξ²) terms cancel; round-off of positions ~ε|x|/(ξ a) ≈ 1e-9.
     const double modulus = factor *
         (plus.affine_stress_change(a, 2) - minus.affine_stress_change(a, 2)) / (plus.strain - minus.strain);
-    const double expected = mode == StrainMode::axial_zz ? l.kn / l.a : l.kt / l.a - l.f0 / (l.a * l.a);
+    const double expected = mode == StrainMode::axial_zz ? l.kn / l.a : 0.5 * l.kt / l.a - l.f0 / (l.a * l.a);
     EXPECT_NEAR(modulus / expected, 1.0, 1e-7) << to_string(mode);
     // One-sided moduli differ only at O(ξ).
     EXPECT_NEAR(plus.affine_modulus / expected, 1.0, 1e-5) << to_string(mode);
+  }
+}
+
+// The affine moduli of the probe are those the verification rows check (affine_moduli.md:
+// symmetric strain, spins zero, forces evaluated once) plus the turn of the pre-stress by the
+// simple shear's rotation: G_xz = C_xzxz − (σ_zz − σ_xx)/2, G_yz = C_yzyz − (σ_zz − σ_yy)/2,
+// M_z = C_zzzz. A jittered polydisperse Hertz–Mindlin FCC crystal (anisotropic pre-stress),
+// against the core's symmetric-strain response of verification/emt_checks.
+TEST(StaticProbe, AffineModuliAreTheVerificationOnesPlusThePreStressTurn) {
+  namespace ref = verification;
+  ref::PackingSpec spec;
+  spec.cells = 3;
+  State state = ref::make_fcc_packing(spec);
+  Physics physics;
+  const double e = 70.0e9, nu = 0.2;
+  physics.law = compose_contact_law(
+      HertzNormal{ref::effective_young_modulus(e, nu, e, nu)},
+      MindlinTangential{ref::effective_shear_modulus(ref::shear_modulus(e, nu), nu, ref::shear_modulus(e, nu), nu),
+                        std::tan(0.36)},
+      NoRolling{}, NoTwisting{});
+  prepare(state, physics);
+  physics.time_step = 0.2 * stiffness_time_step(state, physics.law);
+  prepare(state, physics);
+  const Mat3 sigma0 = love_weber_stress(state);
+  // ξ: overlaps change by ≲ 1e-5 of themselves (δ/R ≈ 3e-3), far inside the linear range.
+  const double xi = 1e-8;
+  const ref::ModuliMatrix c = ref::affine_moduli_from_core(state, physics, xi);
+  RelaxSettings settings;
+  settings.max_steps = 0;
+  struct Row { StrainMode mode; int a; int column; double turn; };
+  for (const Row& r : {Row{StrainMode::axial_zz, 2, 2, 0.0},
+                       Row{StrainMode::shear_xz, 0, 4, -0.5 * (sigma0(2, 2) - sigma0(0, 0))},
+                       Row{StrainMode::shear_yz, 1, 3, -0.5 * (sigma0(2, 2) - sigma0(1, 1))}}) {
+    const auto plus = static_probe(state, physics, r.mode, xi, settings, sigma0);
+    const auto minus = static_probe(state, physics, r.mode, -xi, settings, sigma0);
+    const double factor = r.mode == StrainMode::axial_zz ? 1.0 : 0.5;
+    const double probe = factor * (plus.affine_stress_change(r.a, 2) - minus.affine_stress_change(r.a, 2)) /
+                         (plus.strain - minus.strain);
+    // Row 3a + 2 (σ_az) of the response to the symmetric unit strain (ε̂_az = ε̂_za = ½ for
+    // shear): C_azaz for shear, C_zzzz for the axial mode.
+    const double expected = c(3 * r.a + 2, r.column) + r.turn;
+    std::printf("%s: probe %.6e Pa, verification %.6e Pa + turn %.3e Pa\n", to_string(r.mode).c_str(), probe,
+                c(3 * r.a + 2, r.column), r.turn);
+    // Both are central differences of the same kernel at the same ξ: they differ by the
+    // rounding of positions, ~ε|x|/(ξ ℓ) ≈ 1e-7 relative (measured ≤ 5e-7). The turn is only
+    // ≈ 3e-6 of G in this nearly isotropic crystal; the check is on the spins: held spins
+    // would add the rotation's tangential load, ~ +100 % (the SC test above).
+    EXPECT_NEAR(probe / expected, 1.0, 1e-5) << to_string(r.mode);
   }
 }
 
