@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "app/commands.hpp"
 #include "calibration/calibration_case.hpp"
 #include "calibration/dem_oedometer_model.hpp"
+#include "src/results_writer.hpp"
 #include "src/scene.hpp"
 
 namespace granwave::app {
@@ -29,6 +31,7 @@ const char* calibrate_help =
     "  iter_KKK/observables.csv/.h5 per-sample observables at the data points\n"
     "  iter_KKK/*.png               pair plot coloured by weight, ensemble band over the data\n"
     "  runs/iter_KKK/run_NNNNN.txt  every finished forward run (for --resume)\n"
+    "  case.yaml                    the case file (for granwave propagate)\n"
     "Model types: dem_oedometer (scene: a checkpoint packing + servo + strain_path through the\n"
     "data points); offline (parameter_table + observables pattern with {index}); linear (matrix:\n"
     "y = A θ, closed-form posterior, for checking the filter).\n"
@@ -108,6 +111,14 @@ int calibrate_command(const std::vector<std::string>& args, const ProcessGroup& 
   settings.barrier = group.barrier;
   // No rank may create out/runs before every rank has made the check above.
   if (group.ranks > 1) group.barrier();
+  if (lead) {
+    // The case itself, for `granwave propagate` (which reruns its forward scene).
+    std::ifstream in(c.file, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    fs::create_directories(out);
+    write_text_atomic(out / "case.yaml", text.str());
+  }
   const calibration::SisResult r = calibration::run_sis(c.parameters, data, model, settings, out);
   if (!lead) return 0;
   std::cout << "calibration " << c.name << ": " << r.iterations.size() << " iterations, " << r.new_runs

@@ -24,6 +24,8 @@ void print_usage(std::ostream& out) {
       << "  calibrate CASE.yaml [--out DIR] [--resume]\n"
       << "                                          Bayesian calibration (iterated SIS)\n"
       << "  probe PROBES.yaml [--out DIR] [--resume]  static and dynamic probes at checkpoints\n"
+      << "  propagate CALIBRATION_DIR PROBES.yaml [--out DIR] [--resume] [--samples N]\n"
+      << "                                          posterior samples through the probes\n"
       << "  --version                               version and git hash\n\n"
       << "`granwave <command> --help` describes each command.\n"
       << "exit codes: 0 ok, 1 a check failed, 2 bad input, 3 stopped by the stability guard\n";
@@ -49,7 +51,8 @@ int main(int argc, char** argv) {
     if (command == "bench") return granwave::app::bench_command(rest);
     if (command == "calibrate") return granwave::app::calibrate_command(rest);
     if (command == "probe") return granwave::app::probe_command(rest);
-    std::cerr << "granwave: unknown command '" << command << "' (valid: run, verify, bench, calibrate, probe, --version)\n";
+    if (command == "propagate") return granwave::app::propagate_command(rest);
+    std::cerr << "granwave: unknown command '" << command << "' (valid: run, verify, bench, calibrate, probe, propagate, --version)\n";
     return 2;
   } catch (const granwave::InputError& e) {
     std::cerr << "granwave: error: " << e.what() << "\n";

@@ -17,3 +17,9 @@ target_link_libraries(granwave_calibration PUBLIC Eigen3::Eigen OpenMP::OpenMP_C
 # own, so that the filter and its tests do not depend on the DEM core's API.
 add_library(granwave_calibration_dem dem_oedometer_model.cpp)
 target_link_libraries(granwave_calibration_dem PUBLIC granwave_calibration granwave_core granwave_scene granwave_io)
+
+# End-to-end `granwave propagate` (test_propagate.sh): a 120-sphere RV made in the test, 3
+# posterior samples, static probes at 2 states; interval collapse vs `granwave probe`, resume.
+add_test(NAME calibration_propagate
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_propagate.sh $<TARGET_FILE:granwave>)
+set_tests_properties(calibration_propagate PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
