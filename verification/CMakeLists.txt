@@ -1,6 +1,6 @@
 # granwave_verification: analytical references (pure functions) and verification checks that
 # run the core against them. Depends on granwave_core, granwave_io (atomic report files) and
-# granwave_scene (the scenes of cases/verification/).
+# granwave_scene (the scenes of cases/verification/); the wave checks run granwave_probes.
 add_library(granwave_verification
   check_report.cpp
   references.cpp
@@ -10,7 +10,8 @@ add_library(granwave_verification
   emt.cpp
   emt_checks.cpp
   extreme_checks.cpp
+  wave_checks.cpp
 )
-target_link_libraries(granwave_verification PUBLIC granwave_core granwave_io granwave_scene)
+target_link_libraries(granwave_verification PUBLIC granwave_core granwave_io granwave_scene granwave_probes)
 # The EMT check reads its scene from cases/verification/.
 target_compile_definitions(granwave_verification PRIVATE GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

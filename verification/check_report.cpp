@@ -9,6 +9,7 @@
 #include "verification/emt_checks.hpp"
 #include "verification/extreme_checks.hpp"
 #include "verification/lattice_checks.hpp"
+#include "verification/wave_checks.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -206,6 +207,19 @@ const std::vector<Check>& all_checks() {
        "FCC crystals with rotations (linear springs with rolling and twisting; Hertz-Mindlin): "
        "dt = 0.99 / 1.01 x 2/omega_max (Bloch eigen-solve) bounded / stopped by the guard",
        rows_only(lattice_stability_check)},
+      {"lattice_spectrum",
+       "impulse on periodic Hertz-Mindlin crystal columns (FCC [001], [110]; SC [001]): FFT + "
+       "Lorentzian ridge of S(k, omega) vs the Bloch branches within one bin; record-length and "
+       "held-column-length convergence",
+       lattice_spectrum_check},
+      {"fcc_elastic_constants",
+       "static probes on a Hertz-Mindlin FCC crystal: relaxed C11, C12, C44 vs the closed forms "
+       "(9P pre-stress bound) and vs the contact sums with pre-stress (1e-6)",
+       rows_only(fcc_elastic_constants_check)},
+      {"time_of_flight",
+       "cosine P and S pulses along [001] in a held 162-plane Hertz-Mindlin FCC bar: "
+       "peak-to-peak c_L, c_T vs the Bloch long-wavelength speeds (1 %)",
+       rows_only(time_of_flight_check)},
       {"emt_pressure_identity",
        "jittered monodisperse Hertz packing: P = (1/3V) sum F_c.l_c vs Love-Weber (1e-10) and "
        "vs phi_s Z <F_n>/(4 pi R^2) (delta/2R)",

@@ -385,32 +385,70 @@ CheckResult emt_packing_check(const CheckOptions& options) {
   rows.push_back(band_row(name, "relaxed_K_pressure_exponent", "-", sxy / sxx, 1.0 / 3.0 - 0.05,
                           1.0 / 3.0 + 0.05, 0.0));
 
-  const std::vector<std::int64_t> more = options.quick ? std::vector<std::int64_t>{50, 150}
-                                                       : std::vector<std::int64_t>{100, 800, 1600};
+  // Several packings (seeds) per size: one packing per size scatters by about a factor 2
+  // (single-seed runs measured 0.056, 0.018, 0.015, 0.029 at N = 100, 400, 800, 1600, order
+  // −0.30), so the study takes the mean over seeds per size; the 1 MPa packing of the pressure
+  // loop is one of the seeds of its size.
+  const std::vector<std::int64_t> sizes = options.quick ? std::vector<std::int64_t>{50, 100}
+                                                        : std::vector<std::int64_t>{100, 200, 400, 800};
+  const int seeds = options.quick ? 2 : 4;
+  std::vector<std::vector<double>> samples(sizes.size());
+  std::vector<double> size_wall(sizes.size(), 0.0);
+  for (std::size_t i = 0; i < sizes.size(); ++i)
+    for (const ConvergencePoint& p : isotropy.points)
+      if (p.parameter == static_cast<double>(sizes[i])) {
+        samples[i].push_back(p.error);
+        size_wall[i] += p.wall_s;
+      }
+  isotropy.points.clear();
   double wall = 0.0;
-  for (const std::int64_t n : more) {
-    const EmtPacking packing = make_emt_packing(n, 1e6, 200 + static_cast<std::uint64_t>(n));
-    // As for the pressure rows: a packing off its target is not the study's packing.
-    rows.push_back(band_row(name, "N" + std::to_string(n) + ".pressure_over_target", "-",
-                            measure(packing.simulation.state).mean_stress / 1e6, 0.95, 1.05,
-                            packing.wall_s));
-    const auto start = std::chrono::steady_clock::now();
-    const double a = anisotropy(affine_moduli_from_contacts(packing.simulation.state, false));
-    isotropy.points.push_back({static_cast<double>(n), a, packing.wall_s + seconds_since(start)});
-    wall += packing.wall_s;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    const std::int64_t n = sizes[i];
+    for (int seed = 0; static_cast<int>(samples[i].size()) < seeds; ++seed) {
+      const EmtPacking packing =
+          make_emt_packing(n, 1e6, 200 + 10 * static_cast<std::uint64_t>(n) + static_cast<std::uint64_t>(seed));
+      // As for the pressure rows: a packing off its target is not the study's packing.
+      rows.push_back(band_row(name,
+                              "N" + std::to_string(n) + ".seed" + std::to_string(seed) +
+                                  ".pressure_over_target",
+                              "-", measure(packing.simulation.state).mean_stress / 1e6, 0.95, 1.05,
+                              packing.wall_s));
+      const auto start = std::chrono::steady_clock::now();
+      samples[i].push_back(anisotropy(affine_moduli_from_contacts(packing.simulation.state, false)));
+      size_wall[i] += packing.wall_s + seconds_since(start);
+    }
+    double mean = 0.0;
+    for (const double a : samples[i]) mean += a / static_cast<double>(samples[i].size());
+    isotropy.points.push_back({static_cast<double>(n), mean, size_wall[i]});
+    wall += size_wall[i];
   }
-  std::sort(isotropy.points.begin(), isotropy.points.end(),
-            [](const ConvergencePoint& a, const ConvergencePoint& b) { return a.parameter < b.parameter; });
-  // Independent contact orientations would give N^{-1/2} (the expected order of the study).
-  // One packing per size scatters by about a factor 2: quick runs measured anisotropies 0.074,
-  // 0.081, 0.066 (N = 50, 100, 150) and, with another compression protocol, 0.115, 0.054, 0.025
-  // (N = 50, 100, 200); the full run 0.056, 0.018, 0.015, 0.029 (N = 100, 400, 800, 1600),
-  // order −0.30. A factor 3 in N does not resolve the order, so only the full run asserts it,
-  // loosely: below −0.15 (the anisotropy falls, as EMT needs), above −1.5. Resolving −0.5 needs
-  // several seeds per size.
-  if (!options.quick)
-    rows.push_back(band_row(name, "born_anisotropy_order_in_N", "-", isotropy.observed_order(),
-                            -1.5, -0.15, wall));
+  // Independent contact orientations give N^{-1/2} (the expected order of the study). The
+  // tolerance is the scatter of the fitted slope propagated from the seeds: with s_i the
+  // standard error of the mean at size i, σ(log ā_i) = s_i/ā_i and, for the unweighted
+  // least-squares slope over x_i = log N_i, σ² = Σ (x_i − x̄)² σ_i² / (Σ (x_i − x̄)²)²; the
+  // order must lie within 3σ of −0.5. Two sizes with two seeds (quick) do not resolve it.
+  double mean_x = 0.0;
+  for (const std::int64_t n : sizes) mean_x += std::log(static_cast<double>(n)) / static_cast<double>(sizes.size());
+  double spread_x = 0.0, variance = 0.0;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    const double dx = std::log(static_cast<double>(sizes[i])) - mean_x;
+    const double m = isotropy.points[i].error;
+    double ss = 0.0;
+    for (const double a : samples[i]) ss += (a - m) * (a - m);
+    const double count = static_cast<double>(samples[i].size());
+    const double relative_se = std::sqrt(ss / (count - 1.0) / count) / m;
+    spread_x += dx * dx;
+    variance += dx * dx * relative_se * relative_se;
+  }
+  const double sigma = std::sqrt(variance) / spread_x;
+  if (!options.quick) {
+    CheckRow order = band_row(name, "born_anisotropy_order_in_N", "-", isotropy.observed_order(),
+                              -0.5 - 3.0 * sigma, -0.5 + 3.0 * sigma, wall);
+    char note[96];
+    std::snprintf(note, sizeof note, "%d seeds per size, slope standard error %.3f", seeds, sigma);
+    order.note = note;
+    rows.push_back(order);
+  }
   result.studies.push_back(isotropy);
   return result;
 }

@@ -51,6 +51,15 @@ TEST(VerificationChecks, EnergyConservation) {
 TEST(VerificationChecks, StabilityGuard) {
   expect_check_passes("stability_guard");
 }
+TEST(VerificationChecks, LatticeSpectrum) {
+  expect_check_passes("lattice_spectrum");
+}
+TEST(VerificationChecks, FccElasticConstants) {
+  expect_check_passes("fcc_elastic_constants");
+}
+TEST(VerificationChecks, TimeOfFlight) {
+  expect_check_passes("time_of_flight");
+}
 TEST(VerificationChecks, ScaleInvariance) {
   expect_check_passes("scale_invariance");
 }

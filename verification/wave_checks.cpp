@@ -1,0 +1,429 @@
+// Probes on Hertz–Mindlin crystals against the Bloch matrix and the FCC closed forms
+// (verification_formulas §1c–d, §4, §6 items 5–6).
+#include "verification/wave_checks.hpp"
+
+#include "probes/analysis.hpp"
+#include "probes/dynamic_probe.hpp"
+#include "probes/static_probe.hpp"
+#include "src/contact_law.hpp"
+#include "src/integrator.hpp"
+#include "src/stress.hpp"
+#include "src/timestep.hpp"
+#include "verification/emt_checks.hpp"
+#include "verification/references.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <tuple>
+
+namespace granwave::verification {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double pi = std::numbers::pi;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Glass, R = 0.5 mm (the EMT scene's material).
+constexpr double young = 70.0e9, poisson = 0.2, density = 2500.0, radius = 0.5e-3;
+
+} // namespace
+
+WaveColumn make_wave_column(ColumnOrientation orientation, int cells, double overlap) {
+  WaveColumn w;
+  const double bond = (2.0 - overlap) * radius; // nearest-neighbour distance [m]
+  const bool fcc = orientation != ColumnOrientation::sc_001;
+  w.cube_edge = fcc ? std::sqrt(2.0) * bond : bond;
+  const double a = w.cube_edge;
+  Vec3 edge = Vec3::Constant(a);
+  std::vector<Vec3> basis = {Vec3::Zero()};
+  Mat3 rotation = Mat3::Identity(); // rows: the column axes in crystal coordinates
+  int across_x = 3, across_y = 3;   // ≥ 3 neighbour-list cells across: the cell-list search
+  int planes_per_cell = 1;
+  switch (orientation) {
+    case ColumnOrientation::fcc_001:
+      basis = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
+      planes_per_cell = 2;
+      break;
+    case ColumnOrientation::fcc_110:
+      // x = [1−10], y = [001], z = [110]: edges A/√2, A, A/√2, sites (0,0,0), (½,½,½), which map
+      // to the FCC vectors (A/2)(1,−1,0), A(0,0,1), (A/2)(1,1,0) and (A/2)(1,0,1).
+      edge = Vec3(bond, a, bond);
+      basis = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0.5)};
+      rotation << 1 / std::sqrt(2.0), -1 / std::sqrt(2.0), 0, 0, 0, 1, 1 / std::sqrt(2.0),
+          1 / std::sqrt(2.0), 0;
+      across_x = 4;
+      planes_per_cell = 2;
+      break;
+    case ColumnOrientation::sc_001:
+      break;
+  }
+  State& s = w.state;
+  s.cell.h = Vec3(across_x * edge.x(), across_y * edge.y(), cells * edge.z()).asDiagonal();
+  for (int x = 0; x < across_x; ++x)
+    for (int y = 0; y < across_y; ++y)
+      for (int z = 0; z < cells; ++z)
+        for (const Vec3& b : basis)
+          s.particles.add_sphere(edge.cwiseProduct(Vec3(x, y, z) + b + Vec3::Constant(0.25)), radius,
+                                 density);
+  s.neighbors.skin = 0.1 * radius;
+  w.planes = planes_per_cell * cells;
+  w.plane_spacing = edge.z() / planes_per_cell;
+
+  const double g = shear_modulus(young, poisson);
+  w.physics.law = compose_contact_law(
+      HertzNormal{effective_young_modulus(young, poisson, young, poisson)},
+      MindlinTangential{effective_shear_modulus(g, poisson, g, poisson), std::tan(0.5)},
+      NoRolling{}, NoTwisting{});
+  prepare(s, w.physics);
+  w.physics.time_step = 0.2 * stiffness_time_step(s, w.physics.law);
+  prepare(s, w.physics);
+
+  // Springs of the contacts as evaluated (equal on every bond of the perfect crystal): the
+  // tangents k_n = 2E*a, k_t = 8G*a, the lever ℓ = |d|/2 = R − δ₀/2 and the Hertz pre-force.
+  LatticeSprings springs;
+  long count = 0;
+  const ContactList& c = s.contacts;
+  for (std::size_t k = 0; k < c.size(); ++k)
+    if (c.touching(k)) {
+      springs.normal_stiffness += c.normal_stiffness[k];
+      springs.tangential_stiffness += c.tangential_stiffness[k];
+      springs.normal_force += c.normal_force[k];
+      springs.lever_arm += 0.5 * c.branch[k].norm();
+      ++count;
+    }
+  springs.normal_stiffness /= count;
+  springs.tangential_stiffness /= count;
+  springs.normal_force /= count;
+  springs.lever_arm /= count;
+  const double m = s.particles.mass[0], inertia = s.particles.inertia[0];
+  w.lattice = fcc ? fcc_lattice(a, m, inertia, springs) : simple_cubic_lattice(a, m, inertia, springs);
+  for (Vec3& d : w.lattice.half_neighbors)
+    d = rotation * d;
+  return w;
+}
+
+double acoustic_branch_frequency(const SphereLattice& lattice, double wavenumber, int axis) {
+  const BlochModes m = bloch_modes(lattice, wavenumber * Vec3::UnitZ());
+  for (int b = 0; b < 6; ++b) {
+    const auto u = m.amplitude.col(b);
+    if (std::norm(u(axis)) > 0.5 * u.head(3).squaredNorm()) return m.frequency[b];
+  }
+  return -1.0;
+}
+
+namespace {
+
+const char* orientation_label(ColumnOrientation o) {
+  switch (o) {
+    case ColumnOrientation::fcc_001: return "fcc_001";
+    case ColumnOrientation::fcc_110: return "fcc_110";
+    case ColumnOrientation::sc_001: return "sc_001";
+  }
+  return "";
+}
+
+// Highest Bloch frequency along z up to the plane zone boundary π/s, rotations included.
+double top_frequency(const WaveColumn& c) {
+  double top = 0.0;
+  for (int k = 0; k <= 40; ++k)
+    top = std::max(top, bloch_modes(c.lattice, k * pi / (40 * c.plane_spacing) * Vec3::UnitZ())
+                            .frequency[5]);
+  return top;
+}
+
+// The ridge of S(k, ω) from an impulse along `axis`: spatial modes v_k(t) recorded on the fly,
+// Hann window, 8× zero padding, a Lorentzian fit per k (probes/analysis.hpp), against the Bloch
+// branch at the same k seen through velocity Verlet, ω̃ = (2/Δt) arcsin(ωΔt/2) (§1a).
+struct Ridge {
+  std::vector<double> wavenumber, fitted, bloch; // [1/m], [rad/s], [rad/s]
+  double bin = 0.0;                              // 2π/T of the record [rad/s]
+  double wall_s = 0.0;
+  long contacts_changed = 0;
+};
+
+Ridge measure_ridge(const WaveColumn& c, int axis, probes::ColumnBoundary boundary,
+                    double record_time, int max_mode) {
+  const auto start = Clock::now();
+  probes::DynamicProbeSettings set;
+  set.signal = {probes::SignalShape::impulse, 1e-2 * probes::mean_overlap(c.state), 0.0,
+                Vec3::Unit(axis)};
+  set.boundary = boundary;
+  set.layer_width = c.plane_spacing;
+  set.record_layers = false;
+  // Sampling above the highest branch (rotations included): no line aliases onto the ridge.
+  set.max_frequency = top_frequency(c) / (2 * pi);
+  set.max_mode = max_mode;
+  set.steps = static_cast<std::int64_t>(std::ceil(record_time / c.physics.time_step));
+  const probes::DynamicProbeResult res = probes::dynamic_probe(c.state, c.physics, set);
+  const std::size_t samples = res.modes->time.size();
+  const probes::Spectrum sp =
+      probes::spectrum(res.modes->wavenumber, res.modes->component_records(axis),
+                       res.sample_interval, probes::Window::hann, 8 * samples);
+  Ridge r;
+  r.bin = 2 * pi / (res.sample_interval * static_cast<double>(samples));
+  // The fit per k sees the band from two bins (below, only the window's DC leakage) up to
+  // halfway to the next Bloch frequency above the branch: a transverse record also holds the
+  // rotational optical line it couples to, which at some k is the higher one, so the plain
+  // ridge (highest line) would jump to it (measured: up to 2.5 × the acoustic branch).
+  for (std::size_t n = 0; n < res.modes->wavenumber.size(); ++n) {
+    const double k = res.modes->wavenumber[n];
+    const double branch = acoustic_branch_frequency(c.lattice, k, axis);
+    double next = std::numeric_limits<double>::infinity();
+    for (const double w : bloch_modes(c.lattice, k * Vec3::UnitZ()).frequency)
+      if (w > branch * (1.0 + 1e-6)) next = std::min(next, w);
+    const double cut = 0.5 * (branch + next);
+    std::vector<double> frequency, power;
+    for (std::size_t m = 0; m < sp.frequency.size() && sp.frequency[m] <= cut; ++m) {
+      frequency.push_back(sp.frequency[m]);
+      power.push_back(sp.power[n][m]);
+    }
+    r.wavenumber.push_back(k);
+    r.fitted.push_back(probes::fit_lorentzian(frequency, power, 2.0 * r.bin).center);
+    r.bloch.push_back(verlet_observed_frequency(branch, c.physics.time_step));
+  }
+  r.contacts_changed = res.contacts_opened + res.contacts_closed;
+  r.wall_s = seconds_since(start);
+  return r;
+}
+
+// ω at which the longitudinal branch reaches the plane zone boundary: the unit of record times.
+double zone_boundary_frequency(const WaveColumn& c, int axis) {
+  return acoustic_branch_frequency(c.lattice, pi / c.plane_spacing, axis);
+}
+
+double max_relative_error(const Ridge& r, std::size_t last) {
+  double worst = 0.0;
+  for (std::size_t n = 0; n < std::min(last, r.fitted.size()); ++n)
+    worst = std::max(worst, std::abs(r.fitted[n] / r.bloch[n] - 1.0));
+  return worst;
+}
+
+} // namespace
+
+CheckResult lattice_spectrum_check(const CheckOptions& options) {
+  const std::string name = "lattice_spectrum";
+  CheckResult result;
+  const double overlap = 1e-3; // δ₀/R: glass at ≈ 0.8 MPa (F₀ = √2 R² P, §1d)
+  struct Branch {
+    ColumnOrientation orientation;
+    int axis;
+    const char* label;
+  };
+  const std::vector<Branch> branches = {
+      {ColumnOrientation::fcc_001, 2, "L"},      {ColumnOrientation::fcc_001, 0, "T"},
+      {ColumnOrientation::fcc_110, 2, "L"},      {ColumnOrientation::fcc_110, 0, "T1_1-10"},
+      {ColumnOrientation::fcc_110, 1, "T2_001"}, {ColumnOrientation::sc_001, 2, "L"},
+      {ColumnOrientation::sc_001, 0, "T"}};
+  const int planes = options.quick ? 32 : 96;
+  for (const Branch& b : branches) {
+    const int per_cell = b.orientation == ColumnOrientation::sc_001 ? 1 : 2;
+    const WaveColumn c = make_wave_column(b.orientation, planes / per_cell, overlap);
+    // Record of 400/ω_L(π/s) (full: 800): the lowest line completes ≥ 3.5 periods.
+    const double record = (options.quick ? 400.0 : 800.0) / zone_boundary_frequency(c, 2);
+    const Ridge r = measure_ridge(c, b.axis, probes::ColumnBoundary::periodic, record, planes / 4);
+    double worst = 0.0, worst_rel = 0.0;
+    for (std::size_t n = 0; n < r.fitted.size(); ++n) {
+      worst = std::max(worst, std::abs(r.fitted[n] - r.bloch[n]) / r.bin);
+      worst_rel = std::max(worst_rel, std::abs(r.fitted[n] / r.bloch[n] - 1.0));
+    }
+    const std::string q = std::string(orientation_label(b.orientation)) + "." + b.label + ".";
+    // The first half of the zone, n = 1 … planes/4 (k ≤ π/2s, as the probes' own test): the
+    // periodic ring's normal modes are exactly these plane waves, so each v_k holds one line
+    // of the branch (and the lines of the modes it couples to, kept out of the fit band), and
+    // the issue's bound is one bin.
+    CheckRow row = band_row(name, q + "max_ridge_error_in_bins", "-", worst, 0.0, 1.0, r.wall_s);
+    char note[160];
+    std::snprintf(note, sizeof note, "%zu wavenumbers, bin %.4g rad/s, max relative error %.3g",
+                  r.fitted.size(), r.bin, worst_rel);
+    row.note = note;
+    result.rows.push_back(row);
+    result.rows.push_back(band_row(name, q + "contacts_changed", "-",
+                                   static_cast<double>(r.contacts_changed), 0.0, 0.0, r.wall_s));
+  }
+
+  // Record length (periodic FCC [001] column, L). v_k(t) of a real field holds the line at +ω₀
+  // and its mirror at −ω₀ (amplitude ratio ρ), D = 2ω₀ apart. After the Hann window W (side
+  // lobes ∝ (DT)^{-3}) the cross term 2ρ W(ω − ω₀) W(ω + ω₀) tilts the main lobe by a slope
+  // ∝ ρ W(D) W'(0…) ~ ρ (DT)^{-3}/D, against its curvature ∝ T²: the fitted centre moves by
+  // ∝ D^{-4} T^{-5} (worst at the lowest k, where D is smallest). Expected order −5 in T, with
+  // the side lobes' oscillation on top; the bin width 2π/T itself does not bias a symmetric
+  // line's fit.
+  {
+    const WaveColumn c = make_wave_column(ColumnOrientation::fcc_001, 16, overlap);
+    const double unit = 1.0 / zone_boundary_frequency(c, 2);
+    ConvergenceStudy study{name + ".fcc_001.L.record_length", "record_length_s", -5.0, {}};
+    // From 200/ω_L(π/s) (the lowest line 3 periods and 3 bins above DC) up.
+    const std::vector<double> records = options.quick ? std::vector<double>{200, 400}
+                                                      : std::vector<double>{200, 283, 400, 566};
+    for (const double t : records) {
+      const Ridge r = measure_ridge(c, 2, probes::ColumnBoundary::periodic, t * unit, 15);
+      study.points.push_back({t * unit, max_relative_error(r, 15), r.wall_s});
+    }
+    result.studies.push_back(study);
+  }
+
+  // Column length (held column, SCIENCE §6's time-domain boundary, FCC [001], L): source and
+  // last plane held make the free part a fixed–fixed chain of P − 2 planes, whose modes have
+  // q_j = jπ/((P − 1)s); the probed k_n = 2πn/(Ps) sits between them and the line nearest to it
+  // (j = 2n) is at k_n P/(P − 1). At fixed k the ridge is off by ω̃(k P/(P − 1))/ω̃(k) − 1
+  // ≈ (k v_g/ω)/(P − 1): order −1 in the column length. Record 25 P/ω_L(π/s), so the lines
+  // j = 2n ± 1, π v/((P−1)s) away, are resolved at every P alike.
+  {
+    ConvergenceStudy study{name + ".fcc_001.L.held_column_length", "column_length_m", -1.0, {}};
+    const std::vector<int> lengths = options.quick ? std::vector<int>{16, 32}
+                                                   : std::vector<int>{16, 32, 64, 128};
+    for (const int p : lengths) {
+      const WaveColumn c = make_wave_column(ColumnOrientation::fcc_001, p / 2, overlap);
+      const double record = 25.0 * p / zone_boundary_frequency(c, 2);
+      const Ridge r = measure_ridge(c, 2, probes::ColumnBoundary::held, record, 3 * p / 16);
+      // k s = π/8, π/4, 3π/8: n = P/16, P/8, 3P/16.
+      double error = 0.0, predicted = 0.0;
+      for (const int n : {p / 16, p / 8, 3 * p / 16}) {
+        const double k = r.wavenumber[n - 1];
+        error += std::abs(r.fitted[n - 1] / r.bloch[n - 1] - 1.0) / 3.0;
+        const double shifted = verlet_observed_frequency(
+            acoustic_branch_frequency(c.lattice, k * p / (p - 1.0), 2), c.physics.time_step);
+        predicted += std::abs(shifted / r.bloch[n - 1] - 1.0) / 3.0;
+      }
+      study.points.push_back({p * c.plane_spacing, error, r.wall_s});
+      // The fixed–fixed line is a single undamped line like the periodic ones (fit error
+      // ≲ 1e-4 bin ≈ 1e-6 relative in ω, against errors ≥ 7e-3): 1e-3 of the predicted error.
+      result.rows.push_back(compare_row(name, "fcc_001.L.held_P" + std::to_string(p) +
+                                                  ".ridge_error_vs_fixed_fixed_shift",
+                                        "-", error, predicted, 1e-3, r.wall_s));
+    }
+    // 1/(P − 1) over the levels has slope −1.05 (P = 16, 32) to −1.01 (64, 128); ±0.1 more for
+    // the second-order term of the shift.
+    result.rows.push_back(band_row(name, "fcc_001.L.held_column_length_order", "-",
+                                   study.observed_order(), -1.15, -0.9, 0.0));
+    result.studies.push_back(study);
+  }
+  return result;
+}
+
+// FCC elastic constants from the static probe (probes/static_probe.hpp) on the periodic
+// Hertz–Mindlin crystal: ±ξ central differences of the relaxed Love–Weber stress change.
+// One 108-sphere crystal: the same in quick and full mode.
+std::vector<CheckRow> fcc_elastic_constants_check(const CheckOptions&) {
+  const std::string name = "fcc_elastic_constants";
+  std::vector<CheckRow> rows;
+  const auto start = Clock::now();
+  const double overlap = 1e-3;
+  const WaveColumn c = make_wave_column(ColumnOrientation::fcc_001, 3, overlap);
+  const LatticeSprings& k = c.lattice.springs;
+  const CubicElasticConstants closed =
+      fcc_elastic_constants(k.normal_stiffness, k.tangential_stiffness, c.cube_edge);
+  // Relaxation for a fixed number of damped steps: the crystal's net forces vanish by inversion
+  // symmetry before and after an affine increment and the unbalanced-force criterion does not
+  // look at torques, so it would stop at once, whatever the spins still have to do.
+  probes::RelaxSettings relax;
+  relax.unbalanced_force = 0.0;
+  relax.max_steps = 1000; // ≈ 60 periods of the rotational optical mode, Cundall λ = 0.7
+  State control_state = c.state;
+  probes::relax(control_state, c.physics, relax);
+  const Mat3 control = love_weber_stress(control_state);
+  // ξ = 1e-6: the overlaps change by ≤ ξ r/δ₀ = 2e-3 of themselves; the central difference
+  // leaves O((ξ r/δ₀)²) of the Hertz curvature.
+  const double xi = 1e-6;
+  const auto central = [&](probes::StrainMode mode, int a, int b) {
+    const probes::StaticProbeResult plus =
+        probes::static_probe(c.state, c.physics, mode, xi, relax, control);
+    const probes::StaticProbeResult minus =
+        probes::static_probe(c.state, c.physics, mode, -xi, relax, control);
+    const double factor = mode == probes::StrainMode::axial_zz ? 1.0 : 0.5;
+    return factor * (plus.relaxed_stress_change(a, b) - minus.relaxed_stress_change(a, b)) /
+           (plus.strain - minus.strain);
+  };
+  const double c11 = central(probes::StrainMode::axial_zz, 2, 2);
+  const double c12 = central(probes::StrainMode::axial_zz, 0, 0);
+  const double c44 = central(probes::StrainMode::shear_xz, 0, 2);
+  const double wall = seconds_since(start);
+
+  // The closed forms leave out the pre-stress terms of affine_moduli.md (geometric term of F_n,
+  // F ⊗ Δd, −σ tr ε; stored F_s = 0 in the crystal), each a sum of F_n ℓ n_i n_j n_k n_l-type
+  // fabric terms bounded by (1/V) Σ F_n ℓ = 3P in any component: |ΔC| ≤ 9P. For Hertz
+  // P/C₁₁ = 2F₀/(r(k_n + k_t)) = 0.35 δ₀/R, P/C₄₄ = 0.71 δ₀/R, and P/C₁₂ = 4F₀/(r(k_n − k_t))
+  // = 12 δ₀/R (C₁₂ ∝ k_n − k_t is small for ν = 0.2).
+  const double pressure = measure(c.state).mean_stress;
+  const auto tol = [&](double reference) { return 9.0 * pressure / std::abs(reference); };
+  rows.push_back(compare_row(name, "C11", "Pa", c11, closed.c11, tol(closed.c11), wall));
+  rows.push_back(compare_row(name, "C12", "Pa", c12, closed.c12, tol(closed.c12), wall));
+  rows.push_back(compare_row(name, "C44", "Pa", c44, closed.c44, tol(closed.c44), wall));
+  // Axial increments of a Bravais lattice leave every particle balanced (inversion symmetry),
+  // so relaxed = affine, and the affine moduli with every first-order pre-stress term
+  // (affine_moduli.md) are exact: the remainder is the central difference, O((ξ r/δ₀)²/24)
+  // ≈ 2e-7, and rounding; 1e-6.
+  const ModuliMatrix full = affine_moduli_from_contacts(c.state, true);
+  rows.push_back(compare_row(name, "C11_vs_contact_sum_with_prestress", "Pa", c11, full(8, 2), 1e-6,
+                             wall));
+  rows.push_back(compare_row(name, "C12_vs_contact_sum_with_prestress", "Pa", c12, full(0, 2), 1e-6,
+                             wall));
+  return rows;
+}
+
+// Time of flight (probes' peak-to-peak analysis) of low-frequency cosine P and S pulses along
+// [001] in a held FCC column of 162 planes (quick: 82) against the Bloch long-wavelength speeds.
+std::vector<CheckRow> time_of_flight_check(const CheckOptions& options) {
+  const std::string name = "time_of_flight";
+  std::vector<CheckRow> rows;
+  const WaveColumn c = make_wave_column(ColumnOrientation::fcc_001, options.quick ? 41 : 81, 1e-3);
+  // Receivers up to `far` planes (before the echo of the held far end), the fit over the far
+  // half, the first `skip` planes left out; quick: half the bar at twice the frequency.
+  const int far = options.quick ? 55 : 110, skip = options.quick ? 15 : 30;
+  const double fraction = options.quick ? 0.08 : 0.04;
+  const double s = c.plane_spacing, dt = c.physics.time_step;
+  const Eigen::Vector3d speeds = long_wavelength_speeds(c.lattice, Vec3::UnitZ());
+  for (const auto& [axis, label, speed] :
+       {std::tuple<int, const char*, double>{2, "c_L", speeds[2]},
+        std::tuple<int, const char*, double>{0, "c_T", speeds[0]}}) {
+    const auto start = Clock::now();
+    probes::DynamicProbeSettings set;
+    // ω = 0.04 (quick 0.08) × the branch's zone-boundary frequency: a wavelength of ≈ 80 (40)
+    // planes, whose dispersion ω/k = c(1 − (ks)²/24 …) slows the pulse by ≈ 0.04 % (0.2 %).
+    const double omega = fraction * acoustic_branch_frequency(c.lattice, pi / s, axis);
+    set.signal = {probes::SignalShape::cosine, 1e-2 * probes::mean_overlap(c.state),
+                  omega / (2 * pi), Vec3::Unit(axis)};
+    set.layer_width = s;
+    set.max_frequency = 4.0 * set.signal.frequency;
+    set.steps = static_cast<std::int64_t>((far * s / speed + 1.5 / set.signal.frequency) / dt);
+    const probes::DynamicProbeResult res = probes::dynamic_probe(c.state, c.physics, set);
+    std::vector<std::vector<double>> receivers;
+    std::vector<double> distances;
+    for (int l = 1; l <= far; ++l) {
+      receivers.push_back(res.layers.series(static_cast<std::size_t>(l), axis));
+      distances.push_back(l * s);
+    }
+    const auto points = probes::travel_velocities(res.layers.series(0, axis), receivers, distances,
+                                                  res.sample_interval, skip * s);
+    // v from the least-squares line t_a = L/v + t₀ over the far half of the receivers: t₀
+    // absorbs the near-source delay of the peak pick.
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    const std::size_t half = points.size() / 2;
+    for (std::size_t i = half; i < points.size(); ++i) {
+      sx += points[i].distance, sy += points[i].travel_time;
+      sxx += points[i].distance * points[i].distance;
+      sxy += points[i].distance * points[i].travel_time;
+    }
+    const double nn = static_cast<double>(points.size() - half);
+    const double velocity = points.size() > 10 ? (nn * sxx - sx * sx) / (nn * sxy - sx * sy) : 0.0;
+    const double wall = seconds_since(start);
+    // 1 % (the issue): dispersion ≤ 0.2 % plus the peak pick's drift as the pulse spreads.
+    CheckRow row = compare_row(name, std::string("fcc_001.") + label, "m/s", velocity, speed, 1e-2, wall);
+    row.note = std::to_string(points.size()) + " receivers";
+    rows.push_back(row);
+    rows.push_back(band_row(name, std::string("fcc_001.") + label + ".contacts_changed", "-",
+                            static_cast<double>(res.contacts_opened + res.contacts_closed), 0.0,
+                            0.0, wall));
+  }
+  return rows;
+}
+
+} // namespace granwave::verification
