@@ -90,7 +90,10 @@ void load_block(std::ptrdiff_t begin, std::ptrdiff_t count, const Particles& p,
 // outputs (so a pair that just separated is reset); its lane computes with δ = 0 and the
 // results are discarded by selects, never by branches.
 template <class Law>
-void evaluate_block(std::ptrdiff_t count, const Law& law, double dt, ContactBlock& b) {
+void evaluate_block(std::ptrdiff_t count, const Law& law_parameters, double dt, ContactBlock& b) {
+  // A local copy: the law's parameters read through a reference might alias the block, and
+  // the alias checks that would need are more than the vectoriser accepts.
+  const Law law = law_parameters;
   for (std::ptrdiff_t l = 0; l < count; ++l) {
     const Triple d{b.dx[l], b.dy[l], b.dz[l]};
     const double distance = std::sqrt(dot(d, d));
