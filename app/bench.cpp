@@ -38,6 +38,8 @@ double bytes_of(const std::vector<T>& v) {
   return static_cast<double>(v.size() * sizeof(T));
 }
 
+double bytes_of(const Vec3Array& v) { return bytes_of(v.x) + bytes_of(v.y) + bytes_of(v.z); }
+
 // Memory the step touches: particle, contact and neighbour-list arrays, per particle [bytes].
 double state_bytes_per_particle(const State& s) {
   const Particles& p = s.particles;

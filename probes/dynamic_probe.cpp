@@ -76,15 +76,15 @@ State build_column(const State& rv, const Physics& physics, int copies) {
         out.j[o] = i;
         out.shift[o] = -s;
       }
-      out.shear_force[o] = sign * in.shear_force[k];
-      out.rolling_moment[o] = sign * in.rolling_moment[k];
+      out.shear_force.set(o, sign * in.shear_force[k]);
+      out.rolling_moment.set(o, sign * in.rolling_moment[k]);
       out.twisting_moment[o] = in.twisting_moment[k];  // (−M_t n)·(−n): unchanged
-      out.normal[o] = sign * in.normal[k];
+      out.normal.set(o, sign * in.normal[k]);
       out.overlap[o] = in.overlap[k];
-      out.branch[o] = sign * in.branch[k];
-      out.force[o] = sign * in.force[k];
-      out.torque_i[o] = flip ? in.torque_j[k] : in.torque_i[k];
-      out.torque_j[o] = flip ? in.torque_i[k] : in.torque_j[k];
+      out.branch.set(o, sign * in.branch[k]);
+      out.force.set(o, sign * in.force[k]);
+      out.torque_i.set(o, flip ? in.torque_j[k] : in.torque_i[k]);
+      out.torque_j.set(o, flip ? in.torque_i[k] : in.torque_j[k]);
       out.normal_force[o] = in.normal_force[k];
       out.normal_stiffness[o] = in.normal_stiffness[k];
       out.tangential_stiffness[o] = in.tangential_stiffness[k];

@@ -9,15 +9,15 @@ void ContactList::resize(std::size_t n) {
   i.resize(n, 0);
   j.resize(n, 0);
   shift.resize(n, IVec3::Zero());
-  shear_force.resize(n, Vec3::Zero());
-  rolling_moment.resize(n, Vec3::Zero());
+  shear_force.resize(n);
+  rolling_moment.resize(n);
   twisting_moment.resize(n, 0.0);
-  normal.resize(n, Vec3::Zero());
+  normal.resize(n);
   overlap.resize(n, 0.0);
-  branch.resize(n, Vec3::Zero());
-  force.resize(n, Vec3::Zero());
-  torque_i.resize(n, Vec3::Zero());
-  torque_j.resize(n, Vec3::Zero());
+  branch.resize(n);
+  force.resize(n);
+  torque_i.resize(n);
+  torque_j.resize(n);
   normal_force.resize(n, 0.0);
   normal_stiffness.resize(n, 0.0);
   tangential_stiffness.resize(n, 0.0);
@@ -29,6 +29,22 @@ void ContactList::push_back_key(std::int32_t ii, std::int32_t jj, const IVec3& s
   i.back() = ii;
   j.back() = jj;
   shift.back() = s;
+}
+
+void ContactList::copy_state(std::size_t to, const ContactList& source, std::size_t from) {
+  shear_force.set(to, source.shear_force[from]);
+  rolling_moment.set(to, source.rolling_moment[from]);
+  twisting_moment[to] = source.twisting_moment[from];
+  normal.set(to, source.normal[from]);
+  overlap[to] = source.overlap[from];
+  branch.set(to, source.branch[from]);
+  force.set(to, source.force[from]);
+  torque_i.set(to, source.torque_i[from]);
+  torque_j.set(to, source.torque_j[from]);
+  normal_force[to] = source.normal_force[from];
+  normal_stiffness[to] = source.normal_stiffness[from];
+  tangential_stiffness[to] = source.tangential_stiffness[from];
+  potential_energy[to] = source.potential_energy[from];
 }
 
 }  // namespace granwave

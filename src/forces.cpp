@@ -1,10 +1,10 @@
 // Contact force evaluation: one pair kernel per contact-law type (visited once per evaluation),
 // then a per-particle gather in a fixed order (bit-identical for any thread count).
 //
-// The pair kernel works on blocks of contacts in three passes: gather the pair's particle data
-// and history into plain arrays (one per component), evaluate the law on all contacts of the
-// block in one branch-free loop the compiler vectorises (one contact per SIMD lane), scatter
-// the results back. A contact's result does not depend on its block or lane: the vector and
+// The pair kernel works on blocks of contacts in two passes: gather the pair's particle data
+// into plain arrays (one per component), then evaluate the law on all contacts of the block in
+// one branch-free loop the compiler vectorises (one contact per SIMD lane), reading the history
+// from and writing the results into the contact list's component arrays. A contact's result does not depend on its block or lane: the vector and
 // the scalar remainder code perform the same IEEE operations in the same order (the build
 // turns FMA contraction off), and a contact's block and lane do not depend on the thread count.
 #include <algorithm>
@@ -19,31 +19,51 @@ namespace {
 
 constexpr std::ptrdiff_t block_size = 64;
 
-// One block of contacts, one array per component; inputs are overwritten by the outputs
-// where they share a meaning (the history).
-struct alignas(64) ContactBlock {
+// The pair's particle data of one block of contacts, gathered from the particle arrays (random
+// access), one array per component.
+struct alignas(64) ParticleBlock {
   double dx[block_size], dy[block_size], dz[block_size];  // branch d = x_j + h s − x_i [m]
   double ri[block_size], rj[block_size];                  // radii [m]
   double vx[block_size], vy[block_size], vz[block_size];  // v_j − v_i + L d [m/s]
   double wix[block_size], wiy[block_size], wiz[block_size];  // ω_i [rad/s]
   double wjx[block_size], wjy[block_size], wjz[block_size];  // ω_j [rad/s]
-  double nx[block_size], ny[block_size], nz[block_size];  // n: last step's in, this step's out
-  double fsx[block_size], fsy[block_size], fsz[block_size];  // F_s [N], history in and out
-  double mrx[block_size], mry[block_size], mrz[block_size];  // M_r [N·m], history in and out
-  double mt[block_size];                                   // M_t [N·m], history in and out
-  double overlap[block_size];                              // δ [m], ≤ 0 apart
-  double fx[block_size], fy[block_size], fz[block_size];   // total force on j [N]
-  double tix[block_size], tiy[block_size], tiz[block_size];  // torque on i [N·m]
-  double tjx[block_size], tjy[block_size], tjz[block_size];  // torque on j [N·m]
-  double fn[block_size], kn[block_size], kt[block_size], u[block_size];
 };
+
+// The contact arrays of one block as restrict-qualified plain doubles: the contact loop reads
+// the history from them and writes every result into them with whole SIMD vectors.
+struct ContactColumns {
+  double *__restrict nx, *__restrict ny, *__restrict nz;     // n: last step's in, this one's out
+  double *__restrict fsx, *__restrict fsy, *__restrict fsz;  // F_s [N], history in and out
+  double *__restrict mrx, *__restrict mry, *__restrict mrz;  // M_r [N·m], history in and out
+  double* __restrict mt;                                     // M_t [N·m], history in and out
+  double* __restrict overlap;                                // δ [m], ≤ 0 apart
+  double *__restrict bx, *__restrict by, *__restrict bz;     // branch d [m]
+  double *__restrict fx, *__restrict fy, *__restrict fz;     // total force on j [N]
+  double *__restrict tix, *__restrict tiy, *__restrict tiz;  // torque on i [N·m]
+  double *__restrict tjx, *__restrict tjy, *__restrict tjz;  // torque on j [N·m]
+  double *__restrict fn, *__restrict kn, *__restrict kt, *__restrict u;
+};
+
+ContactColumns columns_at(ContactList& c, std::ptrdiff_t k) {
+  const auto at = [k](std::vector<double>& v) { return v.data() + k; };
+  return {at(c.normal.x),         at(c.normal.y),         at(c.normal.z),
+          at(c.shear_force.x),    at(c.shear_force.y),    at(c.shear_force.z),
+          at(c.rolling_moment.x), at(c.rolling_moment.y), at(c.rolling_moment.z),
+          at(c.twisting_moment),  at(c.overlap),
+          at(c.branch.x),         at(c.branch.y),         at(c.branch.z),
+          at(c.force.x),          at(c.force.y),          at(c.force.z),
+          at(c.torque_i.x),       at(c.torque_i.y),       at(c.torque_i.z),
+          at(c.torque_j.x),       at(c.torque_j.y),       at(c.torque_j.z),
+          at(c.normal_force),     at(c.normal_stiffness), at(c.tangential_stiffness),
+          at(c.potential_energy)};
+}
 
 template <class Law>
 constexpr bool needs_spin = Law::has_tangential || Law::has_rolling || Law::has_twisting;
 
 template <class Law, bool Deforming>
 void load_block(std::ptrdiff_t begin, std::ptrdiff_t count, const Particles& p,
-                const ContactList& c, const Mat3& h, const Mat3& L, ContactBlock& b) {
+                const ContactList& c, const Mat3& h, const Mat3& L, ParticleBlock& b) {
   for (std::ptrdiff_t l = 0; l < count; ++l) {
     const std::ptrdiff_t k = begin + l;
     const int i = c.i[k];
@@ -54,18 +74,12 @@ void load_block(std::ptrdiff_t begin, std::ptrdiff_t count, const Particles& p,
     b.dz[l] = d.z();
     b.ri[l] = p.radius[i];
     b.rj[l] = p.radius[j];
-    b.nx[l] = c.normal[k].x();
-    b.ny[l] = c.normal[k].y();
-    b.nz[l] = c.normal[k].z();
     if constexpr (Law::has_tangential) {
       Vec3 v = p.velocity[j] - p.velocity[i];
       if constexpr (Deforming) v += L * d;  // the affine velocity difference
       b.vx[l] = v.x();
       b.vy[l] = v.y();
       b.vz[l] = v.z();
-      b.fsx[l] = c.shear_force[k].x();
-      b.fsy[l] = c.shear_force[k].y();
-      b.fsz[l] = c.shear_force[k].z();
     }
     if constexpr (needs_spin<Law>) {
       const Vec3& wi = p.angular_velocity[i];
@@ -77,12 +91,6 @@ void load_block(std::ptrdiff_t begin, std::ptrdiff_t count, const Particles& p,
       b.wjy[l] = wj.y();
       b.wjz[l] = wj.z();
     }
-    if constexpr (Law::has_rolling) {
-      b.mrx[l] = c.rolling_moment[k].x();
-      b.mry[l] = c.rolling_moment[k].y();
-      b.mrz[l] = c.rolling_moment[k].z();
-    }
-    if constexpr (Law::has_twisting) b.mt[l] = c.twisting_moment[k];
   }
 }
 
@@ -90,10 +98,14 @@ void load_block(std::ptrdiff_t begin, std::ptrdiff_t count, const Particles& p,
 // outputs (so a pair that just separated is reset); its lane computes with δ = 0 and the
 // results are discarded by selects, never by branches.
 template <class Law>
-void evaluate_block(std::ptrdiff_t count, const Law& law_parameters, double dt, ContactBlock& b) {
-  // A local copy: the law's parameters read through a reference might alias the block, and
-  // the alias checks that would need are more than the vectoriser accepts.
+void evaluate_block(std::ptrdiff_t count, const Law& law_parameters, double dt,
+                    const ParticleBlock& b, const ContactColumns& c) {
+  // A local copy: the law's parameters read through a reference might alias the contact
+  // arrays, and the alias checks that would need are more than the vectoriser accepts.
   const Law law = law_parameters;
+  // The contact and block arrays never overlap (restrict on struct members is not used by the
+  // compiler's dependence analysis, ivdep says it).
+#pragma GCC ivdep
   for (std::ptrdiff_t l = 0; l < count; ++l) {
     const Triple d{b.dx[l], b.dy[l], b.dz[l]};
     const double distance = std::sqrt(dot(d, d));
@@ -124,20 +136,20 @@ void evaluate_block(std::ptrdiff_t count, const Law& law_parameters, double dt, 
       wj = {b.wjx[l], b.wjy[l], b.wjz[l]};
     }
     if constexpr (Law::has_tangential || Law::has_rolling) {
-      const Triple n_old{b.nx[l], b.ny[l], b.nz[l]};
+      const Triple n_old{c.nx[l], c.ny[l], c.nz[l]};
       const Triple rotation = cross(n_old, n) + (0.5 * dt * dot(wi + wj, n)) * n;
       if constexpr (Law::has_tangential) {
-        Triple fs{b.fsx[l], b.fsy[l], b.fsz[l]};
+        Triple fs{c.fsx[l], c.fsy[l], c.fsz[l]};
         fs = fs + cross(rotation, fs);
         history.shear_force = fs - dot(fs, n) * n;
       }
       if constexpr (Law::has_rolling) {
-        Triple mr{b.mrx[l], b.mry[l], b.mrz[l]};
+        Triple mr{c.mrx[l], c.mry[l], c.mrz[l]};
         mr = mr + cross(rotation, mr);
         history.rolling_moment = mr - dot(mr, n) * n;
       }
     }
-    if constexpr (Law::has_twisting) history.twisting_moment = b.mt[l];
+    if constexpr (Law::has_twisting) history.twisting_moment = c.mt[l];
 
     if constexpr (Law::has_tangential) {
       const Triple v{b.vx[l], b.vy[l], b.vz[l]};
@@ -167,50 +179,33 @@ void evaluate_block(std::ptrdiff_t count, const Law& law_parameters, double dt, 
     }
 
     const auto keep = [touching](double x) { return touching ? x : 0.0; };
-    b.overlap[l] = overlap;
-    b.nx[l] = keep(n.x);
-    b.ny[l] = keep(n.y);
-    b.nz[l] = keep(n.z);
-    b.fsx[l] = keep(fs.x);
-    b.fsy[l] = keep(fs.y);
-    b.fsz[l] = keep(fs.z);
-    b.mrx[l] = keep(r.history.rolling_moment.x);
-    b.mry[l] = keep(r.history.rolling_moment.y);
-    b.mrz[l] = keep(r.history.rolling_moment.z);
-    b.mt[l] = keep(r.history.twisting_moment);
-    b.fx[l] = keep(force.x);
-    b.fy[l] = keep(force.y);
-    b.fz[l] = keep(force.z);
-    b.tix[l] = keep(torque_i.x);
-    b.tiy[l] = keep(torque_i.y);
-    b.tiz[l] = keep(torque_i.z);
-    b.tjx[l] = keep(torque_j.x);
-    b.tjy[l] = keep(torque_j.y);
-    b.tjz[l] = keep(torque_j.z);
-    b.fn[l] = keep(r.normal_force);
-    b.kn[l] = keep(r.normal_stiffness);
-    b.kt[l] = keep(r.tangential_stiffness);
-    b.u[l] = keep(r.potential_energy);
-  }
-}
-
-void store_block(std::ptrdiff_t begin, std::ptrdiff_t count, const ContactBlock& b,
-                 ContactList& c) {
-  for (std::ptrdiff_t l = 0; l < count; ++l) {
-    const std::ptrdiff_t k = begin + l;
-    c.overlap[k] = b.overlap[l];
-    c.branch[k] = {b.dx[l], b.dy[l], b.dz[l]};
-    c.normal[k] = {b.nx[l], b.ny[l], b.nz[l]};
-    c.shear_force[k] = {b.fsx[l], b.fsy[l], b.fsz[l]};
-    c.rolling_moment[k] = {b.mrx[l], b.mry[l], b.mrz[l]};
-    c.twisting_moment[k] = b.mt[l];
-    c.force[k] = {b.fx[l], b.fy[l], b.fz[l]};
-    c.torque_i[k] = {b.tix[l], b.tiy[l], b.tiz[l]};
-    c.torque_j[k] = {b.tjx[l], b.tjy[l], b.tjz[l]};
-    c.normal_force[k] = b.fn[l];
-    c.normal_stiffness[k] = b.kn[l];
-    c.tangential_stiffness[k] = b.kt[l];
-    c.potential_energy[k] = b.u[l];
+    c.overlap[l] = overlap;
+    c.bx[l] = d.x;
+    c.by[l] = d.y;
+    c.bz[l] = d.z;
+    c.nx[l] = keep(n.x);
+    c.ny[l] = keep(n.y);
+    c.nz[l] = keep(n.z);
+    c.fsx[l] = keep(fs.x);
+    c.fsy[l] = keep(fs.y);
+    c.fsz[l] = keep(fs.z);
+    c.mrx[l] = keep(r.history.rolling_moment.x);
+    c.mry[l] = keep(r.history.rolling_moment.y);
+    c.mrz[l] = keep(r.history.rolling_moment.z);
+    c.mt[l] = keep(r.history.twisting_moment);
+    c.fx[l] = keep(force.x);
+    c.fy[l] = keep(force.y);
+    c.fz[l] = keep(force.z);
+    c.tix[l] = keep(torque_i.x);
+    c.tiy[l] = keep(torque_i.y);
+    c.tiz[l] = keep(torque_i.z);
+    c.tjx[l] = keep(torque_j.x);
+    c.tjy[l] = keep(torque_j.y);
+    c.tjz[l] = keep(torque_j.z);
+    c.fn[l] = keep(r.normal_force);
+    c.kn[l] = keep(r.normal_stiffness);
+    c.kt[l] = keep(r.tangential_stiffness);
+    c.u[l] = keep(r.potential_energy);
   }
 }
 
@@ -224,14 +219,13 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
   const std::ptrdiff_t blocks = (count + block_size - 1) / block_size;
 #pragma omp parallel if (count >= parallel_threshold)
   {
-    ContactBlock b;  // per thread, on its stack: stays in L1
+    ParticleBlock b;  // per thread, on its stack: stays in L1
 #pragma omp for schedule(static)
     for (std::ptrdiff_t block = 0; block < blocks; ++block) {
       const std::ptrdiff_t begin = block * block_size;
       const std::ptrdiff_t n = std::min(block_size, count - begin);
       load_block<Law, Deforming>(begin, n, p, c, h, L, b);
-      evaluate_block(n, law, dt, b);
-      store_block(begin, n, b, c);
+      evaluate_block(n, law, dt, b, columns_at(c, begin));
     }
   }
 }
@@ -250,8 +244,10 @@ void gather(State& state) {
       const std::int32_t code = nl.contact_of[e];
       const std::int32_t contact = code >> 1;
       const bool is_j = code & 1;
-      f += (is_j ? 1.0 : -1.0) * c.force[contact];
-      t += is_j ? c.torque_j[contact] : c.torque_i[contact];
+      const double sign = is_j ? 1.0 : -1.0;
+      f += sign * Vec3(c.force.x[contact], c.force.y[contact], c.force.z[contact]);
+      const Vec3Array& torque = is_j ? c.torque_j : c.torque_i;
+      t += Vec3(torque.x[contact], torque.y[contact], torque.z[contact]);
     }
     p.force[k] = f;
     p.torque[k] = t;

@@ -186,20 +186,7 @@ void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
     const Key k = key_of(pairs[c].i, pairs[c].j, pairs[c].shift);
     auto it = std::lower_bound(old_keys.begin(), old_keys.end(), std::make_pair(k, std::size_t{0}));
     if (it != old_keys.end() && it->first == k) {
-      const std::size_t o = it->second;
-      fresh.shear_force[c] = contacts.shear_force[o];
-      fresh.rolling_moment[c] = contacts.rolling_moment[o];
-      fresh.twisting_moment[c] = contacts.twisting_moment[o];
-      fresh.normal[c] = contacts.normal[o];
-      fresh.overlap[c] = contacts.overlap[o];
-      fresh.branch[c] = contacts.branch[o];
-      fresh.force[c] = contacts.force[o];
-      fresh.torque_i[c] = contacts.torque_i[o];
-      fresh.torque_j[c] = contacts.torque_j[o];
-      fresh.normal_force[c] = contacts.normal_force[o];
-      fresh.normal_stiffness[c] = contacts.normal_stiffness[o];
-      fresh.tangential_stiffness[c] = contacts.tangential_stiffness[o];
-      fresh.potential_energy[c] = contacts.potential_energy[o];
+      fresh.copy_state(c, contacts, it->second);
     }
   }
   contacts = std::move(fresh);

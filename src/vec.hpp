@@ -3,6 +3,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
+#include <vector>
 
 namespace granwave {
 
@@ -11,5 +13,42 @@ using Mat3 = Eigen::Matrix3d;   // a 3x3 tensor
 using IVec3 = Eigen::Vector3i;  // an integer lattice shift (periodic image)
 
 inline Mat3 outer(const Vec3& a, const Vec3& b) { return a * b.transpose(); }
+
+// An array of 3-vectors stored as three component arrays, so that a loop over the entries
+// loads and stores whole SIMD vectors of one component. Entries are read by value (a const
+// Vec3, so that assigning to one does not compile) and written with set().
+class Vec3Array {
+ public:
+  std::vector<double> x, y, z;
+
+  std::size_t size() const { return x.size(); }
+  bool empty() const { return x.empty(); }
+  const Vec3 operator[](std::size_t k) const { return {x[k], y[k], z[k]}; }
+  void set(std::size_t k, const Vec3& v) {
+    x[k] = v.x();
+    y[k] = v.y();
+    z[k] = v.z();
+  }
+  void push_back(const Vec3& v) {
+    x.push_back(v.x());
+    y.push_back(v.y());
+    z.push_back(v.z());
+  }
+  void resize(std::size_t n) {
+    x.resize(n, 0.0);
+    y.resize(n, 0.0);
+    z.resize(n, 0.0);
+  }
+  void assign(const std::vector<Vec3>& values) {
+    resize(values.size());
+    for (std::size_t k = 0; k < values.size(); ++k) set(k, values[k]);
+  }
+  bool operator==(const Vec3Array&) const = default;  // exact, component by component
+  std::vector<Vec3> to_vectors() const {
+    std::vector<Vec3> values(size());
+    for (std::size_t k = 0; k < size(); ++k) values[k] = (*this)[k];
+    return values;
+  }
+};
 
 }  // namespace granwave

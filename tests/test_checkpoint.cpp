@@ -143,6 +143,10 @@ bool same_vectors(const std::vector<Vector>& a, const std::vector<Vector>& b) {
   }
   return true;
 }
+
+bool same_vectors(const Vec3Array& a, const Vec3Array& b) {
+  return same_vectors(a.to_vectors(), b.to_vectors());
+}
 template <class T>
 bool same_array(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() &&

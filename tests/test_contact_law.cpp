@@ -172,10 +172,10 @@ TYPED_TEST(ContactLawProperties, ZeroForceWithoutOverlap) {
   prepare(s, this->physics);
   ASSERT_EQ(s.contacts.size(), 1u);
   // Stale history must not produce a force either.
-  s.contacts.shear_force[0] = Vec3(1.0, 2.0, 3.0);
-  s.contacts.rolling_moment[0] = Vec3(1e-3, 0.0, 0.0);
+  s.contacts.shear_force.set(0, Vec3(1.0, 2.0, 3.0));
+  s.contacts.rolling_moment.set(0, Vec3(1e-3, 0.0, 0.0));
   s.contacts.twisting_moment[0] = 1e-3;
-  s.contacts.normal[0] = normal0;
+  s.contacts.normal.set(0, normal0);
   compute_forces(s, this->physics);
   const ContactList& c = s.contacts;
   EXPECT_LT(c.overlap[0], 0.0);
@@ -198,10 +198,10 @@ TYPED_TEST(ContactLawProperties, ObjectiveUnderRigidRotation) {
     b.particles.velocity[k] = q * a.particles.velocity[k];
     b.particles.angular_velocity[k] = q * a.particles.angular_velocity[k];
   }
-  b.contacts.shear_force[0] = q * a.contacts.shear_force[0];
-  b.contacts.rolling_moment[0] = q * a.contacts.rolling_moment[0];
-  b.contacts.normal[0] = q * a.contacts.normal[0];
-  b.contacts.branch[0] = q * a.contacts.branch[0];
+  b.contacts.shear_force.set(0, q * a.contacts.shear_force[0]);
+  b.contacts.rolling_moment.set(0, q * a.contacts.rolling_moment[0]);
+  b.contacts.normal.set(0, q * a.contacts.normal[0]);
+  b.contacts.branch.set(0, q * a.contacts.branch[0]);
   // One more step of history in both frames.
   compute_forces(a, this->physics);
   compute_forces(b, this->physics);

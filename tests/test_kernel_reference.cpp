@@ -133,9 +133,9 @@ class KernelReference : public ::testing::Test {
       const Vec3 d = p.position[c.j[k]] + state_->cell.h * c.shift[k].cast<double>() - p.position[c.i[k]];
       const Vec3 n_old = (d.normalized() + vec(0.02)).normalized();
       const auto tangent = [&](const Vec3& v) { return Vec3(v - v.dot(n_old) * n_old); };
-      c.normal[k] = n_old;
-      c.shear_force[k] = tangent(vec(0.3));
-      c.rolling_moment[k] = tangent(vec(3e-6));
+      c.normal.set(k, n_old);
+      c.shear_force.set(k, tangent(vec(0.3)));
+      c.rolling_moment.set(k, tangent(vec(3e-6)));
       c.twisting_moment[k] = 3e-6 * gauss(random);
     }
   }

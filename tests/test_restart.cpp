@@ -16,6 +16,10 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
+bool same_bits(const Vec3Array& a, const Vec3Array& b) {
+  return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z);
+}
+
 TEST(Restart, ContinuesBitIdentically) {
   State s;
   const double box = 6.0e-4;
