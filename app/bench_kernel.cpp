@@ -1,5 +1,5 @@
-// Google Benchmark: the contact kernel alone (force evaluation + gather), no integration,
-// on the cached bench packing (run `granwave bench` once to make it, else it is made here).
+// Google Benchmark on the cached bench packing (run `granwave bench` once to make it, else it
+// is made here): the contact kernel alone (force evaluation + gather), and the whole step.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -23,6 +23,22 @@ void BM_ContactKernel(benchmark::State& bench) {
       static_cast<double>(sim.state.particles.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_ContactKernel)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// One velocity-Verlet step with Cundall damping, fixed cell (kick, drift, rebuild check,
+// forces, kick): what `granwave bench` times, here for profiling one configuration. Arguments:
+// threads, copies of the packing per axis (1: 2,000 spheres, 2: 16,000).
+void BM_Step(benchmark::State& bench) {
+  granwave::Simulation sim =
+      granwave::app::bench_simulation("out/bench", static_cast<int>(bench.range(1)), std::cerr);
+  omp_set_num_threads(static_cast<int>(bench.range(0)));
+  for (auto _ : bench) {
+    granwave::advance(sim.state, sim.physics);
+    benchmark::DoNotOptimize(sim.state.particles.position.data());
+  }
+  bench.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(sim.state.particles.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Step)->Args({1, 1})->Args({2, 1})->Args({1, 2})->Args({2, 2})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

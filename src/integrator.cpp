@@ -1,6 +1,8 @@
 // Time stepping, energy bookkeeping and the stability guard.
 #include "integrator.hpp"
 
+#include <omp.h>
+
 #include <cmath>
 #include <cstddef>
 #include <sstream>
@@ -14,41 +16,55 @@ constexpr std::int64_t cell_work_interval = 16;
 
 inline double sign(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
 
-// v += dt·a for free particles, with Cundall local damping F_a ← F_a − λ sign(v_a)|F_a|
-// on the fluctuation velocity when Damped (SCIENCE §2).
+// The force component F_a after Cundall damping on velocity component v_a.
 template <bool Damped>
-void kick(Particles& p, double dt, double lambda) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  // Plain doubles (x, y, z of particle k at 3k..3k+2) and selects instead of branches: the
-  // compiler vectorises the loop across particles.
-  double* v = p.velocity.data()->data();
-  double* w = p.angular_velocity.data()->data();
-  const double* f = p.force.data()->data();
-  const double* t = p.torque.data()->data();
-  const double* mass = p.mass.data();
-  const double* inertia = p.inertia.data();
-  const Motion* motion = p.motion.data();
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-  for (std::ptrdiff_t k = 0; k < n; ++k) {
+inline double damped(double force, double velocity, double lambda) {
+  if constexpr (Damped) return force - lambda * sign(velocity) * std::abs(force);
+  else return force;
+}
+
+// v += dt·a for free particles k in [begin, end), with Cundall local damping
+// F_a ← F_a − λ sign(v_a)|F_a| on the fluctuation velocity when Damped (SCIENCE §2). Plain
+// doubles (x, y, z of particle k at 3k..3k+2), restrict-qualified parameters (no run-time alias
+// checks, which the loop otherwise fails and runs scalar) and selects instead of branches: the
+// compiler vectorises the loop across particles. Not inlined: inlined into the OpenMP region,
+// the parameters lose their restrict qualification.
+template <bool Damped>
+[[gnu::noinline]] void kick_range(std::ptrdiff_t begin, std::ptrdiff_t end, double dt, double lambda,
+                double* __restrict v, double* __restrict w, const double* __restrict f,
+                const double* __restrict t, const double* __restrict mass,
+                const double* __restrict inertia, const Motion* __restrict motion) {
+  for (std::ptrdiff_t k = begin; k < end; ++k) {
     // Kinematic particles get a zero increment (their velocities stay as prescribed).
     const bool free = motion[k] == Motion::free;
     const double dv = free ? dt / mass[k] : 0.0;
     const double dw = free ? dt / inertia[k] : 0.0;
-    // The three components written out (no inner loop), so the loop over k is the one the
-    // compiler vectorises.
-    const auto update = [&](std::ptrdiff_t a) {
-      double fa = f[a];
-      double ta = t[a];
-      if constexpr (Damped) {
-        fa -= lambda * sign(v[a]) * std::abs(fa);
-        ta -= lambda * sign(w[a]) * std::abs(ta);
-      }
-      v[a] += dv * fa;
-      w[a] += dw * ta;
-    };
-    update(3 * k);
-    update(3 * k + 1);
-    update(3 * k + 2);
+    // The three components written out (no inner loop, no lambda capturing the pointers), so
+    // the loop over k is the one the compiler vectorises.
+    const std::ptrdiff_t a = 3 * k;
+    v[a] += dv * damped<Damped>(f[a], v[a], lambda);
+    v[a + 1] += dv * damped<Damped>(f[a + 1], v[a + 1], lambda);
+    v[a + 2] += dv * damped<Damped>(f[a + 2], v[a + 2], lambda);
+    w[a] += dw * damped<Damped>(t[a], w[a], lambda);
+    w[a + 1] += dw * damped<Damped>(t[a + 1], w[a + 1], lambda);
+    w[a + 2] += dw * damped<Damped>(t[a + 2], w[a + 2], lambda);
+  }
+}
+
+template <bool Damped>
+void kick(Particles& p, double dt, double lambda) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  double* v = p.velocity.data()->data();
+  double* w = p.angular_velocity.data()->data();
+  const double* f = p.force.data()->data();
+  const double* t = p.torque.data()->data();
+  // Each thread a contiguous range (each particle's update is independent of the others).
+#pragma omp parallel if (n >= parallel_threshold)
+  {
+    const std::ptrdiff_t threads = omp_get_num_threads();
+    const std::ptrdiff_t rank = omp_get_thread_num();
+    kick_range<Damped>(n * rank / threads, n * (rank + 1) / threads, dt, lambda, v, w, f, t,
+                       p.mass.data(), p.inertia.data(), p.motion.data());
   }
 }
 
