@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
 #include <type_traits>
 
 #include "integrator.hpp"
@@ -96,9 +97,10 @@ void load_block(std::ptrdiff_t begin, std::ptrdiff_t count, const Particles& p,
 
 // The law on every contact of the block. A pair that does not touch gets zero history and
 // outputs (so a pair that just separated is reset); its lane computes with δ = 0 and the
-// results are discarded by selects, never by branches.
+// results are discarded by selects, never by branches. Bonded contacts (a fixed contact list
+// of linear springs) always count as touching: δ < 0 stretches the spring, F_n < 0 is tension.
 template <class Law>
-void evaluate_block(std::ptrdiff_t count, const Law& law_parameters, double dt,
+void evaluate_block(std::ptrdiff_t count, const Law& law_parameters, double dt, bool bonded,
                     const ParticleBlock& b, const ContactColumns& c) {
   // A local copy: the law's parameters read through a reference might alias the contact
   // arrays, and the alias checks that would need are more than the vectoriser accepts.
@@ -112,7 +114,7 @@ void evaluate_block(std::ptrdiff_t count, const Law& law_parameters, double dt,
     const double ri = b.ri[l];
     const double rj = b.rj[l];
     const double overlap = ri + rj - distance;
-    const bool touching = overlap > 0.0;
+    const bool touching = overlap > 0.0 || bonded;
     const double delta = touching ? overlap : 0.0;
     const Triple n = (1.0 / distance) * d;
 
@@ -211,6 +213,14 @@ void evaluate_block(std::ptrdiff_t count, const Law& law_parameters, double dt,
 
 template <class Law, bool Deforming>
 void evaluate_contacts(State& state, const Law& law, double dt) {
+  // Hertz and Mindlin have no law for a stretched contact (√δ of a negative overlap).
+  const bool bonded = state.neighbors.fixed;
+  constexpr bool linear_springs = std::is_same_v<decltype(law.normal), LinearNormal> &&
+                                  !std::is_same_v<decltype(law.tangential), MindlinTangential>;
+  if (bonded && !linear_springs)
+    throw std::invalid_argument(
+        "a fixed (bonded) contact list needs linear normal and tangential springs: Hertz and "
+        "Mindlin contacts cannot carry tension");
   const Particles& p = state.particles;
   ContactList& c = state.contacts;
   const Mat3 h = state.cell.h;
@@ -225,7 +235,7 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
       const std::ptrdiff_t begin = block * block_size;
       const std::ptrdiff_t n = std::min(block_size, count - begin);
       load_block<Law, Deforming>(begin, n, p, c, h, L, b);
-      evaluate_block(n, law, dt, b, columns_at(c, begin));
+      evaluate_block(n, law, dt, bonded, b, columns_at(c, begin));
     }
   }
 }
