@@ -67,8 +67,10 @@ inline Triple cap_magnitude(Triple v, double limit) {
 inline double positive_part(double x) { return x > 0.0 ? x : 0.0; }
 
 // ½ m² / k, or 0 for a zero stiffness (a part switched off by its parameter), branch-free.
+// Written m² · (½/k): for a law constant k the quotient is loop-invariant, one division per
+// block instead of one per contact.
 inline double spring_energy(double m2, double stiffness) {
-  const double energy = 0.5 * m2 / stiffness;
+  const double energy = m2 * (0.5 / stiffness);
   return stiffness > 0.0 ? energy : 0.0;
 }
 
@@ -119,7 +121,7 @@ struct LinearTangential {
     r.tangential_stiffness = stiffness;
     r.history.shear_force = cap_magnitude(h.shear_force - stiffness * g.tangential_displacement,
                                           friction_coefficient * positive_part(r.normal_force));
-    r.potential_energy += 0.5 * dot(r.history.shear_force, r.history.shear_force) / stiffness;
+    r.potential_energy += spring_energy(dot(r.history.shear_force, r.history.shear_force), stiffness);
   }
 };
 
