@@ -136,6 +136,8 @@ Crystal make_crystal(const CrystalSpec& spec) {
   c.ideal = fcc ? fcc_lattice(c.cube_edge, mass, inertia, textbook)
                 : simple_cubic_lattice(c.cube_edge, mass, inertia, textbook);
   prepare(s, c.physics);
+  // The list just built holds exactly the nearest pairs (next neighbours lie beyond 2R + skin).
+  if (spec.bonded) s.neighbors.fixed = true;
   return c;
 }
 
@@ -149,7 +151,8 @@ ModeMeasurement measure_bloch_mode(const Crystal& crystal, const Vec3& wavevecto
   m.ideal = bloch_modes(c.ideal, wavevector).frequency[branch];
   const Pattern w = standing_wave(c.state.particles, modes.amplitude.col(branch), wavevector);
   const double overlap = c.lattice.springs.normal_force / c.lattice.springs.normal_stiffness;
-  seed(c.state, w, m.bloch, amplitude * overlap);
+  const double scale = c.state.neighbors.fixed ? 1e-6 * c.state.particles.radius[0] : overlap;
+  seed(c.state, w, m.bloch, amplitude * scale);
   m.time_step = fraction * 2.0 / crystal_max_frequency(c);
   c.physics.time_step = m.time_step;
   prepare(c.state, c.physics);
@@ -194,8 +197,16 @@ std::vector<CheckRow> lattice_mode_projection_check(const CheckOptions& options)
   CrystalSpec sc_full = fcc_full;
   sc_full.kind = CrystalKind::simple_cubic;
   sc_full.cells = options.quick ? 2 : 4;
+  // Zero pre-force on the bonded contact list: the textbook Bloch matrix is the reference.
+  CrystalSpec fcc_bonded = fcc_full;
+  fcc_bonded.overlap = 0.0;
+  fcc_bonded.bonded = true;
+  CrystalSpec sc_bonded = sc_full;
+  sc_bonded.overlap = 0.0;
+  sc_bonded.bonded = true;
   for (const Case& cs : {Case{"fcc_kn", fcc_normal}, Case{"fcc_full", fcc_full},
-                         Case{"sc_full", sc_full}}) {
+                         Case{"sc_full", sc_full}, Case{"fcc_full_bonded", fcc_bonded},
+                         Case{"sc_full_bonded", sc_bonded}}) {
     const Crystal crystal = make_crystal(cs.spec);
     const double unit = 2.0 * pi / (cs.spec.cells * crystal.cube_edge);
     // [100] at the smallest and largest allowed q, and [110] at the smallest.
@@ -224,8 +235,9 @@ std::vector<CheckRow> lattice_mode_projection_check(const CheckOptions& options)
         // the (h,h,0) bonds give weight 2 with (n·e)² = 0 and the four (h,0,±h), (0,h,±h)
         // bonds weight ½ each with (n·e)² = ¼, ratio (2 + 1.5)/0.5 = 7, so Δω/ω = 1.75 δ₀/R
         // (measured 1.25 δ₀/R at the finite q of the quick crystal). Bound: 2 δ₀/R.
-        rows.push_back(compare_row(name, quantity + ".omega_vs_textbook", "rad/s", m.frequency,
-                                   m.ideal, 2.0 * cs.spec.overlap, m.wall_s));
+        if (!cs.spec.bonded)  // bonded: the reference above is already the textbook matrix
+          rows.push_back(compare_row(name, quantity + ".omega_vs_textbook", "rad/s", m.frequency,
+                                     m.ideal, 2.0 * cs.spec.overlap, m.wall_s));
         // A single Bloch mode obeys the three-term recurrence exactly.
         rows.push_back(band_row(name, quantity + ".recurrence_residual", "-", m.residual, 0.0,
                                 1e-5, m.wall_s));

@@ -26,6 +26,9 @@ struct CrystalSpec {
   double tangential_ratio = 0.0;    // k_t/k_n [-]
   double rolling_ratio = 0.0;       // k_r/(k_n R²) [-]
   double twisting_ratio = 0.0;      // k_tw/(k_n R²) [-]
+  // Zero pre-force (overlap 0): the nearest pairs become a fixed contact list whose springs
+  // carry tension and never open (DESIGN.md), so a mode's stretched half-cycle keeps its spring.
+  bool bonded = false;
 };
 
 struct Crystal {
@@ -40,7 +43,7 @@ struct Crystal {
 Crystal make_crystal(const CrystalSpec& spec);
 
 // Seeds the standing wave Re(X e^{iq·x}) of Bloch mode `branch` at q as velocities (zero
-// displacement) with displacement amplitude amplitude·δ₀, runs `periods` periods at
+// displacement) with displacement amplitude amplitude·δ₀ (amplitude·1e-6 R when bonded), runs `periods` periods at
 // Δt = fraction·2/ω_max, and measures ω from the projected coordinate a_n (kinetic-metric
 // projection on the seeded pattern) by the exact three-term recurrence of velocity Verlet on
 // one mode, a_{n+1} + a_{n−1} = 2cos(ω̃Δt) a_n (least squares), then ω = √(2(1 − cos ω̃Δt))/Δt,
