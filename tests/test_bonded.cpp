@@ -32,6 +32,15 @@ State bonded_pair(double relative_speed) {
   return s;
 }
 
+// The pair's oscillation: ω² = 2k/m for the stretch, Δt = 0.05/ω, relative speed v0 for an
+// amplitude of about 1 % of R.
+struct PairMotion {
+  double mass = density * 4.0 / 3.0 * M_PI * radius * radius * radius;  // [kg]
+  double omega = std::sqrt(2.0 * stiffness / mass);                     // [rad/s]
+  double dt = 0.05 / omega;                                             // [s]
+  double v0 = 1.0e-2 * radius * omega;                                  // [m/s]
+};
+
 Physics linear_physics(double dt) {
   Physics ph;
   ph.law = ContactLaw<LinearNormal, NoTangential, NoRolling, NoTwisting>{{stiffness}, {}, {}, {}};
@@ -44,10 +53,8 @@ Physics linear_physics(double dt) {
 // u_1 = Δt v0 is u_n = Δt v0 sin(nθ)/sin θ with cos θ = 1 − (ωΔt)²/2: exact, so the simulated
 // stretch must follow it to round-off, through tension (u > 0) and compression alike.
 TEST(BondedContacts, PairOscillatesThroughTensionAsTheVerletRecurrence) {
-  const double mass = density * 4.0 / 3.0 * M_PI * radius * radius * radius;
-  const double omega = std::sqrt(2.0 * stiffness / mass);
-  const double dt = 0.05 / omega;
-  const double v0 = 1.0e-2 * radius * omega;  // amplitude ≈ 1 % of R
+  const PairMotion pm;
+  const double omega = pm.omega, dt = pm.dt, v0 = pm.v0;
   State s = bonded_pair(v0);
   const Physics physics = linear_physics(dt);
   prepare(s, physics);
@@ -72,10 +79,8 @@ TEST(BondedContacts, PairOscillatesThroughTensionAsTheVerletRecurrence) {
 // The same pair without the fixed list: the gap opens and no force acts (the check above
 // would fail if the bond were not what holds the pair).
 TEST(BondedContacts, UnbondedPairSeparatesFreely) {
-  const double mass = density * 4.0 / 3.0 * M_PI * radius * radius * radius;
-  const double omega = std::sqrt(2.0 * stiffness / mass);
-  const double dt = 0.05 / omega;
-  const double v0 = 1.0e-2 * radius * omega;
+  const PairMotion pm;
+  const double dt = pm.dt, v0 = pm.v0;
   State s = bonded_pair(v0);
   s.neighbors.fixed = false;
   s.neighbors.skin = 0.5 * radius;
