@@ -1,6 +1,7 @@
 // Candidate contact pairs (Verlet list) with their history and last evaluated forces, as a
-// structure of arrays (vectors as three component arrays, Vec3Array). A pair is keyed by (i, j, image shift): the branch vector is
-// d = x_j + h·shift − x_i, so small cells can meet one pair through several images.
+// structure of arrays (vectors as three component arrays, Vec3Array). A pair is keyed by
+// (i, j, image shift): the branch vector is d = x_j + h·shift − x_i, so small cells can meet
+// one pair through several images.
 #pragma once
 
 #include <cstdint>
@@ -16,20 +17,20 @@ struct ContactList {
   std::vector<std::int32_t> j;
   std::vector<IVec3> shift;
   // history: survives neighbour-list rebuilds, reset when the pair separates
-  Vec3Array shear_force;        // F_s [N], on j from i, in the contact plane
-  Vec3Array rolling_moment;     // M_r [N·m], on j from i, in the contact plane
-  std::vector<double> twisting_moment;  // M_t [N·m], on j about the normal n
-  Vec3Array normal;             // n of the last evaluation (i → j), zero if not touching
+  Vec3Array shear_force;                    // F_s [N], on j from i, in the contact plane
+  Vec3Array rolling_moment;                 // M_r [N·m], on j from i, in the contact plane
+  std::vector<double> twisting_moment;      // M_t [N·m], on j about the normal n
+  Vec3Array normal;                         // n of the last evaluation (i → j), 0 if apart
   // last evaluation (outputs)
-  std::vector<double> overlap;          // δ [m], ≤ 0 when apart
-  Vec3Array branch;             // d [m], x_j + h·shift − x_i
-  Vec3Array force;              // F [N], total contact force on j from i (−F on i)
-  Vec3Array torque_i;           // τ_i [N·m], contact torque on i
-  Vec3Array torque_j;           // τ_j [N·m], contact torque on j
-  std::vector<double> normal_force;     // F_n [N], ≥ 0 (repulsive) for unbonded laws
-  std::vector<double> normal_stiffness;      // k_n [N/m], tangent dF_n/dδ
-  std::vector<double> tangential_stiffness;  // k_t [N/m]
-  std::vector<double> potential_energy;      // U [J], stored elastic energy of the contact
+  std::vector<double> overlap;              // δ [m], ≤ 0 when apart
+  Vec3Array branch;                         // d [m], x_j + h·shift − x_i
+  Vec3Array force;                          // F [N], total contact force on j from i (−F on i)
+  Vec3Array torque_i;                       // τ_i [N·m], contact torque on i
+  Vec3Array torque_j;                       // τ_j [N·m], contact torque on j
+  std::vector<double> normal_force;         // F_n [N], repulsive > 0; tension only if bonded
+  std::vector<double> normal_stiffness;     // k_n [N/m], tangent dF_n/dδ
+  std::vector<double> tangential_stiffness; // k_t [N/m]
+  std::vector<double> potential_energy;     // U [J], stored elastic energy of the contact
 
   std::size_t size() const { return i.size(); }
   bool touching(std::size_t c) const {
