@@ -3,7 +3,8 @@
 // iteration, the calibration's forward scene runs with the sample's parameters (`granwave run`,
 // checkpoints at the probe states), then the probe case at those checkpoints (`granwave probe`);
 // the results are combined with the samples' posterior weights into weighted means and 90 %
-// intervals per state. Each finished sample is marked on disk at once, so --resume skips it.
+// intervals per state. Each finished stress path and probe run is marked on disk at once, so
+// --resume skips it; a changed probe case reruns only the probes on the kept stress paths.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -52,7 +53,8 @@ const char* propagate_help =
     "  dispersion_<state>_<probe>.csv / .h5   ω(k), v(k): weighted mean and 90 % band\n"
     "  bands.png, dispersion_band.png         v_p, v_s (and M_z, G_xz) vs p'; v(k) bands\n"
     "  samples/sample_NNNNN/   each sample's scene, run, probe case and probe outputs\n"
-    "--resume keeps the finished samples (marked by samples/sample_NNNNN/done.txt).\n";
+    "--resume keeps the finished samples (marked by samples/sample_NNNNN/done.txt); when only the\n"
+    "probe case changed, it reruns the probes on the kept stress paths.\n";
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -222,13 +224,53 @@ std::string sample_probes(const Inputs& in, const Sample& s, const fs::path& sce
          e.c_str() + "\n";
 }
 
-// The record of a finished sample (its parameters in hex: a resumed call checks them).
+// The record of a sample (its parameters in hex: a resumed call checks them bit for bit).
 std::string done_text(const Inputs& in, const Sample& s) {
   std::string t = "calibration " + in.calibration_dir.string() + "\niteration " + std::to_string(in.iteration) +
                   "\nsample " + std::to_string(s.index) + "\nweight " + hex(s.weight) + "\n";
   for (std::size_t j = 0; j < s.parameters.size(); ++j)
     t += in.calibration.parameters[j].name + " " + hex(s.parameters[j]) + "\n";
   return t;
+}
+
+// samples/sample_NNNNN/done.txt: the sample's record, then `key value` times of the finished
+// parts, then (once the probes finished) a line `probe_case` followed by the text of the
+// sample's probes.yaml that made them. Written atomically when the stress path ends (no
+// probe_case part yet) and when the probes end.
+const std::string probe_case_mark = "probe_case\n";
+
+struct DoneRecord {
+  double run_wall = std::numeric_limits<double>::quiet_NaN();  // [s]; NaN: not recorded
+  double run_cpu = std::numeric_limits<double>::quiet_NaN();
+  double probe_wall = std::numeric_limits<double>::quiet_NaN();
+  double probe_cpu = std::numeric_limits<double>::quiet_NaN();
+  std::string probe_case;  // the probes.yaml text that made probes/; empty: probes not finished
+};
+
+std::string done_file_text(const std::string& record, const DoneRecord& d) {
+  std::string t = record + "run_wall_s " + exact(d.run_wall) + "\nrun_cpu_s " + exact(d.run_cpu) + "\n";
+  if (d.probe_case.empty()) return t;
+  return t + "probe_wall_s " + exact(d.probe_wall) + "\nprobe_cpu_s " + exact(d.probe_cpu) + "\n" +
+         probe_case_mark + d.probe_case;
+}
+
+// The times and probe case of a done.txt whose record part is `record`'s (checked by the caller).
+// Unknown or missing times stay NaN (a record of an older granwave holds only a total cpu_s).
+DoneRecord parse_done(const std::string& text, const std::string& record) {
+  DoneRecord d;
+  std::string times = text.substr(record.size());
+  if (const auto at = times.find(probe_case_mark); at != std::string::npos) {
+    d.probe_case = times.substr(at + probe_case_mark.size());
+    times.resize(at);
+  }
+  std::istringstream lines(times);
+  std::string key, value;
+  while (lines >> key >> value) {
+    double* slot = key == "run_wall_s" ? &d.run_wall : key == "run_cpu_s" ? &d.run_cpu
+                   : key == "probe_wall_s" ? &d.probe_wall : key == "probe_cpu_s" ? &d.probe_cpu : nullptr;
+    if (slot) *slot = std::strtod(value.c_str(), nullptr);
+  }
+  return d;
 }
 
 Inputs load_inputs(const fs::path& dir, const fs::path& probes_file, long long count) {
@@ -379,48 +421,75 @@ int propagate_command(const std::vector<std::string>& args) {
     fs::remove(check);
   }
 
+  // What each sample needs, decided for all before any work so that a refused resume changes
+  // nothing: everything, the probes only (done.txt holds a finished stress path of the same
+  // scene, but no probes or those of another probe case), or nothing.
+  enum class Todo { all, probes, none };
+  std::vector<Todo> todo(in.samples.size(), Todo::all);
+  std::vector<DoneRecord> done(in.samples.size());
+  std::vector<std::string> scenes, probe_cases;
+  for (std::size_t i = 0; i < in.samples.size(); ++i) {
+    const Sample& s = in.samples[i];
+    const fs::path dir = out / "samples" / s.folder();
+    scenes.push_back(sample_scene(in, s));
+    probe_cases.push_back(sample_probes(in, s, dir / "scene.yaml", dir / "run"));
+    if (!resume || !fs::is_regular_file(dir / "done.txt")) continue;
+    const std::string record = done_text(in, s);
+    const std::string text = read_file_text(dir / "done.txt");
+    if (text.compare(0, record.size(), record) != 0)
+      throw InputError("granwave propagate: " + (dir / "done.txt").string() +
+                       " was made from another calibration sample: choose another --out");
+    if (read_file_text(dir / "scene.yaml") != scenes[i]) continue;  // another scene: start over
+    done[i] = parse_done(text, record);
+    todo[i] = done[i].probe_case == probe_cases[i] ? Todo::none : Todo::probes;
+  }
+
   std::cout << "propagate: " << in.samples.size() << " samples of iteration " << in.iteration << " of "
             << in.calibration_dir.string() << " (posterior weight " << in.captured_weight << "), "
             << in.states.size() << " probe states, output in " << out.string() << std::endl;
   fs::create_directories(out / "samples");
-  std::vector<double> run_wall(in.samples.size()), probe_wall(in.samples.size()), cpu(in.samples.size());
-  std::size_t fresh = 0, read_back = 0;
+  std::size_t fresh = 0, reprobed = 0, read_back = 0;
   for (std::size_t i = 0; i < in.samples.size(); ++i) {
     const Sample& s = in.samples[i];
     const fs::path dir = out / "samples" / s.folder();
     const std::string record = done_text(in, s);
-    if (resume && fs::is_regular_file(dir / "done.txt")) {
-      const std::string text = read_file_text(dir / "done.txt");
-      if (text.compare(0, record.size(), record) != 0)
-        throw InputError("granwave propagate: " + (dir / "done.txt").string() +
-                         " was made from another calibration sample: choose another --out");
-      std::istringstream times(text.substr(record.size()));
-      std::string key;
-      times >> key >> run_wall[i] >> key >> probe_wall[i] >> key >> cpu[i];
+    DoneRecord& d = done[i];
+    if (todo[i] == Todo::none) {
       std::cout << s.folder() << ": finished earlier, read back (--resume)" << std::endl;
       ++read_back;
       continue;
     }
-    fs::remove_all(dir);  // an unfinished sample starts over
-    fs::create_directories(dir);
-    const std::clock_t c0 = std::clock();
-    const auto t0 = std::chrono::steady_clock::now();
-    write_text_atomic(dir / "scene.yaml", sample_scene(in, s));
-    std::cout << s.folder() << ": weight " << s.weight << ", stress path" << std::endl;
-    if (const int rc = run_command({(dir / "scene.yaml").string(), "--out", (dir / "run").string()}); rc != 0)
-      throw std::runtime_error(s.folder() + ": granwave run exited with " + std::to_string(rc));
-    run_wall[i] = seconds_since(t0);
+    if (todo[i] == Todo::all) {
+      fs::remove_all(dir);  // an unfinished sample starts over
+      fs::create_directories(dir);
+      const std::clock_t c0 = std::clock();
+      const auto t0 = std::chrono::steady_clock::now();
+      write_text_atomic(dir / "scene.yaml", scenes[i]);
+      std::cout << s.folder() << ": weight " << s.weight << ", stress path" << std::endl;
+      if (const int rc = run_command({(dir / "scene.yaml").string(), "--out", (dir / "run").string()}); rc != 0)
+        throw std::runtime_error(s.folder() + ": granwave run exited with " + std::to_string(rc));
+      d = DoneRecord{};
+      d.run_wall = seconds_since(t0);
+      d.run_cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+      ++fresh;
+    } else {
+      std::cout << s.folder() << ": stress path kept, probe case changed: probes only (--resume)" << std::endl;
+      ++reprobed;
+    }
+    d.probe_case.clear();  // stress path finished, probes not (yet)
+    write_text_atomic(dir / "done.txt", done_file_text(record, d));
+    fs::remove_all(dir / "probes");
+    const std::clock_t c1 = std::clock();
     const auto t1 = std::chrono::steady_clock::now();
-    write_text_atomic(dir / "probes.yaml", sample_probes(in, s, dir / "scene.yaml", dir / "run"));
+    write_text_atomic(dir / "probes.yaml", probe_cases[i]);
     if (const int rc = probe_command({(dir / "probes.yaml").string(), "--out", (dir / "probes").string()}); rc != 0)
       throw std::runtime_error(s.folder() + ": granwave probe exited with " + std::to_string(rc));
-    probe_wall[i] = seconds_since(t1);
-    cpu[i] = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-    write_text_atomic(dir / "done.txt", record + "run_wall_s " + exact(run_wall[i]) + "\nprobe_wall_s " +
-                                            exact(probe_wall[i]) + "\ncpu_s " + exact(cpu[i]) + "\n");
-    std::cout << s.folder() << ": done, " << run_wall[i] << " s stress path, " << probe_wall[i] << " s probes, "
-              << cpu[i] << " s CPU" << std::endl;
-    ++fresh;
+    d.probe_wall = seconds_since(t1);
+    d.probe_cpu = static_cast<double>(std::clock() - c1) / CLOCKS_PER_SEC;
+    d.probe_case = probe_cases[i];
+    write_text_atomic(dir / "done.txt", done_file_text(record, d));
+    std::cout << s.folder() << ": done, stress path " << d.run_wall << " s wall, " << d.run_cpu << " s CPU; probes "
+              << d.probe_wall << " s wall, " << d.probe_cpu << " s CPU" << std::endl;
   }
 
   // Combine: per state, every physical column of the probes' summary, weighted.
@@ -494,18 +563,20 @@ int propagate_command(const std::vector<std::string>& args) {
   {
     std::vector<Column> cols{{"sample", "1"}, {"calibration_weight", "1"}, {"weight", "1"}};
     for (const auto& p : in.calibration.parameters) cols.push_back({p.name, p.unit.empty() ? "1" : p.unit});
-    cols.insert(cols.end(), {{"run_wall_s", "s"}, {"probe_wall_s", "s"}, {"cpu_s", "s"}});
+    cols.insert(cols.end(), {{"run_wall_s", "s"}, {"run_cpu_s", "s"}, {"probe_wall_s", "s"}, {"probe_cpu_s", "s"}});
     ResultsTable t(scratch, "samples", cols, attrs);
     for (std::size_t i = 0; i < in.samples.size(); ++i) {
       std::vector<double> row{static_cast<double>(in.samples[i].index), in.samples[i].weight, weights[i]};
       row.insert(row.end(), in.samples[i].parameters.begin(), in.samples[i].parameters.end());
-      row.insert(row.end(), {run_wall[i], probe_wall[i], cpu[i]});
+      row.insert(row.end(), {done[i].run_wall, done[i].run_cpu, done[i].probe_wall, done[i].probe_cpu});
       t.append(row);
     }
     t.close();
   }
-  // Dispersion curves: the same k_n = 2πn/L for every sample (same RV height at a state), so
-  // the bands are taken mode by mode.
+  // Dispersion curves, mode by mode: row n of each sample's table is its mode k_n = 2πn/L. The
+  // column length L at a state differs between samples only by the spread of the servoed start
+  // of the path (≈ 1e-4 relative), far below the mode spacing k_1/k_n = 1/n: a k_n more than
+  // 1e-3 off the first sample's means another mode (a mode missing from a table) and is refused.
   for (std::size_t k = 0; k < in.states.size(); ++k)
     for (const probes::DynamicProbeCase& dp : in.probe_case.dynamic_probes) {
       if (!dp.wants(probes::Analysis::dispersion)) continue;
@@ -516,25 +587,35 @@ int propagate_command(const std::vector<std::string>& args) {
       std::size_t modes = curves.front().rows.size();
       for (const Csv& c : curves) modes = std::min(modes, c.rows.size());
       const std::size_t ck = static_cast<std::size_t>(curves.front().index("k"));
-      std::vector<Column> cols{{"k", "1/m"}};
-      const std::vector<Column> fields{{"omega", "rad/s"}, {"phase_velocity", "m/s"}, {"group_velocity", "m/s"}};
+      const std::vector<Column> fields{
+          {"k", "1/m"}, {"omega", "rad/s"}, {"phase_velocity", "m/s"}, {"group_velocity", "m/s"}};
+      std::vector<Column> cols{{"mode", "1"}};
       for (const Column& f : fields)
         for (const char* s : {"_mean", "_q05", "_q95"}) cols.push_back({f.name + s, f.unit});
+      // The plot keeps the acoustic branch by the same rule as a single probe's (plot_probes.py):
+      // every sample's Lorentzian fit usable, reciprocal vectors 2πm/L_RV of the stack skipped.
+      cols.push_back({"r_squared_min", "1"});
+      cols.push_back({"rv_reciprocal", "1"});
+      const std::size_t cr = static_cast<std::size_t>(curves.front().index("r_squared"));
       ResultsTable t(scratch, "dispersion_" + in.states[k].name + "_" + dp.name, cols, attrs);
       for (std::size_t n = 0; n < modes; ++n) {
         const double kn = curves.front().rows[n][ck];
         for (std::size_t i = 0; i < curves.size(); ++i)
-          if (std::abs(curves[i].rows[n][ck] - kn) > 1e-9 * kn)
+          if (std::abs(curves[i].rows[n][ck] - kn) > 1e-3 * kn)
             throw std::runtime_error(in.samples[i].folder() + ": " + in.states[k].name + "/" + dp.name +
-                                     "_dispersion.csv: mode " + std::to_string(n) + " at k " + exact(curves[i].rows[n][ck]) +
-                                     " 1/m, not " + exact(kn) + " as for the first sample");
-        std::vector<double> row{kn};
+                                     "_dispersion.csv: row " + std::to_string(n) + " at k " + exact(curves[i].rows[n][ck]) +
+                                     " 1/m, not within 1e-3 of " + exact(kn) + " as for the first sample (another mode)");
+        std::vector<double> row{static_cast<double>(n + 1)};
         for (const Column& f : fields) {
           std::vector<double> v;
           for (const Csv& c : curves) v.push_back(c.rows[n][static_cast<std::size_t>(c.index(f.name))]);
           const Stats st = weighted_stats(v, weights);
           row.insert(row.end(), {st.mean, st.q05, st.q95});
         }
+        double r_squared_min = 1.0;
+        for (const Csv& c : curves) r_squared_min = std::min(r_squared_min, c.rows[n][cr]);
+        row.push_back(r_squared_min);
+        row.push_back((n + 1) % static_cast<std::size_t>(dp.copies) == 0 ? 1.0 : 0.0);
         t.append(row);
       }
       t.close();
@@ -549,7 +630,8 @@ int propagate_command(const std::vector<std::string>& args) {
     std::cerr << "granwave propagate: warning: could not plot with calibration/plot_propagation.py (needs "
                  "/usr/bin/python3 with matplotlib)\n";
 
-  std::cout << "propagate: " << fresh << " new samples, " << read_back << " read back; wrote "
+  std::cout << "propagate: " << fresh << " new samples, " << reprobed << " probed again, " << read_back
+            << " read back; wrote "
             << (out / "propagation.csv").string() << std::endl;
   const auto show = [&](const std::string& name, const std::string& label) {
     const std::ptrdiff_t c = [&] {

@@ -1,15 +1,13 @@
 // Calibration case loader, text tables and offline mode.
 #include "calibration/calibration_case.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <set>
 #include <sstream>
 
-#include <yaml-cpp/yaml.h>
-
-#include "src/scene.hpp"
+#include "src/yaml_reader.hpp"
 
 namespace granwave::calibration {
 namespace fs = std::filesystem;
@@ -34,36 +32,24 @@ std::string si_unit(const std::string& unit) {
   return unit == "MPa" || unit == "kPa" || unit == "Pa" ? "Pa" : unit;
 }
 
-[[noreturn]] void bad(const fs::path& file, const std::string& key, const std::string& what) {
-  throw InputError(file.string() + ": " + key + ": " + what);
+// A list of names, each once.
+std::vector<std::string> names(const YamlReader& r, const YAML::Node& n, const std::string& key) {
+  if (!n.IsSequence() || n.size() == 0) r.fail(key, "expected a non-empty list of names, got " + describe(n));
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string item = key + "[" + std::to_string(i) + "]";
+    out.push_back(r.string(n[i], item));
+    if (std::count(out.begin(), out.end(), out.back()) > 1) r.fail(item, "duplicate name '" + out.back() + "'");
+  }
+  return out;
 }
 
-void check_keys(const YAML::Node& node, const fs::path& file, const std::string& where,
-                const std::vector<std::string>& valid) {
-  if (!node.IsMap()) bad(file, where, "expected a mapping");
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    bool found = false;
-    for (const auto& v : valid) found = found || v == key;
-    if (!found) {
-      std::string list;
-      for (const auto& v : valid) list += (list.empty() ? "" : ", ") + v;
-      bad(file, (where.empty() ? "" : where + ".") + key, "unknown key (valid: " + list + ")");
-    }
-  }
+bool boolean(const YamlReader& r, const YAML::Node& n, const std::string& key) {
+  return r.choice(n, key, {"true", "false"}) == "true";
 }
 
-// node[key] as T, or fallback when absent; `where` is the node's own key path ("filter", ...),
-// for the error message.
-template <class T>
-T get(const YAML::Node& node, const fs::path& file, const std::string& key, T fallback,
-      const std::string& where = "") {
-  if (!node[key]) return fallback;
-  try {
-    return node[key].as<T>();
-  } catch (const YAML::Exception&) {
-    bad(file, (where.empty() ? "" : where + ".") + key, "bad value '" + YAML::Dump(node[key]) + "'");
-  }
+std::size_t positive_count(const YamlReader& r, const YAML::Node& n, const std::string& key) {
+  return static_cast<std::size_t>(r.positive_integer(n, key));
 }
 
 }  // namespace
@@ -132,135 +118,131 @@ Observations load_observations(const DataSpec& spec) {
 }
 
 CalibrationCase load_calibration_case(const fs::path& file) {
+  const std::string name = file.string();
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file.string());
+    root = YAML::LoadFile(name);
   } catch (const YAML::BadFile&) {
-    throw InputError(file.string() + ": cannot be read");
+    throw InputError(name + ": cannot be read");
   } catch (const YAML::Exception& e) {
-    throw InputError(file.string() + ": malformed YAML: " + e.what());
+    throw InputError(name + ": YAML error at line " + std::to_string(e.mark.line + 1) + ", column " +
+                     std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
+  const YamlReader r(name);
   CalibrationCase c;
   c.file = file;
-  check_keys(root, file, "", {"name", "seed", "threads", "data", "parameters", "filter", "model"});
-  c.name = get<std::string>(root, file, "name", file.stem().string());
-  c.filter.seed = get<std::uint64_t>(root, file, "seed", 1);
-  c.filter.threads = get<int>(root, file, "threads", 0);
-  if (c.filter.threads < 0) bad(file, "threads", "must be ≥ 0 (0: the OpenMP default)");
+  r.check_keys(root, "", {"name", "seed", "threads", "data", "parameters", "filter", "model"});
+  const YAML::Node& top = root;
+  c.name = top["name"] ? r.string(top["name"], "name") : file.stem().string();
+  if (const YAML::Node n = top["seed"]) c.filter.seed = r.unsigned_integer(n, "seed");
+  if (const YAML::Node n = top["threads"]) {
+    const std::int64_t t = r.integer(n, "threads");
+    if (t < 0 || t > 4096) r.fail("threads", "must lie in [0, 4096] (0: the OpenMP default), got '" + n.Scalar() + "'");
+    c.filter.threads = static_cast<int>(t);
+  }
 
-  if (const YAML::Node d = root["data"]) {
-    check_keys(d, file, "data", {"file", "control", "observables", "units", "covariance_factors"});
-    c.data.file = get<std::string>(d, file, "file", c.data.file.string(), "data");
-    c.data.control = get<std::string>(d, file, "control", c.data.control, "data");
-    const auto observables = get<std::vector<std::string>>(d, file, "observables", c.data.observables, "data");
-    if (observables != c.data.observables) {
-      c.data.units.assign(observables.size(), "1");
-      c.data.covariance_factors.assign(observables.size(), 1.0);
-      c.data.observables = observables;
-    }
-    for (const char* what : {"units", "covariance_factors"}) {
-      const YAML::Node m = d[what];
-      if (!m) continue;
-      check_keys(m, file, std::string("data.") + what, c.data.observables);
-      for (std::size_t k = 0; k < c.data.observables.size(); ++k) {
-        if (!m[c.data.observables[k]]) continue;
-        const std::string key = std::string("data.") + what + "." + c.data.observables[k];
-        if (std::string(what) == "units") {
-          const std::string u = m[c.data.observables[k]].as<std::string>();
-          if (u != "MPa" && u != "kPa" && u != "Pa" && u != "1")
-            bad(file, key, "unknown unit '" + u + "' (valid: MPa, kPa, Pa, 1)");
-          c.data.units[k] = u;
-        } else {
-          const double f = get<double>(m, file, c.data.observables[k], 1.0, std::string("data.") + what);
-          if (!(f > 0.0) || !std::isfinite(f)) bad(file, key, "must be > 0");
-          c.data.covariance_factors[k] = f;
-        }
+  if (const YAML::Node d = top["data"]) {
+    r.check_keys(d, "data", {"file", "control", "observables", "units", "covariance_factors"});
+    if (d["file"]) c.data.file = r.string(d["file"], "data.file");
+    if (d["control"]) c.data.control = r.string(d["control"], "data.control");
+    if (d["observables"]) {
+      const auto observables = names(r, d["observables"], "data.observables");
+      if (observables != c.data.observables) {  // other observables: no published defaults
+        c.data.units.assign(observables.size(), "1");
+        c.data.covariance_factors.assign(observables.size(), 1.0);
+        c.data.observables = observables;
       }
+    }
+    if (const YAML::Node m = d["units"]) {
+      r.check_keys(m, "data.units", c.data.observables, " (one per data.observables)");
+      for (std::size_t k = 0; k < c.data.observables.size(); ++k)
+        if (const YAML::Node u = m[c.data.observables[k]])
+          c.data.units[k] = r.choice(u, "data.units." + c.data.observables[k], {"MPa", "kPa", "Pa", "1"});
+    }
+    if (const YAML::Node m = d["covariance_factors"]) {
+      r.check_keys(m, "data.covariance_factors", c.data.observables, " (one per data.observables)");
+      for (std::size_t k = 0; k < c.data.observables.size(); ++k)
+        if (const YAML::Node f = m[c.data.observables[k]])
+          c.data.covariance_factors[k] = r.positive(f, "data.covariance_factors." + c.data.observables[k]);
     }
   }
 
-  const YAML::Node ps = root["parameters"];
-  if (!ps || !ps.IsSequence() || ps.size() == 0) bad(file, "parameters", "expected a list of {name, lower, upper}");
-  std::set<std::string> seen;
-  for (const auto& p : ps) {
-    check_keys(p, file, "parameters[]", {"name", "lower", "upper", "unit"});
+  const YAML::Node ps = r.required(top, "", "parameters");
+  if (!ps.IsSequence() || ps.size() == 0)
+    r.fail("parameters", "expected a non-empty list of {name, lower, upper, unit}, got " + describe(ps));
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const std::string key = "parameters[" + std::to_string(i) + "]";
+    const YAML::Node p = ps[i];
+    r.check_keys(p, key, {"name", "lower", "upper", "unit"});
     Parameter q;
-    q.name = get<std::string>(p, file, "name", "");
-    if (q.name.empty()) bad(file, "parameters[].name", "missing");
-    if (!seen.insert(q.name).second) bad(file, "parameters[].name", "duplicate '" + q.name + "'");
-    if (!p["lower"] || !p["upper"]) bad(file, "parameters." + q.name, "needs lower and upper");
-    q.lower = get<double>(p, file, "lower", 0.0, "parameters." + q.name);
-    q.upper = get<double>(p, file, "upper", 0.0, "parameters." + q.name);
-    q.unit = get<std::string>(p, file, "unit", "1");
-    if (!(q.lower < q.upper)) bad(file, "parameters." + q.name, "needs lower < upper");
+    q.name = r.string(r.required(p, key, "name"), key + ".name");
+    for (const Parameter& earlier : c.parameters)
+      if (earlier.name == q.name) r.fail(key + ".name", "duplicate parameter '" + q.name + "'");
+    const YAML::Node lower = r.required(p, key, "lower"), upper = r.required(p, key, "upper");
+    q.lower = r.number(lower, key + ".lower");
+    q.upper = r.number(upper, key + ".upper");
+    if (!(q.lower < q.upper))
+      r.fail(key, "needs lower < upper, got lower '" + lower.Scalar() + "', upper '" + upper.Scalar() + "'");
+    if (p["unit"]) q.unit = r.string(p["unit"], key + ".unit");
     c.parameters.push_back(q);
   }
 
-  if (const YAML::Node f = root["filter"]) {
-    check_keys(f, file, "filter",
-               {"samples", "target_ess", "sigma_min", "max_iterations", "max_runs", "max_components",
-                "em_regularisation", "proposal_inflation", "proposal_correction", "correction_guard", "mean_tolerance",
-                "cov_tolerance", "halton_skip"});
+  if (const YAML::Node f = top["filter"]) {
+    r.check_keys(f, "filter",
+                 {"samples", "target_ess", "sigma_min", "max_iterations", "max_runs", "max_components",
+                  "em_regularisation", "proposal_inflation", "proposal_correction", "correction_guard",
+                  "mean_tolerance", "cov_tolerance", "halton_skip"});
     SisSettings& s = c.filter;
-    s.samples = get<std::size_t>(f, file, "samples", s.samples, "filter");
-    s.target_ess = get<double>(f, file, "target_ess", s.target_ess, "filter");
-    s.sigma_min = get<double>(f, file, "sigma_min", s.sigma_min, "filter");
-    s.max_iterations = get<std::size_t>(f, file, "max_iterations", s.max_iterations, "filter");
-    s.max_runs = get<std::size_t>(f, file, "max_runs", s.max_runs, "filter");
-    s.max_components = get<std::size_t>(f, file, "max_components", s.max_components, "filter");
-    s.em_regularisation = get<double>(f, file, "em_regularisation", s.em_regularisation, "filter");
-    s.proposal_inflation = get<double>(f, file, "proposal_inflation", s.proposal_inflation, "filter");
-    s.proposal_correction = get<bool>(f, file, "proposal_correction", s.proposal_correction, "filter");
-    s.correction_guard = get<double>(f, file, "correction_guard", s.correction_guard, "filter");
-    s.mean_tolerance = get<double>(f, file, "mean_tolerance", s.mean_tolerance, "filter");
-    s.cov_tolerance = get<double>(f, file, "cov_tolerance", s.cov_tolerance, "filter");
-    s.halton_skip = get<std::uint64_t>(f, file, "halton_skip", s.halton_skip, "filter");
-    if (!(s.target_ess > 0.0 && s.target_ess < 1.0)) bad(file, "filter.target_ess", "must be in (0, 1)");
-    if (s.samples < 2) bad(file, "filter.samples", "must be ≥ 2");
-    const auto at_least = [&](const char* key, double value, int lowest, bool strict) {
-      if (!std::isfinite(value) || value < lowest || (strict && value == lowest))
-        bad(file, std::string("filter.") + key,
-            "'" + YAML::Dump(f[key]) + "' must be " + (strict ? "> " : "≥ ") + std::to_string(lowest));
+    const auto set = [&](const char* key, auto read) {
+      if (const YAML::Node n = f[key]) read(n, std::string("filter.") + key);
     };
-    at_least("sigma_min", s.sigma_min, 0, false);
-    at_least("em_regularisation", s.em_regularisation, 0, false);
-    at_least("proposal_inflation", s.proposal_inflation, 0, true);
-    at_least("correction_guard", s.correction_guard, 0, true);
-    at_least("mean_tolerance", s.mean_tolerance, 0, false);
-    at_least("cov_tolerance", s.cov_tolerance, 0, false);
-    at_least("max_iterations", static_cast<double>(s.max_iterations), 1, false);
-    at_least("max_components", static_cast<double>(s.max_components), 1, false);
-    if (s.max_runs < s.samples) bad(file, "filter.max_runs", "must be ≥ filter.samples (one iteration)");
+    set("samples", [&](const YAML::Node& n, const std::string& k) {
+      s.samples = positive_count(r, n, k);
+      if (s.samples < 2) r.fail(k, "must be >= 2, got '" + n.Scalar() + "'");
+    });
+    set("target_ess", [&](const YAML::Node& n, const std::string& k) { s.target_ess = r.in_range(n, k, 0.0, 1.0, false, "(0, 1)"); });
+    set("sigma_min", [&](const YAML::Node& n, const std::string& k) { s.sigma_min = r.non_negative(n, k); });
+    set("max_iterations", [&](const YAML::Node& n, const std::string& k) { s.max_iterations = positive_count(r, n, k); });
+    set("max_runs", [&](const YAML::Node& n, const std::string& k) { s.max_runs = positive_count(r, n, k); });
+    set("max_components", [&](const YAML::Node& n, const std::string& k) { s.max_components = positive_count(r, n, k); });
+    set("em_regularisation", [&](const YAML::Node& n, const std::string& k) { s.em_regularisation = r.non_negative(n, k); });
+    set("proposal_inflation", [&](const YAML::Node& n, const std::string& k) { s.proposal_inflation = r.positive(n, k); });
+    set("proposal_correction", [&](const YAML::Node& n, const std::string& k) { s.proposal_correction = boolean(r, n, k); });
+    set("correction_guard", [&](const YAML::Node& n, const std::string& k) { s.correction_guard = r.positive(n, k); });
+    set("mean_tolerance", [&](const YAML::Node& n, const std::string& k) { s.mean_tolerance = r.non_negative(n, k); });
+    set("cov_tolerance", [&](const YAML::Node& n, const std::string& k) { s.cov_tolerance = r.non_negative(n, k); });
+    set("halton_skip", [&](const YAML::Node& n, const std::string& k) { s.halton_skip = r.unsigned_integer(n, k); });
+    if (s.max_runs < s.samples)
+      r.fail("filter.max_runs", "must be >= filter.samples (" + std::to_string(s.samples) + ", one iteration), got " +
+                                    std::to_string(s.max_runs));
   }
 
-  const YAML::Node m = root["model"];
-  if (!m) bad(file, "model", "missing (valid types: offline, dem_oedometer, linear)");
-  check_keys(m, file, "model", {"type", "parameter_table", "observables", "scene", "matrix"});
-  c.model.type = get<std::string>(m, file, "type", "", "model");
+  const YAML::Node m = r.required(top, "", "model", " (valid types: offline, dem_oedometer, linear)");
+  r.expect_map(m, "model");
+  c.model.type = r.choice(r.required(m, "model", "type"), "model.type", {"offline", "dem_oedometer", "linear"});
+  const std::string of_type = " of model type '" + c.model.type + "'";
   if (c.model.type == "offline") {
-    if (!m["parameter_table"] || !m["observables"])
-      bad(file, "model", "offline needs parameter_table and observables");
-    c.model.parameter_table = get<std::string>(m, file, "parameter_table", "", "model");
-    c.model.observables = get<std::string>(m, file, "observables", "", "model");
+    r.check_keys(m, "model", {"type", "parameter_table", "observables"}, of_type);
+    c.model.parameter_table = r.string(r.required(m, "model", "parameter_table", of_type), "model.parameter_table");
+    c.model.observables = r.string(r.required(m, "model", "observables", of_type), "model.observables");
   } else if (c.model.type == "dem_oedometer") {
-    c.model.scene = get<std::string>(m, file, "scene", "", "model");
-  } else if (c.model.type == "linear") {
-    const auto rows = get<std::vector<std::vector<double>>>(m, file, "matrix", {}, "model");
-    if (rows.empty()) bad(file, "model.matrix", "linear needs a matrix (one row per data value)");
-    c.model.matrix.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(c.parameters.size()));
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      if (rows[i].size() != c.parameters.size())
-        bad(file, "model.matrix[" + std::to_string(i) + "]",
-            "has " + std::to_string(rows[i].size()) + " entries, expected one per parameter (" +
-                std::to_string(c.parameters.size()) + ")");
-      for (std::size_t j = 0; j < rows[i].size(); ++j) {
-        if (!std::isfinite(rows[i][j]))
-          bad(file, "model.matrix[" + std::to_string(i) + "][" + std::to_string(j) + "]", "must be finite");
-        c.model.matrix(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[i][j];
-      }
-    }
+    r.check_keys(m, "model", {"type", "scene"}, of_type);
+    c.model.scene = r.string(r.required(m, "model", "scene", of_type), "model.scene");
   } else {
-    bad(file, "model.type", "unknown '" + c.model.type + "' (valid: offline, dem_oedometer, linear)");
+    r.check_keys(m, "model", {"type", "matrix"}, of_type);
+    const YAML::Node rows = r.required(m, "model", "matrix", of_type);
+    if (!rows.IsSequence() || rows.size() == 0)
+      r.fail("model.matrix", "expected a list of rows (one per data value), got " + describe(rows));
+    const auto d = static_cast<Eigen::Index>(c.parameters.size());
+    c.model.matrix.resize(static_cast<Eigen::Index>(rows.size()), d);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const std::string key = "model.matrix[" + std::to_string(i) + "]";
+      const std::vector<double> row = r.numbers(rows[i], key);
+      if (row.size() != c.parameters.size())
+        r.fail(key, "has " + std::to_string(row.size()) + " entries, expected one per parameter (" +
+                        std::to_string(c.parameters.size()) + ")");
+      for (Eigen::Index j = 0; j < d; ++j) c.model.matrix(static_cast<Eigen::Index>(i), j) = row[static_cast<std::size_t>(j)];
+    }
   }
   return c;
 }
@@ -269,7 +251,7 @@ ForwardModel make_linear_model(const CalibrationCase& c, const Observations& dat
   const Eigen::Index t = data.values.rows();
   const Eigen::Index k = data.values.cols();
   if (c.model.matrix.rows() != t * k || c.model.matrix.cols() != static_cast<Eigen::Index>(c.parameters.size()))
-    bad(c.file, "model.matrix",
+    YamlReader(c.file.string()).fail("model.matrix",
         "has " + std::to_string(c.model.matrix.rows()) + " rows, the data " + c.data.file.string() + " has " +
             std::to_string(t) + " points × " + std::to_string(k) + " observables = " + std::to_string(t * k));
   const Eigen::MatrixXd a = c.model.matrix;

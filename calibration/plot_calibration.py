@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """Plots of one calibration iteration (SCIENCE §8): pair plot of the samples coloured by weight
-and the ensemble band (weighted mean ± 2 sd) of each observable over the measured curve.
+and the ensemble band (weighted mean ± 2 sd) of each observable over the data points, labelled by
+the data file's folder and name (a measured record or a twin experiment's synthetic one).
 usage: plot_calibration.py ITER_DIR DATA_FILE CONTROL OBS[,OBS...] SCALE[,SCALE...]
 (SCALE converts the data file's units to the SI units of the outputs, e.g. 1e6 for MPa.)"""
+import os
 import sys
 
 import matplotlib
@@ -53,7 +55,11 @@ def main():
         lines = [line.replace(",", " ").split() for line in f]
     header = [h for h in lines[0] if h != "#"]
     header[0] = header[0].lstrip("#") or header[0]
-    measured = np.array([[float(v) for v in row] for row in lines[1:] if row], ndmin=2)
+    data_points = np.array([[float(v) for v in row] for row in lines[1:] if row], ndmin=2)
+    # Named by its folder and file (e.g. glass_beads_oedometer/obsdata.dat, the measured record,
+    # or glass_beads_twin_truth/data.txt, a twin experiment's synthetic one).
+    path = os.path.normpath(data_file)
+    data_label = os.path.join(os.path.basename(os.path.dirname(path)), os.path.basename(path))
     n = int(o[:, 0].max()) + 1
     steps = int(o[:, 1].max()) + 1
     x = o[:steps, 2]
@@ -67,8 +73,8 @@ def main():
         ax = axes[0][k]
         ax.fill_between(x, mean - 2 * sd, mean + 2 * sd, alpha=0.3, label="ensemble ± 2 sd")
         ax.plot(x, mean, label="weighted mean")
-        ax.plot(measured[:, header.index(control)], measured[:, header.index(name)] * scales[k], "k.",
-                ms=3, label="measured")
+        ax.plot(data_points[:, header.index(control)], data_points[:, header.index(name)] * scales[k], "k.",
+                ms=3, label=data_label)
         ax.set_xlabel(control)
         ax.set_ylabel(name)
     axes[0][0].legend(fontsize=8)

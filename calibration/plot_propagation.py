@@ -4,8 +4,12 @@
 
 bands.png: wave speeds (static v_p, v_s from M_z, G_xz, and each dynamic probe's v0) and the
 moduli M_z, G_xz against p' per probe state: weighted mean (marker), 90 % interval (bar), the
-samples (dots, area ∝ weight). dispersion_band.png: for each dispersion table, v(k) = ω/k,
-weighted mean and 90 % band, one panel per probe.
+samples (dots, area ∝ weight); the series of a panel are set side by side at each state.
+dispersion_band.png: for each dispersion table, v(k) = ω/k, weighted mean and 90 % band, one
+panel per probe, over the acoustic branch by the rule of a single probe's plot (plot_probes.py):
+from k → 0 up to the first mode where some sample's Lorentzian fit has r² below MIN_R_SQUARED
+(the pseudo band edge, beyond which each sample's ridge jumps between branches), without the
+reciprocal vectors 2πm/L_RV of the stacked RV.
 """
 import csv
 import glob
@@ -18,6 +22,21 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "probes"))
+from plot_probes import MIN_R_SQUARED  # noqa: E402
+
+
+def acoustic_branch(d):
+    """Rows of a propagated dispersion table on the acoustic branch (see the module doc)."""
+    keep = []
+    for i, r in enumerate(d["r_squared_min"]):
+        if d["rv_reciprocal"][i] > 0.5:
+            continue
+        if r < MIN_R_SQUARED:
+            break
+        keep.append(i)
+    return keep
 
 
 def read(path):
@@ -44,12 +63,16 @@ def main(out):
     sample_p = [v / 1e6 for v in vals["p"]]
     w = vals["weight"]
     for ax, group, scale, unit in [(axes[0], speeds, 1.0, "m/s"), (axes[1], moduli, 1e6, "MPa")]:
-        for name, label in group:
+        # Series side by side at each state (static and dynamic speeds nearly coincide).
+        step = 0.015 * ((max(p) - min(p)) or 1.0)
+        for i, (name, label) in enumerate(group):
+            dx = (i - (len(group) - 1) / 2) * step
             mean = [v / scale for v in prop[name + "_mean"]]
             lo = [(m - v / scale) for m, v in zip(mean, prop[name + "_q05"])]
             hi = [(v / scale - m) for m, v in zip(mean, prop[name + "_q95"])]
-            line = ax.errorbar(p, mean, yerr=[lo, hi], fmt="o", capsize=4, label=label + " (mean, 90 %)")
-            ax.scatter(sample_p, [v / scale for v in vals[name]], s=[200 * x for x in w],
+            line = ax.errorbar([x + dx for x in p], mean, yerr=[lo, hi], fmt="o", capsize=4,
+                               label=label + " (mean, 90 %)")
+            ax.scatter([x + dx for x in sample_p], [v / scale for v in vals[name]], s=[200 * x for x in w],
                        color=line[0].get_color(), alpha=0.3, edgecolors="none")
         for k in states:
             ax.annotate(labels[k], (p[k], ax.get_ylim()[0]), rotation=90, fontsize=7, va="bottom", alpha=0.6)
@@ -79,11 +102,15 @@ def main(out):
     for ax, (probe, items) in zip(axes[0], sorted(by_probe.items())):
         for stem, t in items:
             d, _ = read(t)
-            line, = ax.plot(d["k"], d["phase_velocity_mean"], "-", label=stem)
-            ax.fill_between(d["k"], d["phase_velocity_q05"], d["phase_velocity_q95"], color=line.get_color(), alpha=0.25)
+            keep = acoustic_branch(d)
+            k = [d["k_mean"][i] for i in keep]
+            line, = ax.plot(k, [d["phase_velocity_mean"][i] for i in keep], ".-", ms=3, label=stem)
+            ax.fill_between(k, [d["phase_velocity_q05"][i] for i in keep], [d["phase_velocity_q95"][i] for i in keep],
+                            color=line.get_color(), alpha=0.25)
         ax.set_xlabel("k [1/m]")
         ax.set_ylabel("phase velocity ω/k [m/s]")
-        ax.set_title(probe + ": weighted mean and 90 % band")
+        ax.set_title(probe + ": weighted mean and 90 %% band\n(acoustic branch: every sample's fit r² ≥ %.1f)" % MIN_R_SQUARED,
+                     fontsize=10)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()

@@ -321,12 +321,10 @@ SisResult run_sis(const std::vector<Parameter>& parameters, const Observations& 
         break;
       }
     }
-    if (k + 1 >= settings.max_iterations) {
-      result.stop_reason = "iterations";
-      break;
-    }
-    if (total_runs + n > settings.max_runs) {
-      result.stop_reason = "budget";
+    const bool last_iteration = k + 1 >= settings.max_iterations;
+    const bool over_budget = total_runs + n > settings.max_runs;
+    if (last_iteration || over_budget) {  // both named when both hold
+      result.stop_reason = last_iteration && over_budget ? "iterations and budget" : last_iteration ? "iterations" : "budget";
       break;
     }
     EmSettings em;

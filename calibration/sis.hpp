@@ -93,7 +93,7 @@ struct IterationResult {
 
 struct SisResult {
   std::vector<IterationResult> iterations;
-  std::string stop_reason;    // converged | sigma | budget | iterations | interrupted
+  std::string stop_reason;    // converged | sigma | budget | iterations | iterations and budget | interrupted
   std::size_t new_runs = 0;   // forward runs made by this call
   std::size_t loaded_runs = 0;  // finished runs read back from disk
 };

@@ -18,7 +18,7 @@
 #include "calibration/halton.hpp"
 #include "calibration/importance_weights.hpp"
 #include "calibration/sis.hpp"
-#include "src/scene.hpp"
+#include "src/input_error.hpp"
 
 namespace granwave::calibration {
 namespace {
@@ -299,6 +299,27 @@ TEST(Sis, FailedRunsRecordedWithZeroWeight) {
   EXPECT_TRUE(fs::exists(out / "iter_002" / "samples.csv"));
 }
 
+TEST(Sis, StopReasonNamesEveryLimitHit) {
+  // 40 samples per iteration: after iteration 2 (120 runs) the next would need 160.
+  const std::vector<std::pair<std::size_t, std::string>> budgets{
+      {1000, "iterations"}, {159, "iterations and budget"}};
+  for (const auto& [max_runs, reason] : budgets) {
+    SisSettings s = small_settings(1);
+    s.max_runs = max_runs;
+    const SisResult r = run_sis(awkward_params, awkward_data(), [](const Eigen::VectorXd& t) { return awkward_model(t, nullptr); },
+                                s, scratch("stop_" + std::to_string(max_runs)));
+    EXPECT_EQ(r.iterations.size(), 3u);
+    EXPECT_EQ(r.stop_reason, reason);
+  }
+  SisSettings s = small_settings(1);
+  s.max_iterations = 10;
+  s.max_runs = 119;  // iteration 2 would exceed it: stop after 80 runs on the budget alone
+  const SisResult r = run_sis(awkward_params, awkward_data(), [](const Eigen::VectorXd& t) { return awkward_model(t, nullptr); },
+                              s, scratch("stop_budget"));
+  EXPECT_EQ(r.iterations.size(), 2u);
+  EXPECT_EQ(r.stop_reason, "budget");
+}
+
 TEST(Sis, ResumeAfterKillIsIdentical) {
   const Observations data = awkward_data();
   std::atomic<int> calls_a{0}, calls_b{0};
@@ -419,8 +440,8 @@ TEST(CalibrationCase, BadFilterValueNamesItsKey) {
                                    "model: {type: offline, parameter_table: p, observables: o}\n";
   std::ofstream(dir / "d.yaml") << "name: x\nparameters:\n  - {name: a, lower: 0, upper: 1}\n"
                                    "filter: {samples: ten}\nmodel: {type: offline, parameter_table: p, observables: o}\n";
-  for (const auto& [name, expected] : {std::pair{"c.yaml", "c.yaml: filter.proposal_inflation: '-2' must be > 0"},
-                                       std::pair{"d.yaml", "d.yaml: filter.samples: bad value 'ten'"}}) {
+  for (const auto& [name, expected] : {std::pair{"c.yaml", "c.yaml: key 'filter.proposal_inflation': must be > 0, got '-2'"},
+                                       std::pair{"d.yaml", "d.yaml: key 'filter.samples': expected an integer, got 'ten'"}}) {
     try {
       load_calibration_case(dir / name);
       ADD_FAILURE() << "no error for " << name;
@@ -453,11 +474,44 @@ TEST(CalibrationCase, LinearModelAndItsShapeCheck) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("short.yaml: model.matrix: has 3 rows"), std::string::npos) << m;
+    EXPECT_NE(m.find("short.yaml: key 'model.matrix': has 3 rows"), std::string::npos) << m;
     EXPECT_EQ(m.find('\n'), std::string::npos);
   }
   std::ofstream(dir / "ragged.yaml") << head << "model: {type: linear, matrix: [[1, 0], [0]]}\n";
   EXPECT_THROW(load_calibration_case(dir / "ragged.yaml"), InputError);
+}
+
+TEST(CalibrationCase, ErrorsNameFileKeyAndValue) {
+  const fs::path dir = scratch("case_errors");
+  const std::string one = "parameters:\n  - {name: a, lower: 0, upper: 1}\n";
+  const std::string offline = "model: {type: offline, parameter_table: p, observables: o}\n";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {one + "model: {type: linear, matrix: [[1], [2, 3]]}\n",
+       "key 'model.matrix[1]': has 2 entries, expected one per parameter (1)"},
+      {"parameters:\n  - {name: a, lower: 2, upper: 1}\n" + offline,
+       "key 'parameters[0]': needs lower < upper, got lower '2', upper '1'"},
+      {one + "  - {name: a, lower: 0, upper: 3}\n" + offline, "key 'parameters[1].name': duplicate parameter 'a'"},
+      {"data: {units: {p: GPa}}\n" + one + offline, "key 'data.units.p': unknown value 'GPa' (valid: MPa, kPa, Pa, 1)"},
+      {"data: {covariance_factors: {x: 1}}\n" + one + offline, "key 'data.covariance_factors.x': unknown key"},
+      {"threads: -1\n" + one + offline, "key 'threads': must lie in [0, 4096]"},
+      {one + "filter: {target_ess: .nan}\n" + offline, "key 'filter.target_ess': must be finite, got '.nan'"},
+      {one + "filter: {samples: 10, max_runs: 5}\n" + offline, "key 'filter.max_runs': must be >= filter.samples"},
+      {one + "model: {type: offline, parameter_table: p, observables: o, scene: s}\n",
+       "key 'model.scene': unknown key of model type 'offline'"},
+      {one + "model: {type: surrogate}\n", "key 'model.type': unknown value 'surrogate'"},
+      {one, "key 'model': missing required key"}};
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const fs::path file = dir / ("c" + std::to_string(i) + ".yaml");
+    std::ofstream(file) << cases[i].first;
+    try {
+      load_calibration_case(file);
+      ADD_FAILURE() << "no error for " << cases[i].first;
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(file.string() + ": " + cases[i].second), std::string::npos) << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+  }
 }
 
 TEST(CalibrationCase, LoadsMeasuredRecordInPascal) {

@@ -8,7 +8,8 @@
 # (and differ from the other samples', so the check can fail); (2) a partial call (2 samples,
 # one of them then unmarked as if killed mid-sample) resumed to 3 samples gives the same files
 # as the one-go call and repeats only the unfinished samples; (3) bad input exits 2 with one
-# line and writes nothing.
+# line and writes nothing; (4) a changed probe case reruns only the probes on the kept stress
+# paths; (5) a changed calibration sample is refused.
 set -euo pipefail
 granwave=$1
 work=$(mktemp -d "${TMPDIR:-/tmp}/granwave_propagate.XXXXXX")
@@ -128,7 +129,7 @@ expect_bad empty probes.yaml
 
 # (1) All weight on sample 1.
 "$granwave" propagate cal probes.yaml --samples 3 --out full > full.log
-grep -q "3 new samples, 0 read back" full.log
+grep -q "3 new samples, 0 probed again, 0 read back" full.log
 
 # The independent path: sample 1's scene written here, run, probed.
 {
@@ -180,12 +181,12 @@ EOF
 
 # (2) Partial run, then resume.
 "$granwave" propagate cal probes.yaml --samples 2 --out part > part.log
-grep -q "2 new samples, 0 read back" part.log
+grep -q "2 new samples, 0 probed again, 0 read back" part.log
 rc=0; "$granwave" propagate cal probes.yaml --samples 3 --out part > again.log 2>&1 || rc=$?
 [ "$rc" = 2 ] || { echo "a second call without --resume must be refused"; cat again.log; exit 1; }
 rm part/samples/sample_00000/done.txt   # as if killed while sample 0 ran
 "$granwave" propagate cal probes.yaml --samples 3 --out part --resume > resume.log
-grep -q "2 new samples, 1 read back" resume.log || { cat resume.log; exit 1; }
+grep -q "2 new samples, 0 probed again, 1 read back" resume.log || { cat resume.log; exit 1; }
 for f in propagation.csv values.csv; do
   diff "full/$f" "part/$f"
 done
@@ -195,5 +196,38 @@ for s in sample_00000 sample_00001 sample_00002; do
     diff "full/samples/$s/probes/$st/static_shear_xz.csv" "part/samples/$s/probes/$st/static_shear_xz.csv"
   done
 done
-[ -f full/bands.png ] || echo "note: no bands.png (matplotlib missing?)"
 echo "propagate: resume after a partial call gives the same files"
+
+# (4) A changed probe case (axial mode only) on the 2 kept stress paths: the resume reruns only the
+# probes. Seen by the log and by modification times: nothing under run/ nor scene.yaml is newer
+# than a marker touched before the call, the probe files are; the axial results equal the
+# one-go call's (same deterministic probe from the same checkpoints), the shear ones are gone.
+sed -e 's|modes: \[axial_zz, shear_xz\]|modes: [axial_zz]|' probes.yaml > probes_axial.yaml
+touch marker
+"$granwave" propagate cal probes_axial.yaml --samples 2 --out part --resume > axial.log
+grep -q "0 new samples, 2 probed again, 0 read back" axial.log || { cat axial.log; exit 1; }
+newer=$(find part/samples/*/run part/samples/*/scene.yaml -newer marker)
+[ -z "$newer" ] || { echo "stress path rewritten: $newer"; exit 1; }
+for s in sample_00000 sample_00001; do
+  for st in state_b1_e0.0011 state_b3_e0.0013; do
+    [ -n "$(find "part/samples/$s/probes/$st/static_axial_zz.csv" -newer marker)" ] || { echo "$s not probed again"; exit 1; }
+    diff "full/samples/$s/probes/$st/static_axial_zz.csv" "part/samples/$s/probes/$st/static_axial_zz.csv"
+    [ ! -e "part/samples/$s/probes/$st/static_shear_xz.csv" ] || { echo "$s: old shear probe kept"; exit 1; }
+  done
+done
+"$granwave" propagate cal probes_axial.yaml --samples 2 --out part --resume > axial_again.log
+grep -q "0 new samples, 0 probed again, 2 read back" axial_again.log || { cat axial_again.log; exit 1; }
+echo "propagate: a changed probe case reruns the probes only"
+
+# (5) A changed calibration sample (E_c of sample 0 one unit off) is refused: exit 2, one line,
+# nothing written.
+cp cal/iter_000/samples.csv samples.bak
+sed -i 's/^0,100000000000,/0,100000000001,/' cal/iter_000/samples.csv
+touch marker
+rc=0; "$granwave" propagate cal probes_axial.yaml --samples 2 --out part --resume > changed.log 2>&1 || rc=$?
+[ "$rc" = 2 ] && [ "$(wc -l < changed.log)" = 1 ] && grep -q "another calibration sample" changed.log ||
+  { echo "a changed calibration sample must be refused (exit $rc)"; cat changed.log; exit 1; }
+[ -z "$(find part -newer marker)" ] || { echo "the refused call wrote output"; exit 1; }
+cat changed.log
+cp samples.bak cal/iter_000/samples.csv
+[ -f full/bands.png ] || echo "note: no bands.png (matplotlib missing?)"

@@ -14,9 +14,15 @@ add_library(granwave_core
 target_include_directories(granwave_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(granwave_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 
-# granwave_scene: case-file parsing (the checked YAML reader and the scene loader).
-add_library(granwave_scene scene_loader.cpp yaml_reader.cpp)
-target_link_libraries(granwave_scene PUBLIC granwave_core yaml-cpp)
+# granwave_yaml: the checked YAML reader (yaml-cpp and header-only Eigen; no DEM core), shared by
+# the scene, probe and calibration case loaders.
+add_library(granwave_yaml yaml_reader.cpp)
+target_include_directories(granwave_yaml PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(granwave_yaml PUBLIC Eigen3::Eigen yaml-cpp)
+
+# granwave_scene: the scene loader (case files of `granwave run`).
+add_library(granwave_scene scene_loader.cpp)
+target_link_libraries(granwave_scene PUBLIC granwave_core granwave_yaml)
 
 # granwave_io: HDF5 checkpoints, results tables, XDMF sidecars, CSV (the only user of HDF5).
 add_library(granwave_io checkpoint.cpp results_writer.cpp hdf5_support.cpp)

@@ -11,14 +11,10 @@
 #include <vector>
 
 #include "contact_law.hpp"
+#include "input_error.hpp"
 #include "physics.hpp"
 
 namespace granwave {
-
-// Bad input: one line naming file, key and value. The CLI maps it to exit code 2.
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 struct Material {
   double density = 0.0;        // ρ_s [kg/m³]

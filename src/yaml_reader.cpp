@@ -120,8 +120,10 @@ std::int64_t YamlReader::integer(const YAML::Node& n, const std::string& key) co
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
   if (!t.empty() && ec == std::errc{} && end == t.data() + t.size()) return v;
   // Also accept an exactly integral number such as 2e5.
-  const double d = number(n, key);
-  if (d != std::floor(d) || std::abs(d) > 9.0e15)
+  double d = 0.0;
+  const auto [d_end, d_ec] = std::from_chars(t.data(), t.data() + t.size(), d);
+  if (t.empty() || d_ec != std::errc{} || d_end != t.data() + t.size() || !std::isfinite(d) ||
+      d != std::floor(d) || std::abs(d) > 9.0e15)
     fail(key, "expected an integer, got '" + n.Scalar() + "'");
   return static_cast<std::int64_t>(d);
 }

@@ -1,5 +1,6 @@
 // Checked reading of YAML case files: every error is one line `<file>: key '<a.b.c>': <what>`
-// naming the valid keys or values. Shared by the scene, probe and calibration case loaders.
+// naming the valid keys or values. Shared by the scene, probe and calibration case loaders; its
+// own library granwave_yaml (yaml-cpp and Eigen only, no DEM core).
 #pragma once
 
 #include <cstdint>
@@ -8,7 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "scene.hpp"
+#include "input_error.hpp"
 #include "vec.hpp"
 
 namespace granwave {
