@@ -108,6 +108,31 @@ Run probe_run(const State& base, const Physics& physics, const Mat3& gradient,
   return run;
 }
 
+// ⟨|τ_net|⟩ over free particles / (⟨|f_c|⟩ over closed contacts × ⟨R⟩ over free particles): the
+// contacts counted as in measure()'s force ratio.
+double unbalanced_torque_ratio(const State& state) {
+  const Particles& p = state.particles;
+  const ContactList& c = state.contacts;
+  double contact_force = 0.0;
+  long contacts = 0;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (c.overlap[k] <= 0.0) continue;
+    contact_force += c.force[k].norm();
+    ++contacts;
+  }
+  double torque = 0.0, radius = 0.0;
+  long free_count = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (p.motion[k] == Motion::kinematic) continue;
+    torque += p.torque[k].norm();
+    radius += p.radius[k];
+    ++free_count;
+  }
+  if (contacts == 0 || free_count == 0 || !(contact_force > 0.0)) return 0.0;
+  return (torque / static_cast<double>(free_count)) /
+         ((contact_force / static_cast<double>(contacts)) * (radius / static_cast<double>(free_count)));
+}
+
 }  // namespace
 
 RelaxOutcome relax(State& state, const Physics& physics, const RelaxSettings& settings) {
@@ -118,7 +143,9 @@ RelaxOutcome relax(State& state, const Physics& physics, const RelaxSettings& se
   const std::int64_t every = std::max<std::int64_t>(1, settings.check_every);
   while (true) {
     out.unbalanced_force_ratio = measure(state).unbalanced_force_ratio;
-    if (out.unbalanced_force_ratio < settings.unbalanced_force) {
+    out.unbalanced_torque_ratio = unbalanced_torque_ratio(state);
+    if (out.unbalanced_force_ratio < settings.unbalanced_force &&
+        out.unbalanced_torque_ratio < settings.unbalanced_force) {
       out.converged = true;
       break;
     }

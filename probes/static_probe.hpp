@@ -27,20 +27,26 @@ Mat3 probe_displacement_gradient(StrainMode mode, double magnitude);
 
 struct RelaxSettings {
   double damping = 0.7;              // Cundall λ during relaxation [-]
-  double unbalanced_force = 1.0e-5;  // stop when ⟨|F_net|⟩/⟨|f_c|⟩ falls below [-]
+  // Stop when ⟨|F_net|⟩/⟨|f_c|⟩ and ⟨|τ_net|⟩/(⟨|f_c|⟩⟨R⟩) both fall below [-].
+  double unbalanced_force = 1.0e-5;
   std::int64_t max_steps = 200000;
   std::int64_t check_every = 50;
   std::int64_t strain_steps = 10;    // steps over which the affine increment is applied
 };
 
 struct RelaxOutcome {
-  double unbalanced_force_ratio = 0.0;
+  double unbalanced_force_ratio = 0.0;   // ⟨|F_net|⟩/⟨|f_c|⟩ over free particles [-]
+  double unbalanced_torque_ratio = 0.0;  // ⟨|τ_net|⟩/(⟨|f_c|⟩⟨R⟩) over free particles [-]
   std::int64_t steps = 0;
   bool converged = false;
 };
 
-// Runs `state` with damping and no cell motion until the unbalanced-force ratio is below the
-// tolerance (checked every `check_every` steps) or max_steps.
+// Runs `state` with damping and no cell motion until the unbalanced-force and unbalanced-torque
+// ratios are both below the tolerance (checked every `check_every` steps) or max_steps. The
+// torque scale ⟨|f_c|⟩⟨R⟩ is the moment of a mean contact force at the contact point: the
+// torque ratio is then the same fraction of a typical contact load as the force ratio,
+// independent of units and particle size, so one tolerance serves both. Without it a crystal
+// or packing whose forces balance by symmetry while its spins do not would stop at once.
 RelaxOutcome relax(State& state, const Physics& physics, const RelaxSettings& settings);
 
 struct StaticProbeResult {

@@ -9,6 +9,7 @@
 // on synthetic curves.
 #include "probes/static_probe.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <limits>
@@ -140,6 +141,52 @@ TEST(StaticProbe, RelaxedAxialModulusOfALatticeEqualsAffine) {
   EXPECT_TRUE(d.plateau.found);
   EXPECT_NEAR(d.velocity, std::sqrt(d.plateau.modulus / d.bulk_density), 1e-9 * d.velocity);
   EXPECT_LT(d.noise_floor, 1e-9 * l.f0 / (l.a * l.a));
+}
+
+// Every sphere of the periodic simple cubic lattice turned by the same angle θ about y: by
+// translation symmetry each net force vanishes (they are equal and sum to zero), while the four
+// bonds normal to y each carry f_t = k_t·2ℓθ and add 4ℓf_t of torque per sphere. A criterion on
+// forces alone stops at once; relax has to undo the turn first.
+TEST(StaticProbe, RelaxWaitsForTheTorques) {
+  Lattice l = simple_cubic(3, 0.6);
+  State& s = l.state;
+  const double lever = 0.5 * l.a;                   // ℓ = |d|/2 for equal spheres
+  const double theta = 0.5 * l.f0 / (l.kt * 2.0 * lever);  // f_t = f0/2
+  const int steps = 10;
+  std::fill(s.particles.motion.begin(), s.particles.motion.end(), Motion::kinematic);
+  std::fill(s.particles.angular_velocity.begin(), s.particles.angular_velocity.end(),
+            Vec3(0.0, theta / (steps * l.physics.time_step), 0.0));
+  for (int k = 0; k < steps; ++k) advance(s, l.physics);
+  std::fill(s.particles.motion.begin(), s.particles.motion.end(), Motion::free);
+  std::fill(s.particles.angular_velocity.begin(), s.particles.angular_velocity.end(), Vec3::Zero());
+  prepare(s, l.physics);
+
+  RelaxSettings settings;
+  settings.unbalanced_force = 1e-9;
+  settings.max_steps = 0;  // the ratios of the turned lattice, no step
+  const RelaxOutcome start = relax(s, l.physics, settings);
+  // Forces: the rounding of the overlaps from the positions, ε|x|/δ0 ≈ 7e-12 (measured 3e-12):
+  // below 1e-10, ten times under the tolerance, so a force criterion alone would stop here.
+  EXPECT_LT(start.unbalanced_force_ratio, 1e-10);
+  // Torques: 4ℓf_t per sphere over ⟨|f_c|⟩R, ⟨|f_c|⟩ = (2√(f0² + f_t²) + f0)/3 (the x and z
+  // bonds turned, the y bond not), R = (a + δ0)/2. The turn is integrated in 10 steps of the
+  // stored tangential force: rounding only, 1e-9.
+  const double ft = 0.5 * l.f0;
+  const double mean_force = (2.0 * std::hypot(l.f0, ft) + l.f0) / 3.0;
+  const double radius = s.particles.radius[0];
+  EXPECT_NEAR(start.unbalanced_torque_ratio / (4.0 * lever * ft / (mean_force * radius)), 1.0, 1e-9);
+  EXPECT_FALSE(start.converged);
+
+  settings.max_steps = 20000;
+  const RelaxOutcome out = relax(s, l.physics, settings);
+  ASSERT_TRUE(out.converged);
+  EXPECT_GT(out.steps, 0);
+  EXPECT_LT(out.unbalanced_torque_ratio, 1e-9);
+  // The turn is undone: the tangential forces, f_t ∝ torque, are back to ≲ the tolerance × f0.
+  double shear = 0.0;
+  for (std::size_t k = 0; k < s.contacts.size(); ++k)
+    shear = std::max(shear, s.contacts.shear_force[k].norm());
+  EXPECT_LT(shear, 1e-8 * l.f0);
 }
 
 TEST(StaticProbe, LogSpacing) {

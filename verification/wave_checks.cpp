@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <complex>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <numbers>
@@ -144,14 +146,33 @@ double top_frequency(const WaveColumn& c) {
 // branch at the same k seen through velocity Verlet, ω̃ = (2/Δt) arcsin(ωΔt/2) (§1a).
 struct Ridge {
   std::vector<double> wavenumber, fitted, bloch; // [1/m], [rad/s], [rad/s]
+  std::vector<double> band_top;                  // upper end of each k's fit band [rad/s]
+  std::vector<double> time;                      // sample times of the record [s]
+  double sample_interval = 0.0;                  // [s]
   double bin = 0.0;                              // 2π/T of the record [rad/s]
   double wall_s = 0.0;
   long contacts_changed = 0;
 };
 
+// Centre of the Lorentzian fitted to the bins of (frequency, power) from two bins (below, only
+// the window's DC leakage) up to `band_top` [rad/s].
+double fit_line(const std::vector<double>& frequency, const std::vector<double>& power, double bin,
+                double band_top) {
+  std::vector<double> f, p;
+  for (std::size_t m = 0; m < frequency.size() && frequency[m] <= band_top; ++m) {
+    f.push_back(frequency[m]);
+    p.push_back(power[m]);
+  }
+  return probes::fit_lorentzian(f, p, 2.0 * bin).center;
+}
+
+// `sample_every_step`: the record is sampled at every step and lasts the nearest whole number
+// of steps to `record_time`, so that T hits a whole number of periods to within Δt (default:
+// sampled just above the highest branch).
 Ridge measure_ridge(const WaveColumn& c, int axis, probes::ColumnBoundary boundary,
-                    double record_time, int max_mode) {
+                    double record_time, int max_mode, bool sample_every_step = false) {
   const auto start = Clock::now();
+  const double dt = c.physics.time_step;
   probes::DynamicProbeSettings set;
   set.signal = {probes::SignalShape::impulse, 1e-2 * probes::mean_overlap(c.state), 0.0,
                 Vec3::Unit(axis)};
@@ -159,51 +180,62 @@ Ridge measure_ridge(const WaveColumn& c, int axis, probes::ColumnBoundary bounda
   set.layer_width = c.plane_spacing;
   set.record_layers = false;
   // Sampling above the highest branch (rotations included): no line aliases onto the ridge.
-  set.max_frequency = top_frequency(c) / (2 * pi);
+  set.max_frequency = sample_every_step ? 0.5 / dt : top_frequency(c) / (2 * pi);
   set.max_mode = max_mode;
-  set.steps = static_cast<std::int64_t>(std::ceil(record_time / c.physics.time_step));
+  set.steps = std::llround(record_time / dt);
   const probes::DynamicProbeResult res = probes::dynamic_probe(c.state, c.physics, set);
   const std::size_t samples = res.modes->time.size();
   const probes::Spectrum sp =
       probes::spectrum(res.modes->wavenumber, res.modes->component_records(axis),
                        res.sample_interval, probes::Window::hann, 8 * samples);
   Ridge r;
+  r.time = res.modes->time;
+  r.sample_interval = res.sample_interval;
   r.bin = 2 * pi / (res.sample_interval * static_cast<double>(samples));
-  // The fit per k sees the band from two bins (below, only the window's DC leakage) up to
-  // halfway to the next Bloch frequency above the branch: a transverse record also holds the
-  // rotational optical line it couples to, which at some k is the higher one, so the plain
-  // ridge (highest line) would jump to it (measured: up to 2.5 × the acoustic branch).
+  // A transverse record also holds the rotational optical line it couples to, which at some k
+  // is the higher one, so the plain ridge (highest line) would jump to it (measured: up to
+  // 2.5 × the acoustic branch): its fit band ends halfway to the next Bloch frequency above
+  // the branch. The longitudinal polarisation is alone in its symmetry class for k along
+  // [001] (C4v) and [110] (C2v) — the z translation is even under every mirror containing the
+  // axis, the x, y translations and all rotations are not — so the L record holds the L line
+  // only and its band is not cut: near the zone boundary an optical branch comes within one or
+  // two bins of L, and the cut truncated the L line there (measured at k s = 7π/8 on a
+  // 32-plane column: 4.2e-4 and 9.2e-5 relative for records of 200 and 400/ω_L(π/s), against
+  // 1.5e-6 and 4e-8 uncut).
+  const bool longitudinal = axis == 2;
   for (std::size_t n = 0; n < res.modes->wavenumber.size(); ++n) {
     const double k = res.modes->wavenumber[n];
     const double branch = acoustic_branch_frequency(c.lattice, k, axis);
     double next = std::numeric_limits<double>::infinity();
     for (const double w : bloch_modes(c.lattice, k * Vec3::UnitZ()).frequency)
       if (w > branch * (1.0 + 1e-6)) next = std::min(next, w);
-    const double cut = 0.5 * (branch + next);
-    std::vector<double> frequency, power;
-    for (std::size_t m = 0; m < sp.frequency.size() && sp.frequency[m] <= cut; ++m) {
-      frequency.push_back(sp.frequency[m]);
-      power.push_back(sp.power[n][m]);
-    }
+    const double top = longitudinal ? std::numeric_limits<double>::infinity() : 0.5 * (branch + next);
     r.wavenumber.push_back(k);
-    r.fitted.push_back(probes::fit_lorentzian(frequency, power, 2.0 * r.bin).center);
-    r.bloch.push_back(verlet_observed_frequency(branch, c.physics.time_step));
+    r.band_top.push_back(top);
+    r.fitted.push_back(fit_line(sp.frequency, sp.power[n], r.bin, top));
+    r.bloch.push_back(verlet_observed_frequency(branch, dt));
   }
   r.contacts_changed = res.contacts_opened + res.contacts_closed;
   r.wall_s = seconds_since(start);
   return r;
 }
 
+// Relative error ω_fit/ω̃ − 1 that the analysis of measure_ridge makes on an exact line
+// cos(ω̃ t) at k_n sampled at the ridge's times: its window bias alone.
+double pure_line_bias(const Ridge& r, std::size_t n) {
+  std::vector<std::complex<double>> record(r.time.size());
+  for (std::size_t j = 0; j < r.time.size(); ++j) record[j] = std::cos(r.bloch[n] * r.time[j]);
+  const std::size_t padded = 8 * record.size();
+  const std::vector<double> power =
+      probes::power_spectrum(record, r.sample_interval, probes::Window::hann, padded);
+  const std::vector<double> frequency =
+      probes::spectrum_frequencies(record.size(), r.sample_interval, padded);
+  return fit_line(frequency, power, r.bin, r.band_top[n]) / r.bloch[n] - 1.0;
+}
+
 // ω at which the longitudinal branch reaches the plane zone boundary: the unit of record times.
 double zone_boundary_frequency(const WaveColumn& c, int axis) {
   return acoustic_branch_frequency(c.lattice, pi / c.plane_spacing, axis);
-}
-
-double max_relative_error(const Ridge& r, std::size_t last) {
-  double worst = 0.0;
-  for (std::size_t n = 0; n < std::min(last, r.fitted.size()); ++n)
-    worst = std::max(worst, std::abs(r.fitted[n] / r.bloch[n] - 1.0));
-  return worst;
 }
 
 } // namespace
@@ -249,24 +281,60 @@ CheckResult lattice_spectrum_check(const CheckOptions& options) {
                                    static_cast<double>(r.contacts_changed), 0.0, 0.0, r.wall_s));
   }
 
-  // Record length (periodic FCC [001] column, L). v_k(t) of a real field holds the line at +ω₀
-  // and its mirror at −ω₀ (amplitude ratio ρ), D = 2ω₀ apart. After the Hann window W (side
-  // lobes ∝ (DT)^{-3}) the cross term 2ρ W(ω − ω₀) W(ω + ω₀) tilts the main lobe by a slope
-  // ∝ ρ W(D) W'(0…) ~ ρ (DT)^{-3}/D, against its curvature ∝ T²: the fitted centre moves by
-  // ∝ D^{-4} T^{-5} (worst at the lowest k, where D is smallest). Expected order −5 in T, with
-  // the side lobes' oscillation on top; the bin width 2π/T itself does not bias a symmetric
-  // line's fit.
+  // Record length (periodic FCC [001] column of 32 planes, L, the lowest line k₁ = 2π/(32 s)).
+  // v_k(t) of a real field holds the line at +ω₀ and its mirror at −ω₀; the impulse starts a
+  // standing wave, v_k ∝ cos ω₀t, with equal amplitudes. With the Hann window w(t) on [0, T],
+  // ṽ(ω) = ½[W(ω − ω₀) + W(ω + ω₀)], W(Ω) = e^{iΩT/2} H(Ω), H(Ω) = (T/2) sinc(ΩT/2)/(1 −
+  // (ΩT/2π)²), and the folded S = |ṽ(ω)|² + |ṽ(−ω)|² = ½[H(x)² + 2H(x)H(x + D) cos ω₀T + …]
+  // at x = ω − ω₀, D = 2ω₀. For DT ≫ 2π, H(Ω) ≈ −4π² sin(ΩT/2)/(Ω³T²): the mirror's tail
+  // oscillates on the bin scale, so across the line it is ∝ sin(xT/2 + ω₀T)/(D³T²), whose odd
+  // part H(x) sin(xT/2) cos ω₀T moves the centre. Against the main lobe (T²/8) h(xT)², the shift
+  // is δω ∝ cos²(ω₀T)/(D³T⁴), i.e. δω/ω₀ = −C cos²(ω₀T)/(ω₀T)⁴: order −4 in T, modulated by
+  // cos²(ω₀T). (Taking the envelope's slope ∝ (DT)⁻³/D instead of the oscillation's gives
+  // T⁻⁵, the order expected before. At arbitrary T the cos² factor and the line's place
+  // between bins scatter the error: T = 200 and 400/ω_L(π/s) gave 2.0e-4 and 5.4e-7 on the
+  // lowest line, and the maximum over lines then used was set by the L lines the band cut
+  // truncated near the zone boundary, 4.2e-4 and 9.2e-5: the −3.1 and −2.2 observed.)
+  // Records of m whole periods of the line (sampled every step: T within Δt of m periods) put
+  // cos²(ω₀T) = 1 and the line on a bin, so the window is symmetric about it; the next term of
+  // the tail, (D + x)⁻³ = D⁻³(1 − 3x/D + 6x²/D² …), moves the centre at relative O(1/m²):
+  // C(m) = C∞(1 + a/m² …). An exact cosine through the same analysis gives C = 90.5, 88.6,
+  // 87.6, 85.0 at m = 3, 4, 6, 8, a least-squares slope of −4.06. The lines of
+  // higher k are farther from their mirrors (error ∝ (ω_n T)⁻⁴) and carry, on top, the fit
+  // window's offset from a line between padded bins (≲ 1/16 bin, ~1e-6 relative, order −1):
+  // they are left to the ridge rows above.
   {
     const WaveColumn c = make_wave_column(ColumnOrientation::fcc_001, 16, overlap);
-    const double unit = 1.0 / zone_boundary_frequency(c, 2);
-    ConvergenceStudy study{name + ".fcc_001.L.record_length", "record_length_s", -5.0, {}};
-    // From 200/ω_L(π/s) (the lowest line 3 periods and 3 bins above DC) up.
-    const std::vector<double> records = options.quick ? std::vector<double>{200, 400}
-                                                      : std::vector<double>{200, 283, 400, 566};
-    for (const double t : records) {
-      const Ridge r = measure_ridge(c, 2, probes::ColumnBoundary::periodic, t * unit, 15);
-      study.points.push_back({t * unit, max_relative_error(r, 15), r.wall_s});
+    const double lowest = 2 * pi / (c.planes * c.plane_spacing);
+    const double period = 2 * pi / verlet_observed_frequency(
+                                       acoustic_branch_frequency(c.lattice, lowest, 2),
+                                       c.physics.time_step);
+    ConvergenceStudy study{name + ".fcc_001.L.record_length", "record_length_s", -4.0, {}};
+    // From 3 periods (the line 3 bins above DC, 1 bin above the fit's lower end) to 8.
+    const std::vector<int> periods = options.quick ? std::vector<int>{3, 6}
+                                                   : std::vector<int>{3, 4, 6, 8};
+    for (const int m : periods) {
+      const Ridge r = measure_ridge(c, 2, probes::ColumnBoundary::periodic, m * period, 1, true);
+      const double error = r.fitted[0] / r.bloch[0] - 1.0;
+      const double bias = pure_line_bias(r, 0);
+      study.points.push_back({m * period, std::abs(error), r.wall_s});
+      // The simulated line against the window bias of an exact line cos(ω̃t) at the Bloch
+      // frequency: they differ by 0.4, 0.6, 1.7 and 4 % at m = 3, 4, 6, 8. A tenth of the
+      // impulse leaves 0.3 and 0.2 % at m = 6, 8, so the growing part is the Hertz amplitude
+      // dependence of ω (≈ 5e-7 relative at this impulse, ∝ A², against a bias ∝ m⁻⁴); the
+      // rest is the line's phase at t = 0 (the impulse lasts two steps). 10 %.
+      CheckRow row = compare_row(name, "fcc_001.L.record_" + std::to_string(m) +
+                                           "_periods.lowest_line_error_vs_window_bias",
+                                 "-", error, bias, 0.1, r.wall_s);
+      char note[96];
+      std::snprintf(note, sizeof note, "T = %.4g s, line at %.4f bins", m * period, r.bloch[0] / r.bin);
+      row.note = note;
+      result.rows.push_back(row);
     }
+    // −4 − O(1/m²): −4.06 over these levels for the exact line, the DEM's shift adds ≤ 0.04
+    // (4 % at the longest record); ±0.2.
+    result.rows.push_back(band_row(name, "fcc_001.L.record_length_order", "-",
+                                   study.observed_order(), -4.2, -3.8, 0.0));
     result.studies.push_back(study);
   }
 
@@ -321,23 +389,33 @@ std::vector<CheckRow> fcc_elastic_constants_check(const CheckOptions&) {
   const LatticeSprings& k = c.lattice.springs;
   const CubicElasticConstants closed =
       fcc_elastic_constants(k.normal_stiffness, k.tangential_stiffness, c.cube_edge);
-  // Relaxation for a fixed number of damped steps: the crystal's net forces vanish by inversion
-  // symmetry before and after an affine increment and the unbalanced-force criterion does not
-  // look at torques, so it would stop at once, whatever the spins still have to do.
+  // Relaxed until both the unbalanced force and the unbalanced torque (probes::relax) are below
+  // 1e-9. The crystal's net forces vanish by inversion symmetry before and after an affine
+  // increment, so only the torque criterion can tell whether the spins still have to move. They
+  // need not: the probe turns the spins with the increment's rotation, the contacts see the
+  // symmetric ε, and the tangential torques Σ_c ℓ k_t d n × (εn), i-component e_ijk ε_kl Σ n_j n_l,
+  // vanish for the cubic fabric Σ n n ∝ I: the relaxations stop at once (the note gives the
+  // steps), and the row below fails if one does not converge.
   probes::RelaxSettings relax;
-  relax.unbalanced_force = 0.0;
-  relax.max_steps = 1000; // ≈ 60 periods of the rotational optical mode, Cundall λ = 0.7
+  relax.unbalanced_force = 1e-9;
+  relax.max_steps = 20000;
   State control_state = c.state;
-  probes::relax(control_state, c.physics, relax);
+  const probes::RelaxOutcome control_relax = probes::relax(control_state, c.physics, relax);
   const Mat3 control = love_weber_stress(control_state);
   // ξ = 1e-6: the overlaps change by ≤ ξ r/δ₀ = 2e-3 of themselves; the central difference
   // leaves O((ξ r/δ₀)²) of the Hertz curvature.
   const double xi = 1e-6;
+  int unconverged = control_relax.converged ? 0 : 1;
+  std::int64_t most_steps = control_relax.steps;
   const auto central = [&](probes::StrainMode mode, int a, int b) {
     const probes::StaticProbeResult plus =
         probes::static_probe(c.state, c.physics, mode, xi, relax, control);
     const probes::StaticProbeResult minus =
         probes::static_probe(c.state, c.physics, mode, -xi, relax, control);
+    for (const probes::RelaxOutcome& o : {plus.relaxation, minus.relaxation}) {
+      unconverged += o.converged ? 0 : 1;
+      most_steps = std::max(most_steps, o.steps);
+    }
     const double factor = mode == probes::StrainMode::axial_zz ? 1.0 : 0.5;
     return factor * (plus.relaxed_stress_change(a, b) - minus.relaxed_stress_change(a, b)) /
            (plus.strain - minus.strain);
@@ -361,6 +439,10 @@ std::vector<CheckRow> fcc_elastic_constants_check(const CheckOptions&) {
   // so relaxed = affine, and the affine moduli with every first-order pre-stress term
   // (affine_moduli.md) are exact: the remainder is the central difference, O((ξ r/δ₀)²/24)
   // ≈ 2e-7, and rounding; 1e-6.
+  CheckRow converged = band_row(name, "relaxations_not_converged", "-", unconverged, 0.0, 0.0, wall);
+  converged.note = "7 relaxations to force and torque ratios < 1e-9, at most " +
+                   std::to_string(most_steps) + " steps";
+  rows.push_back(converged);
   const ModuliMatrix full = affine_moduli_from_contacts(c.state, true);
   rows.push_back(compare_row(name, "C11_vs_contact_sum_with_prestress", "Pa", c11, full(8, 2), 1e-6,
                              wall));
