@@ -249,8 +249,9 @@ std::vector<PlannedRun> planned_runs(const DynamicProbeCase& dp, double rv_heigh
 using ControlKey = std::tuple<int, ColumnBoundary, double>;
 struct Control {
   std::int64_t steps = 0;
-  double max_speed = 0.0;  // [m/s]
-  double seconds = 0.0;    // wall time [s]
+  double max_speed = 0.0;           // [m/s]
+  long contacts_changed = 0;        // touching status changed between start and end [-]
+  double seconds = 0.0;             // wall time [s]
 };
 
 ControlKey control_key(const DynamicProbeCase& dp, const PlannedRun& run, double dbar) {
@@ -278,12 +279,15 @@ std::map<ControlKey, Control> no_signal_controls(const ProbeCase& pc, const Stat
     set.layer_width = width;
     set.record_layers = false;
     set.track_max_speed = true;
-    c.max_speed = dynamic_probe(column, physics, set).max_particle_speed;
+    const DynamicProbeResult r = dynamic_probe(column, physics, set);
+    c.max_speed = r.max_particle_speed;
+    c.contacts_changed = r.contacts_opened + r.contacts_closed;
     c.seconds = seconds_since(t0);
     say(tag + ": no-signal control, " + std::to_string(copies) + " × RV " +
         (boundary == ColumnBoundary::held ? "held" : "periodic") + " column, " +
         std::to_string(column.particles.size()) + " particles, " + std::to_string(c.steps) +
-        " steps: max particle speed " + fmt(c.max_speed, 3) + " m/s, " + fmt(c.seconds, 3) + " s");
+        " steps: max particle speed " + fmt(c.max_speed, 3) + " m/s, " + std::to_string(c.contacts_changed) +
+        " contacts opened or closed, " + fmt(c.seconds, 3) + " s");
   }
   return controls;
 }
@@ -308,7 +312,12 @@ void dynamic_probe_of_state(const ProbeCase& pc, const DynamicProbeCase& dp, con
   // (SCIENCE §6), checked before the probe runs.
   const double source_speed = peak_source_speed(signal, dt);
   double rest_speed = 0.0;
-  for (const PlannedRun& run : runs) rest_speed = std::max(rest_speed, controls.at(control_key(dp, run, dbar)).max_speed);
+  long rest_changed = 0;  // contacts the residual imbalance alone opens or closes: not the signal's doing
+  for (const PlannedRun& run : runs) {
+    const Control& c = controls.at(control_key(dp, run, dbar));
+    rest_speed = std::max(rest_speed, c.max_speed);
+    rest_changed = std::max(rest_changed, c.contacts_changed);
+  }
   const double rest_ratio = rest_speed / source_speed;
   if (!(rest_ratio <= 1e-2))
     throw std::runtime_error(tag + ": " + dp.name + ": the column without signal is not at rest: its particles reach " +
@@ -317,6 +326,7 @@ void dynamic_probe_of_state(const ProbeCase& pc, const DynamicProbeCase& dp, con
                              " m/s (SCIENCE §6 allows 1e-2); relax the state further (key 'relax')");
   DynamicTimes times;
   long changed = 0;
+  std::size_t touching = 0;  // contacts of the column at the start [-]
   double v_far = nan, v_fit = nan, v0 = nan;
 
   if (dp.wants(Analysis::time_domain)) {
@@ -329,6 +339,7 @@ void dynamic_probe_of_state(const ProbeCase& pc, const DynamicProbeCase& dp, con
     set.steps = runs.front().steps;
     const DynamicProbeResult r = dynamic_probe(column, physics, set);
     changed += r.contacts_opened + r.contacts_closed;
+    touching = r.contacts_touching;
     times.dem += r.run_seconds - r.recording_seconds;
     times.recording += r.recording_seconds;
     const auto t0 = clock_type::now();
@@ -366,6 +377,7 @@ void dynamic_probe_of_state(const ProbeCase& pc, const DynamicProbeCase& dp, con
     set.steps = runs.back().steps;
     const DynamicProbeResult r = dynamic_probe(column, physics, set);
     changed += r.contacts_opened + r.contacts_closed;
+    touching = r.contacts_touching;
     times.dem += r.run_seconds - r.recording_seconds;
     times.recording += r.recording_seconds;
     const auto t0 = clock_type::now();
@@ -417,9 +429,10 @@ void dynamic_probe_of_state(const ProbeCase& pc, const DynamicProbeCase& dp, con
         std::to_string(set.steps) + " steps, " + std::to_string(d.wavenumber.size()) + " modes, " +
         std::to_string(samples) + " samples, v⁰ " + fmt(v0) + " m/s, " + fmt(r.run_seconds, 3) + " s");
   }
-  if (changed > 0)
-    warn(tag + ": " + dp.name + ": " + std::to_string(changed) +
-         " contacts opened or closed during the probe (the amplitude " + fmt(dp.amplitude, 3) +
+  if (changed > rest_changed)
+    warn(tag + ": " + dp.name + ": " + std::to_string(changed) + " of " + std::to_string(touching) +
+         " contacts opened or closed during the probe, " +
+         std::to_string(rest_changed) + " without signal (the amplitude " + fmt(dp.amplitude, 3) +
          " × mean overlap is not small enough for a linear response)");
   const double wall = seconds_since(t_all);
   const std::string p = dp.name;
@@ -428,7 +441,9 @@ void dynamic_probe_of_state(const ProbeCase& pc, const DynamicProbeCase& dp, con
   sum.add(p + "_v0", "m/s", v0);
   sum.add(p + "_v_far", "m/s", v_far);
   sum.add(p + "_v_slope", "m/s", v_fit);
+  sum.add(p + "_contacts", "1", static_cast<double>(touching));
   sum.add(p + "_contacts_changed", "1", static_cast<double>(changed));
+  sum.add(p + "_rest_contacts_changed", "1", static_cast<double>(rest_changed));
   sum.add(p + "_rest_speed", "m/s", rest_speed);
   sum.add(p + "_rest_ratio", "1", rest_ratio);
   sum.add(p + "_dem_s", "s", times.dem);
@@ -447,7 +462,7 @@ Summary probe_state(const ProbeCase& pc, LoadedState& ls, std::size_t index, con
   const RelaxOutcome relaxed = relax(base, physics, pc.base_relax);
   if (!relaxed.converged)
     warn(tag + ": base relaxation stopped at unbalanced force ratio " + fmt(relaxed.unbalanced_force_ratio, 3) +
-         " after " + std::to_string(relaxed.steps) + " steps (target " + fmt(pc.base_relax.unbalanced_force, 3) + ")");
+         ", torque ratio " + fmt(relaxed.unbalanced_torque_ratio, 3) + " after " + std::to_string(relaxed.steps) + " steps (target " + fmt(pc.base_relax.unbalanced_force, 3) + ")");
   // Relaxation stops on the force balance, not on the velocities: rattlers (no contact, so no
   // damping force) keep coasting — up to 0.23 m/s in the demo state at ε_a = 0.11 %, which the
   // no-signal control reports as 0.16 × an impulse's peak source speed. Probes start at rest.
@@ -470,10 +485,12 @@ Summary probe_state(const ProbeCase& pc, LoadedState& ls, std::size_t index, con
   sum.add("particles", "1", static_cast<double>(base.particles.size()));
   sum.add("time_step", "s", physics.time_step);
   sum.add("base_unbalanced_force", "1", relaxed.unbalanced_force_ratio);
+  sum.add("base_unbalanced_torque", "1", relaxed.unbalanced_torque_ratio);
   sum.add("base_relax_steps", "1", static_cast<double>(relaxed.steps));
   sum.add("base_relax_s", "s", seconds_since(t0));
   say(tag + ": " + std::to_string(base.particles.size()) + " particles, p' " + fmt(m.mean_stress) +
-      " Pa, relaxed to " + fmt(relaxed.unbalanced_force_ratio, 3) + " in " + std::to_string(relaxed.steps) +
+      " Pa, relaxed to force ratio " + fmt(relaxed.unbalanced_force_ratio, 3) + ", torque ratio " +
+      fmt(relaxed.unbalanced_torque_ratio, 3) + " in " + std::to_string(relaxed.steps) +
       " steps");
   double speed_p = 0.0, speed_s = 0.0;
   for (const DynamicProbeCase& dp : pc.dynamic_probes) {
@@ -483,8 +500,8 @@ Summary probe_state(const ProbeCase& pc, LoadedState& ls, std::size_t index, con
     if (dp.polarisation == Polarisation::S && speed_s == 0.0)
       speed_s = static_speed(base, physics, StrainMode::shear_xz, pc.base_relax);
   }
-  sum.add("speed_estimate_p", "m/s", speed_p);
-  sum.add("speed_estimate_s", "m/s", speed_s);
+  sum.add("estimated_p_speed", "m/s", speed_p);
+  sum.add("estimated_s_speed", "m/s", speed_s);
   if (pc.static_probes) static_probes(pc, base, physics, dir, tag, sum);
   const auto t_controls = clock_type::now();
   const auto controls = no_signal_controls(pc, base, physics, speed_p, speed_s, tag);

@@ -15,3 +15,8 @@ target_link_libraries(granwave_probes PUBLIC granwave_core PRIVATE PkgConfig::FF
 # granwave_probe_case: the PROBES.yaml of `granwave probe` (read with granwave_scene's YamlReader).
 add_library(granwave_probe_case probe_case.cpp)
 target_link_libraries(granwave_probe_case PUBLIC granwave_probes PRIVATE granwave_scene)
+
+# End-to-end `granwave probe` (test_probe_cli.sh): a 120-sphere RV made in the test; the no-signal
+# control, the nonlinear-amplitude warning and four bad inputs (exit 2, one line, no output).
+add_test(NAME probe_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_probe_cli.sh $<TARGET_FILE:granwave>)
+set_tests_properties(probe_cli PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)

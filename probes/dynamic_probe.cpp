@@ -229,6 +229,7 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
   }
   r.run_seconds = std::chrono::duration<double>(clock::now() - run_start).count();
   r.recording_seconds = std::chrono::duration<double>(recording).count();
+  r.contacts_touching = before.size();
   const auto after = touching_keys(s);
   for (const auto& [k, v] : before)
     if (!after.count(k)) ++r.contacts_opened;

@@ -67,6 +67,7 @@ struct DynamicProbeResult {
   double max_source_speed = 0.0;                // [m/s]
   double max_particle_speed = 0.0;  // max |v_i| of the free particles over the samples [m/s]
   long contacts_opened = 0, contacts_closed = 0;  // touching status changed, start vs end
+  std::size_t contacts_touching = 0;               // touching at the start
   std::size_t particles = 0;
   double run_seconds = 0.0;        // wall time of the whole run [s]
   double recording_seconds = 0.0;  // of which in the recorders [s]

@@ -6,7 +6,12 @@ name: glass_beads_column_length
 scene: cases/glass_beads/oedometer.yaml
 checkpoints:
   - out/glass_beads_oedometer/state_b1_e0.0011.h5
-relax: {unbalanced_force: 1.0e-7, damping: 0.7, max_steps: 1000000}
+# Base state relaxed to 1e-9, not SCIENCE §6's 1e-7: at 1e-7 the 1,000-sphere state at
+# ε_a = 0.11 % holds a particle that reaches 4.8e-4 m/s without signal after ~4,000 steps
+# (0.17 × a 0.38 MHz cosine's peak source speed: the no-signal control stops the case) and
+# opens or closes one contact per RV copy; at 1e-9 (16,000 relaxation steps instead of 4,200)
+# the control stays at 6.7e-8 m/s with no contact changed.
+relax: {unbalanced_force: 1.0e-9, damping: 0.7, max_steps: 1000000}
 
 dynamic:
   - {name: p_impulse_11, copies: 11, signal: {shape: impulse, polarisation: P}, analyses: [dispersion, vdos]}

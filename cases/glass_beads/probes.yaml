@@ -2,7 +2,7 @@
 # oedometer.yaml — (branch, e_a) = (1, 0.11 %), (2, 1.68 %), (3, 1.09 %), (4, 1.62 %).
 # Run oedometer.yaml first, then
 #   granwave probe cases/glass_beads/probes.yaml          # out/glass_beads_probes/
-# Each state is relaxed to an unbalanced-force ratio of 1e-7 first; states run in parallel.
+# Each state is relaxed to an unbalanced-force ratio of 1e-9 first; states run in parallel.
 name: glass_beads_probes
 scene: cases/glass_beads/oedometer.yaml   # the case that wrote the checkpoints (contact law, Δt)
 checkpoints:                              # HDF5 states of `granwave run` (paths from the repo root)
@@ -11,7 +11,12 @@ checkpoints:                              # HDF5 states of `granwave run` (paths
   - out/glass_beads_oedometer/state_b3_e0.0109.h5
   - out/glass_beads_oedometer/state_b4_e0.0162.h5
 threads: 2                                # states probed at once (one core each) [-]
-relax: {unbalanced_force: 1.0e-7, damping: 0.7, max_steps: 1000000}   # base state [-, -, steps]
+# Base state relaxed to 1e-9, not SCIENCE §6's 1e-7: at 1e-7 the 1,000-sphere state at
+# ε_a = 0.11 % holds a particle that reaches 4.8e-4 m/s without signal after ~4,000 steps
+# (0.17 × a 0.38 MHz cosine's peak source speed: the no-signal control stops the case) and
+# opens or closes one contact per RV copy; at 1e-9 (16,000 relaxation steps instead of 4,200)
+# the control stays at 6.7e-8 m/s with no contact changed.
+relax: {unbalanced_force: 1.0e-9, damping: 0.7, max_steps: 1000000}   # base state [-, -, steps]
 
 static:
   modes: [axial_zz, shear_xz, shear_yz]   # Δε_zz → M_z; simple shear Δε_xz, Δε_yz → G_xz, G_yz

@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# End-to-end check of `granwave probe` on a 120-sphere RV made here (about 10 s):
+#   test_probe_cli.sh GRANWAVE
+# (1) a P impulse on a 3 × RV column passes the no-signal control (free-particle speed below
+#     1e-2 × the source's peak speed, SCIENCE §6) and gives a positive v⁰; a cosine at 0.9 × the
+#     mean overlap opens or closes contacts and is reported with the count on one warning line;
+# (2) a missing checkpoint, a checkpoint of another scene, N = 0 copies and a frequency above the
+#     Nyquist frequency of the time step each exit 2 with one error line naming the file and key,
+#     and write no output folder.
+set -euo pipefail
+granwave=$1
+work=$(mktemp -d "${TMPDIR:-/tmp}/granwave_probe_cli.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+
+cat > rv.yaml <<'EOF'
+name: probe_cli_rv
+seed: 3
+packing:
+  generate:
+    count: 120
+    solid_fraction: 0.3
+    diameter: {distribution: lognormal, min: 40.0e-6, max: 80.0e-6, number_mean: 45.9e-6}
+material: {density: 2465.9, young_modulus: 1.37e11, poisson_ratio: 0.2}
+contact:
+  normal: hertz
+  tangential: {model: mindlin, friction_angle: 0.36}
+  rolling: {model: elastic_plastic, rolling_stiffness: 2.46e-6, rolling_friction: 0.4}
+  twisting: {model: elastic, twisting_stiffness: 2.46e-6}
+damping: {model: cundall, coefficient: 0.2}
+timestep: {estimate: p_wave, fraction: 0.3}
+neighbors: {skin: 4.0e-6}
+stages:
+  - {stage: compress, target_stress: [5.0e6, 5.0e6, 5.0e6], strain_rate: 2.0e4, tolerance: 0.01,
+     unbalanced_force: 1.0e-3, damping: 0.2, max_steps: 200000}
+  - {stage: relax, unbalanced_force: 1.0e-5, damping: 0.9, max_steps: 100000}
+  - {stage: checkpoint, name: rv}
+output: {every: 0, snapshots: none}
+EOF
+"$granwave" run rv.yaml --out rv > rv.log
+sed 's/^name: probe_cli_rv/name: other_scene/' rv.yaml > other.yaml
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# (1) a good case
+cat > good.yaml <<'EOF'
+name: good
+scene: rv.yaml
+checkpoints: [rv/rv.h5]
+dynamic:
+  - {name: p3, copies: 3, signal: {shape: impulse, polarisation: P}, analyses: [dispersion]}
+  - {name: big, copies: 3, signal: {shape: cosine, frequency: 3.8e5, polarisation: P, amplitude: 0.9},
+     analyses: [time_domain]}
+EOF
+"$granwave" probe good.yaml --out good > good.log 2> good.err || fail "good case exited $?: $(cat good.err)"
+# The column of one summary.csv row by its name (units in brackets after it).
+column() {
+  awk -F, -v name="$1" 'NR == 1 { for (i = 1; i <= NF; ++i) if (index($i, name " [") == 1) c = i }
+                        NR == 2 && c { print $c }' good/summary.csv
+}
+ratio=$(column p3_rest_ratio)
+v0=$(column p3_v0)
+[[ -n $ratio && -n $v0 ]] || fail "summary.csv lacks p3_rest_ratio or p3_v0"
+awk -v r="$ratio" 'BEGIN { exit !(r >= 0 && r < 1e-2) }' || fail "no-signal control ratio $ratio"
+# v⁰ of a 5 MPa glass packing: between the S speed and c of glass (~6000 m/s); a broken fit or
+# unit gives 0, NaN or orders of magnitude off.
+awk -v v="$v0" 'BEGIN { exit !(v > 300 && v < 6000) }' || fail "v0 $v0 m/s"
+[[ $(grep -c 'warning: rv: big: [0-9]* of [0-9]* contacts opened or closed during the probe, [0-9]* without signal' good.err) == 1 ]] ||
+  fail "no warning with the count of changed contacts: $(cat good.err)"
+grep -q 'warning: rv: p3:' good.err && fail "the small impulse was reported as nonlinear"
+
+# (2) bad input: exit 2, one line naming file and key, no output folder
+expect_error() {  # name pattern, the case on stdin
+  cat > "$1.yaml"
+  set +e
+  "$granwave" probe "$1.yaml" --out "out_$1" > /dev/null 2> "$1.err"
+  local rc=$?
+  set -e
+  [[ $rc == 2 ]] || fail "$1: exit $rc, expected 2: $(cat "$1.err")"
+  [[ $(wc -l < "$1.err") == 1 ]] || fail "$1: not one line: $(cat "$1.err")"
+  grep -q -- "$2" "$1.err" || fail "$1: '$(cat "$1.err")' does not match '$2'"
+  [[ ! -e "out_$1" ]] || fail "$1: wrote an output folder"
+}
+probe='dynamic:
+  - {name: p3, copies: 3, signal: {shape: impulse}, analyses: [dispersion]}'
+printf 'name: missing\nscene: rv.yaml\ncheckpoints: [rv/nope.h5]\n%s\n' "$probe" |
+  expect_error missing "missing.yaml: key 'checkpoints\[0\]': checkpoint file 'rv/nope.h5' not found"
+printf 'name: foreign\nscene: other.yaml\ncheckpoints: [rv/rv.h5]\n%s\n' "$probe" |
+  expect_error foreign "rv/rv.h5: checkpoint of scene 'probe_cli_rv', not of 'other_scene'.*key 'scene' of foreign.yaml"
+printf 'name: none\nscene: rv.yaml\ncheckpoints: [rv/rv.h5]\ndynamic:\n  - {name: p, copies: 0, signal: {shape: impulse}, analyses: [vdos]}\n' |
+  expect_error none "none.yaml: key 'dynamic\[0\].copies': must be > 0, got '0'"
+printf 'name: nyquist\nscene: rv.yaml\ncheckpoints: [rv/rv.h5]\ndynamic:\n  - {name: p, copies: 3, signal: {shape: cosine, frequency: 1e9}, analyses: [time_domain]}\n' |
+  expect_error nyquist "nyquist.yaml: key 'dynamic\[0\].signal.frequency': 1e+09 Hz is above the Nyquist frequency"
+echo "probe CLI: good case (control ratio $ratio, v0 $v0 m/s, nonlinear warning) and 4 bad inputs checked"
