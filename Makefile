@@ -31,6 +31,7 @@ build: configure
 demo: build
 	$(GRANWAVE) run cases/demo/rv_small.yaml --out out/demo/rv
 	$(GRANWAVE) run cases/demo/oedometer_small.yaml --out out/demo/oedometer
+	$(GRANWAVE) probe cases/demo/probes_small.yaml --out out/demo/probes
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
