@@ -462,8 +462,9 @@ Summary probe_state(const ProbeCase& pc, LoadedState& ls, std::size_t index, con
   const RelaxOutcome relaxed = relax(base, physics, pc.base_relax);
   if (!relaxed.converged)
     warn(tag + ": base relaxation stopped at unbalanced force ratio " + fmt(relaxed.unbalanced_force_ratio, 3) +
-         ", torque ratio " + fmt(relaxed.unbalanced_torque_ratio, 3) + " after " + std::to_string(relaxed.steps) + " steps (target " + fmt(pc.base_relax.unbalanced_force, 3) + ")");
-  // Relaxation stops on the force balance, not on the velocities: rattlers (no contact, so no
+         ", torque ratio " + fmt(relaxed.unbalanced_torque_ratio, 3) + " after " + std::to_string(relaxed.steps) +
+         " steps (target " + fmt(pc.base_relax.unbalanced_force, 3) + ")");
+  // Relaxation stops on the force and torque balance, not on the velocities: rattlers (no contact, so no
   // damping force) keep coasting — up to 0.23 m/s in the demo state at ε_a = 0.11 %, which the
   // no-signal control reports as 0.16 × an impulse's peak source speed. Probes start at rest.
   std::fill(base.particles.velocity.begin(), base.particles.velocity.end(), Vec3::Zero());
