@@ -119,29 +119,20 @@ Observations load_observations(const DataSpec& spec) {
 
 CalibrationCase load_calibration_case(const fs::path& file) {
   const std::string name = file.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(name);
-  } catch (const YAML::BadFile&) {
-    throw InputError(name + ": cannot be read");
-  } catch (const YAML::Exception& e) {
-    throw InputError(name + ": YAML error at line " + std::to_string(e.mark.line + 1) + ", column " +
-                     std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
+  const YAML::Node root = load_yaml_map(name, "calibration case");
   const YamlReader r(name);
   CalibrationCase c;
   c.file = file;
   r.check_keys(root, "", {"name", "seed", "threads", "data", "parameters", "filter", "model"});
-  const YAML::Node& top = root;
-  c.name = top["name"] ? r.string(top["name"], "name") : file.stem().string();
-  if (const YAML::Node n = top["seed"]) c.filter.seed = r.unsigned_integer(n, "seed");
-  if (const YAML::Node n = top["threads"]) {
+  c.name = root["name"] ? r.string(root["name"], "name") : file.stem().string();
+  if (const YAML::Node n = root["seed"]) c.filter.seed = r.unsigned_integer(n, "seed");
+  if (const YAML::Node n = root["threads"]) {
     const std::int64_t t = r.integer(n, "threads");
     if (t < 0 || t > 4096) r.fail("threads", "must lie in [0, 4096] (0: the OpenMP default), got '" + n.Scalar() + "'");
     c.filter.threads = static_cast<int>(t);
   }
 
-  if (const YAML::Node d = top["data"]) {
+  if (const YAML::Node d = root["data"]) {
     r.check_keys(d, "data", {"file", "control", "observables", "units", "covariance_factors"});
     if (d["file"]) c.data.file = r.string(d["file"], "data.file");
     if (d["control"]) c.data.control = r.string(d["control"], "data.control");
@@ -167,7 +158,7 @@ CalibrationCase load_calibration_case(const fs::path& file) {
     }
   }
 
-  const YAML::Node ps = r.required(top, "", "parameters");
+  const YAML::Node ps = r.required(root, "", "parameters");
   if (!ps.IsSequence() || ps.size() == 0)
     r.fail("parameters", "expected a non-empty list of {name, lower, upper, unit}, got " + describe(ps));
   for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -187,7 +178,7 @@ CalibrationCase load_calibration_case(const fs::path& file) {
     c.parameters.push_back(q);
   }
 
-  if (const YAML::Node f = top["filter"]) {
+  if (const YAML::Node f = root["filter"]) {
     r.check_keys(f, "filter",
                  {"samples", "target_ess", "sigma_min", "max_iterations", "max_runs", "max_components",
                   "em_regularisation", "proposal_inflation", "proposal_correction", "correction_guard",
@@ -217,7 +208,7 @@ CalibrationCase load_calibration_case(const fs::path& file) {
                                     std::to_string(s.max_runs));
   }
 
-  const YAML::Node m = r.required(top, "", "model", " (valid types: offline, dem_oedometer, linear)");
+  const YAML::Node m = r.required(root, "", "model", " (valid types: offline, dem_oedometer, linear)");
   r.expect_map(m, "model");
   c.model.type = r.choice(r.required(m, "model", "type"), "model.type", {"offline", "dem_oedometer", "linear"});
   const std::string of_type = " of model type '" + c.model.type + "'";

@@ -11,7 +11,6 @@
 #include <set>
 #include <sstream>
 #include <string_view>
-#include <system_error>
 
 namespace granwave::probes {
 
@@ -132,17 +131,8 @@ DynamicProbeCase parse_dynamic(const YamlReader& r, const YAML::Node& n, const s
 
 ProbeCase load_probe_case(const std::filesystem::path& file) {
   const std::string name = file.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(name + ": cannot open probe case (no such file)");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(name);
-  } catch (const YAML::Exception& e) {
-    throw InputError(name + ": YAML error at line " + std::to_string(e.mark.line + 1) + ", column " +
-                     std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
+  const YAML::Node root = load_yaml_map(name, "probe case");
   const YamlReader r(name);
-  if (!root.IsMap()) throw InputError(name + ": expected a map of keys at the top level");
   try {
     r.check_keys(root, "", {"name", "scene", "checkpoints", "threads", "relax", "static", "dynamic"});
     ProbeCase c;

@@ -598,20 +598,7 @@ std::vector<MeasuredPoint> read_measured_record(const std::filesystem::path& fil
 
 Scene load_scene(const std::filesystem::path& file) {
   const std::string name = file.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    throw InputError(name + ": cannot open case file (no such file)");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(name);
-  } catch (const YAML::BadFile&) {
-    throw InputError(name + ": cannot open case file");
-  } catch (const YAML::Exception& e) {
-    throw InputError(name + ": YAML error at line " + std::to_string(e.mark.line + 1) +
-                     ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
-  if (!root.IsMap())
-    throw InputError(name + ": expected a map of keys at the top level, got " + describe(root));
+  const YAML::Node root = load_yaml_map(name, "case file");
   const Parser parser(name);
   try {
     return parse_scene(parser, root, file);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <string_view>
 #include <system_error>
@@ -166,6 +167,22 @@ Mat3 YamlReader::mat3_rows(const YAML::Node& n, const std::string& key) const {
   for (int i = 0; i < 3; ++i)
     m.row(i) = vec3(n[i], key + "[" + std::to_string(i) + "]").transpose();
   return m;
+}
+
+YAML::Node load_yaml_map(const std::string& file, const std::string& what) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(file + ": cannot open " + what + " (no such file)");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw InputError(file + ": cannot open " + what);
+  } catch (const YAML::Exception& e) {
+    throw InputError(file + ": YAML error at line " + std::to_string(e.mark.line + 1) + ", column " +
+                     std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap()) throw InputError(file + ": expected a map of keys at the top level, got " + describe(root));
+  return root;
 }
 
 } // namespace granwave

@@ -20,6 +20,10 @@ std::string join(const Names& names);                                  // "a, b,
 std::string child_key(const std::string& parent, const std::string& name);  // "parent.name"
 std::string describe(const YAML::Node& n);  // 'value', a list, a map, null, nothing
 
+// The top-level map of a case file; a missing file, a YAML syntax error or another top level is
+// an InputError `<file>: ...` naming `what` (e.g. "case file") or the line and column.
+YAML::Node load_yaml_map(const std::string& file, const std::string& what);
+
 class YamlReader {
  public:
   explicit YamlReader(std::string file) : file_(std::move(file)) {}
