@@ -15,7 +15,7 @@ add_executable(granwave
 target_compile_definitions(granwave PRIVATE GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(granwave PRIVATE granwave_core granwave_scene granwave_io granwave_verification
                       granwave_calibration granwave_calibration_dem granwave_app_bench_packing)
-target_link_libraries(granwave PRIVATE granwave_probe_case yaml-cpp)  # yaml-cpp: propagate writes per-sample cases
+target_link_libraries(granwave PRIVATE granwave_probe_pipeline granwave_propagation)
 
 # Google Benchmark of the contact kernel alone (compute_forces on the bench packing).
 add_executable(granwave_bench_kernel bench_kernel.cpp)

@@ -17,8 +17,14 @@ target_link_libraries(granwave_calibration PUBLIC Eigen3::Eigen OpenMP::OpenMP_C
 
 # The DEM adapter: the only file of calibration/ that includes src/ DEM headers. A target of its
 # own, so that the filter and its tests do not depend on the DEM core's API.
-add_library(granwave_calibration_dem dem_oedometer_model.cpp)
+add_library(granwave_calibration_dem dem_oedometer_model.cpp dem_parameters.cpp)
 target_link_libraries(granwave_calibration_dem PUBLIC granwave_calibration granwave_core granwave_scene granwave_io)
+
+# Posterior propagation: the DEM forward scene per sample (dem_parameters), the protocol and the
+# probe pipeline, combined with the posterior weights.
+add_library(granwave_propagation propagation.cpp)
+target_link_libraries(granwave_propagation PUBLIC granwave_calibration_dem granwave_probe_pipeline
+                      PRIVATE granwave_scene)
 
 # End-to-end `granwave propagate` (test_propagate.sh): a 120-sphere RV made in the test, 3
 # posterior samples, static probes at 2 states; interval collapse vs `granwave probe`, resume.

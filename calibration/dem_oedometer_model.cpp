@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "calibration/dem_parameters.hpp"
 #include "src/build_state.hpp"
 #include "src/checkpoint.hpp"
 #include "src/protocol.hpp"
@@ -19,42 +20,19 @@ ForwardModel make_dem_oedometer_model(const std::filesystem::path& scene_file,
   if (!checkpoint)
     throw InputError(scene_file.string() + ": packing: the calibration needs a checkpoint packing (the prepared RV)");
   auto initial = std::make_shared<const State>(read_checkpoint(checkpoint->file));
-  for (const auto& p : parameters)
-    if (p.name != "young_modulus" && p.name != "friction_angle" && p.name != "rolling_stiffness" &&
-        p.name != "rolling_friction")
-      throw InputError("parameters." + p.name +
-                       ": not a DEM parameter (valid: young_modulus, friction_angle, rolling_stiffness, rolling_friction)");
   const std::vector<std::string> names = [&] {
     std::vector<std::string> v;
     for (const auto& p : parameters) v.push_back(p.name);
     return v;
   }();
+  check_dem_parameter_names(names, "");
   // The strain path counts e_a from its starting state (a strain_file's first row is shifted to
   // 0): the data's strain points are matched the same way.
   const Eigen::VectorXd strains = (data.control.array() - data.control(0)).matrix();
   const std::vector<std::string> observables = data.names;
   return [scene, initial, names, strains, observables](const Eigen::VectorXd& theta) {
     Scene s = *scene;
-    const double nu = s.material.poisson_ratio;
-    for (std::size_t j = 0; j < names.size(); ++j) {
-      const double v = theta(static_cast<Eigen::Index>(j));
-      if (names[j] == "young_modulus") s.material.young_modulus = v;
-    }
-    const double e = s.material.young_modulus;
-    if (auto* h = std::get_if<HertzNormal>(&s.normal)) h->effective_modulus = e / (2.0 * (1.0 - nu * nu));
-    if (auto* m = std::get_if<MindlinTangential>(&s.tangential))
-      m->effective_shear_modulus = e / (2.0 * (1.0 + nu)) / (2.0 * (2.0 - nu));
-    for (std::size_t j = 0; j < names.size(); ++j) {
-      const double v = theta(static_cast<Eigen::Index>(j));
-      if (names[j] == "friction_angle") {
-        if (auto* m = std::get_if<MindlinTangential>(&s.tangential)) m->friction_coefficient = std::tan(v);
-      } else if (names[j] == "rolling_stiffness") {
-        if (auto* r = std::get_if<ElasticPlasticRolling>(&s.rolling)) r->stiffness = v;
-        if (auto* t = std::get_if<ElasticTwisting>(&s.twisting)) t->stiffness = v;  // k_tw follows k_m
-      } else if (names[j] == "rolling_friction") {
-        if (auto* r = std::get_if<ElasticPlasticRolling>(&s.rolling)) r->friction = v;
-      }
-    }
+    apply_parameters(s, names, theta);
     std::ostringstream log;
     Simulation sim = simulation_from_state(s, *initial, log);
     Eigen::MatrixXd out = Eigen::MatrixXd::Constant(strains.size(), static_cast<Eigen::Index>(observables.size()),

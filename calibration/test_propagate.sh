@@ -199,14 +199,14 @@ done
 echo "propagate: resume after a partial call gives the same files"
 
 # (4) A changed probe case (axial mode only) on the 2 kept stress paths: the resume reruns only the
-# probes. Seen by the log and by modification times: nothing under run/ nor scene.yaml is newer
+# probes. Seen by the log and by modification times: nothing under run/ nor stress_path.txt is newer
 # than a marker touched before the call, the probe files are; the axial results equal the
 # one-go call's (same deterministic probe from the same checkpoints), the shear ones are gone.
 sed -e 's|modes: \[axial_zz, shear_xz\]|modes: [axial_zz]|' probes.yaml > probes_axial.yaml
 touch marker
 "$granwave" propagate cal probes_axial.yaml --samples 2 --out part --resume > axial.log
 grep -q "0 new samples, 2 probed again, 0 read back" axial.log || { cat axial.log; exit 1; }
-newer=$(find part/samples/*/run part/samples/*/scene.yaml -newer marker)
+newer=$(find part/samples/*/run part/samples/*/stress_path.txt -newer marker)
 [ -z "$newer" ] || { echo "stress path rewritten: $newer"; exit 1; }
 for s in sample_00000 sample_00001; do
   for st in state_b1_e0.0011 state_b3_e0.0013; do

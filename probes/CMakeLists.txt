@@ -12,6 +12,12 @@ add_library(granwave_probes
 )
 target_link_libraries(granwave_probes PUBLIC granwave_core PRIVATE PkgConfig::FFTW3 NLopt::nlopt)
 
+# granwave_probe_pipeline: the probe pipeline of a state (probe_state) and its files
+# (probe_output: ResultsTable of granwave_io), called by `granwave probe`, propagation and
+# verification alike.
+add_library(granwave_probe_pipeline probe_state.cpp probe_output.cpp)
+target_link_libraries(granwave_probe_pipeline PUBLIC granwave_probe_case granwave_io)
+
 # granwave_probe_case: the PROBES.yaml of `granwave probe` (read with granwave_scene's YamlReader).
 add_library(granwave_probe_case probe_case.cpp)
 target_link_libraries(granwave_probe_case PUBLIC granwave_probes PRIVATE granwave_scene)
@@ -20,3 +26,10 @@ target_link_libraries(granwave_probe_case PUBLIC granwave_probes PRIVATE granwav
 # control, the nonlinear-amplitude warning and four bad inputs (exit 2, one line, no output).
 add_test(NAME probe_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_probe_cli.sh $<TARGET_FILE:granwave>)
 set_tests_properties(probe_cli PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
+
+# The probe pipeline's numbers against committed reference tables (test_probe_golden.sh): a
+# change not meant to change results (a move, a refactoring) must leave them equal. Label
+# `golden`, not `unit`: the references are of the generic Release build.
+add_test(NAME probe_golden COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_probe_golden.sh
+         $<TARGET_FILE:granwave> ${CMAKE_CURRENT_SOURCE_DIR}/golden)
+set_tests_properties(probe_golden PROPERTIES LABELS golden ENVIRONMENT OMP_NUM_THREADS=1)

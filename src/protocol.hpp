@@ -51,4 +51,9 @@ void set_friction_coefficient(ContactLawVariant& law, double coefficient);
 // Branch of each point of a strain path: 1 for the start, +1 at every reversal of direction.
 std::vector<int> strain_path_branches(const std::vector<double>& points);
 
+// Adds `checkpoint` to the stage, its e_a inserted into the path as an exact point of its
+// branch (kept when already a point). Returns false, changing nothing, when e_a is not on that
+// branch.
+bool insert_strain_checkpoint(StrainPathStage& stage, const StrainCheckpoint& checkpoint);
+
 }  // namespace granwave

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <iterator>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
@@ -38,6 +39,47 @@ std::string csv_line(const std::vector<std::vector<double>>& values, std::size_t
 }
 
 }  // namespace
+
+std::ptrdiff_t ResultsData::index(const std::string& name) const {
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (columns[i].name == name) return static_cast<std::ptrdiff_t>(i);
+  return -1;
+}
+
+ResultsData read_results_csv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": cannot be read");
+  ResultsData d;
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(file.string() + ": empty");
+  std::stringstream hs(line);
+  for (std::string cell; std::getline(hs, cell, ',');) {
+    const auto open = cell.rfind(" [");
+    if (open == std::string::npos || cell.back() != ']')
+      throw std::runtime_error(file.string() + ": header cell '" + cell + "' is not 'name [unit]'");
+    d.columns.push_back({cell.substr(0, open), cell.substr(open + 2, cell.size() - open - 3)});
+  }
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<double> row;
+    std::stringstream rs(line);
+    for (std::string cell; std::getline(rs, cell, ',');) {
+      std::size_t used = 0;
+      try {
+        row.push_back(std::stod(cell, &used));
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != cell.size())
+        throw std::runtime_error(file.string() + ": '" + cell + "' is not a number");
+    }
+    if (row.size() != d.columns.size())
+      throw std::runtime_error(file.string() + ": a row has " + std::to_string(row.size()) + " of " +
+                               std::to_string(d.columns.size()) + " values");
+    d.rows.push_back(std::move(row));
+  }
+  return d;
+}
 
 void write_text_atomic(const std::filesystem::path& file, const std::string& text) {
   hdf5::replace_atomically(file, "cannot write", [&](const std::filesystem::path& temporary) {

@@ -86,6 +86,17 @@ class ResultsTable {
   bool closed_ = false;
 };
 
+// The columns and rows of a table written by ResultsTable, read back from its CSV (a resumed
+// command reading its own finished work). Throws std::runtime_error naming the file for a
+// missing file, a header cell that is not `name [unit]`, a cell that is not a number or a row of
+// another length.
+struct ResultsData {
+  std::vector<Column> columns;
+  std::vector<std::vector<double>> rows;
+  std::ptrdiff_t index(const std::string& name) const;  // -1: no such column
+};
+ResultsData read_results_csv(const std::filesystem::path& file);
+
 // Replaces `file` by `text` atomically: writes `<file>.tmp`, syncs it, renames it over `file`.
 // Throws std::runtime_error naming the file on failure; the temporary file is removed.
 void write_text_atomic(const std::filesystem::path& file, const std::string& text);

@@ -392,25 +392,10 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
         p.fail(ck + ".name", "must be a plain file name, got '" + cp.name + "'");
       if (!checkpoint_names.insert(cp.name).second)
         p.fail(ck + ".name", "duplicate checkpoint name '" + cp.name + "'");
-      const std::vector<int> branch = strain_path_branches(st.points);
-      bool inserted = false;
-      for (std::size_t q = 1; q < st.points.size() && !inserted; ++q) {
-        if (branch[q] != cp.branch) continue;
-        const double a = st.points[q - 1], b = st.points[q];
-        const double lo = std::min(a, b), hi = std::max(a, b);
-        if (cp.axial_strain < lo || cp.axial_strain > hi) continue;
-        inserted = true;
-        if (std::abs(cp.axial_strain - a) <= 1e-12 || std::abs(cp.axial_strain - b) <= 1e-12)
-          continue;  // already a point
-        st.points.insert(st.points.begin() + static_cast<std::ptrdiff_t>(q), cp.axial_strain);
-      }
-      if (!inserted) {
-        const int last = branch.back();
+      if (!insert_strain_checkpoint(st, cp))
         p.fail(ck + ".axial_strain", "'" + e.Scalar() + "' is not on branch " +
                                          std::to_string(cp.branch) + " of the path (branches 1.." +
-                                         std::to_string(last) + ")");
-      }
-      st.checkpoints.push_back(cp);
+                                         std::to_string(strain_path_branches(st.points).back()) + ")");
     }
   }
   return st;
