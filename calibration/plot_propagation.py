@@ -6,10 +6,8 @@ bands.png: wave speeds (static v_p, v_s from M_z, G_xz, and each dynamic probe's
 moduli M_z, G_xz against p' per probe state: weighted mean (marker), 90 % interval (bar), the
 samples (dots, area ∝ weight); the series of a panel are set side by side at each state.
 dispersion_band.png: for each dispersion table, v(k) = ω/k, weighted mean and 90 % band, one
-panel per probe, over the acoustic branch by the rule of a single probe's plot (plot_probes.py):
-from k → 0 up to the first mode where some sample's Lorentzian fit has r² below MIN_R_SQUARED
-(the pseudo band edge, beyond which each sample's ridge jumps between branches), without the
-reciprocal vectors 2πm/L_RV of the stacked RV.
+panel per probe, over the acoustic branch (probes/branches.hpp) on the modes where every
+sample's branch has a point.
 """
 import csv
 import glob
@@ -23,20 +21,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "probes"))
-from plot_probes import MIN_R_SQUARED  # noqa: E402
-
-
 def acoustic_branch(d):
-    """Rows of a propagated dispersion table on the acoustic branch (see the module doc)."""
-    keep = []
-    for i, r in enumerate(d["r_squared_min"]):
-        if d["rv_reciprocal"][i] > 0.5:
-            continue
-        if r < MIN_R_SQUARED:
-            break
-        keep.append(i)
-    return keep
+    """Rows of a propagated dispersion table: the acoustic branch, on the modes every sample's
+    branch reached (the table holds no other rows)."""
+    return list(range(len(d["mode"])))
 
 
 def read(path):
@@ -109,7 +97,7 @@ def main(out):
                             color=line.get_color(), alpha=0.25)
         ax.set_xlabel("k [1/m]")
         ax.set_ylabel("phase velocity ω/k [m/s]")
-        ax.set_title(probe + ": weighted mean and 90 %% band\n(acoustic branch: every sample's fit r² ≥ %.1f)" % MIN_R_SQUARED,
+        ax.set_title(probe + ": weighted mean and 90 % band\n(acoustic branch, modes reached by every sample)",
                      fontsize=10)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)

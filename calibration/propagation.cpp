@@ -240,14 +240,38 @@ struct SampleResults {
   std::map<std::pair<std::size_t, std::string>, ResultsData> dispersion;  // (state, probe)
 };
 
-const std::vector<Column> dispersion_fields{
-    {"k", "1/m"}, {"omega", "rad/s"}, {"phase_velocity", "m/s"}, {"group_velocity", "m/s"}, {"r_squared", "1"}};
+// The acoustic branch of a sample at a state: per mode n of k_n = 2πn/L, these fields.
+const std::vector<Column> dispersion_fields{{"mode", "1"},           {"k", "1/m"},
+                                           {"omega", "rad/s"},      {"phase_velocity", "m/s"},
+                                           {"group_velocity", "m/s"}, {"r_squared", "1"}};
 
 ResultsData dispersion_data(const probes::Dispersion& d) {
   ResultsData r;
   r.columns = dispersion_fields;
   for (std::size_t n = 0; n < d.wavenumber.size(); ++n)
-    r.rows.push_back({d.wavenumber[n], d.frequency[n], d.phase_velocity[n], d.group_velocity[n], d.r_squared[n]});
+    r.rows.push_back({static_cast<double>(d.mode[n] + 1), d.wavenumber[n], d.frequency[n], d.phase_velocity[n],
+                      d.group_velocity[n], d.r_squared[n]});
+  return r;
+}
+
+// The acoustic rows (branch 0) of a dispersion table written by write_state_tables.
+ResultsData acoustic_rows(const ResultsData& table, const fs::path& file) {
+  ResultsData r;
+  r.columns = dispersion_fields;
+  std::vector<std::size_t> at;
+  for (const Column& f : dispersion_fields) {
+    const std::ptrdiff_t i = table.index(f.name);
+    if (i < 0) throw std::runtime_error(file.string() + ": no column '" + f.name + "'");
+    at.push_back(static_cast<std::size_t>(i));
+  }
+  const std::ptrdiff_t branch = table.index("branch");
+  if (branch < 0) throw std::runtime_error(file.string() + ": no column 'branch'");
+  for (const auto& row : table.rows) {
+    if (row[static_cast<std::size_t>(branch)] != 0.0) continue;
+    std::vector<double> v;
+    for (std::size_t i : at) v.push_back(row[i]);
+    r.rows.push_back(std::move(v));
+  }
   return r;
 }
 
@@ -262,8 +286,9 @@ SampleResults read_back(const Inputs& in, const fs::path& probes_dir) {
   for (std::size_t k = 0; k < in.states.size(); ++k)
     for (const probes::DynamicProbeCase& dp : in.probe_case.dynamic_probes)
       if (dp.wants(probes::Analysis::dispersion))
-        r.dispersion[{k, dp.name}] =
-            read_results_csv(probes_dir / in.states[k].name / (dp.name + "_dispersion.csv"));
+        r.dispersion[{k, dp.name}] = acoustic_rows(
+            read_results_csv(probes_dir / in.states[k].name / (dp.name + "_dispersion.csv")),
+            probes_dir / in.states[k].name / (dp.name + "_dispersion.csv"));
   return r;
 }
 
@@ -492,47 +517,51 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
     }
     t.close();
   }
-  // Dispersion curves, mode by mode: row n of each sample's table is its mode k_n = 2πn/L. The
-  // column length L at a state differs between samples only by the spread of the servoed start
-  // of the path (≈ 1e-4 relative), far below the mode spacing k_1/k_n = 1/n: a k_n more than
-  // 1e-3 off the first sample's means another mode (a mode missing from a table) and is refused.
+  // Dispersion bands of the acoustic branch, mode by mode: the modes n (k_n = 2πn/L) where every
+  // sample's acoustic branch has a point. The column length L at a state differs between
+  // samples only by the spread of the servoed start of the path (≈ 1e-4 relative), far below
+  // the mode spacing k_1/k_n = 1/n: a k_n more than 1e-3 off the first sample's is refused.
   for (std::size_t k = 0; k < in.states.size(); ++k)
     for (const probes::DynamicProbeCase& dp : in.probe_case.dynamic_probes) {
       if (!dp.wants(probes::Analysis::dispersion)) continue;
-      std::vector<const ResultsData*> curves;
-      for (const SampleResults& r : results) curves.push_back(&r.dispersion.at({k, dp.name}));
-      std::size_t modes = curves.front()->rows.size();
-      for (const ResultsData* c : curves) modes = std::min(modes, c->rows.size());
-      const std::size_t ck = static_cast<std::size_t>(curves.front()->index("k"));
-      const std::vector<Column> fields(dispersion_fields.begin(), dispersion_fields.end() - 1);
+      std::vector<std::map<long, const std::vector<double>*>> by_mode;
+      for (const SampleResults& r : results) {
+        std::map<long, const std::vector<double>*> m;
+        for (const auto& row : r.dispersion.at({k, dp.name}).rows) m[std::lround(row[0])] = &row;
+        by_mode.push_back(std::move(m));
+      }
+      std::vector<long> common;
+      for (const auto& [n, row] : by_mode.front()) {
+        bool everywhere = true;
+        for (const auto& m : by_mode) everywhere = everywhere && m.count(n) > 0;
+        if (everywhere) common.push_back(n);
+      }
+      const std::vector<Column> fields(dispersion_fields.begin() + 2, dispersion_fields.end() - 1);
       std::vector<Column> cols{{"mode", "1"}};
+      for (const Column& f : {Column{"k", "1/m"}})
+        for (const char* s : {"_mean", "_q05", "_q95"}) cols.push_back({f.name + s, f.unit});
       for (const Column& f : fields)
         for (const char* s : {"_mean", "_q05", "_q95"}) cols.push_back({f.name + s, f.unit});
-      // The plot keeps the acoustic branch by the same rule as a single probe's (plot_probes.py):
-      // every sample's Lorentzian fit usable, reciprocal vectors 2πm/L_RV of the stack skipped.
       cols.push_back({"r_squared_min", "1"});
-      cols.push_back({"rv_reciprocal", "1"});
-      const std::size_t cr = static_cast<std::size_t>(curves.front()->index("r_squared"));
       ResultsTable t(scratch, "dispersion_" + in.states[k].name + "_" + dp.name, cols, attrs);
-      for (std::size_t n = 0; n < modes; ++n) {
-        const double kn = curves.front()->rows[n][ck];
-        for (std::size_t i = 0; i < curves.size(); ++i)
-          if (std::abs(curves[i]->rows[n][ck] - kn) > 1e-3 * kn)
+      for (const long n : common) {
+        const double kn = (*by_mode.front().at(n))[1];
+        for (std::size_t i = 0; i < by_mode.size(); ++i)
+          if (std::abs((*by_mode[i].at(n))[1] - kn) > 1e-3 * kn)
             throw std::runtime_error(in.samples[i].folder() + ": " + in.states[k].name + "/" + dp.name +
-                                     "_dispersion: row " + std::to_string(n) + " at k " +
-                                     exact(curves[i]->rows[n][ck]) + " 1/m, not within 1e-3 of " + exact(kn) +
-                                     " as for the first sample (another mode)");
-        std::vector<double> row{static_cast<double>(n + 1)};
-        for (const Column& f : fields) {
+                                     "_dispersion: mode " + std::to_string(n) + " at k " +
+                                     exact((*by_mode[i].at(n))[1]) + " 1/m, not within 1e-3 of " + exact(kn) +
+                                     " as for the first sample");
+        std::vector<double> row{static_cast<double>(n)};
+        for (std::size_t field = 1; field + 1 < dispersion_fields.size(); ++field) {
           std::vector<double> v;
-          for (const ResultsData* c : curves) v.push_back(c->rows[n][static_cast<std::size_t>(c->index(f.name))]);
+          for (const auto& m : by_mode) v.push_back((*m.at(n))[field]);
           const WeightedStats st = weighted_stats(v, weights);
           row.insert(row.end(), {st.mean, st.q05, st.q95});
         }
         double r_squared_min = 1.0;
-        for (const ResultsData* c : curves) r_squared_min = std::min(r_squared_min, c->rows[n][cr]);
+        for (const auto& m : by_mode) r_squared_min = std::min(r_squared_min, (*m.at(n))[dispersion_fields.size() - 1]);
         row.push_back(r_squared_min);
-        row.push_back((n + 1) % static_cast<std::size_t>(dp.copies) == 0 ? 1.0 : 0.0);
         t.append(row);
       }
       t.close();

@@ -6,6 +6,7 @@ find_package(NLopt REQUIRED)
 
 add_library(granwave_probes
   analysis.cpp
+  branches.cpp
   recorders.cpp
   static_probe.cpp
   dynamic_probe.cpp

@@ -162,33 +162,49 @@ double fit_objective(const std::vector<double>& x, std::vector<double>& /*grad*/
   return sum;
 }
 
-}  // namespace
-
-LorentzianFit fit_lorentzian(const std::vector<double>& frequency, const std::vector<double>& power,
-                             double min_frequency, double window_widths) {
-  LorentzianFit fit;
-  const std::size_t n = std::min(frequency.size(), power.size());
-  if (n < 5) return fit;
-  std::size_t peak = n;
-  for (std::size_t m = 0; m < n; ++m)
-    if (frequency[m] >= min_frequency && (peak == n || power[m] > power[peak])) peak = m;
-  if (peak == n || !(power[peak] > 0.0)) return fit;
+// Half width at half maximum of the line at `peak` from the first bins below half the peak
+// within lo … hi, linearly interpolated (the distance to lo or hi where it stays above).
+double half_width(const std::vector<double>& frequency, const std::vector<double>& power, std::size_t peak,
+                  std::size_t lo, std::size_t hi) {
   const double dw = frequency[1] - frequency[0];
-  // Half width at half maximum from the first bins below half the peak, linearly interpolated.
   const double half = 0.5 * power[peak];
   auto crossing = [&](int dir) {
     std::ptrdiff_t m = static_cast<std::ptrdiff_t>(peak);
-    while (m + dir >= 0 && m + dir < static_cast<std::ptrdiff_t>(n) && power[m + dir] > half)
-      m += dir;
-    if (m + dir < 0 || m + dir >= static_cast<std::ptrdiff_t>(n)) return std::abs(frequency[m] - frequency[peak]);
+    const auto first = static_cast<std::ptrdiff_t>(lo), last = static_cast<std::ptrdiff_t>(hi);
+    while (m + dir >= first && m + dir <= last && power[m + dir] > half) m += dir;
+    if (m + dir < first || m + dir > last) return std::abs(frequency[m] - frequency[peak]);
     const double a = power[m], b = power[m + dir];
     const double f = (a - half) / (a - b);
     return std::abs(frequency[m] + dir * f * dw - frequency[peak]);
   };
-  const double hwhm = std::max(0.5 * (crossing(-1) + crossing(+1)), 0.5 * dw);
+  return std::max(0.5 * (crossing(-1) + crossing(+1)), 0.5 * dw);
+}
+
+}  // namespace
+
+LorentzianFit fit_lorentzian(const std::vector<double>& frequency, const std::vector<double>& power,
+                             double min_frequency, double window_widths) {
+  const std::size_t n = std::min(frequency.size(), power.size());
+  if (n < 5) return {};
+  std::size_t peak = n;
+  for (std::size_t m = 0; m < n; ++m)
+    if (frequency[m] >= min_frequency && (peak == n || power[m] > power[peak])) peak = m;
+  if (peak == n || !(power[peak] > 0.0)) return {};
+  const double dw = frequency[1] - frequency[0];
+  const double hwhm = half_width(frequency, power, peak, 0, n - 1);
   const auto reach = static_cast<std::ptrdiff_t>(std::max(3.0, std::ceil(window_widths * hwhm / dw)));
   const std::size_t lo = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, static_cast<std::ptrdiff_t>(peak) - reach));
   const std::size_t hi = std::min(n - 1, peak + static_cast<std::size_t>(reach));
+  return fit_lorentzian_at(frequency, power, peak, lo, hi);
+}
+
+LorentzianFit fit_lorentzian_at(const std::vector<double>& frequency, const std::vector<double>& power,
+                                std::size_t peak, std::size_t lo, std::size_t hi) {
+  LorentzianFit fit;
+  const std::size_t n = std::min(frequency.size(), power.size());
+  if (n < 5 || peak >= n || lo > peak || hi < peak || hi >= n || !(power[peak] > 0.0)) return fit;
+  const double dw = frequency[1] - frequency[0];
+  const double hwhm = half_width(frequency, power, peak, lo, hi);
   FitData data{&frequency[lo], &power[lo], hi - lo + 1, power[peak]};
 
   nlopt::opt opt(nlopt::LN_BOBYQA, 3);
@@ -257,6 +273,7 @@ Dispersion dispersion(const Spectrum& s, double min_frequency) {
   d.wavenumber = s.wavenumber;
   for (const auto& p : s.power) {
     const LorentzianFit f = fit_lorentzian(s.frequency, p, min_frequency);
+    d.mode.push_back(d.frequency.size());
     d.frequency.push_back(f.center);
     d.attenuation.push_back(f.width);
     d.r_squared.push_back(f.r_squared);

@@ -87,7 +87,13 @@ double lorentzian(double omega, double amplitude, double center, double width);
 LorentzianFit fit_lorentzian(const std::vector<double>& frequency, const std::vector<double>& power,
                              double min_frequency = 0.0, double window_widths = 4.0);
 
+// Fits a Lorentzian to the bins lo … hi (inclusive) of (ω, S) from the initial guess at bin
+// `peak`: its height and the half width from the half-maximum crossings within lo … hi.
+LorentzianFit fit_lorentzian_at(const std::vector<double>& frequency, const std::vector<double>& power,
+                                std::size_t peak, std::size_t lo, std::size_t hi);
+
 struct Dispersion {
+  std::vector<std::size_t> mode;        // index of k in the spectrum's wavenumbers [-]
   std::vector<double> wavenumber;       // k [1/m]
   std::vector<double> frequency;        // ω(k) [rad/s]
   std::vector<double> attenuation;      // γ(k) [rad/s]

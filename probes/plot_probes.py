@@ -27,34 +27,20 @@ def read_table(path):
     return cols
 
 
-# Lorentzian fits with r² below this are left out of the plotted branches (beyond the pseudo
-# band edge of a disordered packing, and at the reciprocal vectors 2πm/L_RV of the stacked RV,
-# where S(k, ω) holds the RV's own modes rather than one line).
-MIN_R_SQUARED = 0.8
-
-
-def good_fits(t):
-    """Indices of the rows of a dispersion table with a usable fit."""
-    return [i for i, r in enumerate(t["r_squared"]) if r >= MIN_R_SQUARED]
-
-
-def reciprocal(k, rv_height):
-    """k is a reciprocal vector 2πm/L_RV of the stacked RV (m ≥ 1)."""
-    m = k * rv_height / (2 * math.pi)
-    return rv_height > 0 and round(m) >= 1 and abs(m - round(m)) < 1e-6
-
-
 def branch_fits(t, rv_height=0.0):
-    """The acoustic branch from k → 0 up to the first unusable fit (the pseudo band edge),
-    without the reciprocal vectors of the stacked RV."""
-    keep = []
-    for i, r in enumerate(t["r_squared"]):
-        if reciprocal(t["k"][i], rv_height):
-            continue
-        if r < MIN_R_SQUARED:
-            break
-        keep.append(i)
-    return keep
+    """Rows of the acoustic branch (branch 0) of a dispersion table, ascending k."""
+    return [i for i, b in enumerate(t["branch"]) if b == 0]
+
+
+def branches(t):
+    """Row indices per branch id: 0 acoustic, 1, 2, … optical."""
+    out = {}
+    for i, b in enumerate(t["branch"]):
+        out.setdefault(int(b), []).append(i)
+    return out
+
+
+OPTICAL_MARKERS = ["^", "s", "v", "D", "<", ">", "p", "h"]
 
 
 def probe_of(path, suffix):
@@ -89,9 +75,14 @@ def spectrum_plots(state_dir, name):
             ax.pcolormesh([k * 1e-3 for k in ks], [w / (2e6 * math.pi) for w in ws], grid,
                           shading="nearest", cmap="viridis")
             if d is not None:
-                keep = good_fits(d)
-                ax.plot([d["k"][i] * 1e-3 for i in keep], [d["omega"][i] / (2e6 * math.pi) for i in keep],
-                        "w.", ms=5, label=f"Lorentzian fit ω(k), r² ≥ {MIN_R_SQUARED}")
+                for b, rows in sorted(branches(d).items()):
+                    ks_b = [d["k"][i] * 1e-3 for i in rows]
+                    fs_b = [d["omega"][i] / (2e6 * math.pi) for i in rows]
+                    if b == 0:
+                        ax.plot(ks_b, fs_b, "w.-", ms=6, lw=0.6, label="acoustic branch ω(k)")
+                    else:
+                        ax.plot(ks_b, fs_b, OPTICAL_MARKERS[(b - 1) % len(OPTICAL_MARKERS)], mfc="none",
+                                mec="orange", ms=4, label="optical branches" if b == 1 else None)
                 ax.legend(loc="upper left", fontsize=8)
             ax.set_xlabel("k [1/mm]")
             ax.set_title(f"log10 {title}  [m²/s]")

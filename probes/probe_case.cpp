@@ -52,7 +52,7 @@ RelaxSettings parse_relax(const YamlReader& r, const YAML::Node& n, const std::s
 }
 
 StaticProbeCase parse_static(const YamlReader& r, const YAML::Node& n) {
-  r.check_keys(n, "static", {"modes", "magnitudes", "relax", "plateau"});
+  r.check_keys(n, "static", {"modes", "magnitudes", "relax", "plateau", "strain_steps"});
   StaticProbeCase s;
   const YAML::Node modes = r.required(n, "static", "modes");
   if (!modes.IsSequence() || modes.size() == 0) r.fail("static.modes", "expected a non-empty list");
@@ -72,6 +72,8 @@ StaticProbeCase parse_static(const YamlReader& r, const YAML::Node& n) {
                                              "static.magnitudes.per_decade");
   s.magnitudes = log_spaced(from, to, static_cast<int>(per_decade));
   if (const YAML::Node v = n["relax"]; v.IsDefined()) s.relax = parse_relax(r, v, "static.relax", s.relax);
+  if (const YAML::Node v = n["strain_steps"]; v.IsDefined())
+    s.relax.strain_steps = r.positive_integer(v, "static.strain_steps");
   if (const YAML::Node v = n["plateau"]; v.IsDefined()) {
     r.check_keys(v, "static.plateau", {"tolerance", "min_points"});
     if (const YAML::Node t = v["tolerance"]; t.IsDefined())

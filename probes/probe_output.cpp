@@ -71,6 +71,10 @@ SummaryRow summary_row(const StateProbeResult& r, const StateLabel& label) {
     sum.add(m + "_plateau_from", "1", d.plateau.found ? d.plateau.from : nan);
     sum.add(m + "_plateau_to", "1", d.plateau.found ? d.plateau.to : nan);
     sum.add(m + "_noise_floor", "Pa", d.noise_floor);
+    // The skew part's modulus at the smallest ξ (relaxed and affine): ~1 % of G in the affine
+    // state (SCIENCE §5), 0 for the axial probe.
+    sum.add(m + "_skew_modulus", "Pa", d.skew_modulus.front());
+    sum.add(m + "_affine_skew_modulus", "Pa", d.affine_skew_modulus.front());
     sum.add(m + "_velocity", "m/s", d.plateau.found ? d.velocity : nan);
     sum.add(m + "_affine_velocity", "m/s", std::sqrt(d.affine_modulus.front() / d.bulk_density));
     sum.add(m + "_wall_s", "s", s.wall_s);
@@ -116,11 +120,13 @@ void write_state_tables(const std::filesystem::path& dir, const ProbeCase& pc,
     const DegradationCurve& d = s.curve;
     ResultsTable t(dir, "static_" + to_string(d.mode),
                    {{"xi", "1"}, {"modulus", "Pa"}, {"affine_modulus", "Pa"}, {"modulus_plus", "Pa"},
-                    {"modulus_minus", "Pa"}, {"degradation", "1"}},
+                    {"modulus_minus", "Pa"}, {"degradation", "1"}, {"skew_modulus", "Pa"},
+                    {"affine_skew_modulus", "Pa"}},
                    static_attributes);
     for (std::size_t i = 0; i < d.magnitude.size(); ++i)
       t.append({d.magnitude[i], d.modulus[i], d.affine_modulus[i], d.modulus_plus[i], d.modulus_minus[i],
-                d.degradation.empty() ? std::numeric_limits<double>::quiet_NaN() : d.degradation[i]});
+                d.degradation.empty() ? std::numeric_limits<double>::quiet_NaN() : d.degradation[i],
+                d.skew_modulus[i], d.affine_skew_modulus[i]});
     t.close();
   }
   for (std::size_t i = 0; i < r.dynamics.size(); ++i) {
@@ -134,20 +140,36 @@ void write_state_tables(const std::filesystem::path& dir, const ProbeCase& pc,
     }
     if (!o.frequency_domain) continue;
     const FrequencyDomainResult& f = *o.frequency_domain;
-    const Dispersion& d = f.dispersion;
     const Spectrum& sl = f.longitudinal;
     const Spectrum& st = f.transverse;
     if (dp.wants(Analysis::dispersion)) {
+      // Branch 0 is the acoustic branch (when found), 1, 2, … the optical ones; `mode` is n of
+      // k_n = 2πn/L. Phase and group velocity are those of each branch's own points.
+      std::map<std::string, std::string> a = attributes;
+      a["branch"] = "0: acoustic branch, followed from the long-wavelength limit; 1, 2, ...: optical "
+                    "branches (probes/branches.hpp)";
       ResultsTable t(dir, o.name + "_dispersion",
-                     {{"k", "1/m"}, {"omega", "rad/s"}, {"gamma", "rad/s"}, {"phase_velocity", "m/s"},
-                      {"group_velocity", "m/s"}, {"r_squared", "1"}},
-                     attributes);
-      for (std::size_t n = 0; n < d.wavenumber.size(); ++n)
-        t.append({d.wavenumber[n], d.frequency[n], d.attenuation[n], d.phase_velocity[n],
-                  d.group_velocity[n], d.r_squared[n]});
+                     {{"mode", "1"}, {"branch", "1"}, {"k", "1/m"}, {"omega", "rad/s"}, {"gamma", "rad/s"},
+                      {"phase_velocity", "m/s"}, {"group_velocity", "m/s"}, {"r_squared", "1"},
+                      {"polarisation_share", "1"}},
+                     a);
+      double top_frequency = 0.0;
+      for (std::size_t b = 0; b < f.branches.size(); ++b) {
+        const Branch& br = f.branches[b];
+        const double id = static_cast<double>(b) + (f.branches.front().acoustic ? 0.0 : 1.0);
+        std::vector<double> k, w;
+        for (const BranchPoint& p : br.points) k.push_back(p.wavenumber), w.push_back(p.fit.center);
+        const std::vector<double> phase = phase_velocity(k, w), group = group_velocity(k, w);
+        for (std::size_t i = 0; i < br.points.size(); ++i) {
+          const BranchPoint& p = br.points[i];
+          t.append({static_cast<double>(p.mode + 1), id, p.wavenumber, p.fit.center, p.fit.width, phase[i],
+                    group[i], p.fit.r_squared, p.share});
+          top_frequency = std::max(top_frequency, p.fit.center);
+        }
+      }
       t.close();
       // S(k, ω) up to 1.5 × the highest fitted ω, at most ~400 ω bins: enough for the heat map.
-      const double top = 1.5 * *std::max_element(d.frequency.begin(), d.frequency.end());
+      const double top = 1.5 * top_frequency;
       std::size_t bins = 0;
       while (bins < sl.frequency.size() && sl.frequency[bins] <= top) ++bins;
       const std::size_t stride = std::max<std::size_t>(1, bins / 400);

@@ -69,28 +69,61 @@ double mean_diameter(const State& s) {
   return sum / static_cast<double>(s.particles.size());
 }
 
-FrequencyDomainResult analyse_spatial_modes(const SpatialModeRecorder& modes,
-                                            double sample_interval, int axis,
-                                            double mean_diameter,
+ModeRecords mode_records(const SpatialModeRecorder& modes, double sample_interval) {
+  ModeRecords r;
+  r.wavenumber = modes.wavenumber;
+  r.sample_interval = sample_interval;
+  r.time = modes.time;
+  for (int a = 0; a < 3; ++a) {
+    r.velocity[a] = modes.component_records(a);
+    if (!modes.spin_samples.empty()) r.spin[a] = modes.spin_records(a);
+  }
+  return r;
+}
+
+std::vector<bool> reciprocal_modes(std::size_t modes, int copies) {
+  std::vector<bool> skip(modes, false);
+  if (copies > 1)
+    for (std::size_t n = 0; n < modes; ++n) skip[n] = (n + 1) % static_cast<std::size_t>(copies) == 0;
+  return skip;
+}
+
+FrequencyDomainResult analyse_spatial_modes(const ModeRecords& records, int axis, double mean_diameter,
+                                            const std::vector<bool>& skipped,
                                             const SpectralAnalysisSettings& settings) {
   FrequencyDomainResult f;
-  f.samples = modes.time.size();
+  const double dt = records.sample_interval;
+  const std::vector<double>& k = records.wavenumber;
+  f.samples = k.empty() ? 0 : records.velocity[2].front().size();
   const std::size_t padded = settings.padding * f.samples;
-  f.longitudinal = spectrum(modes.wavenumber, modes.component_records(2), sample_interval,
-                            settings.window, padded);
-  f.transverse = add_spectra(
-      spectrum(modes.wavenumber, modes.component_records(0), sample_interval, settings.window, padded),
-      spectrum(modes.wavenumber, modes.component_records(1), sample_interval, settings.window, padded));
-  f.record_bin = 2.0 * std::numbers::pi / (sample_interval * static_cast<double>(f.samples));
-  f.dispersion = dispersion(axis == 2 ? f.longitudinal : f.transverse,
-                            settings.min_frequency_bins * f.record_bin);
-  // v⁰ from c(k) = v⁰ + b k² over k d̄ ≤ 0.5 (at least the first 2 modes): the same k range
-  // for every column length.
+  const auto spectrum_of = [&](const auto& recs) { return spectrum(k, recs, dt, settings.window, padded); };
+  f.longitudinal = spectrum_of(records.velocity[2]);
+  f.transverse = add_spectra(spectrum_of(records.velocity[0]), spectrum_of(records.velocity[1]));
+  if (!records.spin[0].empty()) {
+    f.rotational = add_spectra(add_spectra(spectrum_of(records.spin[0]), spectrum_of(records.spin[1])),
+                               spectrum_of(records.spin[2]));
+    for (auto& p : f.rotational.power)
+      for (double& v : p) v *= records.rotational_weight;
+  }
+  f.record_bin = 2.0 * std::numbers::pi / (dt * static_cast<double>(f.samples));
+  f.sample_interval = dt;
+  f.sample_times = records.time;
+  BranchSettings b = settings.branches;
+  b.min_frequency = settings.min_frequency_bins * f.record_bin;
+  const bool longitudinal = axis == 2;
+  std::vector<const Spectrum*> others{longitudinal ? &f.transverse : &f.longitudinal};
+  if (!f.rotational.power.empty()) others.push_back(&f.rotational);
+  f.branches = follow_branches(longitudinal ? f.longitudinal : f.transverse, others, skipped, b);
+  f.dispersion = acoustic_dispersion(f.branches);
+  // v⁰ from c(k) = v⁰ + b k² over k d̄ ≤ 0.5 (at least the first 2 points of the acoustic
+  // branch): the same k range for every column length.
   const Dispersion& d = f.dispersion;
   std::size_t low = 0;
   while (low < d.wavenumber.size() && d.wavenumber[low] * mean_diameter <= settings.long_wavelength_kd) ++low;
-  f.long_wavelength_velocity = long_wavelength_velocity(
-      d.wavenumber, d.frequency, std::max(settings.long_wavelength_points, low));
+  f.long_wavelength_velocity = d.wavenumber.size() < settings.long_wavelength_points
+                                   ? std::numeric_limits<double>::quiet_NaN()
+                                   : long_wavelength_velocity(d.wavenumber, d.frequency,
+                                                              std::max(settings.long_wavelength_points, low));
   f.density_of_states = vibrational_density_of_states(f.longitudinal, f.transverse, true);
   return f;
 }
@@ -242,11 +275,17 @@ DynamicProbeOutcome run_dynamic_probe(const State& base, const Physics& physics,
     out.dem_s += r.run_seconds - r.recording_seconds;
     out.recording_s += r.recording_seconds;
     const auto t0 = clock_type::now();
-    out.frequency_domain = analyse_spatial_modes(*r.modes, r.sample_interval, axis, dbar, context.spectral);
+    out.frequency_domain = analyse_spatial_modes(mode_records(*r.modes, r.sample_interval), axis, dbar,
+                                                 reciprocal_modes(r.modes->wavenumber.size(), dp.copies),
+                                                 context.spectral);
     out.analysis_s += seconds_since(t0);
     log.say(tag + ": " + dp.name + " frequency domain: " + std::to_string(r.particles) + " particles, " +
             std::to_string(set.steps) + " steps, " +
-            std::to_string(out.frequency_domain->dispersion.wavenumber.size()) + " modes, " +
+            std::to_string(r.modes->wavenumber.size()) + " modes, acoustic branch over " +
+            std::to_string(out.frequency_domain->dispersion.wavenumber.size()) + ", " +
+            std::to_string(out.frequency_domain->branches.size() -
+                           (out.frequency_domain->dispersion.wavenumber.empty() ? 0 : 1)) +
+            " optical branches, " +
             std::to_string(out.frequency_domain->samples) + " samples, v⁰ " +
             fmt(out.frequency_domain->long_wavelength_velocity) + " m/s, " + fmt(r.run_seconds, 3) + " s");
   }

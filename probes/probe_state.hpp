@@ -4,6 +4,8 @@
 // what is verified is what users run.
 #pragma once
 
+#include <array>
+#include <complex>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "probes/analysis.hpp"
+#include "probes/branches.hpp"
 #include "probes/dynamic_probe.hpp"
 #include "probes/probe_case.hpp"
 #include "probes/static_probe.hpp"
@@ -37,24 +40,45 @@ struct SpectralAnalysisSettings {
   double min_frequency_bins = 2.0;       // fits start this many record bins 2π/T above 0 [-]
   double long_wavelength_kd = 0.5;       // v⁰ from the modes with k d̄ ≤ this [-]
   std::size_t long_wavelength_points = 2;  // and at least this many modes [-]
+  BranchSettings branches;               // (min_frequency is set from min_frequency_bins)
 };
 
 struct FrequencyDomainResult {
   Spectrum longitudinal, transverse;  // S_l(k, ω), S_t(k, ω)
-  Dispersion dispersion;              // of S_l (P) or S_t (S)
+  Spectrum rotational;                // β Σ_axes |(Rω)_k(ω)|², the rotational kinetic energy
+  std::vector<Branch> branches;       // of S_l (P) or S_t (S): acoustic first, then optical
+  Dispersion dispersion;              // the acoustic branch
+  double sample_interval = 0.0;       // [s]
+  std::vector<double> sample_times;   // [s]
   double long_wavelength_velocity = 0.0;  // v⁰ [m/s]
   std::vector<double> density_of_states;  // D(ω) on longitudinal.frequency, normalised [s/rad]
   std::size_t samples = 0;            // record length [-]
   double record_bin = 0.0;            // 2π/T [rad/s]
 };
 
-// S_l, S_t, the dispersion of the polarisation's spectrum, v⁰ and the vDOS of one record.
-// `axis`: 2 for P (longitudinal), 0 for S (transverse). `mean_diameter` d̄ [m] sets the k
-// range of v⁰.
-FrequencyDomainResult analyse_spatial_modes(const SpatialModeRecorder& modes,
-                                            double sample_interval, int axis,
-                                            double mean_diameter,
+// The records of one run: per wavenumber k_n, the three components of v_k(t) and of the
+// surface-speed modes (Rω)_k(t) (may be empty), sampled at `sample_interval`.
+struct ModeRecords {
+  std::vector<double> wavenumber;                                        // k [1/m]
+  std::array<std::vector<std::vector<std::complex<double>>>, 3> velocity;  // [axis][k][t] [m/s]
+  std::array<std::vector<std::vector<std::complex<double>>>, 3> spin;      // [axis][k][t] [m/s]
+  double sample_interval = 0.0;                                          // [s]
+  std::vector<double> time;                                              // sample times [s]
+  double rotational_weight = 0.4;  // β = I/(m R²): 2/5 for solid spheres [-]
+};
+ModeRecords mode_records(const SpatialModeRecorder& modes, double sample_interval);
+
+// S_l, S_t, the rotational spectrum, the branches of the polarisation's spectrum (the acoustic
+// one gives the dispersion and v⁰) and the vDOS of one run. `axis`: 2 for P (longitudinal), 0
+// for S (transverse). `mean_diameter` d̄ [m] sets the k range of v⁰. `skipped` marks the k that
+// are reciprocal vectors 2πm/L_RV of a stacked RV (all copies in phase: the RV's own modes, no
+// line of the column's branches): the branches pass over them.
+FrequencyDomainResult analyse_spatial_modes(const ModeRecords& records, int axis, double mean_diameter,
+                                            const std::vector<bool>& skipped,
                                             const SpectralAnalysisSettings& settings = {});
+
+// The modes 2πm/L_RV of a column of `copies` RVs among k_n = 2πn/L, n = 1 … modes.
+std::vector<bool> reciprocal_modes(std::size_t modes, int copies);
 
 // ---- time domain --------------------------------------------------------------------------
 

@@ -160,12 +160,17 @@ SpatialModeRecorder::SpatialModeRecorder(const Particles& particles, double leng
     : length_(length) {
   z_.reserve(particles.size());
   for (const Vec3& x : particles.position) z_.push_back(x.z());
+  radius_ = particles.radius;
+  surface_speed_.resize(particles.size());
   for (int n = 1; n <= max_mode; ++n) wavenumber.push_back(2.0 * pi * n / length);
   transform_ = std::make_shared<SpatialModeTransform>(z_, length, max_mode);
 }
 
 void SpatialModeRecorder::record(const State& state) {
   samples.push_back((*transform_)(state.particles.velocity));
+  const std::vector<Vec3>& spin = state.particles.angular_velocity;
+  for (std::size_t i = 0; i < spin.size(); ++i) surface_speed_[i] = radius_[i] * spin[i];
+  spin_samples.push_back((*transform_)(surface_speed_));
   time.push_back(state.time);
 }
 
@@ -178,6 +183,15 @@ std::vector<std::complex<double>> SpatialModeRecorder::series(std::size_t mode, 
 std::vector<std::vector<std::complex<double>>> SpatialModeRecorder::component_records(int axis) const {
   std::vector<std::vector<std::complex<double>>> r;
   for (std::size_t n = 0; n < wavenumber.size(); ++n) r.push_back(series(n, axis));
+  return r;
+}
+
+std::vector<std::vector<std::complex<double>>> SpatialModeRecorder::spin_records(int axis) const {
+  std::vector<std::vector<std::complex<double>>> r(wavenumber.size());
+  for (std::size_t n = 0; n < wavenumber.size(); ++n) {
+    r[n].resize(spin_samples.size());
+    for (std::size_t t = 0; t < spin_samples.size(); ++t) r[n][t] = spin_samples[t][n][axis];
+  }
   return r;
 }
 

@@ -79,14 +79,20 @@ struct SpatialModeRecorder {
   std::vector<double> wavenumber;  // k_n [1/m]
   std::vector<double> time;        // [s]
   std::vector<std::vector<ModeVector>> samples;  // per sample, per mode
+  // The same sums of the particles' surface speeds R_i ω_i (rotational kinetic energy
+  // ½ I ω² = ½ β m |R ω|², β = I/(m R²)): the polarisation of a line in S(k, ω) [m/s].
+  std::vector<std::vector<ModeVector>> spin_samples;
 
   SpatialModeRecorder(const Particles& particles, double length, int max_mode);
   void record(const State& state);
   // Component `axis` of mode n over the samples (a record for power_spectrum).
   std::vector<std::complex<double>> series(std::size_t mode, int axis) const;
   std::vector<std::vector<std::complex<double>>> component_records(int axis) const;
+  std::vector<std::vector<std::complex<double>>> spin_records(int axis) const;
 
  private:
+  std::vector<double> radius_;
+  std::vector<Vec3> surface_speed_;  // R_i ω_i of the current sample [m/s]
   std::vector<double> z_;
   double length_;
   std::shared_ptr<SpatialModeTransform> transform_;

@@ -45,6 +45,10 @@ Component component(StrainMode mode) {
   return {2, 2, 1.0};
 }
 
+// Symmetric and skew parts of the probe's component: ½(σ_ab ± σ_ba).
+double symmetric(const Mat3& s, const Component& c) { return 0.5 * (s(c.a, c.b) + s(c.b, c.a)); }
+double skew(const Mat3& s, const Component& c) { return 0.5 * (s(c.a, c.b) - s(c.b, c.a)); }
+
 // Δε of the probe's component from the applied gradient (compression positive).
 double strain_of(StrainMode mode, const Mat3& applied) {
   switch (mode) {
@@ -110,29 +114,6 @@ Run probe_run(const State& base, const Physics& physics, const Mat3& gradient,
 
 // ⟨|τ_net|⟩ over free particles / (⟨|f_c|⟩ over closed contacts × ⟨R⟩ over free particles): the
 // contacts counted as in measure()'s force ratio.
-double unbalanced_torque_ratio(const State& state) {
-  const Particles& p = state.particles;
-  const ContactList& c = state.contacts;
-  double contact_force = 0.0;
-  long contacts = 0;
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    if (c.overlap[k] <= 0.0) continue;
-    contact_force += c.force[k].norm();
-    ++contacts;
-  }
-  double torque = 0.0, radius = 0.0;
-  long free_count = 0;
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if (p.motion[k] == Motion::kinematic) continue;
-    torque += p.torque[k].norm();
-    radius += p.radius[k];
-    ++free_count;
-  }
-  if (contacts == 0 || free_count == 0 || !(contact_force > 0.0)) return 0.0;
-  return (torque / static_cast<double>(free_count)) /
-         ((contact_force / static_cast<double>(contacts)) * (radius / static_cast<double>(free_count)));
-}
-
 }  // namespace
 
 RelaxOutcome relax(State& state, const Physics& physics, const RelaxSettings& settings) {
@@ -142,10 +123,10 @@ RelaxOutcome relax(State& state, const Physics& physics, const RelaxSettings& se
   RelaxOutcome out;
   const std::int64_t every = std::max<std::int64_t>(1, settings.check_every);
   while (true) {
-    out.unbalanced_force_ratio = measure(state).unbalanced_force_ratio;
-    out.unbalanced_torque_ratio = unbalanced_torque_ratio(state);
-    if (out.unbalanced_force_ratio < settings.unbalanced_force &&
-        out.unbalanced_torque_ratio < settings.unbalanced_force) {
+    const Measures m = measure(state);
+    out.unbalanced_force_ratio = m.unbalanced_force_ratio;
+    out.unbalanced_torque_ratio = m.unbalanced_torque_ratio;
+    if (is_balanced(m, settings.unbalanced_force)) {
       out.converged = true;
       break;
     }
@@ -169,8 +150,8 @@ StaticProbeResult static_probe(const State& base, const Physics& physics, Strain
   r.relaxed_stress_change = run.relaxed_stress - control_stress;
   r.relaxation = run.relaxation;
   if (r.strain != 0.0) {
-    r.affine_modulus = c.factor * r.affine_stress_change(c.a, c.b) / r.strain;
-    r.relaxed_modulus = c.factor * r.relaxed_stress_change(c.a, c.b) / r.strain;
+    r.affine_modulus = c.factor * symmetric(r.affine_stress_change, c) / r.strain;
+    r.relaxed_modulus = c.factor * symmetric(r.relaxed_stress_change, c) / r.strain;
   }
   return r;
 }
@@ -228,7 +209,7 @@ DegradationCurve degradation_curve(const State& base, const Physics& physics, St
   const Run control = probe_run(base, physics, Mat3::Zero(), settings);
   DegradationCurve d;
   d.mode = mode;
-  d.noise_floor = std::abs(control.relaxed_stress(c.a, c.b) - control.base_stress(c.a, c.b));
+  d.noise_floor = std::abs(symmetric(control.relaxed_stress - control.base_stress, c));
   for (double xi : magnitudes) {
     const StaticProbeResult plus = static_probe(base, physics, mode, xi, settings, control.relaxed_stress);
     const StaticProbeResult minus = static_probe(base, physics, mode, -xi, settings, control.relaxed_stress);
@@ -236,10 +217,12 @@ DegradationCurve degradation_curve(const State& base, const Physics& physics, St
     d.magnitude.push_back(xi);
     d.modulus_plus.push_back(plus.relaxed_modulus);
     d.modulus_minus.push_back(minus.relaxed_modulus);
-    d.modulus.push_back(c.factor *
-                        (plus.relaxed_stress_change(c.a, c.b) - minus.relaxed_stress_change(c.a, c.b)) / de);
-    d.affine_modulus.push_back(
-        c.factor * (plus.affine_stress_change(c.a, c.b) - minus.affine_stress_change(c.a, c.b)) / de);
+    const Mat3 relaxed = plus.relaxed_stress_change - minus.relaxed_stress_change;
+    const Mat3 affine = plus.affine_stress_change - minus.affine_stress_change;
+    d.modulus.push_back(c.factor * symmetric(relaxed, c) / de);
+    d.affine_modulus.push_back(c.factor * symmetric(affine, c) / de);
+    d.skew_modulus.push_back(c.factor * skew(relaxed, c) / de);
+    d.affine_skew_modulus.push_back(c.factor * skew(affine, c) / de);
   }
   d.plateau = detect_plateau(d.magnitude, d.modulus, plateau);
   d.bulk_density = bulk_density(base);

@@ -1,7 +1,9 @@
 // Static probes (SCIENCE §5): on a copy of a State, a small strain increment of the cell
 // (Δε_zz, or simple shear Δε_xz, Δε_yz), relaxation, and the moduli from the Love–Weber
-// stress change: M_z = Δσ_zz/Δε_zz, G_xz = Δσ_xz/(2Δε_xz), G_yz = Δσ_yz/(2Δε_yz); also the
-// unrelaxed (affine) moduli, degradation curves over ξ and the elastic plateau.
+// stress change: M_z = Δσ_zz/Δε_zz, G_xz = Δτ_xz/(2Δε_xz), G_yz = Δτ_yz/(2Δε_yz) with Δτ the
+// symmetric part ½(Δσ_xz + Δσ_zx) (SCIENCE §5: the Love–Weber stress of a packing with
+// rotations is not symmetric; its skew part ½(Δσ_xz − Δσ_zx) is reported separately); also
+// the unrelaxed (affine) moduli, degradation curves over ξ and the elastic plateau.
 //
 // Conventions (SCIENCE §3): compression positive for strain and stress. A probe of magnitude ξ
 // maps cell and positions by F = I + ∇u with ∂u_z/∂z = −ξ (axial) or ∂u_x/∂z = −2ξ (shear xz,
@@ -55,8 +57,8 @@ struct StaticProbeResult {
   double strain = 0.0;         // Δε_zz or Δε_xz measured from h (signed) [-]
   Mat3 affine_stress_change = Mat3::Zero();   // Δσ before relaxation, particles held [Pa]
   Mat3 relaxed_stress_change = Mat3::Zero();  // Δσ after relaxation, minus the control [Pa]
-  double affine_modulus = 0.0;   // M or G from the affine Δσ [Pa]
-  double relaxed_modulus = 0.0;  // M or G from the relaxed Δσ [Pa]
+  double affine_modulus = 0.0;   // M or G from the symmetric part of the affine Δσ [Pa]
+  double relaxed_modulus = 0.0;  // M or G from the symmetric part of the relaxed Δσ [Pa]
   RelaxOutcome relaxation;
 };
 
@@ -95,6 +97,8 @@ struct DegradationCurve {
   std::vector<double> modulus;          // relaxed, from ±ξ: (Δσ(+ξ) − Δσ(−ξ))/(Δε(+ξ) − Δε(−ξ)) (×½ for shear) [Pa]
   std::vector<double> affine_modulus;   // the same for the affine Δσ [Pa]
   std::vector<double> modulus_plus, modulus_minus;  // one-sided [Pa]
+  // The same ±ξ differences of the skew part ½(Δσ_ab − Δσ_ba) (shear; 0 for axial) [Pa]
+  std::vector<double> skew_modulus, affine_skew_modulus;
   std::vector<double> degradation;      // ΔM/M^e = M/M^e − 1 [-] (empty without a plateau)
   Plateau plateau;
   double noise_floor = 0.0;  // |σ_control − σ_base| component used, Pa: the zero-strain drift

@@ -2,6 +2,7 @@
 // time), damped oscillations (exact Lorentzian line), a monatomic chain's dispersion
 // ω = 2√(K/m)|sin(ka/2)| (verification_formulas §1a) for ω/k, dω/dk and v⁰.
 #include "probes/analysis.hpp"
+#include "probes/branches.hpp"
 
 #include <cmath>
 #include <complex>
@@ -177,6 +178,73 @@ TEST(Velocities, DispersionFromSyntheticSpectra) {
   }
   const double c0 = a * std::sqrt(K_over_m);
   EXPECT_NEAR(long_wavelength_velocity(d.wavenumber, d.frequency, 4) / c0, 1.0, 2e-4);
+}
+
+// An acoustic chain branch and a flat optical line that becomes the stronger line of the
+// polarised spectrum above k a ≈ 1.2, while carrying most of its energy in rotation (as the
+// rotational optical branch of a crystal with rolling springs does in S_t). Peak heights go as
+// (amplitude/γ)²: the optical line is the stronger from mode 8 on, so the strongest peak per k
+// jumps to it; the branch analysis must stay on the acoustic branch at
+// every k, within the fit's own error on the chain (1e-4 as above), and report the optical
+// line as a branch of its own.
+TEST(Branches, AcousticBranchIsFollowedPastAStrongerOpticalLine) {
+  const double a = 1e-4, K_over_m = 1e14;
+  const int N = 32, modes = 12;
+  const double omega_max = 2 * std::sqrt(K_over_m);
+  const double dt = 0.5 / omega_max;
+  const double optical = 1.3 * omega_max;  // above the acoustic ω(k) ≤ ω_max
+  std::vector<double> k, exact;
+  std::vector<std::vector<std::complex<double>>> translation, rotation;
+  // Widths γ = 2e-3 ω: the Lorentzian tail of one line moves the other's fitted centre by
+  // O((γ/Δω)²) ≲ 1e-5 here (at γ = 2e-2 ω it was 2e-3 at the highest k).
+  const double width = 2e-3;
+  const std::size_t length = static_cast<std::size_t>(30.0 / (width * omega_max * std::sin(pi / N) * dt)) + 1;
+  for (int n = 1; n <= modes; ++n) {
+    k.push_back(2 * pi * n / (N * a));
+    exact.push_back(omega_max * std::sin(k.back() * a / 2));
+    const auto acoustic = damped(exact.back(), width * exact.back(), dt, length);
+    const auto line = damped(optical, width * optical, dt, length);
+    const double weight = 0.25 * n;  // the optical line's amplitude grows with k
+    std::vector<std::complex<double>> t(length), r(length);
+    for (std::size_t j = 0; j < length; ++j) {
+      t[j] = acoustic[j] + weight * line[j];
+      r[j] = 3.0 * weight * line[j];  // the optical mode is mostly rotation
+    }
+    translation.push_back(t);
+    rotation.push_back(r);
+  }
+  // Records long enough to decay (no window, as above): exact Lorentzians of height ∝ 1/γ².
+  const Spectrum s = spectrum(k, translation, dt, Window::none);
+  const Spectrum rot = spectrum(k, rotation, dt, Window::none);
+  // The strongest peak leaves the acoustic branch (so this test can fail).
+  const Dispersion peaks = dispersion(s, 0.0);
+  int jumps = 0;
+  for (std::size_t i = 0; i < k.size(); ++i) jumps += std::abs(peaks.frequency[i] / exact[i] - 1.0) > 0.1;
+  EXPECT_GT(jumps, 3);
+
+  BranchSettings settings;
+  const std::vector<Branch> branches = follow_branches(s, {&rot}, {}, settings);
+  ASSERT_FALSE(branches.empty());
+  ASSERT_TRUE(branches.front().acoustic);
+  const Dispersion d = acoustic_dispersion(branches);
+  ASSERT_EQ(d.wavenumber.size(), k.size());
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    EXPECT_EQ(d.mode[i], i);
+    EXPECT_NEAR(d.frequency[i] / exact[i], 1.0, 1e-4) << i;
+  }
+  ASSERT_GE(branches.size(), 2u);
+  const Branch& o = branches[1];
+  EXPECT_FALSE(o.acoustic);
+  for (const BranchPoint& p : o.points) {
+    EXPECT_NEAR(p.fit.center / optical, 1.0, 1e-3);
+    EXPECT_NEAR(p.share, 0.1, 0.01);  // 1/(1 + 3²): translation over translation + rotation
+  }
+  // A mode marked as skipped (a reciprocal vector of a stacked RV) is passed over, not a loss.
+  std::vector<bool> skipped(k.size(), false);
+  skipped[5] = true;
+  const Dispersion gap = acoustic_dispersion(follow_branches(s, {&rot}, skipped, settings));
+  ASSERT_EQ(gap.wavenumber.size(), k.size() - 1);
+  EXPECT_EQ(gap.mode[5], 6u);
 }
 
 TEST(Vdos, SumOverWavenumbersTimesSpacing) {

@@ -300,19 +300,19 @@ struct StageRunner {
     sim.physics.damping = st.damping.value_or(scene.damping);
     sim.state.cell.velocity_gradient.setZero();
     Progress progress(log, "relax");
-    r.converged = relax(st.unbalanced_force, st.max_steps, "relax", r, progress);
+    r.converged = relax(st.unbalanced_force, st.max_steps, st.check_every, "relax", r, progress);
     return r;
   }
 
-  bool relax(double ratio, std::int64_t max_steps, const std::string& name, StageResult& r,
-             Progress& progress, const std::string& detail = "") {
+  bool relax(double ratio, std::int64_t max_steps, std::int64_t check_every, const std::string& name,
+             StageResult& r, Progress& progress, const std::string& detail = "") {
     const std::int64_t start = r.steps;
     while (true) {
       const Measures m = measure(sim.state);
       progress.maybe_print(sim.state, r.steps, m, false, detail);
-      if (m.contacts > 0 && m.unbalanced_force_ratio < ratio) return true;
+      if (m.contacts > 0 && is_balanced(m, ratio)) return true;
       if (r.steps - start >= max_steps) return false;
-      step_block(100, name, r.steps);
+      step_block(check_every, name, r.steps);
     }
   }
 
@@ -361,7 +361,7 @@ struct StageRunner {
     const auto record = [&](std::size_t q) {
       sim.physics.damping = st.relaxing_damping;
       sim.state.cell.velocity_gradient.setZero();
-      if (!relax(st.unbalanced_force, st.max_relax_steps, "strain_path", r, progress, detail(q))) {
+      if (!relax(st.unbalanced_force, st.max_relax_steps, st.check_every, "strain_path", r, progress, detail(q))) {
         r.converged = false;
         log << "[strain_path] warning: increment " << q << " not relaxed below "
             << st.unbalanced_force << " after " << st.max_relax_steps << " steps\n";

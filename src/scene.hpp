@@ -88,6 +88,7 @@ struct RelaxStage {
   double unbalanced_force = 1.0e-5;  // stop when the ratio falls below [-]
   std::optional<double> damping;     // λ during the stage [-]
   std::int64_t max_steps = 1000000;
+  std::int64_t check_every = 100;    // steps between checks of the criterion [-]
 };
 
 struct RunStage {
@@ -122,6 +123,7 @@ struct StrainPathStage {
   double relaxing_damping = 0.9;       // λ while relaxing [-]
   double unbalanced_force = 1.0e-5;    // relax each increment below this ratio [-]
   std::int64_t max_relax_steps = 1000000;  // per increment [-]
+  std::int64_t check_every = 100;          // steps between relaxation checks [-]
   std::vector<StrainCheckpoint> checkpoints;
   std::int64_t checkpoint_every = 0;   // also a checkpoint every N increments (0: none) [-]
 };

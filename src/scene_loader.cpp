@@ -312,7 +312,7 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
   p.check_keys(n, k,
                {"stage", "turning_points", "increment", "strain_file", "compare_file",
                 "strain_rate", "straining_damping", "relaxing_damping", "unbalanced_force",
-                "max_relax_steps", "checkpoints", "checkpoint_every"},
+                "max_relax_steps", "checkpoints", "checkpoint_every", "check_every"},
                context);
   StrainPathStage st;
   const YAML::Node tp = n["turning_points"];
@@ -374,6 +374,8 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
     st.unbalanced_force = p.positive(v, k + ".unbalanced_force");
   if (const YAML::Node v = n["max_relax_steps"]; v.IsDefined())
     st.max_relax_steps = p.positive_integer(v, k + ".max_relax_steps");
+  if (const YAML::Node v = n["check_every"]; v.IsDefined())
+    st.check_every = p.positive_integer(v, k + ".check_every");
 
   if (const YAML::Node c = n["checkpoints"]; c.IsDefined()) {
     if (!c.IsSequence()) p.fail(k + ".checkpoints", "expected a list, got " + describe(c));
@@ -457,8 +459,10 @@ Stage parse_stage(const Parser& p, const YAML::Node& n, const std::string& k,
     return c;
   }
   if (type == "relax") {
-    p.check_keys(n, k, {"stage", "unbalanced_force", "damping", "max_steps"}, context);
+    p.check_keys(n, k, {"stage", "unbalanced_force", "damping", "max_steps", "check_every"}, context);
     RelaxStage r;
+    if (const YAML::Node v = n["check_every"]; v.IsDefined())
+      r.check_every = p.positive_integer(v, k + ".check_every");
     if (const YAML::Node v = n["unbalanced_force"]; v.IsDefined())
       r.unbalanced_force = p.positive(v, k + ".unbalanced_force");
     if (const YAML::Node v = n["max_steps"]; v.IsDefined())

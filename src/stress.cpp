@@ -75,20 +75,27 @@ Measures measure(const State& s) {
   for (int d : degree) active += d >= 2;
   m.coordination_without_rattlers = active ? static_cast<double>(active_ends) / static_cast<double>(active) : 0.0;
 
-  double net = 0.0;
+  double net = 0.0, net_torque = 0.0, radius = 0.0;
   long free_count = 0;
   for (std::size_t k = 0; k < p.size(); ++k) {
     m.kinetic_energy += 0.5 * p.mass[k] * p.velocity[k].squaredNorm() +
                         0.5 * p.inertia[k] * p.angular_velocity[k].squaredNorm();
     if (p.motion[k] == Motion::kinematic) continue;
     net += p.force[k].norm();
+    net_torque += p.torque[k].norm();
+    radius += p.radius[k];
     ++free_count;
   }
   const double mean_contact = m.contacts ? force_sum / static_cast<double>(m.contacts) : 0.0;
-  m.unbalanced_force_ratio = (mean_contact > 0.0 && free_count > 0)
-                                 ? (net / static_cast<double>(free_count)) / mean_contact
-                                 : 0.0;
+  const bool loaded = mean_contact > 0.0 && free_count > 0;
+  const auto free = static_cast<double>(free_count);
+  m.unbalanced_force_ratio = loaded ? (net / free) / mean_contact : 0.0;
+  m.unbalanced_torque_ratio = loaded ? (net_torque / free) / (mean_contact * (radius / free)) : 0.0;
   return m;
+}
+
+bool is_balanced(const Measures& m, double tolerance) {
+  return m.unbalanced_force_ratio < tolerance && m.unbalanced_torque_ratio < tolerance;
 }
 
 }  // namespace granwave

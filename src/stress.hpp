@@ -27,6 +27,9 @@ struct Measures {
   double coordination_without_rattlers = 0.0;  // Z over particles with ≥ 2 contacts [-]
   double mean_overlap = 0.0;              // ⟨δ⟩ over touching contacts [m]
   double unbalanced_force_ratio = 0.0;    // ⟨|F_net|⟩ / ⟨|f_c|⟩ over free particles [-]
+  // ⟨|τ_net|⟩ / (⟨|f_c|⟩ ⟨R⟩) over free particles: the moment of a mean contact force at the
+  // contact point as the scale, so the same tolerance serves forces and torques [-]
+  double unbalanced_torque_ratio = 0.0;
   double kinetic_energy = 0.0;            // [J]
   double lateral_to_axial = 0.0;          // K0 = (σ_xx + σ_yy)/(2 σ_zz) [-]
   Mat3 fabric = Mat3::Zero();             // ⟨n ⊗ n⟩ over touching contacts [-]
@@ -34,5 +37,11 @@ struct Measures {
 };
 
 Measures measure(const State& state);
+
+// The one relaxation criterion of the protocol's relax stages, the strain path's increments and
+// the probes (SCIENCE §2): the unbalanced force and torque ratios both below `tolerance`.
+// Without the torque ratio a packing or crystal whose forces balance by symmetry while its
+// spins do not would count as relaxed at once.
+bool is_balanced(const Measures& m, double tolerance);
 
 }  // namespace granwave

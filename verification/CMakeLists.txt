@@ -12,6 +12,6 @@ add_library(granwave_verification
   extreme_checks.cpp
   wave_checks.cpp
 )
-target_link_libraries(granwave_verification PUBLIC granwave_core granwave_io granwave_scene granwave_probes)
+target_link_libraries(granwave_verification PUBLIC granwave_core granwave_io granwave_scene granwave_probe_pipeline)
 # The EMT check reads its scene from cases/verification/.
 target_compile_definitions(granwave_verification PRIVATE GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,6 +1,8 @@
 // Rows of the verification report and the registry of checks run by `granwave verify`.
 #pragma once
 
+#include "probes/probe_state.hpp"
+
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -37,6 +39,9 @@ CheckRow caught_row(std::string name, std::string quantity, bool caught, std::st
 struct CheckOptions {
   bool quick = false;                // smaller sizes / fewer Δt levels
   std::filesystem::path output_dir;  // where convergence.csv and plots go (may be empty)
+  // The probe analysis under test: what every probe case gets unless a test breaks it on
+  // purpose (test_verification_checks: a verify run must then fail).
+  probes::SpectralAnalysisSettings spectral;
 };
 
 // One level of a convergence study: the error of a quantity at one resolution and the wall

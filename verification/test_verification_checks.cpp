@@ -54,6 +54,29 @@ TEST(VerificationChecks, StabilityGuard) {
 TEST(VerificationChecks, LatticeSpectrum) {
   expect_check_passes("lattice_spectrum");
 }
+// The wave rows check the shipped probe analysis: broken on purpose (no window: the Hann
+// window's leakage suppression gone; no zero padding: the fit has a quarter of the bins), the
+// lattice spectrum check must fail. Without this a verification that ran its own pipeline
+// would pass whatever the probes ship.
+std::size_t failing_rows(const probes::SpectralAnalysisSettings& spectral) {
+  omp_set_num_threads(1);
+  CheckOptions options;
+  options.quick = true;
+  options.spectral = spectral;
+  const Report report = run_checks(options, "lattice_spectrum");
+  return static_cast<std::size_t>(
+      std::count_if(report.rows.begin(), report.rows.end(), [](const CheckRow& r) { return !r.pass; }));
+}
+TEST(VerificationChecks, LatticeSpectrumFailsWithoutTheWindow) {
+  probes::SpectralAnalysisSettings broken;
+  broken.window = probes::Window::none;
+  EXPECT_GT(failing_rows(broken), 0u);
+}
+TEST(VerificationChecks, LatticeSpectrumFailsWithoutPadding) {
+  probes::SpectralAnalysisSettings broken;
+  broken.padding = 1;
+  EXPECT_GT(failing_rows(broken), 0u);
+}
 TEST(VerificationChecks, FccElasticConstants) {
   expect_check_passes("fcc_elastic_constants");
 }
