@@ -2,6 +2,11 @@
 add_library(granwave_app_bench_packing STATIC bench_packing.cpp)
 target_link_libraries(granwave_app_bench_packing PUBLIC granwave_core)
 
+# Child processes by argument vector (no shell): the plots of every command; the output folder
+# lock and checks.
+add_library(granwave_app_child_process STATIC child_process.cpp output_folder.cpp)
+target_include_directories(granwave_app_child_process PUBLIC ${CMAKE_SOURCE_DIR})
+
 add_executable(granwave
   main.cpp
   options.cpp
@@ -14,7 +19,8 @@ add_executable(granwave
 )
 target_compile_definitions(granwave PRIVATE GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(granwave PRIVATE granwave_core granwave_scene granwave_io granwave_verification
-                      granwave_calibration granwave_calibration_dem granwave_app_bench_packing)
+                      granwave_calibration granwave_calibration_dem granwave_app_bench_packing
+                      granwave_app_child_process)
 target_link_libraries(granwave PRIVATE granwave_probe_case yaml-cpp)  # yaml-cpp: propagate writes per-sample cases
 
 # Google Benchmark of the contact kernel alone (compute_forces on the bench packing).
@@ -28,5 +34,5 @@ if(MPI_C_FOUND)
   target_compile_definitions(granwave-mpi PRIVATE GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                              OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
   target_link_libraries(granwave-mpi PRIVATE granwave_core granwave_scene granwave_io granwave_calibration
-                        granwave_calibration_dem MPI::MPI_C)
+                        granwave_calibration_dem granwave_app_child_process MPI::MPI_C)
 endif()

@@ -92,7 +92,7 @@ int bench_command(const std::vector<std::string>& args) {
     return 0;
   }
   const bool quick = o.has("--quick");
-  const std::int64_t steps = std::stoll(o.value("--steps", quick ? "200" : "2000"));
+  const std::int64_t steps = o.integer("--steps", quick ? 200 : 2000, 1);
   const fs::path cache = "out/bench";
   std::vector<BenchRun> runs;
   std::printf("%10s %8s %10s %8s %10s %16s %12s %12s\n", "particles", "threads", "cell", "steps",

@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 
+#include "app/child_process.hpp"
 #include "app/commands.hpp"
 #include "calibration/calibration_case.hpp"
 #include "calibration/dem_oedometer_model.hpp"
@@ -46,10 +47,8 @@ void plot(const fs::path& iter_dir, const calibration::DataSpec& data) {
     const std::string& u = data.units[k];
     scales += std::string(k ? "," : "") + (u == "MPa" ? "1e6" : u == "kPa" ? "1e3" : "1");
   }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + iter_dir.string() + "' '" +
-                          data.file.string() + "' '" + data.control + "' '" + obs + "' '" + scales +
-                          "' > /dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0)
+  if (run_child({"/usr/bin/python3", script.string(), iter_dir.string(), data.file.string(), data.control, obs,
+                 scales}) != 0)
     std::cerr << "granwave calibrate: warning: could not plot (needs /usr/bin/python3 with matplotlib)\n";
 }
 
@@ -66,9 +65,12 @@ int calibrate_command(const std::vector<std::string>& args, const ProcessGroup& 
   const calibration::CalibrationCase c = calibration::load_calibration_case(o.positional[0]);
   const fs::path out = o.value("--out", (fs::path("out") / c.name).string());
   if (!fs::exists(c.data.file)) {
+    if (!c.data.optional)
+      throw InputError(c.file.string() + ": key 'data.file': no such file '" + c.data.file.string() +
+                       "' (set data.optional: true to skip the calibration when the data is absent)");
     if (lead)
       std::cerr << "granwave calibrate: skipped: measured record " << c.data.file
-                << " is absent (set data.file in " << c.file.string() << ")\n";
+                << " is absent (data.optional in " << c.file.string() << ")\n";
     return 0;
   }
   const calibration::Observations data = calibration::load_observations(c.data);

@@ -1,6 +1,7 @@
 // Subcommands of the granwave program; each parses its own options and returns an exit code.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -27,6 +28,10 @@ struct Options {
   std::vector<std::string> flags;                           // --flag
   bool has(const std::string& flag) const;
   std::string value(const std::string& key, const std::string& fallback = "") const;
+  // The value of --key as a whole decimal integer >= minimum (fallback when absent); InputError
+  // "granwave <command>: option '--key': expected an integer >= minimum, got 'abc'" otherwise.
+  std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t minimum) const;
+  std::string command;  // for messages
 };
 Options parse_options(const std::string& command, const std::vector<std::string>& args,
                       const std::vector<std::string>& value_keys,

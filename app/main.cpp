@@ -1,7 +1,10 @@
 // granwave: one executable, subcommands run | verify | bench. Exit codes: 0 success, 1 a check
-// failed (or an unexpected error), 2 bad input, 3 the stability guard stopped a run.
+// failed (or an unexpected error), 2 bad input or a filesystem problem, 3 the stability guard
+// stopped a run, 130 / 143 interrupted by SIGINT / SIGTERM (state saved for --resume).
 #include <cstring>
 #include <exception>
+#include <filesystem>
+#include <new>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -56,6 +59,18 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const granwave::InputError& e) {
     std::cerr << "granwave: error: " << e.what() << "\n";
+    return 2;
+  } catch (const granwave::FileSystemError& e) {
+    std::cerr << "granwave: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // Paths the command could not create, read or write: the environment's problem, exit 2.
+    std::cerr << "granwave: error: " << e.code().message() << ": '" << e.path1().string() << "'"
+              << (e.path2().empty() ? "" : " -> '" + e.path2().string() + "'") << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "granwave: error: out of memory (a case too large for this machine? the packing's count "
+                 "is checked against the memory; other sizes are not)\n";
     return 2;
   } catch (const granwave::StabilityError& e) {
     std::cerr << "granwave: " << e.what() << "\n";

@@ -1,5 +1,6 @@
 // Command-line option parsing shared by the subcommands.
 #include <algorithm>
+#include <charconv>
 
 #include "app/commands.hpp"
 #include "src/scene.hpp"
@@ -16,10 +17,22 @@ std::string Options::value(const std::string& key, const std::string& fallback) 
   return fallback;
 }
 
+std::int64_t Options::integer(const std::string& key, std::int64_t fallback, std::int64_t minimum) const {
+  const std::string text = value(key);
+  if (text.empty()) return fallback;
+  std::int64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc{} || end != text.data() + text.size() || v < minimum)
+    throw InputError("granwave " + command + ": option '" + key + "': expected an integer >= " +
+                     std::to_string(minimum) + ", got '" + text + "'");
+  return v;
+}
+
 Options parse_options(const std::string& command, const std::vector<std::string>& args,
                       const std::vector<std::string>& value_keys,
                       const std::vector<std::string>& flag_keys) {
   Options o;
+  o.command = command;
   auto valid = [&] {
     std::string s;
     for (const auto& k : value_keys) s += (s.empty() ? "" : ", ") + k + " VALUE";

@@ -22,6 +22,7 @@
 
 #include <omp.h>
 
+#include "app/child_process.hpp"
 #include "app/commands.hpp"
 #include "granwave_version.hpp"
 #include "probes/analysis.hpp"
@@ -90,7 +91,7 @@ LoadedState load_state(const fs::path& file, std::size_t index, const Scene& sce
   CheckpointMeta meta;
   State state;
   try {
-    state = read_checkpoint(file, &meta);
+    state = read_valid_checkpoint(file, &meta);
   } catch (const InputError& e) {  // missing, not HDF5, not a checkpoint
     throw InputError(pc.file.string() + ": key 'checkpoints[" + std::to_string(index) + "]': " + e.what());
   }
@@ -530,13 +531,6 @@ bool read_summary(const fs::path& dir, Summary& sum) {
   return sum.values.size() == sum.columns.size();
 }
 
-std::string quoted(const fs::path& p) {
-  std::string s = "'";  // built by appends: g++ 12 warns falsely (-Wrestrict) on "'" + string
-  s += p.string();
-  s += '\'';
-  return s;
-}
-
 }  // namespace
 
 int probe_command(const std::vector<std::string>& args) {
@@ -619,9 +613,7 @@ int probe_command(const std::vector<std::string>& args) {
   ResultsTable summary(out, "summary", rows.front().columns, attrs);
   for (const Summary& r : rows) summary.append(r.values);
   summary.close();
-  std::string cmd = "/usr/bin/python3 " + quoted(fs::path(GRANWAVE_SOURCE_DIR) / "probes" / "plot_probes.py") +
-                    " " + quoted(out) + " > /dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0)
+  if (run_child({"/usr/bin/python3", (fs::path(GRANWAVE_SOURCE_DIR) / "probes" / "plot_probes.py").string(), out.string()}) != 0)
     warn("could not plot with probes/plot_probes.py (needs /usr/bin/python3 with matplotlib)");
   say("wrote " + (out / "summary.csv").string() + ", per-state folders and PNG plots");
   return 0;

@@ -25,6 +25,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "app/child_process.hpp"
 #include "app/commands.hpp"
 #include "calibration/calibration_case.hpp"
 #include "calibration/importance_weights.hpp"
@@ -373,13 +374,6 @@ Stats weighted_stats(const std::vector<double>& values, const std::vector<double
           total};
 }
 
-std::string quoted(const fs::path& p) {
-  std::string s = "'";
-  s += p.string();
-  s += '\'';
-  return s;
-}
-
 }  // namespace
 
 int propagate_command(const std::vector<std::string>& args) {
@@ -623,10 +617,8 @@ int propagate_command(const std::vector<std::string>& args) {
   for (const auto& entry : fs::directory_iterator(scratch)) fs::rename(entry.path(), out / entry.path().filename());
   fs::remove_all(scratch);
 
-  const std::string cmd = "/usr/bin/python3 " +
-                          quoted(fs::path(GRANWAVE_SOURCE_DIR) / "calibration" / "plot_propagation.py") + " " +
-                          quoted(out) + " > /dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0)
+  if (run_child({"/usr/bin/python3", (fs::path(GRANWAVE_SOURCE_DIR) / "calibration" / "plot_propagation.py").string(),
+                 out.string()}) != 0)
     std::cerr << "granwave propagate: warning: could not plot with calibration/plot_propagation.py (needs "
                  "/usr/bin/python3 with matplotlib)\n";
 

@@ -1,24 +1,13 @@
 // `granwave verify`: runs the verification checks, prints one row per check and a summary, and
 // writes report.json, report.md, convergence.csv and convergence.png into the output folder.
-#include <cstdlib>
 #include <iostream>
 
+#include "app/child_process.hpp"
 #include "app/commands.hpp"
 #include "src/scene.hpp"
 #include "verification/check_report.hpp"
 
 namespace granwave::app {
-namespace {
-
-std::string quoted(const std::filesystem::path& p) {
-  std::string out = "'";
-  for (const char c : p.string())
-    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-} // namespace
-
 int verify_command(const std::vector<std::string>& args) {
   const Options o = parse_options("verify", args, {"--only", "--json", "--out"}, {"--quick", "--help", "--list"});
   if (o.has("--help")) {
@@ -58,12 +47,9 @@ int verify_command(const std::vector<std::string>& args) {
   if (!report.studies.empty()) {
     verification::write_convergence_csv(out / "convergence.csv", report);
     // The plot is a convenience: Debian's python3 with matplotlib; a missing one only warns.
-    const std::string cmd =
-        "/usr/bin/python3 " +
-        quoted(std::filesystem::path(GRANWAVE_SOURCE_DIR) / "verification" / "plot_convergence.py") +
-        " " + quoted(out / "convergence.csv") + " " + quoted(out / "convergence.png") +
-        " > /dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0)
+    if (run_child({"/usr/bin/python3",
+                   (std::filesystem::path(GRANWAVE_SOURCE_DIR) / "verification" / "plot_convergence.py").string(),
+                   (out / "convergence.csv").string(), (out / "convergence.png").string()}) != 0)
       std::cerr << "granwave verify: warning: could not plot convergence.png (needs /usr/bin/python3 "
                    "with matplotlib)\n";
   }

@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "src/input_error.hpp"
 #include "src/yaml_reader.hpp"
 
 namespace granwave::calibration {
@@ -60,13 +61,16 @@ Eigen::Index TextTable::column(const std::string& name) const {
   return -1;
 }
 
+// The checks of the strain_file reader (read_measured_record): `file:line: ...` InputError for a
+// row of the wrong width, a value that is not a whole finite number, or no rows at all.
 TextTable read_text_table(const fs::path& file) {
   std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + ": cannot be read");
+  if (!in) throw InputError(file.string() + ": cannot be read (no such file)");
   TextTable t;
   std::string line;
   std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    const std::string where = file.string() + ":" + std::to_string(line_no) + ": ";
     if (t.names.empty()) {
       const auto first = line.find_first_not_of(" \t");
       if (first == std::string::npos) continue;
@@ -77,19 +81,22 @@ TextTable read_text_table(const fs::path& file) {
     const auto words = split(line);
     if (words.empty() || words[0][0] == '#') continue;
     if (words.size() != t.names.size())
-      throw std::runtime_error(file.string() + ": row " + std::to_string(rows.size() + 1) + " has " +
-                               std::to_string(words.size()) + " values, header has " +
-                               std::to_string(t.names.size()));
+      throw InputError(where + "row " + std::to_string(rows.size() + 1) + " has " + std::to_string(words.size()) +
+                       " values, header has " + std::to_string(t.names.size()));
     std::vector<double> row;
-    for (const auto& w : words) {
+    for (std::size_t k = 0; k < words.size(); ++k) {
+      const std::string& w = words[k];
       char* end = nullptr;
       const double v = std::strtod(w.c_str(), &end);
-      if (end == w.c_str() || *end != '\0')
-        throw std::runtime_error(file.string() + ": non-numeric value '" + w + "'");
+      if (end == w.c_str() || *end != '\0' || !std::isfinite(v))
+        throw InputError(where + "column " + std::to_string(k + 1) + " (" + t.names[k] + "): not a finite number: '" +
+                         w + "'");
       row.push_back(v);
     }
     rows.push_back(row);
   }
+  if (in.bad()) throw InputError(file.string() + ": read error");
+  if (rows.empty()) throw InputError(file.string() + ": no data rows");
   t.values.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(t.names.size()));
   for (std::size_t i = 0; i < rows.size(); ++i)
     for (std::size_t j = 0; j < t.names.size(); ++j)
@@ -102,13 +109,14 @@ Observations load_observations(const DataSpec& spec) {
   Observations o;
   o.control_name = spec.control;
   const Eigen::Index c = t.column(spec.control);
-  if (c < 0) throw std::runtime_error(spec.file.string() + ": no column " + spec.control);
+  if (c < 0) throw InputError(spec.file.string() + ": key 'data.control': no column '" + spec.control + "' in the header");
   o.control = t.values.col(c);
   o.values.resize(t.values.rows(), static_cast<Eigen::Index>(spec.observables.size()));
   o.covariance_factors.resize(static_cast<Eigen::Index>(spec.observables.size()));
   for (std::size_t k = 0; k < spec.observables.size(); ++k) {
     const Eigen::Index j = t.column(spec.observables[k]);
-    if (j < 0) throw std::runtime_error(spec.file.string() + ": no column " + spec.observables[k]);
+    if (j < 0)
+      throw InputError(spec.file.string() + ": key 'data.observables': no column '" + spec.observables[k] + "' in the header");
     o.values.col(static_cast<Eigen::Index>(k)) = t.values.col(j) * unit_scale(spec.units[k]);
     o.names.push_back(spec.observables[k]);
     o.units.push_back(si_unit(spec.units[k]));
@@ -133,7 +141,8 @@ CalibrationCase load_calibration_case(const fs::path& file) {
   }
 
   if (const YAML::Node d = root["data"]) {
-    r.check_keys(d, "data", {"file", "control", "observables", "units", "covariance_factors"});
+    r.check_keys(d, "data", {"file", "control", "observables", "units", "covariance_factors", "optional"});
+    if (d["optional"]) c.data.optional = r.choice(d["optional"], "data.optional", {"true", "false"}) == "true";
     if (d["file"]) c.data.file = r.string(d["file"], "data.file");
     if (d["control"]) c.data.control = r.string(d["control"], "data.control");
     if (d["observables"]) {

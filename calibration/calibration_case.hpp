@@ -29,6 +29,9 @@ struct DataSpec {
   std::vector<std::string> observables{"p", "q", "n"};
   std::vector<std::string> units{"MPa", "MPa", "1"};  // as in the file; MPa, kPa → Pa at load
   std::vector<double> covariance_factors{1.0, 1.0, 0.01};  // W_k as published (p, q, n)
+  // A missing file is an error (exit 2) unless the case marks the data optional (a measured
+  // record kept outside the repo): then the calibration is skipped with a message (exit 0).
+  bool optional = false;
 };
 
 struct ModelSpec {

@@ -18,7 +18,7 @@ ForwardModel make_dem_oedometer_model(const std::filesystem::path& scene_file,
   const auto* checkpoint = std::get_if<CheckpointPacking>(&scene->packing);
   if (!checkpoint)
     throw InputError(scene_file.string() + ": packing: the calibration needs a checkpoint packing (the prepared RV)");
-  auto initial = std::make_shared<const State>(read_checkpoint(checkpoint->file));
+  auto initial = std::make_shared<const State>(read_valid_checkpoint(checkpoint->file));
   for (const auto& p : parameters)
     if (p.name != "young_modulus" && p.name != "friction_angle" && p.name != "rolling_stiffness" &&
         p.name != "rolling_friction")

@@ -10,6 +10,7 @@ add_library(granwave_core
   packing.cpp
   build_state.cpp
   protocol.cpp
+  checkpoint_validation.cpp
 )
 target_include_directories(granwave_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(granwave_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -71,7 +71,7 @@ Simulation build_simulation(const Scene& scene, std::ostream& log) {
             throw InputError(scene.file.string() + ": key 'packing.generate': " + e.what());
           }
         }
-        else if constexpr (std::is_same_v<T, ImportPacking>) return read_packing_text(spec.file, spec.cell);
+        else if constexpr (std::is_same_v<T, ImportPacking>) return read_packing_text(spec.file, spec.cell, spec.max_overlap);
         else
           throw InputError(scene.file.string() + ": key 'packing.checkpoint': a checkpoint is read "
                            "by the I/O layer; use simulation_from_state");

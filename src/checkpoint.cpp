@@ -4,12 +4,14 @@
 #include "checkpoint.hpp"
 
 #include <charconv>
+#include <cstdio>
 #include <cstdint>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "checkpoint_validation.hpp"
 #include "hdf5_support.hpp"
 #include "results_writer.hpp"  // write_text_atomic
 #include "scene.hpp"           // InputError
@@ -129,6 +131,7 @@ void write_state(hid_t file, const State& state, const CheckpointMeta& meta) {
   write_string_attribute(file, "scene_text", meta.scene_text);
   write_string_attribute(file, "git_hash", meta.git_hash);
   write_string_attribute(file, "created_by", meta.created_by);
+  write_string_attribute(file, "scene_fingerprint", meta.scene_fingerprint);
 
   write_scalar(file, "/time", state.time, "s");
   write_scalar(file, "/step", state.step, "1");
@@ -451,6 +454,8 @@ State read_checkpoint(const std::filesystem::path& file, CheckpointMeta* meta) {
       meta->scene_text = read_string_attribute(h5, "scene_text");
       meta->git_hash = read_string_attribute(h5, "git_hash");
       meta->created_by = read_string_attribute(h5, "created_by");
+      meta->scene_fingerprint =
+          H5Aexists(h5, "scene_fingerprint") > 0 ? read_string_attribute(h5, "scene_fingerprint") : "";
     }
     return state;
   } catch (const InputError&) {
@@ -458,6 +463,31 @@ State read_checkpoint(const std::filesystem::path& file, CheckpointMeta* meta) {
   } catch (const std::exception& e) {
     throw InputError("cannot read checkpoint " + name + ": " + e.what());
   }
+}
+
+State read_valid_checkpoint(const std::filesystem::path& file, CheckpointMeta* meta) {
+  State state = read_checkpoint(file, meta);
+  validate_state(state, "checkpoint '" + file.string() + "'");
+  return state;
+}
+
+std::string scene_fingerprint(const std::string& scene_text) {
+  std::uint64_t hash = 14695981039346656037ull;  // FNV-1a 64 offset basis
+  const auto feed = [&](char ch) {
+    hash ^= static_cast<unsigned char>(ch);
+    hash *= 1099511628211ull;  // FNV prime
+  };
+  std::istringstream lines(scene_text);
+  for (std::string line; std::getline(lines, line);) {
+    while (!line.empty() && (line.back() == ' ' || line.back() == '\t' || line.back() == '\r')) line.pop_back();
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    for (const char ch : line) feed(ch);
+    feed('\n');
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
 }
 
 void write_xdmf_snapshot(const std::filesystem::path& h5file, const State& state) {

@@ -1,9 +1,12 @@
 // HDF5 error handling, string attributes and atomic file replacement shared by checkpoint.cpp
 // and results_writer.cpp.
 #include "hdf5_support.hpp"
+#include "input_error.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
+
+#include <string>
 
 #include <cerrno>
 #include <system_error>
@@ -68,8 +71,16 @@ void sync_file(const std::filesystem::path& file) {
 }
 
 std::filesystem::path temporary_for(const std::filesystem::path& file) {
+  // Process and thread in the name: two writers of one file (two runs into one folder, two
+  // threads of a probe) never share a temporary. Names end in .tmp for the stale-file sweep.
   std::filesystem::path temporary = file;
-  temporary += ".tmp";
+  // Built by appends: g++ 12 warns falsely (-Wrestrict) on "." + std::string.
+  std::string suffix = ".";
+  suffix += std::to_string(::getpid());
+  suffix += '-';
+  suffix += std::to_string(::gettid());
+  suffix += ".tmp";
+  temporary += suffix;
   return temporary;
 }
 
@@ -83,7 +94,7 @@ void replace_atomically(const std::filesystem::path& file, const std::string& de
   } catch (const std::exception& error) {
     std::error_code ignored;
     std::filesystem::remove(temporary, ignored);
-    throw std::runtime_error(description + " '" + file.string() + "': " + error.what());
+    throw FileSystemError(description + " '" + file.string() + "': " + error.what());
   }
 }
 

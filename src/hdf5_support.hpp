@@ -66,7 +66,7 @@ void write_strings_attribute(hid_t object, const std::string& name,
 // Pushes the file's data to the disk (fsync); throws std::system_error.
 void sync_file(const std::filesystem::path& file);
 
-// `<file>.tmp`.
+// `<file>.<pid>-<tid>.tmp`: unique per process and thread.
 std::filesystem::path temporary_for(const std::filesystem::path& file);
 
 // Replaces `file` atomically: `write(temporary)` creates `<file>.tmp`, which is synced and renamed

@@ -152,6 +152,15 @@ void StabilityGuard::check(const State& state, const Physics& physics) {
     }
   }
   const EnergyBudget e = energy(state);
+  // Finite velocities can still square to an infinite kinetic energy (|v| ~ 1e200 m/s): the
+  // growth test below cannot see that (inf > k · inf is false), so it is caught here.
+  if (!std::isfinite(e.kinetic) || !std::isfinite(e.potential)) {
+    std::ostringstream msg;
+    msg << "stability guard: non-finite energy (kinetic " << e.kinetic << " J, potential " << e.potential
+        << " J) at step " << state.step << " (t = " << state.time << " s): the run diverged or started from "
+        << "a state with unbounded velocities";
+    throw StabilityError(msg.str());
+  }
   if (reference_energy < 0.0) reference_energy = e.total();
   const double budget = reference_energy + std::max(state.boundary_work, 0.0);
   if (e.kinetic > energy_growth * budget && e.kinetic > 0.0) {

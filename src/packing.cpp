@@ -124,7 +124,8 @@ Vec3 minimum_image(const Mat3& h, const Vec3& si, const Vec3& sj) {
 
 // ---- text format ---------------------------------------------------------------------------
 
-Packing read_packing_text(const std::filesystem::path& file, std::optional<Mat3> cell) {
+Packing read_packing_text(const std::filesystem::path& file, std::optional<Mat3> cell,
+                          double max_overlap) {
   const std::string name = file.string();
   std::ifstream in(file);
   if (!in) throw InputError(name + ": cannot open packing file");
@@ -210,20 +211,27 @@ Packing read_packing_text(const std::filesystem::path& file, std::optional<Mat3>
   const int n = static_cast<int>(p.radius.size());
   const Mat3 inv = p.cell.h.inverse();
   std::vector<Vec3> s(p.position.size());
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i) {
     s[i] = inv * p.position[i];
+    const double far = s[i].cwiseAbs().maxCoeff();
+    if (!(far <= max_fractional_coordinate))
+      throw InputError(name + ":" + std::to_string(line_of[i]) + ": sphere at " + fmt(far) +
+                       " cell lengths from the cell, beyond the bound " + fmt(max_fractional_coordinate) +
+                       " (wrapping it would lose precision)");
+  }
   CellGrid grid(p.cell, 2.0 * r_max, p.radius.size());
   for (int i = 0; i < n; ++i) {
     const IVec3 b = grid.bin_of(s[i]);
     grid.for_neighbors(b, [&](int j) {
       const double d = minimum_image(p.cell.h, s[j], s[i]).norm();
       const double overlap = p.radius[i] + p.radius[j] - d;
-      const double allowed = 0.5 * std::min(p.radius[i], p.radius[j]);
+      const double allowed = max_overlap * std::min(p.radius[i], p.radius[j]);
       if (overlap > allowed)
         throw InputError(name + ":" + std::to_string(line_of[i]) +
                          ": sphere overlaps the sphere at line " + std::to_string(line_of[j]) +
-                         " by " + fmt(overlap) + " m, more than half the smaller radius (" +
-                         fmt(allowed) + " m)");
+                         " by " + fmt(overlap) + " m, more than max_overlap " + fmt(max_overlap) +
+                         " x the smaller radius (" + fmt(allowed) +
+                         " m; set packing.import.max_overlap to accept it)");
       return true;
     });
     grid.insert(i, b);

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <ctime>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <tuple>
@@ -81,6 +82,14 @@ struct StageRunner {
   StabilityGuard guard;
   std::size_t stage_index = 0;
   bool periodic_rows = true;  // rows every output.every steps (off inside a strain path)
+  // Where the current stage continues from after an interruption (only the first stage run).
+  std::optional<StageProgress> resume_from;
+
+  // Between blocks: stops the run when asked. A resumable stage passes where it stands.
+  void stop_point(const std::optional<StageProgress>& here) const {
+    if (observer.stop_requested && observer.stop_requested())
+      throw Interrupted(stage_index, here.has_value(), here.value_or(StageProgress{}));
+  }
 
   void emit_row(const std::string& name, const PathPoint& at = {}) {
     if (observer.on_row) observer.on_row(name, sim.state, measure(sim.state), at);
@@ -102,13 +111,18 @@ struct StageRunner {
   }
 
   // Stress servo on the cell to `target` (one pass); true when the stop criterion was met.
-  bool servo(const CompressStage& st, const Vec3& target, StageResult& r, Progress& progress) {
+  // `pass` (≥ 0) makes the servo resumable: its position in servo_all and the flag of the
+  // earlier passes go into an interruption; -1 (friction tuning) restarts the stage instead.
+  bool servo(const CompressStage& st, const Vec3& target, StageResult& r, Progress& progress,
+             std::int64_t pass = -1, std::int64_t pass_start = -1, bool converged_before = true) {
     // Default servo speed: a strain of 1e-5 per step at full error.
     const double rate_max = st.strain_rate > 0.0 ? st.strain_rate : 1e-5 / sim.physics.time_step;
     const int block = 20;
     bool converged = false;
-    const std::int64_t start = r.steps;
+    const std::int64_t start = pass_start >= 0 ? pass_start : r.steps;
     while (r.steps - start < st.max_steps) {
+      stop_point(pass >= 0 ? std::optional<StageProgress>(StageProgress{r.steps, pass, start, converged_before})
+                           : std::nullopt);
       const Measures m = measure(sim.state);
       bool done = m.unbalanced_force_ratio < st.unbalanced_force;
       Mat3 L = Mat3::Zero();
@@ -147,8 +161,20 @@ struct StageRunner {
   // pre_stress targets, then target_stress.
   bool servo_all(const CompressStage& st, StageResult& r, Progress& progress) {
     bool ok = true;
-    for (const Vec3& t : st.pre_stress) ok = servo(st, t, r, progress) && ok;
-    return servo(st, st.target_stress, r, progress) && ok;
+    std::int64_t first_pass = 0, pass_start = -1;
+    if (resume_from) {
+      r.steps = resume_from->steps;
+      first_pass = resume_from->pass;
+      pass_start = resume_from->pass_start;
+      ok = resume_from->converged;
+      resume_from.reset();
+    }
+    const auto passes = static_cast<std::int64_t>(st.pre_stress.size());
+    for (std::int64_t k = first_pass; k <= passes; ++k) {
+      const Vec3& t = k < passes ? st.pre_stress[static_cast<std::size_t>(k)] : st.target_stress;
+      ok = servo(st, t, r, progress, k, k == first_pass ? pass_start : -1, ok) && ok;
+    }
+    return ok;
   }
 
   StageResult operator()(const CompressStage& st) {
@@ -300,14 +326,21 @@ struct StageRunner {
     sim.physics.damping = st.damping.value_or(scene.damping);
     sim.state.cell.velocity_gradient.setZero();
     Progress progress(log, "relax");
-    r.converged = relax(st.unbalanced_force, st.max_steps, "relax", r, progress);
+    if (resume_from) {
+      r.steps = resume_from->steps;
+      resume_from.reset();
+    }
+    r.converged = relax(st.unbalanced_force, st.max_steps, "relax", r, progress, "", true);
     return r;
   }
 
+  // `resumable`: a relax stage (its start is step 0 of the stage); inside a strain path the
+  // stage restarts instead.
   bool relax(double ratio, std::int64_t max_steps, const std::string& name, StageResult& r,
-             Progress& progress, const std::string& detail = "") {
-    const std::int64_t start = r.steps;
+             Progress& progress, const std::string& detail = "", bool resumable = false) {
+    const std::int64_t start = resumable ? 0 : r.steps;
     while (true) {
+      stop_point(resumable ? std::optional<StageProgress>(StageProgress{r.steps, 0, 0, true}) : std::nullopt);
       const Measures m = measure(sim.state);
       progress.maybe_print(sim.state, r.steps, m, false, detail);
       if (m.contacts > 0 && m.unbalanced_force_ratio < ratio) return true;
@@ -322,8 +355,14 @@ struct StageRunner {
     sim.physics.damping = st.damping.value_or(scene.damping);
     sim.state.cell.velocity_gradient = st.velocity_gradient;
     Progress progress(log, "run");
+    if (resume_from) {
+      r.steps = resume_from->steps;
+      resume_from.reset();
+    }
     while (r.steps < st.steps) {
-      step_block(std::min<std::int64_t>(1000, st.steps - r.steps), "run", r.steps);
+      stop_point(StageProgress{r.steps, 0, 0, true});
+      // Blocks of 100 steps: a stop request waits at most that long.
+      step_block(std::min<std::int64_t>(100, st.steps - r.steps), "run", r.steps);
       progress.maybe_print(sim.state, r.steps, measure(sim.state));
     }
     sim.state.cell.velocity_gradient.setZero();
@@ -399,6 +438,7 @@ struct StageRunner {
       const double per_step = (std::exp(total / static_cast<double>(steps)) - 1.0) / dt;
       straining_steps += steps;
       for (std::int64_t k = 0; k < steps; ++k) {
+        if (k % 100 == 0) stop_point(std::nullopt);
         // h_zz ← h_zz (1 + Δt L_zz); the last step closes the remaining gap exactly.
         const double l = k + 1 == steps ? (target / sim.state.cell.h(2, 2) - 1.0) / dt : per_step;
         sim.state.cell.velocity_gradient.setZero();
@@ -469,8 +509,10 @@ std::vector<int> strain_path_branches(const std::vector<double>& points) {
 }
 
 std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::size_t first_stage,
-                                      const ProtocolObserver& observer, std::ostream& log) {
-  StageRunner runner{scene, sim, observer, log, StabilityGuard{}};
+                                      const ProtocolObserver& observer, std::ostream& log,
+                                      const StageProgress& progress) {
+  StageRunner runner{scene, sim, observer, log, StabilityGuard{}, 0, true, std::nullopt};
+  if (progress.steps > 0 || progress.pass > 0) runner.resume_from = progress;
   runner.guard.check_every = scene.guard.check_every;
   runner.guard.energy_growth = scene.guard.energy_growth;
   std::vector<StageResult> results;
@@ -478,6 +520,7 @@ std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::
     runner.stage_index = k;
     const std::clock_t cpu_start = std::clock();
     StageResult r = std::visit(runner, scene.stages[k]);
+    runner.resume_from.reset();  // only ever for the first stage run
     r.cpu_seconds = cpu_seconds_since(cpu_start);
     r.final = measure(sim.state);
     // A strain path has recorded its rows already.

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "hdf5_support.hpp"
+#include "input_error.hpp"
 
 namespace granwave {
 namespace {
@@ -42,10 +43,10 @@ std::string csv_line(const std::vector<std::vector<double>>& values, std::size_t
 void write_text_atomic(const std::filesystem::path& file, const std::string& text) {
   hdf5::replace_atomically(file, "cannot write", [&](const std::filesystem::path& temporary) {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot open " + temporary.string());
+    if (!out) throw FileSystemError("cannot open " + temporary.string());
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     out.close();
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
+    if (!out) throw FileSystemError("cannot write " + temporary.string());
   });
 }
 
@@ -90,7 +91,7 @@ ResultsTable::ResultsTable(std::filesystem::path directory, std::string name,
   std::error_code error;
   std::filesystem::create_directories(directory_, error);
   if (error) {
-    throw std::runtime_error(table + "cannot create directory '" + directory_.string() +
+    throw FileSystemError(table + "cannot create directory '" + directory_.string() +
                              "': " + error.message());
   }
   const std::string head = header();
@@ -101,7 +102,7 @@ ResultsTable::ResultsTable(std::filesystem::path directory, std::string name,
     csv_ << head << '\n';
     csv_.flush();
   }
-  if (!csv_) throw std::runtime_error(table + "cannot write '" + csv_path().string() + "'");
+  if (!csv_) throw FileSystemError(table + "cannot write '" + csv_path().string() + "'");
 }
 
 std::string ResultsTable::header() const {
@@ -121,14 +122,14 @@ bool ResultsTable::continue_csv(const std::string& header) {
   std::string text;
   {
     std::ifstream in(file, std::ios::binary);
-    if (!in) throw std::runtime_error(where + " cannot be read");
+    if (!in) throw FileSystemError(where + " cannot be read");
     text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) throw std::runtime_error(where + " cannot be read");
+    if (in.bad()) throw FileSystemError(where + " cannot be read");
   }
   std::size_t end = text.find('\n');
   if (end == std::string::npos) return false;  // not even the header line was finished
   if (text.compare(0, end, header) != 0) {
-    throw std::runtime_error(where + " has the header '" + text.substr(0, end) +
+    throw FileSystemError(where + " has the header '" + text.substr(0, end) +
                              "', not '" + header + "': cannot append to it");
   }
   std::vector<std::vector<double>> values(columns_.size());
@@ -146,7 +147,7 @@ bool ResultsTable::continue_csv(const std::string& header) {
       const auto result = std::from_chars(cell, cell_end, value);
       const bool complete = c + 1 < columns_.size() ? cell_end != last : cell_end == last;
       if (result.ec != std::errc() || result.ptr != cell_end || !complete) {
-        throw std::runtime_error(where + " line " + std::to_string(line) + " is not a row of " +
+        throw FileSystemError(where + " line " + std::to_string(line) + " is not a row of " +
                                  std::to_string(columns_.size()) + " numbers: cannot append to it");
       }
       values[c].push_back(value);
@@ -156,7 +157,7 @@ bool ResultsTable::continue_csv(const std::string& header) {
   if (begin < text.size()) {
     std::filesystem::resize_file(file, begin, error);
     if (error) {
-      throw std::runtime_error(where + ": cannot cut its incomplete last line: " +
+      throw FileSystemError(where + ": cannot cut its incomplete last line: " +
                                error.message());
     }
   }
@@ -185,7 +186,7 @@ void ResultsTable::append(const std::vector<double>& row) {
   csv_.flush();
   if (!csv_) {
     for (std::vector<double>& column : values_) column.pop_back();
-    throw std::runtime_error("results table '" + name_ + "': cannot write '" +
+    throw FileSystemError("results table '" + name_ + "': cannot write '" +
                              csv_path().string() + "'");
   }
   ++rows_;
@@ -222,7 +223,7 @@ std::size_t ResultsTable::drop_rows_from(const std::string& column, double first
   values_ = std::move(kept);
   rows_ = kept_rows;
   csv_.open(csv_path(), std::ios::out | std::ios::app);
-  if (!csv_) throw std::runtime_error(table + "cannot write '" + csv_path().string() + "'");
+  if (!csv_) throw FileSystemError(table + "cannot write '" + csv_path().string() + "'");
   write_hdf5();
   last_hdf5_write_ = std::chrono::steady_clock::now();
   return dropped;
@@ -235,7 +236,7 @@ void ResultsTable::close() {
   const bool csv_failed = csv_.fail();
   write_hdf5();
   if (csv_failed) {
-    throw std::runtime_error("results table '" + name_ + "': cannot close '" +
+    throw FileSystemError("results table '" + name_ + "': cannot close '" +
                              csv_path().string() + "'");
   }
 }

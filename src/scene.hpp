@@ -42,6 +42,10 @@ struct GeneratePacking {
 struct ImportPacking {
   std::filesystem::path file;  // text rows `x y z r` [m], optional 3 rows of cell vectors first
   std::optional<Mat3> cell;    // cell vectors (columns) [m] when not in the file
+  // Largest overlap R_i + R_j − |d| allowed between two imported spheres, as a fraction of the
+  // smaller radius [-] (key max_overlap). A DEM packing under stress overlaps by δ/R ~ 1e-3;
+  // 5 % is well above any pressure the code models and far below the 40 % of a broken file.
+  double max_overlap = 0.05;
 };
 
 // Start from a checkpoint written by `granwave run` (HDF5, read by the I/O layer): positions,

@@ -20,6 +20,8 @@
 #include <vector>
 #include <yaml-cpp/yaml.h>
 
+#include <unistd.h>  // sysconf: physical memory for the particle-count check
+
 namespace granwave {
 namespace {
 
@@ -152,6 +154,28 @@ std::filesystem::path existing_file(const Parser& p, const YAML::Node& n, const 
   return abs;
 }
 
+// A generated packing must fit in memory and in the 32-bit particle indices of the contact
+// list. The estimate is the measured state size (granwave bench: 869-876 bytes per particle at
+// ~6 contacts each, contacts included) rounded up, twice over for the generator's and the
+// checkpoint writer's copies.
+void check_particle_count(const Parser& p, std::int64_t count, const std::string& key) {
+  constexpr double bytes_per_particle = 2.0 * 900.0;
+  const double estimate = bytes_per_particle * static_cast<double>(count);
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page_size = ::sysconf(_SC_PAGESIZE);
+  const double memory = pages > 0 && page_size > 0 ? static_cast<double>(pages) * static_cast<double>(page_size) : 0.0;
+  char text[160];
+  std::snprintf(text, sizeof text, "%lld particles need about %.3g GB (%.0f bytes each)",
+                static_cast<long long>(count), estimate / 1e9, bytes_per_particle);
+  if (count > std::numeric_limits<std::int32_t>::max())
+    p.fail(key, std::string(text) + ", and the contact list indexes particles with 32-bit integers (at most 2147483647)");
+  if (memory > 0.0 && estimate > memory) {
+    char more[96];
+    std::snprintf(more, sizeof more, "; this machine has %.3g GB", memory / 1e9);
+    p.fail(key, std::string(text) + more);
+  }
+}
+
 std::variant<GeneratePacking, ImportPacking, CheckpointPacking>
 parse_packing(const Parser& p, const YAML::Node& n) {
   const std::string key = "packing";
@@ -172,14 +196,17 @@ parse_packing(const Parser& p, const YAML::Node& n) {
     p.check_keys(gen, k, {"count", "solid_fraction", "diameter"});
     GeneratePacking g;
     g.count = p.positive_integer(p.required(gen, k, "count"), k + ".count");
+    check_particle_count(p, g.count, k + ".count");
     if (const YAML::Node f = gen["solid_fraction"]; f.IsDefined())
       g.solid_fraction = p.in_range(f, k + ".solid_fraction", 0.0, 0.74, false, "(0, 0.74)");
     g.diameter = parse_diameter(p, p.required(gen, k, "diameter"), k + ".diameter");
     return g;
   }
   const std::string k = "packing.import";
-  p.check_keys(imp, k, {"file", "cell"});
+  p.check_keys(imp, k, {"file", "cell", "max_overlap"});
   ImportPacking im;
+  if (const YAML::Node v = imp["max_overlap"]; v.IsDefined())
+    im.max_overlap = p.in_range(v, k + ".max_overlap", 0.0, 1.0, true, "[0, 1)");
   if (const YAML::Node c = imp["cell"]; c.IsDefined()) {
     // Rows of the YAML are the cell vectors a, b, c: the columns of h.
     const Mat3 h = p.mat3_rows(c, k + ".cell").transpose();
@@ -511,6 +538,11 @@ Scene parse_scene(const Parser& p, const YAML::Node& root, const std::filesystem
 
   s.name = p.string(p.required(root, "", "name"), "name");
   if (s.name.empty()) p.fail("name", "must not be empty");
+  // The name is the default output folder out/<name> and a file name in it: a path would write
+  // outside the output folder.
+  if (s.name.find_first_of("/\\") != std::string::npos || s.name == "." || s.name == ".." ||
+      s.name.find('\0') != std::string::npos || s.name.find('\n') != std::string::npos)
+    p.fail("name", "must be a plain file name (no '/', '\\', line break, '.' or '..'), got '" + s.name + "'");
   if (const YAML::Node v = root["seed"]; v.IsDefined()) s.seed = p.unsigned_integer(v, "seed");
   s.packing = parse_packing(p, p.required(root, "", "packing"));
   s.material = parse_material(p, p.required(root, "", "material"));

@@ -21,6 +21,16 @@
 namespace granwave {
 namespace {
 
+// True when `directory` holds a temporary of an atomic write (`<file>.<pid>-<tid>.tmp`) of a
+// file whose name starts with `stem`.
+bool has_temporary(const std::filesystem::path& directory, const std::string& stem) {
+  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(stem, 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) return true;
+  }
+  return false;
+}
+
 namespace fs = std::filesystem;
 
 // Doubles that a text or float conversion would lose or alter.
@@ -225,10 +235,10 @@ class CheckpointTest : public ::testing::Test {
 TEST_F(CheckpointTest, RoundTripIsBitExact) {
   const State state = make_state(7, 5, 42);
   CheckpointMeta meta{"triaxial δ-test", "name: x\nmaterial: {density: 2650}\n\"quoted\"\n",
-                      "0123456789ab", "granwave 0.1.0"};
+                      "0123456789ab", "granwave 0.1.0", "00112233445566ff"};
   const fs::path file = dir_ / "state.h5";
   write_checkpoint(file, state, meta);
-  EXPECT_FALSE(fs::exists(dir_ / "state.h5.tmp"));
+  EXPECT_FALSE(has_temporary(dir_, "state.h5"));
 
   CheckpointMeta back;
   const State restored = read_checkpoint(file, &back);
@@ -237,6 +247,7 @@ TEST_F(CheckpointTest, RoundTripIsBitExact) {
   EXPECT_EQ(back.scene_text, meta.scene_text);
   EXPECT_EQ(back.git_hash, meta.git_hash);
   EXPECT_EQ(back.created_by, meta.created_by);
+  EXPECT_EQ(back.scene_fingerprint, meta.scene_fingerprint);
 
   // Reading without meta also works, and a second write replaces the first.
   const State other = make_state(3, 2, 7);
@@ -372,7 +383,7 @@ TEST_F(CheckpointTest, FailedWriteThrowsRuntimeErrorAndLeavesNoTemporary) {
   const fs::path blocked = dir_ / "blocked.h5";
   fs::create_directories(blocked / "inside");
   EXPECT_THROW(write_checkpoint(blocked, state, {}), std::runtime_error);
-  EXPECT_FALSE(fs::exists(dir_ / "blocked.h5.tmp"));
+  EXPECT_FALSE(has_temporary(dir_, "blocked.h5"));
   EXPECT_TRUE(fs::is_directory(blocked));
 }
 
@@ -383,7 +394,7 @@ TEST_F(CheckpointTest, XdmfSidecarDescribesTheParticles) {
   write_xdmf_snapshot(file, state);
   const fs::path xmf = dir_ / "snap_0001.xmf";
   ASSERT_TRUE(fs::exists(xmf));
-  EXPECT_FALSE(fs::exists(dir_ / "snap_0001.xmf.tmp"));
+  EXPECT_FALSE(has_temporary(dir_, "snap_0001.xmf"));
   const std::string text = read_text(xmf);
   EXPECT_EQ(text.rfind("<?xml", 0), 0u);
   EXPECT_NE(text.find("</Xdmf>"), std::string::npos);

@@ -15,6 +15,16 @@
 namespace granwave {
 namespace {
 
+// True when `directory` holds a temporary of an atomic write (`<file>.<pid>-<tid>.tmp`) of a
+// file whose name starts with `stem`.
+bool has_temporary(const std::filesystem::path& directory, const std::string& stem) {
+  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(stem, 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) return true;
+  }
+  return false;
+}
+
 class TempDir {
 public:
   TempDir() {
@@ -256,7 +266,7 @@ TEST(PackingText, RoundTripIsBitExact) {
   TempDir dir;
   const auto file = dir.path() / "packing.txt";
   write_packing_text(file, p);
-  EXPECT_FALSE(std::filesystem::exists(dir.path() / "packing.txt.tmp"));
+  EXPECT_FALSE(has_temporary(dir.path(), "packing.txt"));
   const Packing q = read_packing_text(file, std::nullopt);
   ASSERT_EQ(q.radius.size(), p.radius.size());
   for (int a = 0; a < 9; ++a)
@@ -304,9 +314,13 @@ TEST(PackingText, CommentsBlankLinesCommasAndCellArgument) {
   // The same cell in the file and in the argument is accepted.
   const auto both = dir.write("q.txt", "10 0 0\n0 10 0\n0 0 10\n0 0 0 1\n");
   EXPECT_EQ(read_packing_text(both, h).cell.h, h);
-  // A slight overlap (less than half the smaller radius) is a valid contact.
-  const auto touching = dir.write("t.txt", "10 0 0\n0 10 0\n0 0 10\n0 0 0 1\n1.9 0 0 1\n");
+  // An overlap of 4 % of the smaller radius is a valid contact; 10 % only with max_overlap
+  // raised above 0.1 (the default is 5 %).
+  const auto touching = dir.write("t.txt", "10 0 0\n0 10 0\n0 0 10\n0 0 0 1\n1.96 0 0 1\n");
   EXPECT_EQ(read_packing_text(touching, std::nullopt).radius.size(), 2u);
+  const auto pressed = dir.write("u.txt", "10 0 0\n0 10 0\n0 0 10\n0 0 0 1\n1.9 0 0 1\n");
+  EXPECT_THROW(read_packing_text(pressed, std::nullopt), InputError);
+  EXPECT_EQ(read_packing_text(pressed, std::nullopt, 0.11).radius.size(), 2u);
 }
 
 TEST(PackingText, BadInputsNameFileAndValue) {
@@ -323,6 +337,9 @@ TEST(PackingText, BadInputsNameFileAndValue) {
   // Overlap 1.5 > 0.5: through the periodic boundary (x = 0.25 and x = 9.75).
   expect_read_error(cell + "0.25 0 0 1\n2 2 2 0.1\n9.75 0 0 1\n", {":6:", "line 4", "by 1.5 m"});
   expect_read_error(cell + "0 0 0 3\n", {"cell width 10 m", "2 x 6 m"});
+  // 40 % of the radius (the broken file of the issue), and a sphere 1e9 cells away.
+  expect_read_error(cell + "0 0 0 1\n1.6 0 0 1\n", {":5:", "line 4", "by 0.4 m", "max_overlap 0.05"});
+  expect_read_error(cell + "0 0 0 1\n1e10 0 0 1\n", {":5:", "1e+09 cell lengths", "beyond the bound 1000"});
   expect_read_error("0 0 0 1\n", {"no cell vectors"});
   expect_read_error("# only comments\n", {"no cell vectors"});
   expect_read_error(cell, {"no spheres"});

@@ -41,7 +41,7 @@ TEST(Restart, ContinuesBitIdentically) {
   for (int k = 0; k < 300; ++k) advance(s, ph);
 
   const auto file = std::filesystem::temp_directory_path() / "granwave_restart_test.h5";
-  write_checkpoint(file, s, {"restart_test", "", "", "test"});
+  write_checkpoint(file, s, {"restart_test", "", "", "test", ""});
   State r = read_checkpoint(file);
   std::filesystem::remove(file);
   for (int k = 0; k < 300; ++k) {

@@ -20,6 +20,16 @@
 namespace granwave {
 namespace {
 
+// True when `directory` holds a temporary of an atomic write (`<file>.<pid>-<tid>.tmp`) of a
+// file whose name starts with `stem`.
+bool has_temporary(const std::filesystem::path& directory, const std::string& stem) {
+  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(stem, 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) return true;
+  }
+  return false;
+}
+
 namespace fs = std::filesystem;
 
 std::vector<std::string> read_lines(const fs::path& file) {
@@ -125,7 +135,7 @@ TEST_F(ResultsTableTest, Hdf5DatasetsEqualTheRows) {
     table.close();  // idempotent
     EXPECT_THROW(table.append(rows[0]), std::logic_error);
   }
-  EXPECT_FALSE(fs::exists(dir_ / "series.h5.tmp"));
+  EXPECT_FALSE(has_temporary(dir_, "series.h5"));
 
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t file = H5Fopen((dir_ / "series.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -194,7 +204,7 @@ TEST_F(ResultsTableTest, Hdf5IsRewrittenDuringTheRunAfterTheInterval) {
   ASSERT_GE(file, 0);
   EXPECT_EQ(read_column(file, "stress_zz"), (std::vector<double>{2.0, 5.0}));
   H5Fclose(file);
-  EXPECT_FALSE(fs::exists(dir_ / "results.h5.tmp"));
+  EXPECT_FALSE(has_temporary(dir_, "results.h5"));
 }
 
 TEST_F(ResultsTableTest, EmptyTableWritesZeroLengthDatasets) {
@@ -393,7 +403,7 @@ TEST_F(ResultsTableTest, WriteTextAtomicReplacesAndCleansUp) {
   write_text_atomic(file, "first\n");
   write_text_atomic(file, "second\n");
   EXPECT_EQ(read_lines(file), std::vector<std::string>{"second"});
-  EXPECT_FALSE(fs::exists(dir_ / "note.txt.tmp"));
+  EXPECT_FALSE(has_temporary(dir_, "note.txt"));
 
   const fs::path missing = dir_ / "no" / "such" / "note.txt";
   try {
@@ -405,7 +415,7 @@ TEST_F(ResultsTableTest, WriteTextAtomicReplacesAndCleansUp) {
   const fs::path blocked = dir_ / "blocked";
   fs::create_directories(blocked / "inside");
   EXPECT_THROW(write_text_atomic(blocked, "x"), std::runtime_error);
-  EXPECT_FALSE(fs::exists(dir_ / "blocked.tmp"));
+  EXPECT_FALSE(has_temporary(dir_, "blocked"));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@ threads: 1                                # samples in parallel (OpenMP threads)
 
 data:
   file: ../shared/data/glass_beads_oedometer/obsdata.dat   # relative to the repo root
+  optional: true                 # the record lives outside the repo: skip (exit 0) when absent
   control: e_a
   observables: [p, q, n]
   units: {p: MPa, q: MPa, n: "1"}

@@ -1,0 +1,26 @@
+# A case of a few seconds for the bad-input corpus (run_corpus.sh): 40 glass spheres generated
+# loose, squeezed for 400 steps, relaxed briefly, checkpointed. Not a physical study.
+name: tiny                           # run name (output folder) [-]
+seed: 3                              # random seed [-]
+packing:
+  generate:
+    count: 40                        # number of spheres [-]
+    solid_fraction: 0.3              # loose initial solid fraction [-]
+    diameter: {distribution: uniform, min: 40.0e-6, max: 60.0e-6}   # [m]
+material: {density: 2465.9, young_modulus: 1.37e11, poisson_ratio: 0.2}   # [kg/m³, Pa, -]
+contact:
+  normal: hertz
+  tangential: {model: mindlin, friction_angle: 0.36}   # μ [rad]
+damping: {model: cundall, coefficient: 0.2}            # λ [-]
+timestep: {estimate: p_wave, fraction: 0.3}            # [-]
+neighbors: {skin: 10.0e-6}                             # Verlet skin [m]
+stages:
+  - stage: run                       # uniform compression, L = -2e4 1/s on the diagonal
+    steps: 400
+    velocity_gradient: [[-2.0e4, 0, 0], [0, -2.0e4, 0], [0, 0, -2.0e4]]   # [1/s]
+  - stage: relax
+    unbalanced_force: 1.0e-2         # [-]
+    max_steps: 300                   # [-]
+  - stage: checkpoint
+    name: state                      # → <out>/state.h5 [-]
+output: {every: 100}                 # steps between rows [-]
