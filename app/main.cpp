@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     if (command == "calibrate") return granwave::app::calibrate_command(rest);
     if (command == "probe") return granwave::app::probe_command(rest);
     if (command == "propagate") return granwave::app::propagate_command(rest);
-    std::cerr << "granwave: unknown command '" << command << "' (valid: run, verify, bench, calibrate, probe, propagate, --version)\n";
+    std::cerr << "granwave: error: unknown command '" << command << "' (valid: run, verify, bench, calibrate, probe, propagate, --version)\n";
     return 2;
   } catch (const granwave::InputError& e) {
     std::cerr << "granwave: error: " << e.what() << "\n";

@@ -87,6 +87,7 @@ ResumeMarker read_resume_marker(const fs::path& file, std::size_t stages) {
     std::string shown = text.substr(0, 60);
     for (char& ch : shown)
       if (ch == '\n' || ch == '\r') ch = ' ';
+    while (!shown.empty() && shown.back() == ' ') shown.pop_back();
     return InputError(file.string() + ": line 1: value '" + shown + "': " + why +
                       " (the resume marker is damaged; run without --resume)");
   };

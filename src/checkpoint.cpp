@@ -380,10 +380,11 @@ void check_consistent(const State& state) {
     return index >= 0 && static_cast<std::size_t>(index) < n;
   };
   for (std::size_t k = 0; k < m; ++k) {
-    if (!valid(c.i[k]) || !valid(c.j[k])) {
-      throw Hdf5Error("contact " + std::to_string(k) + " names particle " +
-                      std::to_string(c.i[k]) + " or " + std::to_string(c.j[k]) + " of " +
-                      std::to_string(n));
+    for (const auto& [dataset, index] : {std::pair{"/contacts/i", c.i[k]}, std::pair{"/contacts/j", c.j[k]}}) {
+      if (!valid(index)) {
+        throw Hdf5Error(std::string("dataset '") + dataset + "' index " + std::to_string(k) + ": value " +
+                        std::to_string(index) + ": not a particle index 0 <= i < " + std::to_string(n));
+      }
     }
   }
 }

@@ -57,3 +57,12 @@ add_test(NAME calibration_cli_mpi
          COMMAND bash ${CMAKE_SOURCE_DIR}/calibration/test_cli.sh mpi $<TARGET_FILE:granwave> ${granwave_mpi_file})
 set_tests_properties(calibration_cli_kill_resume calibration_cli_mpi PROPERTIES
                      LABELS unit ENVIRONMENT OMP_NUM_THREADS=1 SKIP_RETURN_CODE 77)
+# The bad-input corpus (tests/bad_inputs/run_corpus.sh: exit code, one-line message, no file
+# left per malformed input) and the folder lock + SIGTERM + bit-identical --resume test. Exit 77:
+# skipped (no /usr/bin/python3 with h5py to damage checkpoints).
+add_test(NAME bad_inputs_corpus
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bad_inputs/run_corpus.sh $<TARGET_FILE:granwave> ${CMAKE_SOURCE_DIR})
+add_test(NAME bad_inputs_interrupt_resume
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bad_inputs/interrupt_resume.sh $<TARGET_FILE:granwave> ${CMAKE_SOURCE_DIR})
+set_tests_properties(bad_inputs_corpus bad_inputs_interrupt_resume PROPERTIES
+                     LABELS unit ENVIRONMENT OMP_NUM_THREADS=1 SKIP_RETURN_CODE 77)

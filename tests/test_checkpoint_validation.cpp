@@ -11,6 +11,7 @@
 #include <string>
 
 #include "src/input_error.hpp"
+#include "src/integrator.hpp"
 #include "src/neighbor_list.hpp"
 
 namespace granwave {
@@ -112,6 +113,28 @@ TEST(CheckpointValidation, CellIsFiniteInvertibleAndWideEnough) {
 
 TEST(CheckpointValidation, ZeroParticlesAreRejected) {
   expect_rejected([](State& s) { s = State{}; }, {"/particles/position", "at least one particle"});
+}
+
+// Finite velocities whose kinetic energy overflows: ½ m v² = ½ · 2 · (1e200)² = inf. Before the
+// check the guard compared inf > 1000 · inf (false) and let the run go on; a validated
+// checkpoint cannot hold such a state, a diverging run can.
+TEST(StabilityGuard, SeesAnInfiniteKineticEnergy) {
+  State s = valid_state();
+  s.particles.velocity[1] = Vec3(1e200, 0, 0);
+  ASSERT_TRUE(s.particles.velocity[1].allFinite());
+  Physics physics;
+  physics.time_step = 1e-9;
+  StabilityGuard guard;
+  try {
+    guard.check(s, physics);
+    ADD_FAILURE() << "the guard let an infinite kinetic energy pass";
+  } catch (const StabilityError& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite energy (kinetic inf J"), std::string::npos) << e.what();
+  }
+  // The same state at rest passes the energy test (the time step check may not apply here).
+  s.particles.velocity[1] = Vec3::Zero();
+  StabilityGuard fresh;
+  EXPECT_NO_THROW(fresh.check(s, physics));
 }
 
 }  // namespace

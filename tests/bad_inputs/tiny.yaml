@@ -15,9 +15,9 @@ damping: {model: cundall, coefficient: 0.2}            # λ [-]
 timestep: {estimate: p_wave, fraction: 0.3}            # [-]
 neighbors: {skin: 10.0e-6}                             # Verlet skin [m]
 stages:
-  - stage: run                       # uniform compression, L = -2e4 1/s on the diagonal
+  - stage: run                       # uniform compression by about 25 %
     steps: 400
-    velocity_gradient: [[-2.0e4, 0, 0], [0, -2.0e4, 0], [0, 0, -2.0e4]]   # [1/s]
+    velocity_gradient: [[-7.0e5, 0, 0], [0, -7.0e5, 0], [0, 0, -7.0e5]]   # [1/s]
   - stage: relax
     unbalanced_force: 1.0e-2         # [-]
     max_steps: 300                   # [-]
