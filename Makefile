@@ -8,9 +8,10 @@ GRANWAVE = $(BUILD)/app/granwave
 # Everything the build, tests and plots need (Debian 12 package names).
 PACKAGES = g++ cmake make pkg-config git \
   libeigen3-dev libfftw3-dev libnlopt-cxx-dev libboost-random-dev libhdf5-dev libyaml-cpp-dev \
-  libgtest-dev libbenchmark-dev libopenmpi-dev python3-matplotlib python3-h5py
+  libgtest-dev libbenchmark-dev libopenmpi-dev python3-matplotlib python3-h5py \
+  clang libclang-rt-14-dev
 
-.PHONY: deps configure build demo test verify bench format clean
+.PHONY: deps configure build demo test verify bench fuzz format clean
 
 deps:
 	@missing=""; for p in $(PACKAGES); do \
@@ -48,8 +49,29 @@ bench: deps
 	$(NATIVE_BUILD)/app/granwave bench --json out/bench/bench.json
 	$(NATIVE_BUILD)/app/granwave_bench_kernel
 
+# libFuzzer targets of the input validators (tests/fuzz/, clang with ASan + UBSan): the committed
+# regression inputs first, then each target for FUZZ_SECONDS on a scratch copy of its corpus.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS = checkpoint_validation packing_text
+FUZZ_SOURCES_checkpoint_validation = src/checkpoint_validation.cpp
+FUZZ_SOURCES_packing_text = src/packing.cpp
+fuzz: deps
+	mkdir -p $(FUZZ_BUILD)
+	set -e; for t in $(FUZZ_TARGETS); do \
+	  case $$t in checkpoint_validation) src="$(FUZZ_SOURCES_checkpoint_validation)";; *) src="$(FUZZ_SOURCES_packing_text)";; esac; \
+	  clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+	    -I. -I/usr/include/eigen3 tests/fuzz/fuzz_$$t.cpp $$src -o $(FUZZ_BUILD)/fuzz_$$t; \
+	  mkdir -p $(FUZZ_BUILD)/corpus_$$t tests/fuzz/regressions/$$t; \
+	  if [ -n "$$(ls tests/fuzz/regressions/$$t)" ]; then $(FUZZ_BUILD)/fuzz_$$t tests/fuzz/regressions/$$t/*; fi; \
+	  (cd $(FUZZ_BUILD) && ./fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 corpus_$$t) 2>&1 | \
+	    grep -E '^stat::(number_of_executed_units|average_exec_per_sec)|ERROR|runtime error|Test unit written' | sed "s/^/fuzz_$$t: /"; \
+	  if ls $(FUZZ_BUILD)/crash-* $(FUZZ_BUILD)/leak-* $(FUZZ_BUILD)/timeout-* > /dev/null 2>&1; then \
+	    echo "fuzz_$$t found a crash: copy it to tests/fuzz/regressions/$$t/ and fix it"; exit 1; fi; \
+	done
+
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf $(BUILD) $(NATIVE_BUILD) build-asan
+	rm -rf $(BUILD) $(NATIVE_BUILD) build-asan $(FUZZ_BUILD)

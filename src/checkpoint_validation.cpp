@@ -163,9 +163,9 @@ void validate_state(const State& state, const std::string& source, const StateLi
   contact_length("/contacts/potential_energy", c.potential_energy.size());
   if (m > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 2))
     check.fail_count("/contacts/i", m, "more contacts than the 32-bit gather index can encode");
-  IVec3 max_shift;
-  for (int a = 0; a < 3; ++a)
-    max_shift[a] = 2 * (static_cast<int>(std::ceil((2.0 * max_radius + nl.skin) / widths[a])) + 1) + 2;
+  // In double: a huge skin over a narrow cell gives a bound beyond int (found by the fuzzer).
+  Vec3 max_shift;
+  for (int a = 0; a < 3; ++a) max_shift[a] = 2.0 * (std::ceil((2.0 * max_radius + nl.skin) / widths[a]) + 1.0) + 2.0;
   for (std::size_t k = 0; k < m; ++k) {
     const std::int32_t i = c.i[k], j = c.j[k];
     if (i < 0 || static_cast<std::size_t>(i) >= n)
@@ -174,10 +174,10 @@ void validate_state(const State& state, const std::string& source, const StateLi
       check.fail("/contacts/j", k, std::to_string(j),
                  "not a particle index i = " + std::to_string(i) + " <= j < " + std::to_string(n));
     for (int a = 0; a < 3; ++a)
-      if (std::abs(static_cast<long long>(c.shift[k][a])) > max_shift[a])
+      if (std::abs(static_cast<double>(c.shift[k][a])) > max_shift[a])
         check.fail("/contacts/shift", k, std::to_string(c.shift[k][a]) + " (component " + std::to_string(a) + ")",
                    "beyond the images a neighbour search reaches in this cell (|shift| <= " +
-                       std::to_string(max_shift[a]) + ")");
+                       exact(max_shift[a]) + ")");
     if (i == j && c.shift[k].isZero())
       check.fail("/contacts/shift", k, "(0, 0, 0)", "a particle in contact with itself needs a non-zero image shift");
   }
