@@ -12,7 +12,9 @@ granwave=$(realpath "$1")
 here=$(realpath "$2")/tests/bad_inputs
 /usr/bin/python3 -c "import h5py" 2> /dev/null || { echo "skipped: /usr/bin/python3 with h5py needed"; exit 77; }
 work=$(mktemp -d)
-trap 'kill "${pid_a:-0}" 2> /dev/null; rm -rf "$work"' EXIT
+# Only run A, by its pid, and only while it runs (an empty pid would make `kill` signal the
+# whole process group, ctest included).
+trap '[ -n "${pid_a:-}" ] && kill "$pid_a" 2> /dev/null; rm -rf "$work"' EXIT
 cd "$work" || exit 1
 fail() { echo "FAIL: $*"; exit 1; }
 

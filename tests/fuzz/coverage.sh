@@ -16,5 +16,7 @@ for entry in checkpoint_validation:src/checkpoint_validation.cpp packing_text:sr
   LLVM_PROFILE_FILE="$out/$t.profraw" "$out/cov_$t" -runs=0 "$corpora/corpus_$t" tests/fuzz/regressions/$t > /dev/null 2>&1
   llvm-profdata merge -sparse "$out/$t.profraw" -o "$out/$t.profdata"
   echo "fuzz_$t over $src:"
-  llvm-cov report "$out/cov_$t" -instr-profile="$out/$t.profdata" "$src" | tail -1
+  # Per function: the reader is one function of packing.cpp (sampling and generation are not input).
+  llvm-cov report "$out/cov_$t" -instr-profile="$out/$t.profdata" -show-functions "$src" |
+    grep -E 'validate_state|read_packing_text|^TOTAL' | awk '{print "  " $1 ": lines " $(NF-3) " of " $(NF-4)+0 " missed, " $(NF-2)}' || true
 done
