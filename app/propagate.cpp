@@ -1,10 +1,10 @@
 // `granwave propagate CALIBRATION_DIR PROBES.yaml`: the posterior of a calibration carried
 // through the probes (calibration/propagation.hpp); this file parses the options, prints the
 // bands and starts the plot.
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
+#include "app/child_process.hpp"
 #include "app/commands.hpp"
 #include "calibration/propagation.hpp"
 #include "src/input_error.hpp"
@@ -33,12 +33,6 @@ const char* propagate_help =
     "--resume keeps the finished samples (marked by samples/sample_NNNNN/done.txt); when only the\n"
     "probe case changed, it reruns the probes on the kept stress paths.\n";
 
-std::string quoted(const std::filesystem::path& p) {
-  std::string s = "'";
-  s += p.string();
-  s += '\'';
-  return s;
-}
 
 }  // namespace
 
@@ -69,10 +63,9 @@ int propagate_command(const std::vector<std::string>& args) {
                              [](const std::string& line) { std::cerr << "granwave propagate: warning: " << line << std::endl; }};
   const calibration::PropagationReport r = calibration::propagate(settings, log);
 
-  const std::string cmd = "/usr/bin/python3 " +
-                          quoted(std::filesystem::path(GRANWAVE_SOURCE_DIR) / "calibration" / "plot_propagation.py") + " " +
-                          quoted(r.out) + " > /dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0)
+  if (run_child({"/usr/bin/python3",
+                 (std::filesystem::path(GRANWAVE_SOURCE_DIR) / "calibration" / "plot_propagation.py").string(),
+                 r.out.string()}) != 0)
     std::cerr << "granwave propagate: warning: could not plot with calibration/plot_propagation.py (needs "
                  "/usr/bin/python3 with matplotlib)\n";
 

@@ -19,7 +19,7 @@ ForwardModel make_dem_oedometer_model(const std::filesystem::path& scene_file,
   const auto* checkpoint = std::get_if<CheckpointPacking>(&scene->packing);
   if (!checkpoint)
     throw InputError(scene_file.string() + ": packing: the calibration needs a checkpoint packing (the prepared RV)");
-  auto initial = std::make_shared<const State>(read_checkpoint(checkpoint->file));
+  auto initial = std::make_shared<const State>(read_valid_checkpoint(checkpoint->file));
   const std::vector<std::string> names = [&] {
     std::vector<std::string> v;
     for (const auto& p : parameters) v.push_back(p.name);

@@ -303,7 +303,7 @@ SampleResults probe_sample(const Inputs& in, const Scene& scene, const Sample& s
   for (std::size_t k = 0; k < in.states.size(); ++k) {
     const fs::path file = run_dir / (in.states[k].name + ".h5");
     std::ostringstream quiet;
-    Simulation sim = simulation_from_state(scene, read_checkpoint(file), quiet);
+    Simulation sim = simulation_from_state(scene, read_valid_checkpoint(file), quiet);
     probes::check_frequencies(in.probe_case, sim.physics.time_step, file);
     const std::string tag = s.folder() + "/" + in.states[k].name;
     const probes::StateProbeResult res = probes::probe_state(sim.state, sim.physics, in.probe_case, tag, log);
@@ -411,7 +411,7 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
                                 std::string("granwave ") + version_string + " propagate"};
       std::ostringstream quiet;
       Simulation sim = std::holds_alternative<CheckpointPacking>(scene.packing)
-                           ? simulation_from_state(scene, read_checkpoint(std::get<CheckpointPacking>(scene.packing).file), quiet)
+                           ? simulation_from_state(scene, read_valid_checkpoint(std::get<CheckpointPacking>(scene.packing).file), quiet)
                            : build_simulation(scene, quiet);
       ProtocolObserver observer;
       observer.on_checkpoint = [&](const std::string& name, const State& st) {
