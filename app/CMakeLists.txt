@@ -11,6 +11,7 @@ add_executable(granwave
   calibrate.cpp
   probe.cpp
   propagate.cpp
+  forward.cpp
 )
 target_compile_definitions(granwave PRIVATE GRANWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(granwave PRIVATE granwave_core granwave_scene granwave_io granwave_verification

@@ -14,6 +14,9 @@
 #include "app/commands.hpp"
 #include "calibration/calibration_case.hpp"
 #include "calibration/dem_oedometer_model.hpp"
+#include "calibration/offline_calibration.hpp"
+#include "calibration/sha256.hpp"
+#include "granwave_version.hpp"
 #include "src/results_writer.hpp"
 #include "src/scene.hpp"
 
@@ -32,8 +35,12 @@ const char* calibrate_help =
     "  iter_KKK/*.png               pair plot coloured by weight, ensemble band over the data\n"
     "  runs/iter_KKK/run_NNNNN.txt  every finished forward run (for --resume)\n"
     "  case.yaml                    the case file (for granwave propagate)\n"
+    "  provenance.yaml              version, git hash, SHA-256 of every input, σ and ESS per iteration\n"
+    "  grainlearning/iter{k}/       each iteration's ensemble in GrainLearning's layout\n"
+    "  iter_KKK/next_proposal.txt, iter_KKK/next_samples*  (offline) the next proposal and samples\n"
     "Model types: dem_oedometer (scene: a checkpoint packing + servo + strain_path through the\n"
-    "data points); offline (parameter_table + observables pattern with {index}); linear (matrix:\n"
+    "data points); offline (iterations: parameter tables + run files, granwave's or GrainLearning's\n"
+    "layout, re-weighted in order); linear (matrix:\n"
     "y = A θ, closed-form posterior, for checking the filter).\n"
     "Across processes: mpirun -np K granwave-mpi calibrate CASE.yaml (same options; --out on a\n"
     "file system every rank sees).\n";
@@ -51,6 +58,38 @@ void plot(const fs::path& iter_dir, const calibration::DataSpec& data) {
                           "' > /dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0)
     std::cerr << "granwave calibrate: warning: could not plot (needs /usr/bin/python3 with matplotlib)\n";
+}
+
+std::string file_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// provenance.yaml: what made the calibration and from which inputs (SHA-256 of each file).
+void write_provenance(const fs::path& out, const calibration::CalibrationCase& c, std::vector<fs::path> inputs,
+                      const std::vector<calibration::IterationResult>& iterations,
+                      const std::vector<std::string>& proposals) {
+  inputs.insert(inputs.begin(), {c.file, c.data.file});
+  if (!c.model.scene.empty() && fs::exists(c.model.scene)) inputs.push_back(c.model.scene);
+  std::ostringstream y;
+  y << "program: granwave calibrate\nversion: " << version_string << "\ngit: " << git_hash << "\ncase: " << c.file.string()
+    << "\nmodel: " << c.model.type << "\ninputs:\n";
+  for (const auto& f : inputs) y << "  - {file: '" << f.string() << "', sha256: " << calibration::sha256_file(f) << "}\n";
+  y << "iterations:\n";
+  char line[256];
+  for (std::size_t k = 0; k < iterations.size(); ++k) {
+    const auto& it = iterations[k];
+    std::snprintf(line, sizeof line,
+                  "  - {iteration: %zu, samples: %zu, failed: %zu, sigma: %.17g, ess_fraction: %.17g, proposal: %s, "
+                  "correction_used: %s}\n",
+                  it.iteration, it.runs.size(), it.failed, it.sigma, it.ess_fraction,
+                  k < proposals.size() ? proposals[k].c_str() : (it.iteration == 0 ? "none" : "previous"),
+                  it.correction_used ? "true" : "false");
+    y << line;
+  }
+  write_text_atomic(out / "provenance.yaml", y.str());
 }
 
 }  // namespace
@@ -74,15 +113,22 @@ int calibrate_command(const std::vector<std::string>& args, const ProcessGroup& 
   const calibration::Observations data = calibration::load_observations(c.data);
   if (c.model.type == "offline") {
     if (!lead) return 0;  // no forward runs to share out
-    const calibration::OfflineRuns runs =
-        calibration::load_offline_runs(c.parameters, c.data, c.model.parameter_table, c.model.observables);
-    const calibration::IterationResult r = calibration::run_offline(c.parameters, data, runs, c.filter, out);
-    std::cout << "offline: " << runs.runs.size() << " runs (" << r.failed << " failed), sigma " << r.sigma
-              << ", ESS/N " << r.ess_fraction << "\n";
-    for (std::size_t j = 0; j < c.parameters.size(); ++j)
-      std::cout << "  " << c.parameters[j].name << ": mean " << r.mean(static_cast<Eigen::Index>(j)) << ", CoV "
-                << r.cov(static_cast<Eigen::Index>(j)) << "\n";
-    plot(out / "iter_000", c.data);
+    fs::create_directories(out);
+    write_text_atomic(out / "case.yaml", file_text(c.file));
+    const calibration::OfflineChainResult r = calibration::run_offline_chain(c, data, out);
+    calibration::export_grainlearning(c, data, r.iterations, out);
+    write_provenance(out, c, r.inputs, r.iterations, r.proposals);
+    for (const auto& it : r.iterations) {
+      std::cout << "offline iteration " << it.iteration << ": " << it.runs.size() << " runs (" << it.failed
+                << " failed), sigma " << it.sigma << ", ESS/N " << it.ess_fraction
+                << (it.correction_used ? ", proposal-corrected" : "") << "\n";
+      for (std::size_t j = 0; j < c.parameters.size(); ++j)
+        std::cout << "  " << c.parameters[j].name << ": mean " << it.mean(static_cast<Eigen::Index>(j)) << ", CoV "
+                  << it.cov(static_cast<Eigen::Index>(j)) << "\n";
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "iter_%03zu", r.iterations.back().iteration);
+    plot(out / name, c.data);
     return 0;
   }
   if (fs::exists(out / "runs") && !o.has("--resume"))
@@ -113,14 +159,15 @@ int calibrate_command(const std::vector<std::string>& args, const ProcessGroup& 
   if (group.ranks > 1) group.barrier();
   if (lead) {
     // The case itself, for `granwave propagate` (which reruns its forward scene).
-    std::ifstream in(c.file, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
     fs::create_directories(out);
-    write_text_atomic(out / "case.yaml", text.str());
+    write_text_atomic(out / "case.yaml", file_text(c.file));
   }
   const calibration::SisResult r = calibration::run_sis(c.parameters, data, model, settings, out);
   if (!lead) return 0;
+  if (r.stop_reason != "interrupted") {
+    calibration::export_grainlearning(c, data, r.iterations, out);
+    write_provenance(out, c, {}, r.iterations, {});
+  }
   std::cout << "calibration " << c.name << ": " << r.iterations.size() << " iterations, " << r.new_runs
             << " new runs" << (group.ranks > 1 ? " on rank 0" : "") << ", " << r.loaded_runs
             << " read back, stopped: " << r.stop_reason << "\n";

@@ -12,6 +12,7 @@ int verify_command(const std::vector<std::string>& args);
 int bench_command(const std::vector<std::string>& args);
 int probe_command(const std::vector<std::string>& args);
 int propagate_command(const std::vector<std::string>& args);
+int forward_command(const std::vector<std::string>& args);
 // The processes sharing one calibration: MPI ranks under granwave-mpi, one process otherwise.
 struct ProcessGroup {
   int rank = 0;

@@ -26,6 +26,9 @@ void print_usage(std::ostream& out) {
       << "  probe PROBES.yaml [--out DIR] [--resume]  static and dynamic probes at checkpoints\n"
       << "  propagate CALIBRATION_DIR PROBES.yaml [--out DIR] [--resume] [--samples N]\n"
       << "                                          posterior samples through the probes\n"
+      << "  forward CASE.yaml TABLE [--out DIR] [--resume] [--iteration K]\n"
+      << "                                          the case's forward model for every row of a\n"
+      << "                                          parameter table (granwave's or GrainLearning's)\n"
       << "  --version                               version and git hash\n\n"
       << "`granwave <command> --help` describes each command.\n"
       << "exit codes: 0 ok, 1 a check failed, 2 bad input, 3 stopped by the stability guard\n";
@@ -52,7 +55,8 @@ int main(int argc, char** argv) {
     if (command == "calibrate") return granwave::app::calibrate_command(rest);
     if (command == "probe") return granwave::app::probe_command(rest);
     if (command == "propagate") return granwave::app::propagate_command(rest);
-    std::cerr << "granwave: unknown command '" << command << "' (valid: run, verify, bench, calibrate, probe, propagate, --version)\n";
+    if (command == "forward") return granwave::app::forward_command(rest);
+    std::cerr << "granwave: unknown command '" << command << "' (valid: run, verify, bench, calibrate, probe, propagate, forward, --version)\n";
     return 2;
   } catch (const granwave::InputError& e) {
     std::cerr << "granwave: error: " << e.what() << "\n";

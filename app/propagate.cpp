@@ -292,9 +292,11 @@ Inputs load_inputs(const fs::path& dir, const fs::path& probes_file, long long c
   in.iteration = static_cast<std::size_t>(iterations.rows.back()[static_cast<std::size_t>(iterations.index("iteration"))]);
   if (count < 1) throw InputError(me + "--samples: expected an integer >= 1, got " + std::to_string(count));
   in.calibration = calibration::load_calibration_case(case_file);
-  if (in.calibration.model.type != "dem_oedometer")
-    throw InputError(case_file.string() + ": key 'model.type': '" + in.calibration.model.type +
-                     "': propagate needs the DEM forward model (dem_oedometer)");
+  // An offline calibration (e.g. of a GrainLearning ensemble) propagates through the forward
+  // scene it names (model.scene), with its parameters named as the DEM adapter's.
+  if (in.calibration.model.type == "linear" || in.calibration.model.scene.empty())
+    throw InputError(case_file.string() + ": key 'model.scene': propagate needs the DEM forward scene (model type " +
+                     "dem_oedometer, or offline with model.scene), model type '" + in.calibration.model.type + "' has none");
   if (!fs::is_regular_file(in.calibration.model.scene))
     throw InputError(case_file.string() + ": key 'model.scene': '" + in.calibration.model.scene.string() +
                      "' does not exist");

@@ -4,16 +4,22 @@
 # for ResultsTable / write_text_atomic (file output only, no DEM headers). granwave_io itself links
 # granwave_core (its checkpoints are DEM states), so the link line still pulls the DEM core in;
 # no calibration/ file but the adapter below includes a DEM header.
+# Boost.Random: the Sobol' sequence of the iteration-0 design (initial_design.cpp only).
+find_package(Boost 1.74 REQUIRED COMPONENTS random)
 add_library(granwave_calibration
   halton.cpp
+  initial_design.cpp
   importance_weights.cpp
   gaussian_mixture.cpp
   sis.cpp
   calibration_case.cpp
+  grainlearning_format.cpp
+  offline_calibration.cpp
+  sha256.cpp
 )
 target_include_directories(granwave_calibration PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(granwave_calibration PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX granwave_io
-                      PRIVATE granwave_yaml)
+                      PRIVATE granwave_yaml Boost::random)
 
 # The DEM adapter: the only file of calibration/ that includes src/ DEM headers. A target of its
 # own, so that the filter and its tests do not depend on the DEM core's API.
@@ -25,3 +31,12 @@ target_link_libraries(granwave_calibration_dem PUBLIC granwave_calibration granw
 add_test(NAME calibration_propagate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_propagate.sh $<TARGET_FILE:granwave>)
 set_tests_properties(calibration_propagate PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
+
+# granwave_designs: the iteration-0 designs as CSV, for plot_designs.py.
+add_executable(granwave_designs write_designs.cpp)
+target_link_libraries(granwave_designs PRIVATE granwave_calibration)
+
+# End-to-end `granwave forward` on the linear model from a GrainLearning table (test_forward.sh).
+add_test(NAME calibration_forward
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_forward.sh $<TARGET_FILE:granwave>)
+set_tests_properties(calibration_forward PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)

@@ -114,6 +114,11 @@ Observations load_observations(const DataSpec& spec) {
     o.units.push_back(si_unit(spec.units[k]));
     o.covariance_factors(static_cast<Eigen::Index>(k)) = spec.covariance_factors[k];
   }
+  if (spec.relative_to == "maximum") {
+    o.scale.resize(o.values.rows(), o.values.cols());
+    for (Eigen::Index k = 0; k < o.values.cols(); ++k)
+      o.scale.col(k).setConstant(o.values.rows() ? o.values.col(k).cwiseAbs().maxCoeff() : 0.0);
+  }
   return o;
 }
 
@@ -133,7 +138,8 @@ CalibrationCase load_calibration_case(const fs::path& file) {
   }
 
   if (const YAML::Node d = root["data"]) {
-    r.check_keys(d, "data", {"file", "control", "observables", "units", "covariance_factors"});
+    r.check_keys(d, "data", {"file", "control", "observables", "units", "covariance_factors", "relative_to"});
+    if (d["relative_to"]) c.data.relative_to = r.choice(d["relative_to"], "data.relative_to", {"point", "maximum"});
     if (d["file"]) c.data.file = r.string(d["file"], "data.file");
     if (d["control"]) c.data.control = r.string(d["control"], "data.control");
     if (d["observables"]) {
@@ -164,7 +170,7 @@ CalibrationCase load_calibration_case(const fs::path& file) {
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const std::string key = "parameters[" + std::to_string(i) + "]";
     const YAML::Node p = ps[i];
-    r.check_keys(p, key, {"name", "lower", "upper", "unit"});
+    r.check_keys(p, key, {"name", "lower", "upper", "unit", "column", "table_factor"});
     Parameter q;
     q.name = r.string(r.required(p, key, "name"), key + ".name");
     for (const Parameter& earlier : c.parameters)
@@ -175,6 +181,8 @@ CalibrationCase load_calibration_case(const fs::path& file) {
     if (!(q.lower < q.upper))
       r.fail(key, "needs lower < upper, got lower '" + lower.Scalar() + "', upper '" + upper.Scalar() + "'");
     if (p["unit"]) q.unit = r.string(p["unit"], key + ".unit");
+    q.column = p["column"] ? r.string(p["column"], key + ".column") : q.name;
+    if (p["table_factor"]) q.table_factor = r.positive(p["table_factor"], key + ".table_factor");
     c.parameters.push_back(q);
   }
 
@@ -182,7 +190,7 @@ CalibrationCase load_calibration_case(const fs::path& file) {
     r.check_keys(f, "filter",
                  {"samples", "target_ess", "sigma_min", "max_iterations", "max_runs", "max_components",
                   "em_regularisation", "proposal_inflation", "proposal_correction", "correction_guard",
-                  "mean_tolerance", "cov_tolerance", "halton_skip"});
+                  "mean_tolerance", "cov_tolerance", "halton_skip", "initial_design", "fixed_sigma"});
     SisSettings& s = c.filter;
     const auto set = [&](const char* key, auto read) {
       if (const YAML::Node n = f[key]) read(n, std::string("filter.") + key);
@@ -192,6 +200,7 @@ CalibrationCase load_calibration_case(const fs::path& file) {
       if (s.samples < 2) r.fail(k, "must be >= 2, got '" + n.Scalar() + "'");
     });
     set("target_ess", [&](const YAML::Node& n, const std::string& k) { s.target_ess = r.in_range(n, k, 0.0, 1.0, false, "(0, 1)"); });
+    set("fixed_sigma", [&](const YAML::Node& n, const std::string& k) { s.fixed_sigma = r.positive(n, k); });
     set("sigma_min", [&](const YAML::Node& n, const std::string& k) { s.sigma_min = r.non_negative(n, k); });
     set("max_iterations", [&](const YAML::Node& n, const std::string& k) { s.max_iterations = positive_count(r, n, k); });
     set("max_runs", [&](const YAML::Node& n, const std::string& k) { s.max_runs = positive_count(r, n, k); });
@@ -203,6 +212,9 @@ CalibrationCase load_calibration_case(const fs::path& file) {
     set("mean_tolerance", [&](const YAML::Node& n, const std::string& k) { s.mean_tolerance = r.non_negative(n, k); });
     set("cov_tolerance", [&](const YAML::Node& n, const std::string& k) { s.cov_tolerance = r.non_negative(n, k); });
     set("halton_skip", [&](const YAML::Node& n, const std::string& k) { s.halton_skip = r.unsigned_integer(n, k); });
+    set("initial_design", [&](const YAML::Node& n, const std::string& k) {
+      s.initial_design = initial_design_from_name(r.choice(n, k, initial_design_names()));
+    });
     if (s.max_runs < s.samples)
       r.fail("filter.max_runs", "must be >= filter.samples (" + std::to_string(s.samples) + ", one iteration), got " +
                                     std::to_string(s.max_runs));
@@ -213,9 +225,54 @@ CalibrationCase load_calibration_case(const fs::path& file) {
   c.model.type = r.choice(r.required(m, "model", "type"), "model.type", {"offline", "dem_oedometer", "linear"});
   const std::string of_type = " of model type '" + c.model.type + "'";
   if (c.model.type == "offline") {
-    r.check_keys(m, "model", {"type", "parameter_table", "observables"}, of_type);
-    c.model.parameter_table = r.string(r.required(m, "model", "parameter_table", of_type), "model.parameter_table");
-    c.model.observables = r.string(r.required(m, "model", "observables", of_type), "model.observables");
+    r.check_keys(m, "model", {"type", "parameter_table", "observables", "run_parameters", "iterations", "outside_box", "scene"},
+                 of_type);
+    if (m["outside_box"]) c.model.outside_box = r.choice(m["outside_box"], "model.outside_box", {"error", "zero_weight"});
+    // The forward scene is optional offline: `granwave propagate` reruns it on the posterior.
+    if (m["scene"]) c.model.scene = r.string(m["scene"], "model.scene");
+    const auto iteration = [&](const YAML::Node& n, const std::string& key, bool single) {
+      OfflineIteration it;
+      it.parameter_table = r.string(r.required(n, key, "parameter_table", of_type), key + ".parameter_table");
+      it.observables = r.string(r.required(n, key, "observables", of_type), key + ".observables");
+      if (n["run_parameters"]) it.run_parameters = r.string(n["run_parameters"], key + ".run_parameters");
+      if (single) return it;
+      r.check_keys(n, key, {"parameter_table", "observables", "run_parameters", "sigma", "proposal"});
+      if (n["sigma"]) it.sigma = r.positive(n["sigma"], key + ".sigma");
+      if (const YAML::Node q = n["proposal"]) {
+        const std::string qk = key + ".proposal";
+        if (q.IsMap()) {
+          r.check_keys(q, qk, {"column", "mixture"});
+          if (q.size() != 1) r.fail(qk, "expected one of {column: NAME} or {mixture: FILE}, got " + describe(q));
+          if (q["column"]) {
+            it.proposal = "column";
+            it.proposal_column = r.string(q["column"], qk + ".column");
+          } else {
+            it.proposal = "mixture";
+            it.proposal_mixture = r.string(q["mixture"], qk + ".mixture");
+          }
+        } else {
+          it.proposal = r.choice(q, qk, {"none", "previous"});
+        }
+      }
+      return it;
+    };
+    if (const YAML::Node list = m["iterations"]) {
+      if (m["parameter_table"] || m["observables"] || m["run_parameters"])
+        r.fail("model.iterations", "give either model.iterations or model.parameter_table + model.observables, not both");
+      if (!list.IsSequence() || list.size() == 0)
+        r.fail("model.iterations", "expected a non-empty list of {parameter_table, observables, ...}, got " + describe(list));
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string key = "model.iterations[" + std::to_string(i) + "]";
+        r.expect_map(list[i], key);
+        c.model.iterations.push_back(iteration(list[i], key, false));
+        if (i == 0 && c.model.iterations[0].proposal == "previous")
+          r.fail(key + ".proposal", "iteration 0 has no previous iteration");
+      }
+    } else {
+      c.model.iterations.push_back(iteration(m, "model", true));
+    }
+    c.model.parameter_table = c.model.iterations[0].parameter_table;
+    c.model.observables = c.model.iterations[0].observables;
   } else if (c.model.type == "dem_oedometer") {
     r.check_keys(m, "model", {"type", "scene"}, of_type);
     c.model.scene = r.string(r.required(m, "model", "scene", of_type), "model.scene");
@@ -253,35 +310,6 @@ ForwardModel make_linear_model(const CalibrationCase& c, const Observations& dat
       for (Eigen::Index j = 0; j < k; ++j) out(i, j) = y(i * k + j);
     return out;
   };
-}
-
-OfflineRuns load_offline_runs(const std::vector<Parameter>& parameters, const DataSpec& data,
-                              const fs::path& parameter_table, const std::string& pattern) {
-  const TextTable table = read_text_table(parameter_table);
-  OfflineRuns r;
-  r.samples.resize(table.values.rows(), static_cast<Eigen::Index>(parameters.size()));
-  for (std::size_t j = 0; j < parameters.size(); ++j) {
-    const Eigen::Index c = table.column(parameters[j].name);
-    if (c < 0) throw InputError(parameter_table.string() + ": no column " + parameters[j].name);
-    r.samples.col(static_cast<Eigen::Index>(j)) = table.values.col(c);
-  }
-  for (Eigen::Index i = 0; i < table.values.rows(); ++i) {
-    RunRecord run;
-    run.parameters = r.samples.row(i).transpose();
-    std::string name = pattern;
-    const auto at = name.find("{index}");
-    if (at != std::string::npos) name.replace(at, 7, std::to_string(i));
-    try {
-      DataSpec spec = data;
-      spec.file = name;
-      run.observables = load_observations(spec).values;
-      run.ok = true;
-    } catch (const std::exception& e) {
-      run.reason = e.what();
-    }
-    r.runs.push_back(std::move(run));
-  }
-  return r;
 }
 
 IterationResult run_offline(const std::vector<Parameter>& parameters, const Observations& data,

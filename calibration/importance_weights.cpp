@@ -23,18 +23,23 @@ Eigen::VectorXd normalised_factors(const Eigen::VectorXd& factors) {
 
 double weighted_misfit(const Eigen::MatrixXd& simulated, const Eigen::MatrixXd& data,
                        const Eigen::VectorXd& factors) {
+  return weighted_misfit(simulated, data, factors, data);
+}
+
+double weighted_misfit(const Eigen::MatrixXd& simulated, const Eigen::MatrixXd& data,
+                       const Eigen::VectorXd& factors, const Eigen::MatrixXd& scale) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (simulated.rows() != data.rows() || simulated.cols() != data.cols() ||
-      factors.size() != data.cols())
+      factors.size() != data.cols() || scale.rows() != data.rows() || scale.cols() != data.cols())
     return nan;
   double e = 0.0;
   for (Eigen::Index t = 0; t < data.rows(); ++t)
     for (Eigen::Index k = 0; k < data.cols(); ++k) {
       if (!std::isfinite(simulated(t, k))) return nan;
-      const double y = data(t, k);
-      if (y == 0.0) continue;
-      const double r = simulated(t, k) - y;
-      e += r * r / (factors(k) * y * y);
+      const double s = scale(t, k);
+      if (s == 0.0) continue;
+      const double r = simulated(t, k) - data(t, k);
+      e += r * r / (factors(k) * s * s);
     }
   return e;
 }

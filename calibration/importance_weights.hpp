@@ -20,6 +20,10 @@ Eigen::VectorXd normalised_factors(const Eigen::VectorXd& factors);
 // value y_tk = 0 is skipped (its relative error is undefined).
 double weighted_misfit(const Eigen::MatrixXd& simulated, const Eigen::MatrixXd& data,
                        const Eigen::VectorXd& factors);
+// The same with y_tk² replaced by s_tk² in the denominator (s: T × K, e.g. max_t |y_tk|: a
+// covariance constant along the record, GrainLearning's scale_cov_with_max); s_tk = 0 skipped.
+double weighted_misfit(const Eigen::MatrixXd& simulated, const Eigen::MatrixXd& data,
+                       const Eigen::VectorXd& factors, const Eigen::MatrixXd& scale);
 
 // Normalised weights w_i = exp(l_i − max l) / Σ_j exp(l_j − max l) (log-sum-exp); an entry of
 // −∞ or NaN gets weight 0. All entries invalid → all weights 0.

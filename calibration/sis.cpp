@@ -153,7 +153,7 @@ IterationResult reweight(const std::vector<Parameter>& parameters, const Observa
     RunRecord& run = runs[static_cast<std::size_t>(i)];
     double e = std::numeric_limits<double>::quiet_NaN();
     if (run.ok) {
-      e = weighted_misfit(run.observables, data.values, factors);
+      e = weighted_misfit(run.observables, data.values, factors, data.scale.size() ? data.scale : data.values);
       if (std::isnan(e)) {
         run.ok = false;
         run.reason = run.observables.rows() == data.values.rows() && run.observables.cols() == data.values.cols()
@@ -221,20 +221,12 @@ SisResult run_sis(const std::vector<Parameter>& parameters, const Observations& 
   std::atomic<std::size_t> started{0};
 
   for (std::size_t k = 0;; ++k) {
-    Eigen::MatrixXd unit;
+    Eigen::MatrixXd theta;
     Eigen::VectorXd log_q;
-    if (k == 0) {
-      unit = halton_points(n, d, settings.halton_skip);
-    } else {
-      std::seed_seq seq{settings.seed, static_cast<std::uint64_t>(k)};
-      std::mt19937_64 engine(seq);
-      unit = sample_in_box(proposal, n, Eigen::VectorXd::Zero(static_cast<Eigen::Index>(d)),
-                           Eigen::VectorXd::Ones(static_cast<Eigen::Index>(d)), engine);
-      log_q.resize(static_cast<Eigen::Index>(n));
-      for (std::size_t i = 0; i < n; ++i)
-        log_q(static_cast<Eigen::Index>(i)) = log_density(proposal, unit.row(static_cast<Eigen::Index>(i)).transpose());
-    }
-    const Eigen::MatrixXd theta = from_unit(unit, lo, hi);
+    if (k == 0)
+      theta = from_unit(initial_design_points(settings.initial_design, n, d, settings.seed, settings.halton_skip), lo, hi);
+    else
+      theta = draw_proposal_samples(parameters, proposal, n, k, settings, &log_q);
 
     // Read back finished runs, then run the rest in parallel; each run is written at once.
     auto barrier = [&] {
@@ -327,16 +319,39 @@ SisResult run_sis(const std::vector<Parameter>& parameters, const Observations& 
       result.stop_reason = last_iteration && over_budget ? "iterations and budget" : last_iteration ? "iterations" : "budget";
       break;
     }
-    EmSettings em;
-    // ≤ N/10 components (SCIENCE §8) and ≥ 10 effective samples per component: with fewer,
-    // EM shrinks components onto single samples and the next proposal degenerates.
-    const auto effective = static_cast<std::size_t>(it.ess_fraction * static_cast<double>(n));
-    em.components = std::max<std::size_t>(1, std::min({settings.max_components, n / 10, effective / 10}));
-    em.regularisation = settings.em_regularisation;
-    proposal = fit_gaussian_mixture(to_unit(theta, lo, hi), it.weights, em);
-    for (auto& c : proposal.covariances) c *= settings.proposal_inflation;
+    proposal = fit_next_proposal(parameters, it, settings);
   }
   return result;
+}
+
+GaussianMixture fit_next_proposal(const std::vector<Parameter>& parameters, const IterationResult& it,
+                                  const SisSettings& settings) {
+  const std::size_t n = static_cast<std::size_t>(it.parameters.rows());
+  EmSettings em;
+  // ≤ N/10 components (SCIENCE §8) and ≥ 10 effective samples per component: with fewer,
+  // EM shrinks components onto single samples and the next proposal degenerates.
+  const auto effective = static_cast<std::size_t>(it.ess_fraction * static_cast<double>(n));
+  em.components = std::max<std::size_t>(1, std::min({settings.max_components, n / 10, effective / 10}));
+  em.regularisation = settings.em_regularisation;
+  GaussianMixture proposal =
+      fit_gaussian_mixture(to_unit(it.parameters, lower_bounds(parameters), upper_bounds(parameters)), it.weights, em);
+  for (auto& c : proposal.covariances) c *= settings.proposal_inflation;
+  return proposal;
+}
+
+Eigen::MatrixXd draw_proposal_samples(const std::vector<Parameter>& parameters, const GaussianMixture& proposal,
+                                      std::size_t n, std::size_t k, const SisSettings& settings,
+                                      Eigen::VectorXd* log_q) {
+  const auto d = static_cast<Eigen::Index>(parameters.size());
+  std::seed_seq seq{settings.seed, static_cast<std::uint64_t>(k)};
+  std::mt19937_64 engine(seq);
+  const Eigen::MatrixXd unit = sample_in_box(proposal, n, Eigen::VectorXd::Zero(d), Eigen::VectorXd::Ones(d), engine);
+  if (log_q) {
+    log_q->resize(static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i)
+      (*log_q)(static_cast<Eigen::Index>(i)) = log_density(proposal, unit.row(static_cast<Eigen::Index>(i)).transpose());
+  }
+  return from_unit(unit, lower_bounds(parameters), upper_bounds(parameters));
 }
 
 void write_iteration_outputs(const std::vector<Parameter>& parameters, const Observations& data,

@@ -14,6 +14,9 @@
 
 #include <Eigen/Dense>
 
+#include "calibration/gaussian_mixture.hpp"
+#include "calibration/initial_design.hpp"
+
 namespace granwave::calibration {
 
 struct Parameter {
@@ -21,6 +24,10 @@ struct Parameter {
   double lower = 0.0;  // box prior, lower bound
   double upper = 1.0;  // box prior, upper bound
   std::string unit = "1";
+  // Offline tables: the column holding this parameter (default: its name) and its unit there,
+  // θ [unit] = table value × table_factor (e.g. 1e-9 for a rolling stiffness in nN·m/rad).
+  std::string column = "";  // "": the name
+  double table_factor = 1.0;
 };
 
 // The measured record: T control points (rows) × K observables (columns), in SI units.
@@ -31,6 +38,9 @@ struct Observations {
   std::vector<std::string> units;       // e.g. Pa, Pa, 1
   Eigen::MatrixXd values;               // y_tk
   Eigen::VectorXd covariance_factors;   // W_k as given (normalised to geometric mean 1 inside)
+  // The scale s_tk of the relative error, same shape as values; empty: s = y (each point's own
+  // value). GrainLearning's scale_cov_with_max: s_tk = max_t |y_tk| (relative_to: maximum).
+  Eigen::MatrixXd scale;
 };
 
 // θ (in physical units, inside the box) → T × K observables at the data's control points.
@@ -55,6 +65,7 @@ struct SisSettings {
   double cov_tolerance = 1e-2;        // ... and max_j |Δ CoV_j| below
   std::uint64_t seed = 1;
   std::uint64_t halton_skip = 1;
+  InitialDesign initial_design = InitialDesign::halton;  // iteration 0 (initial_design.hpp)
   int threads = 0;                    // OpenMP threads for the samples (0: the default)
   // Several processes (MPI ranks) sharing the output folder: rank r runs the missing samples
   // j with j mod ranks = r, then all read back each other's run files after `barrier` (which
@@ -105,6 +116,19 @@ IterationResult reweight(const std::vector<Parameter>& parameters, const Observa
                          const Eigen::MatrixXd& samples, std::vector<RunRecord> runs,
                          const Eigen::VectorXd& log_proposal, double sigma_max,
                          const SisSettings& settings);
+
+// The next iteration's proposal: a Gaussian mixture fitted by weighted EM to the iteration's
+// weighted ensemble in unit-cube coordinates u = (θ − lower)/(upper − lower), with K =
+// min(max_components, N/10, n_eff/10) components, covariances × proposal_inflation.
+GaussianMixture fit_next_proposal(const std::vector<Parameter>& parameters, const IterationResult& it,
+                                  const SisSettings& settings);
+
+// The n samples of iteration k drawn from the proposal (a fresh engine seeded by
+// seed_seq{seed, k}, rejection outside the unit cube), in physical units; log_q (if given)
+// receives log q(u_i) in unit-cube coordinates.
+Eigen::MatrixXd draw_proposal_samples(const std::vector<Parameter>& parameters, const GaussianMixture& proposal,
+                                      std::size_t n, std::size_t k, const SisSettings& settings,
+                                      Eigen::VectorXd* log_q);
 
 // Runs the filter. Every finished run goes at once to out/runs/iter_KKK/run_NNNNN.txt; a run
 // file already there (resume) is read instead of running (its parameters must match bit for bit,

@@ -16,6 +16,7 @@
 #include "calibration/calibration_case.hpp"
 #include "calibration/gaussian_mixture.hpp"
 #include "calibration/halton.hpp"
+#include "calibration/initial_design.hpp"
 #include "calibration/importance_weights.hpp"
 #include "calibration/sis.hpp"
 #include "src/input_error.hpp"
@@ -51,6 +52,69 @@ TEST(Halton, RadicalInverseAndPrimes) {
   EXPECT_DOUBLE_EQ(h(0, 0), 0.5);
   EXPECT_DOUBLE_EQ(h(0, 1), 1.0 / 3.0);
   EXPECT_DOUBLE_EQ(h(2, 1), 1.0 / 9.0);
+}
+
+TEST(InitialDesign, DiscrepancyClosedFormExact) {
+  // One point at the centre in d = 1: CD² = 13/12 − 2 + 1 = 1/12 (z = 0, |x − x| = 0).
+  EXPECT_NEAR(centred_l2_discrepancy_squared(Eigen::MatrixXd::Constant(1, 1, 0.5)), 1.0 / 12.0, 1e-15);
+  // Two points {0, 1} in d = 1: single terms 1 + ¼ − ⅛ = 9/8 each; pair terms 1 + ½ for i = j
+  // and 1 + ½ − ½ = 1 otherwise: CD² = 13/12 − 9/4 + (3 + 2)/4 = 1/12.
+  Eigen::MatrixXd two(2, 1);
+  two << 0.0, 1.0;
+  EXPECT_NEAR(centred_l2_discrepancy_squared(two), 1.0 / 12.0, 1e-15);
+  // Against scipy.stats.qmc.discrepancy(x, method="CD") (which returns CD²) for these 3 points in
+  // 2-d: 0.03934305555555517 (computed once with scipy 1.10, Debian 12).
+  Eigen::MatrixXd three(3, 2);
+  three << 0.1, 0.2, 0.5, 0.9, 0.75, 0.4;
+  EXPECT_NEAR(centred_l2_discrepancy_squared(three), 0.03934305555555517, 1e-14);
+}
+
+// Each design, N = 50 and 100 points in 4 dimensions: its centred L2 discrepancy CD is at most
+// half the mean CD of 100 sets of N i.i.d. uniform points (for i.i.d. points E[CD²] ∝ 1/N, for
+// these designs CD ≈ N^-1 log^d N: measured ratios 0.23–0.37, printed).
+TEST(InitialDesign, HalfTheDiscrepancyOfRandomPoints) {
+  for (const std::size_t n : {50u, 100u}) {
+    std::mt19937_64 engine(12345);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    double iid = 0.0;
+    for (int s = 0; s < 100; ++s) {
+      Eigen::MatrixXd x(static_cast<Eigen::Index>(n), 4);
+      for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = uniform(engine);
+      iid += std::sqrt(centred_l2_discrepancy_squared(x)) / 100.0;
+    }
+    for (const auto& name : initial_design_names()) {
+      const Eigen::MatrixXd x = initial_design_points(initial_design_from_name(name), n, 4, 7, 1);
+      ASSERT_EQ(x.rows(), static_cast<Eigen::Index>(n));
+      EXPECT_TRUE((x.array() >= 0.0).all() && (x.array() < 1.0).all()) << name;
+      const double ratio = std::sqrt(centred_l2_discrepancy_squared(x)) / iid;
+      std::printf("N = %zu, %s: CD / mean CD(i.i.d.) = %.3f\n", n, name.c_str(), ratio);
+      EXPECT_LE(ratio, 0.5) << name << " N = " << n;
+    }
+  }
+}
+
+TEST(InitialDesign, DeterministicFromTheSeedAndLatin) {
+  for (const auto design : {InitialDesign::sobol, InitialDesign::latin_hypercube}) {
+    const Eigen::MatrixXd a = initial_design_points(design, 40, 3, 5, 1);
+    EXPECT_TRUE(a == initial_design_points(design, 40, 3, 5, 1));
+    EXPECT_FALSE(a == initial_design_points(design, 40, 3, 6, 1));
+  }
+  // Latin: every column has exactly one point in each of the N strata [i/N, (i+1)/N).
+  const Eigen::MatrixXd l = latin_hypercube_points(37, 4, 9);
+  for (Eigen::Index k = 0; k < 4; ++k) {
+    std::vector<int> count(37, 0);
+    for (Eigen::Index i = 0; i < 37; ++i) ++count[static_cast<std::size_t>(std::floor(l(i, k) * 37.0))];
+    for (const int c : count) EXPECT_EQ(c, 1);
+  }
+  // Sobol', N = 2^5: in every coordinate each of the 32 intervals [i/32, (i+1)/32) holds one
+  // point (a (t, m, s)-net stays one under a digital shift).
+  const Eigen::MatrixXd s = sobol_points(32, 4, 3);
+  for (Eigen::Index k = 0; k < 4; ++k) {
+    std::vector<int> count(32, 0);
+    for (Eigen::Index i = 0; i < 32; ++i) ++count[static_cast<std::size_t>(std::floor(s(i, k) * 32.0))];
+    for (const int c : count) EXPECT_EQ(c, 1);
+  }
+  EXPECT_THROW(initial_design_from_name("random"), std::invalid_argument);
 }
 
 TEST(ImportanceWeights, EssExactOnConstructedWeights) {
@@ -404,7 +468,17 @@ TEST(Sis, OfflineEqualsOnline) {
       f << line;
     }
   }
+  {  // the record itself: offline mode checks each run's control column against it
+    std::ofstream f(dir / "data.txt");
+    f << "# step u v\n";
+    for (Eigen::Index t = 0; t < 4; ++t) {
+      char line[128];
+      std::snprintf(line, sizeof line, "%d %.17g %.17g\n", static_cast<int>(t), data.values(t, 0), data.values(t, 1));
+      f << line;
+    }
+  }
   DataSpec spec;
+  spec.file = dir / "data.txt";
   spec.control = "step";
   spec.observables = {"u", "v"};
   spec.units = {"1", "1"};
@@ -496,12 +570,13 @@ TEST(CalibrationCase, ErrorsNameFileKeyAndValue) {
       {"threads: -1\n" + one + offline, "key 'threads': must lie in [0, 4096]"},
       {one + "filter: {target_ess: .nan}\n" + offline, "key 'filter.target_ess': must be finite, got '.nan'"},
       {one + "filter: {samples: 10, max_runs: 5}\n" + offline, "key 'filter.max_runs': must be >= filter.samples"},
-      {one + "model: {type: offline, parameter_table: p, observables: o, scene: s}\n",
-       "key 'model.scene': unknown key of model type 'offline'"},
+      {one + "model: {type: offline, parameter_table: p, observables: o, matrix: s}\n",
+       "key 'model.matrix': unknown key of model type 'offline'"},
       {one + "model: {type: surrogate}\n", "key 'model.type': unknown value 'surrogate'"},
       {one, "key 'model': missing required key"}};
   for (std::size_t i = 0; i < cases.size(); ++i) {
-    const fs::path file = dir / ("c" + std::to_string(i) + ".yaml");
+    // (index first: GCC 12's -Wrestrict misfires on "c" + std::to_string(i) here, bug 105329)
+    const fs::path file = dir / (std::to_string(i) + "_c.yaml");
     std::ofstream(file) << cases[i].first;
     try {
       load_calibration_case(file);
