@@ -103,6 +103,34 @@ TEST(GrainLearning, ConverterOnItsPickles) {
   EXPECT_EQ(m.mixture.means.size(), 10u);
   EXPECT_NEAR(m.mixture.weights.sum(), 1.0, 1e-15);
   EXPECT_EQ(m.scale(2), 9840.0);  // max_params of k_r in its table's units
+  // Its density at the first 5 rows of the oedometric table (k_r in nN·m/rad, so the case's SI
+  // values are divided by 1e-9 first) against numpy on the pickle's own arrays (u = θ / max).
+  const std::string numpy_density =
+      "import numpy as np, pickle, sys\n"
+      "class S:\n  def __init__(s, *a, **k): pass\n  def __setstate__(s, d): s.__dict__.update(d)\n"
+      "class U(pickle.Unpickler):\n  def find_class(s, m, n): return type(n, (S,), {}) if m.startswith('sklearn') else super().find_class(m, n)\n"
+      "mx, g = U(open('calibration/testdata/grainlearning/oedo/gmm_iter0.pkl', 'rb')).load()\n"
+      "t = np.genfromtxt('calibration/testdata/grainlearning/oedo/smcTable0.txt', comments='!')[:5, -4:] / mx\n"
+      "for u in t:\n"
+      "  terms = [np.log(w) - 0.5 * (np.linalg.solve(c, u - m) @ (u - m) + np.log(np.linalg.det(2 * np.pi * c)))"
+      " for w, m, c in zip(g.weights_, g.means_, g.covariances_)]\n"
+      "  print(repr(np.logaddexp.reduce(terms)))\n";
+  std::ofstream(dir / "density.py") << numpy_density;
+  ASSERT_EQ(std::system(("/usr/bin/python3 " + (dir / "density.py").string() + " > " + (dir / "density.txt").string()).c_str()), 0);
+  const std::vector<Parameter> oedo{{"young_modulus", 1e11, 2e11, "Pa", "E", 1.0},
+                                    {"friction_angle", 0.3, 0.5, "rad", "mu", 1.0},
+                                    {"rolling_stiffness", 0.0, 1e-5, "N·m/rad", "k_r", 1e-9},
+                                    {"rolling_friction", 0.1, 0.5, "1", "mu_r", 1.0}};
+  const ParameterTable table = read_parameter_table(oedo, "calibration/testdata/grainlearning/oedo/smcTable0.txt");
+  EXPECT_EQ(table.samples(0, 2), 8000.0 * 1e-9);
+  const Eigen::VectorXd log_q = mixture_log_density(m, oedo, table.samples.topRows(5));
+  std::ifstream expected(dir / "density.txt");
+  for (Eigen::Index i = 0; i < 5; ++i) {
+    double reference = 0.0;
+    expected >> reference;
+    // Both are sums of the same Gaussian terms; θ × 1e-9 / 1e-9 may move u by 1 ulp: 1e-9 absolute.
+    EXPECT_NEAR(log_q(i), reference, 1e-9) << "row " << i;
+  }
   // Bad input: one line, exit 2, nothing written.
   EXPECT_NE(std::system((py + "posterior " + (linear_dir / "linear_obs.dat").string() + " " + (dir / "no.txt").string() +
                          " 2> /dev/null").c_str()), 0);
@@ -280,6 +308,51 @@ TEST(GrainLearning, ChainWithOwnSigmaSearch) {
                 k, it.sigma, read_reference(k).sigma, it.ess_fraction, capped ? " (capped)" : "", it.mean(0), it.cov(0),
                 it.mean(1), it.cov(1));
   }
+}
+
+// Two chained iterations on constructed runs: iteration 1's residuals are twice iteration 0's,
+// so its uncapped σ would be 4 × σ_0 (e ∝ residual²): the cap holds it at σ_0. Iteration 1 also
+// gives its proposal density q as a table column: its weights are exp(−e/2σ)/q normalised
+// (correction guard 0: always kept), checked against that formula computed here.
+TEST(GrainLearning, ChainCarriesTheSigmaCapAndTheProposalColumn) {
+  const fs::path dir = scratch("cap");
+  std::ofstream(dir / "data.txt") << "# x y\n0 1.0\n1 2.0\n2 4.0\n";
+  const double offsets[4] = {0.01, 0.03, 0.05, 0.08};  // relative residual of run i
+  const double q[4] = {0.5, 1.0, 2.0, 4.0};
+  for (int k = 0; k < 2; ++k) {
+    std::ofstream table(dir / ("t" + std::to_string(k) + ".txt"));
+    table << "# a q\n";
+    for (int i = 0; i < 4; ++i) table << 0.1 + 0.2 * i << ' ' << q[i] << '\n';
+    for (int i = 0; i < 4; ++i) {
+      std::ofstream run(dir / ("r" + std::to_string(k) + "_" + std::to_string(i) + ".txt"));
+      const double f = 1.0 + (k + 1) * offsets[i];
+      run << "# x y\n0 " << 1.0 * f << "\n1 " << 2.0 * f << "\n2 " << 4.0 * f << '\n';
+    }
+  }
+  std::ofstream(dir / "case.yaml") << "name: cap\ndata: {file: " << (dir / "data.txt").string()
+                                   << ", control: x, observables: [y], units: {y: \"1\"}, covariance_factors: {y: 1}}\n"
+                                      "parameters:\n  - {name: a, lower: 0, upper: 1}\n"
+                                      "filter: {samples: 4, target_ess: 0.5, correction_guard: 0.0001}\n"
+                                      "model:\n  type: offline\n  iterations:\n"
+                                      "    - {parameter_table: " << (dir / "t0.txt").string() << ", observables: \""
+                                   << (dir / "r0_{index}.txt").string() << "\"}\n"
+                                      "    - {parameter_table: " << (dir / "t1.txt").string() << ", observables: \""
+                                   << (dir / "r1_{index}.txt").string() << "\", proposal: {column: q}}\n";
+  const CalibrationCase c = load_calibration_case(dir / "case.yaml");
+  const OfflineChainResult r = run_offline_chain(c, load_observations(c.data), dir / "out");
+  ASSERT_EQ(r.iterations.size(), 2u);
+  EXPECT_NEAR(r.iterations[0].ess_fraction, 0.5, 1e-9);
+  EXPECT_EQ(r.iterations[1].sigma, r.iterations[0].sigma);  // capped
+  EXPECT_TRUE(r.iterations[1].correction_used);
+  const double sigma = r.iterations[1].sigma;
+  Eigen::VectorXd w(4);
+  for (int i = 0; i < 4; ++i) {
+    const double rel = 2.0 * offsets[i];  // (ŷ − y)/y at every point
+    w(i) = std::exp(-3.0 * rel * rel / (2.0 * sigma)) / q[i];
+  }
+  w /= w.sum();
+  EXPECT_LE((r.iterations[1].weights - w).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(r.proposals[1], "column");
 }
 
 TEST(GrainLearning, ChainCaseErrors) {
