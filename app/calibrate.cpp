@@ -111,7 +111,8 @@ int calibrate_command(const std::vector<std::string>& args, const ProcessGroup& 
     return 0;
   }
   const calibration::Observations data = calibration::load_observations(c.data);
-  if (c.model.type == "offline") {
+  const bool mixed = c.model.type == "offline" && c.model.continue_with != "none";
+  if (c.model.type == "offline" && !mixed) {
     if (!lead) return 0;  // no forward runs to share out
     fs::create_directories(out);
     write_text_atomic(out / "case.yaml", file_text(c.file));
@@ -131,11 +132,13 @@ int calibrate_command(const std::vector<std::string>& args, const ProcessGroup& 
     plot(out / name, c.data);
     return 0;
   }
+  if (mixed && group.ranks > 1)
+    throw InputError(c.file.string() + ": key 'model.continue': mixed mode runs in one process (granwave calibrate)");
   if (fs::exists(out / "runs") && !o.has("--resume"))
     throw InputError("granwave calibrate: " + (out / "runs").string() +
                      " holds runs of an earlier calibration: pass --resume or choose another --out");
   calibration::ForwardModel model;
-  if (c.model.type == "linear") {
+  if (c.model.type == "linear" || c.model.continue_with == "linear") {
     model = calibration::make_linear_model(c, data);
   } else {
     if (c.model.scene.empty()) throw InputError(c.file.string() + ": model.scene: missing (the oedometric scene)");
@@ -162,11 +165,14 @@ int calibrate_command(const std::vector<std::string>& args, const ProcessGroup& 
     fs::create_directories(out);
     write_text_atomic(out / "case.yaml", file_text(c.file));
   }
-  const calibration::SisResult r = calibration::run_sis(c.parameters, data, model, settings, out);
+  // Mixed mode: the foreign iterations first (re-weighted, written), then own iterations.
+  calibration::OfflineChainResult offline;
+  if (mixed) offline = calibration::run_offline_chain(c, data, out);
+  const calibration::SisResult r = calibration::continue_sis(c.parameters, data, model, settings, out, offline.iterations);
   if (!lead) return 0;
   if (r.stop_reason != "interrupted") {
     calibration::export_grainlearning(c, data, r.iterations, out);
-    write_provenance(out, c, {}, r.iterations, {});
+    write_provenance(out, c, offline.inputs, r.iterations, offline.proposals);
   }
   std::cout << "calibration " << c.name << ": " << r.iterations.size() << " iterations, " << r.new_runs
             << " new runs" << (group.ranks > 1 ? " on rank 0" : "") << ", " << r.loaded_runs

@@ -40,3 +40,8 @@ target_link_libraries(granwave_designs PRIVATE granwave_calibration)
 add_test(NAME calibration_forward
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_forward.sh $<TARGET_FILE:granwave>)
 set_tests_properties(calibration_forward PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
+
+# Mixed mode (calibration/test_cli.sh mixed): offline iteration 0, own linear iterations 1–3.
+add_test(NAME calibration_cli_mixed
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh mixed $<TARGET_FILE:granwave>)
+set_tests_properties(calibration_cli_mixed PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)

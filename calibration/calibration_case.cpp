@@ -225,8 +225,15 @@ CalibrationCase load_calibration_case(const fs::path& file) {
   c.model.type = r.choice(r.required(m, "model", "type"), "model.type", {"offline", "dem_oedometer", "linear"});
   const std::string of_type = " of model type '" + c.model.type + "'";
   if (c.model.type == "offline") {
-    r.check_keys(m, "model", {"type", "parameter_table", "observables", "run_parameters", "iterations", "outside_box", "scene"},
+    r.check_keys(m, "model",
+                 {"type", "parameter_table", "observables", "run_parameters", "iterations", "outside_box", "scene", "continue",
+                  "matrix"},
                  of_type);
+    if (m["continue"]) c.model.continue_with = r.choice(m["continue"], "model.continue", {"none", "dem_oedometer", "linear"});
+    if (c.model.continue_with == "dem_oedometer" && !m["scene"])
+      r.fail("model.continue", "dem_oedometer needs model.scene, the forward scene");
+    if ((c.model.continue_with == "linear") != static_cast<bool>(m["matrix"]))
+      r.fail("model.matrix", "is the linear model of model.continue: linear, and only that");
     if (m["outside_box"]) c.model.outside_box = r.choice(m["outside_box"], "model.outside_box", {"error", "zero_weight"});
     // The forward scene is optional offline: `granwave propagate` reruns it on the posterior.
     if (m["scene"]) c.model.scene = r.string(m["scene"], "model.scene");
@@ -278,6 +285,8 @@ CalibrationCase load_calibration_case(const fs::path& file) {
     c.model.scene = r.string(r.required(m, "model", "scene", of_type), "model.scene");
   } else {
     r.check_keys(m, "model", {"type", "matrix"}, of_type);
+  }
+  if (c.model.type == "linear" || c.model.continue_with == "linear") {
     const YAML::Node rows = r.required(m, "model", "matrix", of_type);
     if (!rows.IsSequence() || rows.size() == 0)
       r.fail("model.matrix", "expected a list of rows (one per data value), got " + describe(rows));

@@ -61,6 +61,9 @@ struct ModelSpec {
   std::string observables;                // offline: file pattern, "{index}" → row index
   std::vector<OfflineIteration> iterations;  // offline: iterations 0…K in order (≥ 1)
   std::string outside_box = "error";      // offline: a parameter outside its box: error | zero_weight
+  // offline: none, or the forward model whose own iterations continue the chain (mixed mode):
+  // dem_oedometer (needs scene) or linear (needs matrix).
+  std::string continue_with = "none";
   std::filesystem::path scene;            // dem_oedometer: the scene of the prepared RV
   // linear: y_tk = Σ_j A(t·K + k, j) θ_j, in the data's SI units. A forward model with a
   // closed-form posterior, to check the filter and its process, thread and resume machinery

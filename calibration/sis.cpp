@@ -209,6 +209,12 @@ IterationResult reweight(const std::vector<Parameter>& parameters, const Observa
 
 SisResult run_sis(const std::vector<Parameter>& parameters, const Observations& data,
                   const ForwardModel& model, const SisSettings& settings, const fs::path& out) {
+  return continue_sis(parameters, data, model, settings, out, {});
+}
+
+SisResult continue_sis(const std::vector<Parameter>& parameters, const Observations& data,
+                       const ForwardModel& model, const SisSettings& settings, const fs::path& out,
+                       std::vector<IterationResult> earlier) {
   validate(parameters, data, settings);
   const Eigen::VectorXd lo = lower_bounds(parameters);
   const Eigen::VectorXd hi = upper_bounds(parameters);
@@ -219,8 +225,23 @@ SisResult run_sis(const std::vector<Parameter>& parameters, const Observations& 
   double sigma_max = std::numeric_limits<double>::infinity();
   GaussianMixture proposal;
   std::atomic<std::size_t> started{0};
+  const std::size_t first = earlier.size();
+  result.iterations = std::move(earlier);
+  if (first > 0) {  // continue after iterations made elsewhere: their σ cap, their proposal
+    for (const auto& it : result.iterations) total_runs += it.runs.size();
+    sigma_max = result.iterations.back().sigma;
+    if (sigma_max < settings.sigma_min) {
+      result.stop_reason = "sigma";
+      return result;
+    }
+    if (first >= settings.max_iterations || total_runs + n > settings.max_runs) {
+      result.stop_reason = first >= settings.max_iterations ? "iterations" : "budget";
+      return result;
+    }
+    proposal = fit_next_proposal(parameters, result.iterations.back(), settings);
+  }
 
-  for (std::size_t k = 0;; ++k) {
+  for (std::size_t k = first;; ++k) {
     Eigen::MatrixXd theta;
     Eigen::VectorXd log_q;
     if (k == 0)

@@ -137,6 +137,14 @@ SisResult run_sis(const std::vector<Parameter>& parameters, const Observations& 
                   const ForwardModel& model, const SisSettings& settings,
                   const std::filesystem::path& out);
 
+// run_sis after `earlier` iterations made elsewhere (e.g. an offline chain of a foreign
+// ensemble): they count towards max_iterations and max_runs, the first own iteration is
+// iteration earlier.size(), drawn from the mixture fitted to the last earlier iteration with σ
+// capped by its σ. With no earlier iterations it is run_sis.
+SisResult continue_sis(const std::vector<Parameter>& parameters, const Observations& data,
+                       const ForwardModel& model, const SisSettings& settings,
+                       const std::filesystem::path& out, std::vector<IterationResult> earlier);
+
 // out/iter_KKK/{samples,observables}.{csv,h5} and out/iterations.{csv,h5} (all iterations so
 // far, rewritten), through ResultsTable.
 void write_iteration_outputs(const std::vector<Parameter>& parameters, const Observations& data,

@@ -570,8 +570,8 @@ TEST(CalibrationCase, ErrorsNameFileKeyAndValue) {
       {"threads: -1\n" + one + offline, "key 'threads': must lie in [0, 4096]"},
       {one + "filter: {target_ess: .nan}\n" + offline, "key 'filter.target_ess': must be finite, got '.nan'"},
       {one + "filter: {samples: 10, max_runs: 5}\n" + offline, "key 'filter.max_runs': must be >= filter.samples"},
-      {one + "model: {type: offline, parameter_table: p, observables: o, matrix: s}\n",
-       "key 'model.matrix': unknown key of model type 'offline'"},
+      {one + "model: {type: offline, parameter_table: p, observables: o, strain: s}\n",
+       "key 'model.strain': unknown key of model type 'offline'"},
       {one + "model: {type: surrogate}\n", "key 'model.type': unknown value 'surrogate'"},
       {one, "key 'model': missing required key"}};
   for (std::size_t i = 0; i < cases.size(); ++i) {

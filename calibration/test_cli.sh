@@ -3,6 +3,9 @@
 #   test_cli.sh mpi  GRANWAVE GRANWAVE_MPI  — 2 MPI ranks give bit-identical outputs to 1 process
 #   test_cli.sh kill GRANWAVE               — SIGKILL mid-iteration, --resume: same outputs, no
 #                                             finished run repeated
+#   test_cli.sh mixed GRANWAVE              — mixed mode: iteration 0 read offline from the
+#                                             GrainLearning layout the online call wrote, then own
+#                                             iterations 1–3: bit-identical to the online call
 # Exit 77 (ctest: skipped) when mpirun or granwave-mpi is absent.
 set -euo pipefail
 mode=$1
@@ -86,6 +89,32 @@ kill)
   grep -q "4 iterations, $((total_runs - killed_after)) new runs, $killed_after read back" resume.log
   compare one resumed
   echo "killed after $killed_after runs and resumed: identical, no finished run repeated"
+  ;;
+mixed)
+  # The online call's iteration 0 as a foreign ensemble (its GrainLearning layout), continued by
+  # the linear model: the same proposal fit, seeds and runs, so the same files from iteration 1 on.
+  sed -e 's/^name: linear_check/name: linear_mixed/' -e '/^model:/,$d' case.yaml > mixed.yaml
+  matrix=$(grep 'matrix:' case.yaml)
+  cat >> mixed.yaml <<MIXED
+model:
+  type: offline
+  continue: linear
+$matrix
+  iterations:
+    - {parameter_table: one/grainlearning/iter0/linear_check_Iter0_Samples.txt,
+       observables: "one/grainlearning/iter0/linear_check_Iter0_Sample{sample}_sim.txt"}
+MIXED
+  "$granwave" calibrate mixed.yaml --out mixed > mixed.log
+  cat mixed.log
+  grep -q "4 iterations, $((total_runs - 40)) new runs, 0 read back" mixed.log
+  diff one/iterations.csv mixed/iterations.csv
+  for it in 1 2 3; do
+    diff one/iter_00$it/samples.csv mixed/iter_00$it/samples.csv
+    diff -r one/runs/iter_00$it mixed/runs/iter_00$it
+  done
+  diff one/iter_000/samples.csv mixed/iter_000/samples.csv
+  grep -q "proposal: none" mixed/provenance.yaml
+  echo "mixed mode (offline iteration 0, own iterations 1-3): identical to the online calibration"
   ;;
 *) echo "unknown mode $mode"; exit 2 ;;
 esac
