@@ -8,7 +8,7 @@ GRANWAVE = $(BUILD)/app/granwave
 # Everything the build, tests and plots need (Debian 12 package names).
 PACKAGES = g++ cmake make pkg-config git \
   libeigen3-dev libfftw3-dev libnlopt-cxx-dev libboost-random-dev libhdf5-dev libyaml-cpp-dev \
-  libgtest-dev libbenchmark-dev libopenmpi-dev python3-matplotlib python3-h5py
+  libgtest-dev libbenchmark-dev libopenmpi-dev python3-matplotlib python3-h5py python3-numpy
 
 .PHONY: deps configure build demo test verify bench format clean
 
