@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # End-to-end `granwave forward` on the linear model (y = A θ, closed form): a GrainLearning
 # parameter table (`!` header, text column, 3 rows) run through the case's forward model; the
-# observables of both layouts equal A θ (computed here with awk), the GrainLearning layout reads
-# back as an offline calibration (one command) with the same σ as the online filter would give,
-# --resume reruns nothing, and bad input exits 2 with one line.
+# observables of both layouts equal A θ (computed here with awk), both layouts read back as
+# offline calibrations (one command each) with the same σ, mean and CoV, --resume reruns nothing,
+# bad input exits 2 with one line; then two rows of GrainLearning's oedometric table through the
+# DEM adapter (both layouts identical, the rows' parameters reach the scene, k_r's unit kept).
 #   test_forward.sh GRANWAVE
 set -euo pipefail
 granwave=$1
@@ -69,4 +70,61 @@ set +e
 status=$?
 set -e
 [ $status = 2 ] && [ "$(wc -l < bad.log)" = 1 ] || { echo "expected exit 2 and one line, got $status:"; cat bad.log; exit 1; }
-echo "forward: both layouts equal A θ, read back as an offline calibration, resume reruns nothing"
+# The DEM forward model (dem_oedometer) on the first two rows of GrainLearning's oedometric table
+# (k_r in nN·m/rad): a 120-sphere RV and a 4-point record made here (as test_propagate.sh);
+# ≈ 7 s CPU, 20 s wall on the loaded 2-core machine.
+contact() {  # E μ k_m η_m
+  printf '%s\n' "material: {density: 2465.9, young_modulus: $1, poisson_ratio: 0.2}" "contact:" "  normal: hertz" \
+    "  tangential: {model: mindlin, friction_angle: $2}" \
+    "  rolling: {model: elastic_plastic, rolling_stiffness: $3, rolling_friction: $4}" \
+    "  twisting: {model: elastic, twisting_stiffness: $3}" "damping: {model: cundall, coefficient: 0.2}" \
+    "timestep: {estimate: p_wave, fraction: 0.3}" "neighbors: {skin: 4.0e-6}"
+}
+{
+  printf '%s\n' "name: forward_test_rv" "seed: 3" "packing:" "  generate:" "    count: 120" "    solid_fraction: 0.3" \
+    "    diameter: {distribution: lognormal, min: 40.0e-6, max: 80.0e-6, number_mean: 45.9e-6}"
+  contact 1.37e11 0.36 2.46e-6 0.4
+  printf '%s\n' "stages:" \
+    "  - {stage: compress, target_stress: [5.0e6, 5.0e6, 5.0e6], strain_rate: 2.0e4, tolerance: 0.01," \
+    "     unbalanced_force: 1.0e-3, damping: 0.2, max_steps: 200000}" \
+    "  - {stage: relax, unbalanced_force: 1.0e-5, damping: 0.9, max_steps: 100000}" \
+    "  - {stage: checkpoint, name: rv}" "output: {every: 0, snapshots: none}"
+} > rv.yaml
+"$granwave" run rv.yaml --out rv > rv.log
+printf '%s\n' "# e_a p q n" "0.0 5.0 0.0 0.44" "0.002 6.0 0.5 0.44" "0.001 5.5 0.3 0.44" "0.0016 5.8 0.4 0.44" > record.dat
+{
+  echo "name: forward_test_path"
+  echo "packing: {checkpoint: {file: rv/rv.h5}}"
+  contact 1.37e11 0.36 2.46e-6 0.4
+  printf '%s\n' "stages:" "  - {stage: strain_path, strain_file: record.dat, strain_rate: 1.0e3, straining_damping: 0.2," \
+    "     relaxing_damping: 0.9, unbalanced_force: 1.0e-5, max_relax_steps: 100000}" "output: {every: 0, snapshots: none}"
+} > scene.yaml
+cat > dem.yaml <<'CASE'
+name: dem
+threads: 1
+data: {file: record.dat, control: e_a, observables: [p, q, n], units: {p: MPa, q: MPa, n: "1"}}
+parameters:
+  - {name: young_modulus, lower: 1.0e11, upper: 2.0e11, unit: Pa, column: E}
+  - {name: friction_angle, lower: 0.3, upper: 0.5, unit: rad, column: mu}
+  - {name: rolling_stiffness, lower: 0.0, upper: 1.0e-5, unit: N·m/rad, column: k_r, table_factor: 1.0e-9}
+  - {name: rolling_friction, lower: 0.1, upper: 0.5, column: mu_r}
+model: {type: dem_oedometer, scene: scene.yaml}
+CASE
+cat > oedo_table.txt <<'TABLE'
+!OMP_NUM_THREADS description key E mu k_r mu_r
+ 8 Iter0_Sample000         0     1.5000000000e+11     4.3333000000e-01     8.0000000000e+03     4.4286000000e-01
+ 8 Iter0_Sample001         1     1.2500000000e+11     3.6667000000e-01     6.0000000000e+03     3.8571000000e-01
+TABLE
+"$granwave" forward dem.yaml oedo_table.txt --out dem > dem.log
+cat dem.log
+grep -q "2 rows of oedo_table.txt, 2 run, 0 read back, 0 failed" dem.log
+for i in 0 1; do
+  diff "dem/run_$i.txt" "dem/grainlearning/iter0/dem_Iter0_Sample${i}_sim.txt"
+  [ "$(wc -l < "dem/run_$i.txt")" = 5 ]
+done
+# Different parameters, different stress paths (the table's rows reached the scene).
+! diff -q dem/run_0.txt dem/run_1.txt > /dev/null
+# k_r is written back in the table's unit (nN·m/rad): 8000 within the 2 roundings of × and ÷ 1e-9.
+awk 'NR == 2 { if ($3 < 7999.999999 || $3 > 8000.000001) { print "k_r written as " $3; exit 1 } }' \
+  dem/grainlearning/iter0/dem_Iter0_Sample0_param.txt
+echo "forward: both layouts equal A θ, read back as an offline calibration, resume reruns nothing; DEM rows of a GrainLearning table run"
