@@ -305,7 +305,7 @@ void dynamic_probe_of_state(const ProbeCase& pc, const DynamicProbeCase& dp, con
   const double dbar = mean_diameter(base);
   const double width = dp.layer_width.value_or(dbar);
   const int axis = dp.polarisation == Polarisation::P ? 2 : 0;
-  Signal signal{dp.shape, dp.amplitude * mean_overlap(column), dp.frequency, Vec3::Unit(axis)};
+  Signal signal{dp.shape, dp.amplitude * amplitude_scale(column), dp.frequency, Vec3::Unit(axis)};
   const double f_all = all_frequencies(dt);
   const std::vector<PlannedRun> runs = planned_runs(dp, rv_length, speed_p, speed_s, dt);
   // The column must stay at rest without the signal: below 1e-2 × the source's peak speed

@@ -91,6 +91,9 @@ State build_column(const State& rv, const Physics& physics, int copies) {
       out.potential_energy[o] = in.potential_energy[k];
     }
   rebuild(col.neighbors, col.particles, col.cell, col.contacts);
+  // A bonded RV (fixed list of its nearest pairs) gives a bonded column: the rebuild found the
+  // same pairs between the copies (its skin stops short of the second neighbours).
+  col.neighbors.fixed = rv.neighbors.fixed;
   prepare(col, physics);
   return col;
 }
@@ -112,6 +115,15 @@ double peak_source_speed(const Signal& signal, double time_step) {
                                    signal_displacement(signal, t, time_step)) / time_step);
   }
   return peak;
+}
+
+double amplitude_scale(const State& state) {
+  const double overlap = mean_overlap(state);
+  if (!state.neighbors.fixed || state.particles.size() == 0) return overlap;
+  // Touching bonds hold overlaps of rounding size (±1e-19 m) either way: not a scale.
+  double radius = 0.0;
+  for (double r : state.particles.radius) radius += r;
+  return std::max(overlap, 1e-6 * radius / static_cast<double>(state.particles.size()));
 }
 
 double mean_overlap(const State& state) {

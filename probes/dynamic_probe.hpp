@@ -79,5 +79,9 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
                                  const DynamicProbeSettings& settings);
 
 double mean_overlap(const State& state);  // ⟨δ⟩ over touching contacts [m]
+// The unit of signal amplitudes [m]: mean_overlap; on a bonded list at least 1e-6 ⟨R⟩ (a
+// lattice at zero pre-force has no overlap to scale with, and its linear springs make any
+// amplitude linear).
+double amplitude_scale(const State& state);
 
 }  // namespace granwave::probes

@@ -50,6 +50,26 @@ TimeStepReport choose_time_step(const Scene& scene, const State& state, Physics&
 }
 
 namespace {
+
+// A bonded list must hold the nearest pairs only, with springs that carry tension.
+void check_bonded_lattice(const Scene& scene, const LatticePacking& lattice, double skin) {
+  const std::string where = scene.file.string() + ": key ";
+  if (!std::holds_alternative<LinearNormal>(scene.normal) ||
+      std::holds_alternative<MindlinTangential>(scene.tangential))
+    throw InputError(where + "'packing.lattice.bonded': 'true' needs linear normal and tangential "
+                     "springs (contact.normal linear, contact.tangential linear or none): Hertz "
+                     "and Mindlin contacts cannot carry tension");
+  const double second = lattice_cell(lattice.type, lattice.orientation).second * lattice.constant;
+  const double reach = 2.0 * lattice_radius(lattice) + skin;
+  if (reach >= second) {
+    std::ostringstream msg;
+    msg << where << "'neighbors.skin': " << skin << " m reaches the second neighbours of the "
+        << "bonded lattice (2R + skin = " << reach << " m >= " << second
+        << " m); use a skin below " << second - 2.0 * lattice_radius(lattice) << " m";
+    throw InputError(msg.str());
+  }
+}
+
 void print_time_step(const TimeStepReport& t, std::ostream& log) {
   log << "time step: p_wave estimate " << t.p_wave << " s, stiffness estimate ";
   // std::to_string would print the nanosecond estimate as 0.000000.
@@ -72,6 +92,7 @@ Simulation build_simulation(const Scene& scene, std::ostream& log) {
           }
         }
         else if constexpr (std::is_same_v<T, ImportPacking>) return read_packing_text(spec.file, spec.cell);
+        else if constexpr (std::is_same_v<T, LatticePacking>) return lattice_packing(spec);
         else
           throw InputError(scene.file.string() + ": key 'packing.checkpoint': a checkpoint is read "
                            "by the I/O layer; use simulation_from_state");
@@ -87,7 +108,15 @@ Simulation build_simulation(const Scene& scene, std::ostream& log) {
 
   sim.physics = physics_of(scene);
   sim.physics.time_step = 0.0;
+  const auto* lattice = std::get_if<LatticePacking>(&scene.packing);
+  if (lattice && lattice->bonded) check_bonded_lattice(scene, *lattice, s.neighbors.skin);
   prepare(s, sim.physics);
+  // The list just built holds exactly the nearest pairs (checked above): it becomes the bonds.
+  // The forces again, now of bonds (a pair at δ ≤ 0 by rounding was left out as apart).
+  if (lattice && lattice->bonded) {
+    s.neighbors.fixed = true;
+    prepare(s, sim.physics);
+  }
   sim.time_step = choose_time_step(scene, s, sim.physics);
   print_time_step(sim.time_step, log);
   return sim;

@@ -343,6 +343,104 @@ std::vector<double> sample_diameters(const DiameterDistribution& d, std::int64_t
   return out;
 }
 
+// ---- crystals -------------------------------------------------------------------------------
+
+LatticeCell lattice_cell(const std::string& type, const std::string& orientation) {
+  // Lattice points per cubic cell (fractional), and the cell vectors along the orientation's
+  // axes (columns, units of a): the shortest lattice vectors along each axis, so the cell is
+  // the smallest orthogonal one with these axes.
+  std::vector<Vec3> basis;
+  LatticeCell cell;
+  if (type == "sc") {
+    basis = {Vec3(0, 0, 0)};
+    cell.nearest = 1.0;
+    cell.second = std::sqrt(2.0);
+  } else if (type == "bcc") {
+    basis = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0.5)};
+    cell.nearest = std::sqrt(3.0) / 2.0;
+    cell.second = 1.0;
+  } else if (type == "fcc") {
+    basis = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
+    cell.nearest = 1.0 / std::sqrt(2.0);
+    cell.second = 1.0;
+  } else {
+    throw InputError("type: unknown lattice '" + type + "' (valid: sc, bcc, fcc)");
+  }
+  Mat3 vectors;  // columns: cell vectors in crystal coordinates [a]
+  if (orientation == "[001]") {
+    if (type == "fcc") vectors << 0.5, -0.5, 0, 0.5, 0.5, 0, 0, 0, 1;
+    else vectors = Mat3::Identity();
+  } else if (orientation == "[110]") {
+    const double z = type == "fcc" ? 0.5 : 1.0;  // (½,½,0) is an FCC vector, (1,1,0) the others'
+    vectors << z, 0, z, -z, 0, z, 0, 1, 0;
+  } else if (orientation == "[111]") {
+    // x = [1-10], y = [11-2], z = [111]: BCC has (½,½,½), FCC (½,½,−1) and (½,−½,0).
+    const double x = type == "fcc" ? 0.5 : 1.0;
+    const double y = type == "fcc" ? 0.5 : 1.0;
+    const double z = type == "bcc" ? 0.5 : 1.0;
+    vectors << x, y, z, -x, y, z, 0, -2 * y, z;
+  } else {
+    throw InputError("orientation: unknown direction '" + orientation +
+                     "' (valid: [001], [110], [111])");
+  }
+  for (int a = 0; a < 3; ++a) {
+    cell.edges[a] = vectors.col(a).norm();
+    cell.axes.row(a) = vectors.col(a).transpose() / cell.edges[a];
+  }
+  // Every lattice point p = m + b with fractional cell coordinates in [0, 1).
+  const Mat3 inverse = vectors.inverse();
+  const int reach = 3;  // |cell vector components| ≤ 2: points of the cell have |m_i| ≤ 3
+  const double eps = 1e-9;
+  for (int i = -reach; i <= reach; ++i)
+    for (int j = -reach; j <= reach; ++j)
+      for (int k = -reach; k <= reach; ++k)
+        for (const Vec3& b : basis) {
+          Vec3 f = inverse * (Vec3(i, j, k) + b);
+          bool inside = true;
+          for (int a = 0; a < 3; ++a) {
+            if (std::abs(f[a]) < eps) f[a] = 0.0;
+            inside = inside && f[a] >= 0.0 && f[a] < 1.0 - eps;
+          }
+          if (inside) cell.sites.push_back(f);
+        }
+  std::sort(cell.sites.begin(), cell.sites.end(), [](const Vec3& u, const Vec3& v) {
+    return std::lexicographical_compare(u.data(), u.data() + 3, v.data(), v.data() + 3);
+  });
+  return cell;
+}
+
+double lattice_radius(const LatticePacking& l) {
+  const LatticeCell cell = lattice_cell(l.type, l.orientation);
+  const double a = l.constant;
+  const double nearest = cell.nearest * a;
+  const double radius = l.radius.value_or(0.5 * nearest);
+  if (radius < 0.5 * nearest * (1.0 - 1e-12))
+    throw InputError("radius: " + fmt(radius) + " m is below half the nearest-neighbour distance " +
+                     fmt(0.5 * nearest) + " m: the spheres would not touch");
+  if (2.0 * radius >= cell.second * a)
+    throw InputError("radius: " + fmt(radius) + " m reaches half the second-neighbour distance " +
+                     fmt(0.5 * cell.second * a) + " m: the second neighbours would touch");
+  return radius;
+}
+
+Packing lattice_packing(const LatticePacking& l) {
+  const LatticeCell cell = lattice_cell(l.type, l.orientation);
+  const double radius = lattice_radius(l);
+  const double a = l.constant;
+  Packing p;
+  const Vec3 edge = a * cell.edges;
+  p.cell.h = edge.cwiseProduct(l.copies.cast<double>()).asDiagonal();
+  for (int x = 0; x < l.copies.x(); ++x)
+    for (int y = 0; y < l.copies.y(); ++y)
+      for (int z = 0; z < l.copies.z(); ++z)
+        for (const Vec3& f : cell.sites) {
+          // A quarter of a cell off the origin: no site on a cell face.
+          p.position.push_back(edge.cwiseProduct(Vec3(x, y, z) + f + Vec3::Constant(0.25)));
+          p.radius.push_back(radius);
+        }
+  return p;
+}
+
 // ---- generation ----------------------------------------------------------------------------
 
 double solid_fraction(const Packing& p) {

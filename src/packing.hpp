@@ -51,6 +51,26 @@ std::vector<double> sample_diameters(const DiameterDistribution& d, std::int64_t
 // Throws InputError if a sphere cannot be placed after many attempts.
 Packing generate_loose_packing(const GeneratePacking& g, std::uint64_t seed);
 
+// The orthogonal periodic cell of a cubic Bravais lattice with a given crystal direction along
+// z (LatticePacking), in units of the cubic edge a.
+struct LatticeCell {
+  Mat3 axes;                 // rows: the cell's x, y, z as unit vectors in crystal coordinates
+  Vec3 edges;                // cell edge lengths / a [-]
+  std::vector<Vec3> sites;   // lattice sites in the cell, fractional coordinates in [0, 1) [-]
+  double nearest = 0.0;      // nearest-neighbour distance / a [-]: 1 (SC), √3/2 (BCC), 1/√2 (FCC)
+  double second = 0.0;       // second-neighbour distance / a [-]: √2 (SC), 1 (BCC, FCC)
+};
+// Throws InputError naming the value for a type other than sc | bcc | fcc or an orientation
+// other than [001] | [110] | [111].
+LatticeCell lattice_cell(const std::string& type, const std::string& orientation);
+
+// The sphere radius R of a lattice packing (default r_nn/2). Throws InputError `radius: ...`
+// when R < r_nn/2 (no contacts) or 2R ≥ the second-neighbour distance (the second neighbours
+// would touch).
+double lattice_radius(const LatticePacking& lattice);
+// The sites of lattice_cell repeated `copies` times, radius lattice_radius.
+Packing lattice_packing(const LatticePacking& lattice);
+
 // Solid volume fraction Σ (4/3) π R³ / V of a packing [-].
 double solid_fraction(const Packing& p);
 

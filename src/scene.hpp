@@ -50,6 +50,25 @@ struct CheckpointPacking {
   std::filesystem::path file;  // checkpoint .h5
 };
 
+// A perfect crystal of identical spheres on exact lattice sites (the Bloch references of
+// verification/lattice.hpp): the smallest orthogonal periodic cell of the lattice whose third
+// vector (z, the axis a dynamic probe stacks its column along) is the crystal direction
+// `orientation`, repeated `copies` times. Cell axes in crystal coordinates (cases/README.md):
+// [001]: x = [100], y = [010] (SC, BCC) or x = [110], y = [-110] (FCC); [110]: x = [1-10],
+// y = [001]; [111]: x = [1-10], y = [11-2].
+struct LatticePacking {
+  std::string type = "fcc";            // sc | bcc | fcc
+  double constant = 0.0;               // a: edge of the conventional cubic cell [m]
+  IVec3 copies = IVec3::Ones();        // repeats of the orthogonal cell along x, y, z [-]
+  std::string orientation = "[001]";   // crystal direction along z: [001] | [110] | [111]
+  // R [m]; default half the nearest-neighbour distance (touching, zero pre-force). A larger
+  // radius closes every nearest pair by the pre-overlap δ₀ = 2R − r_nn.
+  std::optional<double> radius;
+  // The nearest pairs become a fixed contact list (never rebuilt) whose linear springs carry
+  // tension and never open; needs linear normal and tangential springs.
+  bool bonded = false;
+};
+
 struct TimeStepSettings {
   std::string estimate = "p_wave";  // p_wave | stiffness | fixed
   double fraction = 0.1;            // Δt = fraction × estimate [-]
@@ -150,7 +169,7 @@ struct Scene {
   std::filesystem::path file;  // the case file it came from
   std::string name;
   std::uint64_t seed = 0;
-  std::variant<GeneratePacking, ImportPacking, CheckpointPacking> packing;
+  std::variant<GeneratePacking, ImportPacking, CheckpointPacking, LatticePacking> packing;
   Material material;
   NormalPart normal = HertzNormal{0.0};
   TangentialPart tangential = NoTangential{};

@@ -152,15 +152,52 @@ std::filesystem::path existing_file(const Parser& p, const YAML::Node& n, const 
   return abs;
 }
 
-std::variant<GeneratePacking, ImportPacking, CheckpointPacking>
+LatticePacking parse_lattice(const Parser& p, const YAML::Node& n) {
+  const std::string k = "packing.lattice";
+  p.check_keys(n, k, {"type", "constant", "copies", "orientation", "radius", "bonded"});
+  LatticePacking l;
+  l.type = p.choice(p.required(n, k, "type"), k + ".type", {"sc", "bcc", "fcc"});
+  l.constant = p.positive(p.required(n, k, "constant"), k + ".constant");
+  if (const YAML::Node c = n["copies"]; c.IsDefined()) {
+    // One integer repeats the cell equally along x, y and z.
+    if (c.IsScalar()) {
+      l.copies = IVec3::Constant(static_cast<int>(p.positive_integer(c, k + ".copies")));
+    } else {
+      if (!c.IsSequence() || c.size() != 3)
+        p.fail(k + ".copies", "expected one integer or a list [n1, n2, n3], got " + describe(c));
+      for (int a = 0; a < 3; ++a)
+        l.copies[a] = static_cast<int>(
+            p.positive_integer(c[a], k + ".copies[" + std::to_string(a) + "]"));
+    }
+    for (int a = 0; a < 3; ++a)
+      if (l.copies[a] > 4096) p.fail(k + ".copies", "at most 4096 per direction");
+  }
+  if (const YAML::Node o = n["orientation"]; o.IsDefined())
+    l.orientation = p.choice(o, k + ".orientation", {"[001]", "[110]", "[111]"});
+  if (const YAML::Node r = n["radius"]; r.IsDefined()) l.radius = p.positive(r, k + ".radius");
+  if (const YAML::Node b = n["bonded"]; b.IsDefined())
+    l.bonded = p.choice(b, k + ".bonded", {"true", "false"}) == "true";
+  try {
+    lattice_radius(l);  // against the nearest and second neighbours
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    p.fail(k + ".radius", what.substr(what.find(": ") + 2));
+  }
+  return l;
+}
+
+std::variant<GeneratePacking, ImportPacking, CheckpointPacking, LatticePacking>
 parse_packing(const Parser& p, const YAML::Node& n) {
   const std::string key = "packing";
-  p.check_keys(n, key, {"generate", "import", "checkpoint"});
+  p.check_keys(n, key, {"generate", "import", "checkpoint", "lattice"});
   const YAML::Node gen = n["generate"];
   const YAML::Node imp = n["import"];
   const YAML::Node chk = n["checkpoint"];
-  if (int(gen.IsDefined()) + int(imp.IsDefined()) + int(chk.IsDefined()) != 1)
-    p.fail(key, "exactly one of generate, import, checkpoint is required");
+  const YAML::Node lat = n["lattice"];
+  if (int(gen.IsDefined()) + int(imp.IsDefined()) + int(chk.IsDefined()) +
+          int(lat.IsDefined()) != 1)
+    p.fail(key, "exactly one of generate, import, checkpoint, lattice is required");
+  if (lat.IsDefined()) return parse_lattice(p, lat);
   if (chk.IsDefined()) {
     const std::string k = "packing.checkpoint";
     p.check_keys(chk, k, {"file"});

@@ -68,7 +68,7 @@ double gershgorin_time_step(const State& s, const ContactLawVariant& law) {
   const MomentStiffness m = moment_stiffness(law);
   std::vector<double> row(6 * p.size(), 0.0);
   for (std::size_t c = 0; c < s.contacts.size(); ++c) {
-    if (s.contacts.overlap[c] <= 0.0) continue;
+    if (s.contacts.overlap[c] <= 0.0 && !s.neighbors.fixed) continue;  // bonded: a spring at δ ≤ 0 too
     const ContactStiffness k = stiffness_of(s, c, m);
     const int i = s.contacts.i[c];
     const int j = s.contacts.j[c];
@@ -106,7 +106,7 @@ double stiffness_time_step(const State& s, const ContactLawVariant& law, int ite
   std::vector<ContactStiffness> springs;
   std::vector<std::pair<int, int>> ends;
   for (std::size_t c = 0; c < s.contacts.size(); ++c) {
-    if (s.contacts.overlap[c] <= 0.0) continue;
+    if (s.contacts.overlap[c] <= 0.0 && !s.neighbors.fixed) continue;  // bonded: a spring at δ ≤ 0 too
     springs.push_back(stiffness_of(s, c, m));
     ends.emplace_back(s.contacts.i[c], s.contacts.j[c]);
   }
