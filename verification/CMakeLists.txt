@@ -7,6 +7,7 @@ add_library(granwave_verification
   collision_checks.cpp
   lattice.cpp
   lattice_checks.cpp
+  lattice_reference.cpp
   emt.cpp
   emt_checks.cpp
   extreme_checks.cpp

@@ -105,6 +105,12 @@ SphereLattice fcc_lattice(double cube_edge, double mass, double inertia, const L
                         mass, inertia, s);
 }
 
+SphereLattice bcc_lattice(double cube_edge, double mass, double inertia, const LatticeSprings& s) {
+  const double h = 0.5 * cube_edge;
+  return with_neighbors({Vec3(h, h, h), Vec3(h, h, -h), Vec3(h, -h, h), Vec3(h, -h, -h)}, mass,
+                        inertia, s);
+}
+
 // ---- Bloch matrix -----------------------------------------------------------------------------
 
 BlochMatrix dynamical_matrix(const SphereLattice& lattice, const Vec3& wavevector) {
@@ -209,6 +215,13 @@ CubicElasticConstants fcc_elastic_constants(double normal_stiffness, double tang
                                             double cube_edge) {
   const double kn = normal_stiffness, kt = tangential_stiffness;
   return {2.0 * (kn + kt) / cube_edge, (kn - kt) / cube_edge, (kn + kt) / cube_edge};
+}
+
+CubicElasticConstants bcc_elastic_constants(double normal_stiffness, double tangential_stiffness,
+                                            double cube_edge) {
+  const double kn = normal_stiffness, kt = tangential_stiffness, a = cube_edge;
+  return {(2.0 * kn + 4.0 * kt) / (3.0 * a), 2.0 * (kn - kt) / (3.0 * a),
+          (2.0 * kn + kt) / (3.0 * a)};
 }
 
 CubicElasticConstants sc_elastic_constants(double normal_stiffness, double tangential_stiffness,

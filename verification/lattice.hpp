@@ -48,11 +48,14 @@ struct SphereLattice {
 };
 
 // Chain along x with spacing a (neighbour a x̂); simple cubic with edge a (±a x̂, ŷ, ẑ); FCC with
-// conventional cube edge A (12 neighbours (A/2)(±1, ±1, 0) and permutations, distance A/√2).
+// conventional cube edge A (12 neighbours (A/2)(±1, ±1, 0) and permutations, distance A/√2);
+// BCC with cube edge a (below).
 SphereLattice sphere_chain(double spacing, double mass, double inertia, const LatticeSprings& s);
 SphereLattice simple_cubic_lattice(double spacing, double mass, double inertia,
                                    const LatticeSprings& s);
 SphereLattice fcc_lattice(double cube_edge, double mass, double inertia, const LatticeSprings& s);
+// BCC with cube edge a: 8 neighbours (a/2)(±1, ±1, ±1) at distance a√3/2.
+SphereLattice bcc_lattice(double cube_edge, double mass, double inertia, const LatticeSprings& s);
 
 // ---- Bloch dynamical matrix (§1c) -----------------------------------------------------------
 
@@ -107,6 +110,13 @@ struct CubicElasticConstants {
 };
 // FCC (rotations relaxed): C₁₁ = 2(k_n+k_t)/A, C₁₂ = (k_n−k_t)/A, C₄₄ = (k_n+k_t)/A.
 CubicElasticConstants fcc_elastic_constants(double normal_stiffness, double tangential_stiffness,
+                                            double cube_edge);
+// BCC (rotations relaxed): C₁₁ = (2k_n+4k_t)/(3a), C₁₂ = 2(k_n−k_t)/(3a), C₄₄ = (2k_n+k_t)/(3a):
+// C_ijkl = (1/V) Σ_{N/2} |d|² [(k_n−k_t) n_i n_j n_k n_l + k_t ¼(δ_ik n_j n_l + δ_il n_j n_k +
+// δ_jk n_i n_l + δ_jl n_i n_k)] (the tangential spring sees (I − nn)εd: a cubic fabric turns
+// no spin under symmetric ε) with V = a³/2, |d|² = 3a²/4 and n = (±1, ±1, ±1)/√3. The same sum
+// gives the FCC and SC forms here; k_t = 0 gives the Cauchy relation C₁₁ = C₁₂ = C₄₄ = 2k_n/(3a).
+CubicElasticConstants bcc_elastic_constants(double normal_stiffness, double tangential_stiffness,
                                             double cube_edge);
 // SC: C₁₁ = k_n/a, C₁₂ = 0, C₄₄ = k_t/(2a).
 CubicElasticConstants sc_elastic_constants(double normal_stiffness, double tangential_stiffness,
