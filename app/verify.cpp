@@ -38,6 +38,8 @@ int verify_command(const std::vector<std::string>& args) {
   verification::CheckOptions options;
   options.quick = o.has("--quick");
   options.output_dir = o.value("--out", "out/verify");
+  options.run_command = run_command;  // the lattice case files run as a user runs them
+  options.probe_command = probe_command;
   const std::string only = o.value("--only");
   if (!only.empty()) {
     bool known = false;

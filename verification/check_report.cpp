@@ -8,6 +8,7 @@
 #include "verification/collision_checks.hpp"
 #include "verification/emt_checks.hpp"
 #include "verification/extreme_checks.hpp"
+#include "verification/lattice_case_checks.hpp"
 #include "verification/lattice_checks.hpp"
 #include "verification/wave_checks.hpp"
 
@@ -212,6 +213,11 @@ const std::vector<Check>& all_checks() {
        "Lorentzian ridge of S(k, omega) vs the Bloch branches within one bin; record-length and "
        "held-column-length convergence",
        lattice_spectrum_check},
+      {"lattice_cases",
+       "the lattice case files (cases/verification/lattices/) through granwave run and granwave "
+       "probe: dispersion tables vs the Bloch reference from the case's material (0.1 bin or "
+       "1e-3), mode projection on the probe column (1e-5); quick: SC [001], BCC [110], FCC [111]",
+       lattice_cases_check},
       {"fcc_elastic_constants",
        "static probes on a Hertz-Mindlin FCC crystal: relaxed C11, C12, C44 vs the closed forms "
        "(9P pre-stress bound) and vs the contact sums with pre-stress (1e-6)",

@@ -37,6 +37,10 @@ CheckRow caught_row(std::string name, std::string quantity, bool caught, std::st
 struct CheckOptions {
   bool quick = false;                // smaller sizes / fewer Δt levels
   std::filesystem::path output_dir;  // where convergence.csv and plots go (may be empty)
+  // The granwave commands (argument vector → exit code) for checks that run case files the way
+  // a user does (`granwave run`, `granwave probe`); set by `granwave verify`. Unset, such a
+  // check reports a failing row saying so.
+  std::function<int(const std::vector<std::string>&)> run_command, probe_command;
 };
 
 // One level of a convergence study: the error of a quantity at one resolution and the wall

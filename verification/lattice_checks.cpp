@@ -143,18 +143,31 @@ Crystal make_crystal(const CrystalSpec& spec) {
 
 ModeMeasurement measure_bloch_mode(const Crystal& crystal, const Vec3& wavevector, int branch,
                                    double fraction, double periods, double amplitude) {
+  return measure_bloch_mode(crystal.state, crystal.physics, crystal.lattice, crystal.ideal,
+                            wavevector, branch, fraction * 2.0 / crystal_max_frequency(crystal),
+                            periods, amplitude);
+}
+
+ModeMeasurement measure_bloch_mode(const State& state, const Physics& physics,
+                                   const SphereLattice& lattice, const SphereLattice& ideal,
+                                   const Vec3& wavevector, int branch, double time_step,
+                                   double periods, double amplitude) {
   const auto start = Clock::now();
-  Crystal c = crystal;
-  const BlochModes modes = bloch_modes(c.lattice, wavevector);
+  struct {
+    State state;
+    Physics physics;
+  } c{state, physics};
+  const BlochModes modes = bloch_modes(lattice, wavevector);
   ModeMeasurement m;
   m.bloch = modes.frequency[branch];
-  m.ideal = bloch_modes(c.ideal, wavevector).frequency[branch];
+  m.ideal = bloch_modes(ideal, wavevector).frequency[branch];
   const Pattern w = standing_wave(c.state.particles, modes.amplitude.col(branch), wavevector);
-  const double overlap = c.lattice.springs.normal_force / c.lattice.springs.normal_stiffness;
+  const double overlap = lattice.springs.normal_force / lattice.springs.normal_stiffness;
   const double scale = c.state.neighbors.fixed ? 1e-6 * c.state.particles.radius[0] : overlap;
   seed(c.state, w, m.bloch, amplitude * scale);
-  m.time_step = fraction * 2.0 / crystal_max_frequency(c);
+  m.time_step = time_step;
   c.physics.time_step = m.time_step;
+  c.physics.damping = 0.0;
   prepare(c.state, c.physics);
   m.steps = static_cast<std::int64_t>(std::ceil(periods * 2.0 * pi / (m.bloch * m.time_step)));
   std::vector<double> a{projection(c.state.particles, w)};

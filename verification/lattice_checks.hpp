@@ -59,6 +59,13 @@ struct ModeMeasurement {
 };
 ModeMeasurement measure_bloch_mode(const Crystal& crystal, const Vec3& wavevector, int branch,
                                    double fraction, double periods, double amplitude = 1e-2);
+// The same on any state of a crystal (e.g. a lattice case file's column) with its Bloch lattice
+// `lattice` (and `ideal` for ModeMeasurement::ideal), run at the given Δt; amplitude in units
+// of F₀/k_n (δ₀ for linear springs, ⅔δ₀ for Hertz; bonded lists: of 1e-6 R).
+ModeMeasurement measure_bloch_mode(const State& state, const Physics& physics,
+                                   const SphereLattice& lattice, const SphereLattice& ideal,
+                                   const Vec3& wavevector, int branch, double time_step,
+                                   double periods, double amplitude);
 
 std::vector<CheckRow> lattice_mode_projection_check(const CheckOptions& options);
 std::vector<CheckRow> lattice_stability_check(const CheckOptions& options);
