@@ -123,7 +123,7 @@ double amplitude_scale(const State& state) {
   // Touching bonds hold overlaps of rounding size (±1e-19 m) either way: not a scale.
   double radius = 0.0;
   for (double r : state.particles.radius) radius += r;
-  return std::max(overlap, 1e-6 * radius / static_cast<double>(state.particles.size()));
+  return std::max(overlap, 1e-4 * radius / static_cast<double>(state.particles.size()));
 }
 
 double mean_overlap(const State& state) {
@@ -141,14 +141,17 @@ namespace {
 
 using Key = std::tuple<std::int32_t, std::int32_t, int, int, int>;
 
-// Keys of touching contacts that survive re-wrapping of particles by a rebuild: (i, j) and the
-// branch vector in cell units rounded to the nearest lattice vector (which image of j).
-std::map<Key, bool> touching_keys(const State& s) {
+// Keys of touching contacts that survive re-wrapping of particles by a rebuild: (i, j) and which
+// image of j, the lattice vector h⁻¹(d − (x⁰_j − x⁰_i)) from the positions x⁰ at the start
+// (rounding the branch d in cell units alone is ambiguous where it is half a cell, as between
+// neighbours in a cell one lattice period wide). Bonds of a fixed list always touch (their
+// overlaps at zero pre-force are rounding, ±1e-19 m).
+std::map<Key, bool> touching_keys(const State& s, const std::vector<Vec3>& start) {
   std::map<Key, bool> keys;
   const Mat3 h_inv = s.cell.h.inverse();
   for (std::size_t c = 0; c < s.contacts.size(); ++c) {
-    if (!(s.contacts.overlap[c] > 0.0)) continue;
-    const Vec3 f = h_inv * s.contacts.branch[c];
+    if (!(s.contacts.overlap[c] > 0.0) && !s.neighbors.fixed) continue;
+    const Vec3 f = h_inv * (s.contacts.branch[c] - (start[s.contacts.j[c]] - start[s.contacts.i[c]]));
     keys[{s.contacts.i[c], s.contacts.j[c], static_cast<int>(std::lround(f.x())),
           static_cast<int>(std::lround(f.y())), static_cast<int>(std::lround(f.z()))}] = true;
   }
@@ -200,7 +203,8 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
   const auto layers = static_cast<std::size_t>(std::floor(height / w));
   if (settings.record_layers) r.layers = LayerVelocityRecorder(p, 0.0, w, layers);
   if (settings.max_mode > 0) r.modes.emplace(p, height, settings.max_mode);
-  const auto before = touching_keys(s);
+  const std::vector<Vec3> start = s.particles.position;
+  const auto before = touching_keys(s, start);
   const Vec3 dir = sig.direction.normalized();
   // The source is back at r0 with zero velocity from this time on (impulse: up one step, back
   // the next).
@@ -242,7 +246,7 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
   r.run_seconds = std::chrono::duration<double>(clock::now() - run_start).count();
   r.recording_seconds = std::chrono::duration<double>(recording).count();
   r.contacts_touching = before.size();
-  const auto after = touching_keys(s);
+  const auto after = touching_keys(s, start);
   for (const auto& [k, v] : before)
     if (!after.count(k)) ++r.contacts_opened;
   for (const auto& [k, v] : after)

@@ -79,9 +79,11 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
                                  const DynamicProbeSettings& settings);
 
 double mean_overlap(const State& state);  // ⟨δ⟩ over touching contacts [m]
-// The unit of signal amplitudes [m]: mean_overlap; on a bonded list at least 1e-6 ⟨R⟩ (a
+// The unit of signal amplitudes [m]: mean_overlap; on a bonded list at least 1e-4 ⟨R⟩ (a
 // lattice at zero pre-force has no overlap to scale with, and its linear springs make any
-// amplitude linear).
+// amplitude linear). 1e-6 ⟨R⟩ was too small: the rest state's rounding noise (free speeds of
+// 2e-11 m/s on the bonded SC [001] column) broadened the line at k s = π/2 and moved its fit
+// by 1.2e-3; 100 × the amplitude moved it back to 6e-6 of the Bloch line.
 double amplitude_scale(const State& state);
 
 }  // namespace granwave::probes

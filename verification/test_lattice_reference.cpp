@@ -6,6 +6,7 @@
 
 #include "src/build_state.hpp"
 #include "src/scene.hpp"
+#include "verification/lattice_case_checks.hpp"
 #include "verification/lattice_checks.hpp"
 #include "verification/references.hpp"
 
@@ -192,6 +193,34 @@ TEST(LatticeReference, AcousticBranchesStartWithTheLongWavelengthSpeeds) {
     std::sort(got.begin(), got.end());
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(got[a], v[a], 1e-9 * v[2]) << name;
   }
+}
+
+// classify_ridge: a point at the Verlet-observed acoustic line is on the acoustic branch, one at
+// the rotational optical line of the transverse record is not, and a P point is compared with
+// the longitudinal line only.
+TEST(LatticeReference, ClassifyRidgeTellsAcousticFromOptical) {
+  const LatticeReference ref = lattice_reference(lattice_scene("sc_001_hertz"));
+  const double dt = 6e-8, k = 0.6 * pi / ref.nearest;
+  const double acoustic = verlet_observed_frequency(acoustic_frequency(ref.lattice, k, 0), dt);
+  double optical = 0.0;  // the other line of the x record (U_x with Θ_y)
+  for (const ColumnMode& m : column_modes(ref.lattice, k))
+    if (m.translation[0] > polarisation_threshold &&
+        std::abs(verlet_observed_frequency(m.frequency, dt) - acoustic) > 1e-6 * acoustic)
+      optical = std::max(optical, verlet_observed_frequency(m.frequency, dt));
+  ASSERT_GT(optical, 1.5 * acoustic);  // the twisting and rolling springs lift it well above
+  const std::vector<RidgePoint> s =
+      classify_ridge(ref.lattice, dt, 0, {0, 1}, {k, k}, {acoustic * (1 + 1e-4), optical},
+                     {1.0, 1.0}, {});
+  EXPECT_TRUE(s[0].on_acoustic);
+  EXPECT_FALSE(s[1].on_acoustic);
+  EXPECT_NEAR(s[1].nearest, optical, 1e-9 * optical);
+  EXPECT_NEAR(s[0].acoustic, acoustic, 1e-12 * acoustic);
+  EXPECT_GT(s[0].nearest_gap, 0.5 * acoustic);
+  const double longitudinal = verlet_observed_frequency(acoustic_frequency(ref.lattice, k, 2), dt);
+  const std::vector<RidgePoint> p =
+      classify_ridge(ref.lattice, dt, 2, {2}, {k}, {optical}, {1.0}, {});
+  EXPECT_NEAR(p[0].acoustic, longitudinal, 1e-12 * longitudinal);
+  EXPECT_TRUE(p[0].on_acoustic);  // the P record holds the longitudinal line alone
 }
 
 }  // namespace
