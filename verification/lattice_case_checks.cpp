@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -179,18 +180,21 @@ CheckResult lattice_cases_check(const CheckOptions& options) {
       const double record = std::floor(dp.duration.value_or(0.0) / dt) * dt;
       const double bin = 2 * pi / record;
       double worst = 0.0, worst_rel = 0.0;
-      int acoustic = 0, optical = 0, resolved = 0, covered = 0;
+      int acoustic = 0, optical = 0;
+      // Per k (a table with a branch column has a row per branch and k): whether the acoustic
+      // line is resolved from the record's other lines (> 3γ), and whether a point covers it.
+      std::map<double, std::pair<bool, bool>> coverage;
       std::string optical_list;
       for (const RidgePoint& p : points) {
         // The tolerance of the issue: 0.1 bin or 1e-3 relative, whichever is larger.
         const double tolerance = std::max(0.1 * bin, 1e-3 * p.acoustic);
-        const bool separated = p.nearest_gap > 3.0 * p.width;
-        resolved += separated ? 1 : 0;
+        auto& [separated, covered] = coverage[p.wavenumber];
+        separated = separated || p.nearest_gap > 3.0 * p.width;
         if (p.on_acoustic) {
           ++acoustic;
           worst = std::max(worst, std::abs(p.frequency - p.acoustic) / tolerance);
           worst_rel = std::max(worst_rel, std::abs(p.frequency / p.acoustic - 1.0));
-          covered += separated && std::abs(p.frequency - p.acoustic) <= tolerance ? 1 : 0;
+          covered = covered || std::abs(p.frequency - p.acoustic) <= tolerance;
         } else {
           ++optical;
           optical_list += (optical_list.empty() ? "" : " ") + fmt("%.4g", p.wavenumber) + ":" +
@@ -211,6 +215,12 @@ CheckResult lattice_cases_check(const CheckOptions& options) {
       result.rows.push_back(row);
       // With the analysis's branch column: the acoustic branch covers ≥ 80 % of the k where the
       // acoustic line is more than 3γ from every other line of the record.
+      int resolved = 0, covered = 0;
+      for (const auto& [k, c] : coverage)
+        if (c.first) {
+          ++resolved;
+          covered += c.second ? 1 : 0;
+        }
       if (present[4] && resolved > 0)
         result.rows.push_back(band_row(name, pq + "acoustic_coverage_where_resolved", "-",
                                        static_cast<double>(covered) / resolved, 0.8, 1.0, run_wall));
