@@ -217,7 +217,7 @@ DynamicProbeOutcome run_dynamic_probe(const State& base, const Physics& physics,
   const double width = dp.layer_width.value_or(dbar);
   const int axis = dp.polarisation == Polarisation::P ? 2 : 0;
   out.axis = axis;
-  Signal signal{dp.shape, dp.amplitude * mean_overlap(column), dp.frequency, Vec3::Unit(axis)};
+  Signal signal{dp.shape, dp.amplitude * amplitude_scale(column), dp.frequency, Vec3::Unit(axis)};
   const double f_all = all_frequencies(dt);
   const std::vector<PlannedRun> runs = planned_runs(dp, rv_length, context.speed_p, context.speed_s, dt);
   // The column must stay at rest without the signal: below 1e-2 × the source's peak speed

@@ -42,6 +42,10 @@ struct CheckOptions {
   // The probe analysis under test: what every probe case gets unless a test breaks it on
   // purpose (test_verification_checks: a verify run must then fail).
   probes::SpectralAnalysisSettings spectral;
+  // The granwave commands (argument vector → exit code) for checks that run case files the way
+  // a user does (`granwave run`, `granwave probe`); set by `granwave verify`. Unset, such a
+  // check reports a failing row saying so.
+  std::function<int(const std::vector<std::string>&)> run_command, probe_command;
 };
 
 // One level of a convergence study: the error of a quantity at one resolution and the wall
