@@ -9,9 +9,9 @@ GRANWAVE = $(BUILD)/app/granwave
 PACKAGES = g++ cmake make pkg-config git \
   libeigen3-dev libfftw3-dev libnlopt-cxx-dev libboost-random-dev libhdf5-dev libyaml-cpp-dev \
   libgtest-dev libbenchmark-dev libopenmpi-dev python3-matplotlib python3-h5py python3-numpy \
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
 
-.PHONY: deps configure build demo test verify bench fuzz format clean
+.PHONY: deps configure build demo test verify bench fuzz format format-check clean
 
 deps:
 	@missing=""; for p in $(PACKAGES); do \
@@ -72,6 +72,10 @@ fuzz: deps
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+# Fails (listing the files) when a C++ file differs from .clang-format (CI runs it).
+format-check: deps
+	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
 	rm -rf $(BUILD) $(NATIVE_BUILD) build-asan $(FUZZ_BUILD)

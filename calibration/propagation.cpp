@@ -409,8 +409,10 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
       weight << s.weight;
       log.say(s.folder() + ": weight " + weight.str() + ", stress path");
       const Scene& scene = scenes[i];
-      const CheckpointMeta meta{scene.name, read_file_text(scene.file), git_hash,
-                                std::string("granwave ") + version_string + " propagate"};
+      const std::string scene_text = read_file_text(scene.file);
+      const CheckpointMeta meta{scene.name, scene_text, git_hash,
+                                std::string("granwave ") + version_string + " propagate",
+                                scene_fingerprint(scene_text)};
       std::ostringstream quiet;
       Simulation sim = std::holds_alternative<CheckpointPacking>(scene.packing)
                            ? simulation_from_state(scene, read_valid_checkpoint(std::get<CheckpointPacking>(scene.packing).file), quiet)

@@ -413,6 +413,17 @@ void write_iteration_outputs(const std::vector<Parameter>& parameters, const Obs
       table.append(row);
     }
     table.close();
+    // Why each failed sample failed, next to samples.csv (whose columns are numbers): one line
+    // `sample<TAB>reason` per sample with ok = 0, the reason on one line.
+    std::string failures = "# sample\treason (samples.csv rows with ok = 0)\n";
+    for (std::size_t i = 0; i < it.runs.size(); ++i) {
+      if (it.runs[i].ok) continue;
+      std::string reason = it.runs[i].reason.empty() ? std::string("no reason recorded") : it.runs[i].reason;
+      for (char& c : reason)
+        if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+      failures += std::to_string(i) + "\t" + reason + "\n";
+    }
+    write_text_atomic(dir / "failures.txt", failures);
   }
   {
     std::vector<Column> columns{{"sample", "1"}, {"data_point", "1"}, {data.control_name, "1"}};

@@ -358,6 +358,19 @@ TEST(Sis, FailedRunsRecordedWithZeroWeight) {
   }
   EXPECT_TRUE(saw_throw);
   EXPECT_TRUE(saw_nan);
+  // failures.txt beside samples.csv: one line `sample<TAB>reason` per failed sample, in order.
+  std::ifstream failures(out / "iter_000" / "failures.txt");
+  std::string line;
+  std::getline(failures, line);  // header
+  std::size_t listed = 0;
+  for (std::size_t i = 0; i < it0.runs.size(); ++i) {
+    if (it0.runs[i].ok) continue;
+    ASSERT_TRUE(std::getline(failures, line)) << "sample " << i << " missing from failures.txt";
+    EXPECT_EQ(line, std::to_string(i) + "\t" + it0.runs[i].reason);
+    ++listed;
+  }
+  EXPECT_EQ(listed, it0.failed);
+  EXPECT_FALSE(std::getline(failures, line)) << "extra line: " << line;
   for (const auto& it : r.iterations) EXPECT_LE(it.sigma, r.iterations[0].sigma);
   EXPECT_TRUE(fs::exists(out / "iterations.h5"));
   EXPECT_TRUE(fs::exists(out / "iter_002" / "samples.csv"));

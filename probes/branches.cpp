@@ -15,6 +15,8 @@ struct Line {
   double frequency = 0.0;                // ω at the peak bin [rad/s]
   double half_width = 0.0;               // [rad/s]
   double share = 1.0;                    // polarisation share at the peak [-]
+  double relative = 1.0;                 // peak / the k's highest peak [-]
+  double prominence = 1.0;               // peak / the higher of the hump's two minima [-]
   bool claimed = false;
 };
 
@@ -50,6 +52,8 @@ std::vector<Line> lines_of(const std::vector<double>& w, const std::vector<doubl
       return std::abs(w[j] - w[m]) + f * dw;
     };
     l.half_width = std::max(0.5 * (crossing(-1) + crossing(+1)), 0.5 * dw);
+    l.relative = s[m] / top;
+    l.prominence = s[m] / std::max({s[l.lo], s[l.hi], 1e-300 * top});
     double other = 0.0;
     for (const std::vector<double>* o : others) other += (*o)[m];
     l.share = s[m] / (s[m] + other);
@@ -172,7 +176,7 @@ std::vector<Branch> follow_branches(const Spectrum& polarised, const std::vector
       still_open.push_back(i);
     }
     for (Line& l : lines[n])
-      if (!l.claimed) {
+      if (!l.claimed && l.relative >= set.optical_fraction && l.prominence >= set.optical_prominence) {
         Branch b;
         b.points.push_back(point(n, l, false));
         optical.push_back(std::move(b));

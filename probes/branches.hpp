@@ -26,7 +26,12 @@ struct BranchSettings {
   // (the branch's curvature, for lines sharper than its change over one Δk) [-].
   double slope_change = 0.5;
   std::size_t acoustic_start_modes = 3;  // the acoustic branch starts at one of the first k [-]
-  std::size_t min_optical_points = 3;    // shorter optical tracks are dropped as noise [-]
+  // Optical lines: at least this fraction of the k's highest peak and this many times above the
+  // higher minimum of their hump (the continuum of a disordered packing has many small humps),
+  // in tracks of at least min_optical_points consecutive k [-].
+  double optical_fraction = 0.05;
+  double optical_prominence = 2.0;
+  std::size_t min_optical_points = 5;
   double window_widths = 4.0;            // Lorentzian fit window in half widths [-]
 };
 
