@@ -22,14 +22,12 @@ Scene bench_scene() {
   g.solid_fraction = 0.35;
   s.packing = g;
   s.material = {2500.0, 70e9, 0.2};
-  const double e = s.material.young_modulus, nu = s.material.poisson_ratio;
-  const double shear = e / (2.0 * (1.0 + nu));
-  s.normal = HertzNormal{e / (2.0 * (1.0 - nu * nu))};
-  s.tangential = MindlinTangential{shear / (2.0 * (2.0 - nu)), 0.4};
+  s.normal = HertzNormal{};  // E*, G*, tan μ are derived by physics_of
+  s.tangential = MindlinTangential{.friction_angle = std::atan(0.4)};
   s.rolling = ElasticPlasticRolling{5e-6, 0.4};
   s.twisting = ElasticTwisting{5e-6};
   s.damping = 0.2;
-  s.time_step = {"p_wave", 0.3, 0.0};
+  s.time_step = {TimeStepEstimate::p_wave, 0.3, 0.0};
   CompressStage c;
   c.target_stress = Vec3::Constant(5e6);
   c.tolerance = 0.02;

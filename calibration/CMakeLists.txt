@@ -1,8 +1,7 @@
 # granwave_calibration: iterated sequential importance sampling over a named, bounded
 # parameter vector; knows nothing about DEM except in its one adapter file.
-# Links granwave_yaml (the checked YAML reader: yaml-cpp + Eigen) for the case file and granwave_io
-# for ResultsTable / write_text_atomic (file output only, no DEM headers). granwave_io itself links
-# granwave_core (its checkpoints are DEM states), so the link line still pulls the DEM core in;
+# Links granwave_yaml (the checked YAML reader: yaml-cpp + Eigen) for the case file and
+# granwave_results for ResultsTable / write_text_atomic (file output only); no DEM library, and
 # no calibration/ file but the adapter below includes a DEM header.
 add_library(granwave_calibration
   halton.cpp
@@ -12,7 +11,7 @@ add_library(granwave_calibration
   calibration_case.cpp
 )
 target_include_directories(granwave_calibration PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(granwave_calibration PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX granwave_io
+target_link_libraries(granwave_calibration PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX granwave_results
                       PRIVATE granwave_yaml)
 
 # The DEM adapter: the only file of calibration/ that includes src/ DEM headers. A target of its

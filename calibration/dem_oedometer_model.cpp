@@ -35,24 +35,18 @@ ForwardModel make_dem_oedometer_model(const std::filesystem::path& scene_file,
   const std::vector<std::string> observables = data.names;
   return [scene, initial, names, strains, observables](const Eigen::VectorXd& theta) {
     Scene s = *scene;
-    const double nu = s.material.poisson_ratio;
+    // The scene holds the case keys; simulation_from_state derives E*, G* and tan μ from them.
     for (std::size_t j = 0; j < names.size(); ++j) {
       const double v = theta(static_cast<Eigen::Index>(j));
-      if (names[j] == "young_modulus") s.material.young_modulus = v;
-    }
-    const double e = s.material.young_modulus;
-    if (auto* h = std::get_if<HertzNormal>(&s.normal)) h->effective_modulus = e / (2.0 * (1.0 - nu * nu));
-    if (auto* m = std::get_if<MindlinTangential>(&s.tangential))
-      m->effective_shear_modulus = e / (2.0 * (1.0 + nu)) / (2.0 * (2.0 - nu));
-    for (std::size_t j = 0; j < names.size(); ++j) {
-      const double v = theta(static_cast<Eigen::Index>(j));
-      if (names[j] == "friction_angle") {
-        if (auto* m = std::get_if<MindlinTangential>(&s.tangential)) m->friction_coefficient = std::tan(v);
+      if (names[j] == "young_modulus") {
+        s.material.young_modulus = v;
+      } else if (names[j] == "friction_angle") {
+        if (auto* m = std::get_if<MindlinTangential>(&s.tangential)) m->friction_angle = v;
       } else if (names[j] == "rolling_stiffness") {
-        if (auto* r = std::get_if<ElasticPlasticRolling>(&s.rolling)) r->stiffness = v;
-        if (auto* t = std::get_if<ElasticTwisting>(&s.twisting)) t->stiffness = v;  // k_tw follows k_m
+        if (auto* r = std::get_if<ElasticPlasticRolling>(&s.rolling)) r->rolling_stiffness = v;
+        if (auto* t = std::get_if<ElasticTwisting>(&s.twisting)) t->twisting_stiffness = v;  // k_tw follows k_m
       } else if (names[j] == "rolling_friction") {
-        if (auto* r = std::get_if<ElasticPlasticRolling>(&s.rolling)) r->friction = v;
+        if (auto* r = std::get_if<ElasticPlasticRolling>(&s.rolling)) r->rolling_friction = v;
       }
     }
     std::ostringstream log;

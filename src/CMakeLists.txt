@@ -10,6 +10,8 @@ add_library(granwave_core
   packing.cpp
   build_state.cpp
   protocol.cpp
+  scene.cpp
+  measured_record.cpp
 )
 target_include_directories(granwave_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(granwave_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
@@ -24,7 +26,15 @@ target_link_libraries(granwave_yaml PUBLIC Eigen3::Eigen yaml-cpp)
 add_library(granwave_scene scene_loader.cpp)
 target_link_libraries(granwave_scene PUBLIC granwave_core granwave_yaml)
 
-# granwave_io: HDF5 checkpoints, results tables, XDMF sidecars, CSV (the only user of HDF5).
-add_library(granwave_io checkpoint.cpp results_writer.cpp hdf5_support.cpp)
+# granwave_results: results tables (HDF5 + CSV) and the shared HDF5 helpers; no DEM core, so the
+# calibration filter can write its tables without linking it.
+add_library(granwave_results results_writer.cpp hdf5_support.cpp)
+target_include_directories(granwave_results PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..
+                           PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(granwave_results PRIVATE ${HDF5_C_LIBRARIES})
+
+# granwave_io: HDF5 checkpoints of DEM states with XDMF sidecars (HDF5 is used by these two
+# targets only).
+add_library(granwave_io checkpoint.cpp)
 target_include_directories(granwave_io PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(granwave_io PUBLIC granwave_core PRIVATE ${HDF5_C_LIBRARIES})
+target_link_libraries(granwave_io PUBLIC granwave_core granwave_results PRIVATE ${HDF5_C_LIBRARIES})

@@ -14,7 +14,8 @@ namespace granwave {
 
 Physics physics_of(const Scene& scene) {
   Physics ph;
-  ph.law = compose_contact_law(scene.normal, scene.tangential, scene.rolling, scene.twisting);
+  ph.law = compose_contact_law(scene.normal, scene.tangential, scene.rolling, scene.twisting,
+                               scene.material);
   ph.damping = scene.damping;
   ph.scheme = scene.scheme;
   return ph;
@@ -25,7 +26,7 @@ TimeStepReport choose_time_step(const Scene& scene, const State& state, Physics&
   r.p_wave = p_wave_time_step(state.particles, scene.material.young_modulus);
   r.stiffness = stiffness_time_step(state, physics.law);
   const TimeStepSettings& t = scene.time_step;
-  if (t.estimate == "fixed") {
+  if (t.estimate == TimeStepEstimate::fixed) {
     r.used = t.value;
     r.basis = "fixed";
     r.fraction = std::isfinite(r.stiffness) ? t.value / r.stiffness : 0.0;
@@ -36,13 +37,13 @@ TimeStepReport choose_time_step(const Scene& scene, const State& state, Physics&
           << " s of the initial packing (unstable)";
       throw InputError(msg.str());
     }
-  } else if (t.estimate == "stiffness" && std::isfinite(r.stiffness)) {
+  } else if (t.estimate == TimeStepEstimate::stiffness && std::isfinite(r.stiffness)) {
     r.used = t.fraction * r.stiffness;
     r.basis = "stiffness";
     r.fraction = t.fraction;
   } else {
     r.used = t.fraction * r.p_wave;
-    r.basis = t.estimate == "stiffness" ? "p_wave (no contacts yet for the stiffness estimate)" : "p_wave";
+    r.basis = t.estimate == TimeStepEstimate::stiffness ? "p_wave (no contacts yet for the stiffness estimate)" : "p_wave";
     r.fraction = t.fraction;
   }
   physics.time_step = r.used;

@@ -133,7 +133,6 @@ void write_state(hid_t file, const State& state, const CheckpointMeta& meta) {
   write_scalar(file, "/time", state.time, "s");
   write_scalar(file, "/step", state.step, "1");
   write_scalar(file, "/boundary_work", state.boundary_work, "J");
-  write_scalar(file, "/dissipated_energy", state.dissipated_energy, "J");
 
   const Particles& p = state.particles;
   create_group(file, "/particles");
@@ -301,7 +300,7 @@ State read_state(hid_t file) {
   state.time = read_scalar<double>(file, "/time");
   state.step = read_scalar<std::int64_t>(file, "/step");
   state.boundary_work = read_scalar<double>(file, "/boundary_work");
-  state.dissipated_energy = read_scalar<double>(file, "/dissipated_energy");
+  // Older checkpoints also hold /dissipated_energy (never accumulated, removed): not read.
 
   Particles& p = state.particles;
   p.position = read_vectors<Vec3>(file, "/particles/position");

@@ -18,7 +18,7 @@ struct CheckpointMeta {
 };
 
 // Layout (all datasets carry a "unit" attribute; counts are the dataset dimensions, 0 allowed):
-//   /time, /step, /boundary_work, /dissipated_energy                    scalars
+//   /time, /step, /boundary_work                                         scalars
 //   /particles/{position,velocity,angular_velocity,force,torque}        N×3 double
 //   /particles/{radius,mass,inertia}                                     N double
 //   /particles/motion                                                    N uint8 (Motion)

@@ -1,15 +1,50 @@
 // Contact laws as small value types (SCIENCE §1, paper Eqs. 1–5): a law is composed of a
 // normal, a tangential, a rolling and a twisting part, chosen once when the scene is built.
 // `none` parts are empty types, so a law without rolling compiles to a loop without it.
+//
+// Every part carries what the rest of the code needs from it, so that adding one is its struct
+// here and its entry in its slot's list (PartList below), plus its reference formula in
+// tests/contact_part_references.hpp; the scene loader, the law variant (the product of the
+// slot lists) and the test suites are generated from the lists. A part has:
+//   name             its model name in the case file (`contact.<slot>.model`);
+//   parse(r)         reads its keys (its field names) through a reader r: r.positive(key),
+//                    r.non_negative(key), r.angle(key) (a friction angle in [0, π/2) rad),
+//                    r.optional_angle(key) (std::optional<double>);
+//   derive(m)        optional: fills the constants derived from the material and the angles
+//                    (E*, G*, tan μ), called by compose_contact_law(..., material), the one
+//                    place they are derived;
+//   carries_tension  whether it has a law for δ < 0 (the bonded contacts of a fixed list);
+//   evaluate(...)    the formula, branch-free (the kernel vectorises across contacts).
 #pragma once
 
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <string_view>
 #include <type_traits>
 #include <variant>
 
 #include "vec.hpp"
 
 namespace granwave {
+
+// The sphere material (both spheres of a contact are of it).
+struct Material {
+  double density = 0.0;        // ρ_s [kg/m³]
+  double young_modulus = 0.0;  // E_c [Pa]
+  double poisson_ratio = 0.0;  // ν_c [-]
+};
+
+// E* = E / (2 (1 − ν²)) of two identical spheres [Pa] (Hertz, SCIENCE §1).
+inline double effective_modulus(const Material& m) {
+  return m.young_modulus / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
+}
+// G* = G / (2 (2 − ν)) with G = E / (2 (1 + ν)) of two identical spheres [Pa] (Mindlin,
+// SCIENCE §1: 8 G* = 2 E / ((1 + ν)(2 − ν))).
+inline double effective_shear_modulus(const Material& m) {
+  const double shear_modulus = m.young_modulus / (2.0 * (1.0 + m.poisson_ratio));
+  return shear_modulus / (2.0 * (2.0 - m.poisson_ratio));
+}
 
 // A 3-vector as three plain doubles: the contact loop works on one contact per SIMD lane, so
 // its arithmetic is written on scalars the compiler vectorises across contacts.
@@ -78,7 +113,14 @@ inline double spring_energy(double m2, double stiffness) {
 
 // Hertz: F_n = (4/3) E* √R* δ^{3/2}, k_n = 2 E* √(R* δ), U = (8/15) E* √R* δ^{5/2}.
 struct HertzNormal {
-  double effective_modulus;  // E* = E / (2 (1 − ν²)) for identical materials [Pa]
+  static constexpr std::string_view name = "hertz";
+  static constexpr bool carries_tension = false;  // √δ of a negative overlap
+  double effective_modulus = 0.0;  // E* [Pa], derived from the material
+  template <class Reader>
+  static HertzNormal parse(const Reader&) {
+    return {};
+  }
+  void derive(const Material& m) { effective_modulus = granwave::effective_modulus(m); }
   void evaluate(const ContactGeometry& g, ContactResponse& r) const {
     r.normal_stiffness = 2.0 * effective_modulus * g.contact_radius;
     r.normal_force = (2.0 / 3.0) * r.normal_stiffness * g.overlap;
@@ -88,11 +130,17 @@ struct HertzNormal {
 
 // Linear spring: F_n = k_n δ (for verification).
 struct LinearNormal {
-  double stiffness;  // k_n [N/m]
+  static constexpr std::string_view name = "linear";
+  static constexpr bool carries_tension = true;
+  double normal_stiffness = 0.0;  // k_n [N/m]
+  template <class Reader>
+  static LinearNormal parse(const Reader& r) {
+    return {r.positive("normal_stiffness")};
+  }
   void evaluate(const ContactGeometry& g, ContactResponse& r) const {
-    r.normal_stiffness = stiffness;
-    r.normal_force = stiffness * g.overlap;
-    r.potential_energy = 0.5 * stiffness * g.overlap * g.overlap;
+    r.normal_stiffness = normal_stiffness;
+    r.normal_force = normal_stiffness * g.overlap;
+    r.potential_energy = 0.5 * normal_stiffness * g.overlap * g.overlap;
   }
 };
 
@@ -101,8 +149,19 @@ struct LinearNormal {
 // Incremental Mindlin (no-slip stiffness) with Coulomb cap |F_s| ≤ tan(μ) F_n:
 // ΔF_s = −8 G* a Δu_s.
 struct MindlinTangential {
-  double effective_shear_modulus;  // G* = G / (2 (2 − ν)) for identical materials [Pa]
-  double friction_coefficient;     // tan μ (μ is the friction angle) [-]
+  static constexpr std::string_view name = "mindlin";
+  static constexpr bool carries_tension = false;  // a = √(R* δ)
+  double effective_shear_modulus = 0.0;  // G* [Pa], derived from the material
+  double friction_coefficient = 0.0;     // tan μ [-], derived from friction_angle
+  double friction_angle = 0.0;           // μ [rad]
+  template <class Reader>
+  static MindlinTangential parse(const Reader& r) {
+    return {.friction_angle = r.angle("friction_angle")};
+  }
+  void derive(const Material& m) {
+    effective_shear_modulus = granwave::effective_shear_modulus(m);
+    friction_coefficient = std::tan(friction_angle);
+  }
   void evaluate(const ContactGeometry& g, const ContactHistory& h, ContactResponse& r) const {
     const double k = 8.0 * effective_shear_modulus * g.contact_radius;
     r.tangential_stiffness = k;
@@ -115,17 +174,37 @@ struct MindlinTangential {
 // Linear tangential spring with Coulomb cap (for verification). An infinite coefficient means
 // no cap: the limit is then ∞ (or NaN at F_n = 0), and neither compares below |F_s|².
 struct LinearTangential {
-  double stiffness;             // k_t [N/m]
-  double friction_coefficient;  // tan μ [-]; infinity for no cap
+  static constexpr std::string_view name = "linear";
+  static constexpr bool carries_tension = true;
+  double tangential_stiffness = 0.0;  // k_t [N/m]
+  double friction_coefficient = std::numeric_limits<double>::infinity();  // tan μ [-], derived
+  std::optional<double> friction_angle = std::nullopt;  // μ [rad]; none: no cap
+  template <class Reader>
+  static LinearTangential parse(const Reader& r) {
+    return {.tangential_stiffness = r.positive("tangential_stiffness"),
+            .friction_angle = r.optional_angle("friction_angle")};
+  }
+  void derive(const Material&) {
+    friction_coefficient =
+        friction_angle ? std::tan(*friction_angle) : std::numeric_limits<double>::infinity();
+  }
   void evaluate(const ContactGeometry& g, const ContactHistory& h, ContactResponse& r) const {
-    r.tangential_stiffness = stiffness;
-    r.history.shear_force = cap_magnitude(h.shear_force - stiffness * g.tangential_displacement,
-                                          friction_coefficient * positive_part(r.normal_force));
-    r.potential_energy += spring_energy(dot(r.history.shear_force, r.history.shear_force), stiffness);
+    r.tangential_stiffness = tangential_stiffness;
+    r.history.shear_force =
+        cap_magnitude(h.shear_force - tangential_stiffness * g.tangential_displacement,
+                      friction_coefficient * positive_part(r.normal_force));
+    r.potential_energy +=
+        spring_energy(dot(r.history.shear_force, r.history.shear_force), tangential_stiffness);
   }
 };
 
 struct NoTangential {
+  static constexpr std::string_view name = "none";
+  static constexpr bool carries_tension = true;
+  template <class Reader>
+  static NoTangential parse(const Reader&) {
+    return {};
+  }
   void evaluate(const ContactGeometry&, const ContactHistory&, ContactResponse& r) const {
     r.tangential_stiffness = 0.0;
     r.history.shear_force = {0.0, 0.0, 0.0};
@@ -136,18 +215,30 @@ struct NoTangential {
 
 // Elastic–plastic rolling resistance: M_r = −k_m θ_r, |M_r| ≤ η_m F_n (R_i + R_j)/2.
 struct ElasticPlasticRolling {
-  double stiffness;  // k_m [N·m/rad]
-  double friction;   // η_m [-]
+  static constexpr std::string_view name = "elastic_plastic";
+  static constexpr bool carries_tension = true;
+  double rolling_stiffness = 0.0;  // k_m [N·m/rad]
+  double rolling_friction = 0.0;   // η_m [-]
+  template <class Reader>
+  static ElasticPlasticRolling parse(const Reader& r) {
+    return {r.non_negative("rolling_stiffness"), r.non_negative("rolling_friction")};
+  }
   void evaluate(const ContactGeometry& g, const ContactHistory& h, ContactResponse& r) const {
     r.history.rolling_moment = cap_magnitude(
-        h.rolling_moment - stiffness * g.rolling_increment,
-        friction * positive_part(r.normal_force) * 0.5 * (g.radius_i + g.radius_j));
+        h.rolling_moment - rolling_stiffness * g.rolling_increment,
+        rolling_friction * positive_part(r.normal_force) * 0.5 * (g.radius_i + g.radius_j));
     r.potential_energy +=
-        spring_energy(dot(r.history.rolling_moment, r.history.rolling_moment), stiffness);
+        spring_energy(dot(r.history.rolling_moment, r.history.rolling_moment), rolling_stiffness);
   }
 };
 
 struct NoRolling {
+  static constexpr std::string_view name = "none";
+  static constexpr bool carries_tension = true;
+  template <class Reader>
+  static NoRolling parse(const Reader&) {
+    return {};
+  }
   void evaluate(const ContactGeometry&, const ContactHistory&, ContactResponse& r) const {
     r.history.rolling_moment = {0.0, 0.0, 0.0};
   }
@@ -157,19 +248,41 @@ struct NoRolling {
 
 // Elastic twisting: M_t = −k_tw θ_t about n, no cap (the published model).
 struct ElasticTwisting {
-  double stiffness;  // k_tw [N·m/rad]
+  static constexpr std::string_view name = "elastic";
+  static constexpr bool carries_tension = true;
+  double twisting_stiffness = 0.0;  // k_tw [N·m/rad]
+  template <class Reader>
+  static ElasticTwisting parse(const Reader& r) {
+    return {r.non_negative("twisting_stiffness")};
+  }
   void evaluate(const ContactGeometry& g, const ContactHistory& h, ContactResponse& r) const {
-    const double m = h.twisting_moment - stiffness * g.twisting_increment;
+    const double m = h.twisting_moment - twisting_stiffness * g.twisting_increment;
     r.history.twisting_moment = m;
-    r.potential_energy += spring_energy(m * m, stiffness);
+    r.potential_energy += spring_energy(m * m, twisting_stiffness);
   }
 };
 
 struct NoTwisting {
+  static constexpr std::string_view name = "none";
+  static constexpr bool carries_tension = true;
+  template <class Reader>
+  static NoTwisting parse(const Reader&) {
+    return {};
+  }
   void evaluate(const ContactGeometry&, const ContactHistory&, ContactResponse& r) const {
     r.history.twisting_moment = 0.0;
   }
 };
+
+// ---- the slots: the parts of each, in the order the case-file errors list them ------------
+
+template <class... Parts>
+struct PartList {};
+
+using NormalParts = PartList<HertzNormal, LinearNormal>;
+using TangentialParts = PartList<MindlinTangential, LinearTangential, NoTangential>;
+using RollingParts = PartList<ElasticPlasticRolling, NoRolling>;
+using TwistingParts = PartList<ElasticTwisting, NoTwisting>;
 
 // ---- composition ---------------------------------------------------------------------------
 
@@ -183,6 +296,10 @@ struct ContactLaw {
   static constexpr bool has_tangential = !std::is_same_v<Tangential, NoTangential>;
   static constexpr bool has_rolling = !std::is_same_v<Rolling, NoRolling>;
   static constexpr bool has_twisting = !std::is_same_v<Twisting, NoTwisting>;
+  // Bonded contacts (δ < 0, tension) need every part to have a law there.
+  static constexpr bool carries_tension = Normal::carries_tension &&
+                                          Tangential::carries_tension &&
+                                          Rolling::carries_tension && Twisting::carries_tension;
 
   ContactResponse respond(const ContactGeometry& g, const ContactHistory& h) const {
     ContactResponse r{};
@@ -194,64 +311,77 @@ struct ContactLaw {
   }
 };
 
-using NormalPart = std::variant<HertzNormal, LinearNormal>;
-using TangentialPart = std::variant<MindlinTangential, LinearTangential, NoTangential>;
-using RollingPart = std::variant<ElasticPlasticRolling, NoRolling>;
-using TwistingPart = std::variant<ElasticTwisting, NoTwisting>;
-
 namespace detail {
+template <class List>
+struct VariantOf;
 template <class... Ts>
-struct TypeList {};
+struct VariantOf<PartList<Ts...>> {
+  using type = std::variant<Ts...>;
+};
 template <class A, class B>
 struct Concat;
 template <class... As, class... Bs>
-struct Concat<TypeList<As...>, TypeList<Bs...>> {
-  using type = TypeList<As..., Bs...>;
+struct Concat<PartList<As...>, PartList<Bs...>> {
+  using type = PartList<As..., Bs...>;
 };
-template <class N, class T, class R, class... Ws>
-using LawsOverTwisting = TypeList<ContactLaw<N, T, R, Ws>...>;
-template <class N, class T, class... Rs>
-struct LawsOverRolling;
-template <class N, class T>
-struct LawsOverRolling<N, T> {
-  using type = TypeList<>;
+// Laws<PartList<Chosen...>, Slots...>: every ContactLaw<Chosen..., one part of each slot>.
+template <class Chosen, class... Slots>
+struct Laws;
+template <class... Chosen>
+struct Laws<PartList<Chosen...>> {
+  using type = PartList<ContactLaw<Chosen...>>;
 };
-template <class N, class T, class R, class... Rs>
-struct LawsOverRolling<N, T, R, Rs...> {
-  using type = typename Concat<LawsOverTwisting<N, T, R, ElasticTwisting, NoTwisting>,
-                               typename LawsOverRolling<N, T, Rs...>::type>::type;
+template <class... Chosen, class... Rest>
+struct Laws<PartList<Chosen...>, PartList<>, Rest...> {
+  using type = PartList<>;
 };
-template <class N, class... Ts>
-struct LawsOverTangential;
-template <class N>
-struct LawsOverTangential<N> {
-  using type = TypeList<>;
-};
-template <class N, class T, class... Ts>
-struct LawsOverTangential<N, T, Ts...> {
-  using type = typename Concat<typename LawsOverRolling<N, T, ElasticPlasticRolling, NoRolling>::type,
-                               typename LawsOverTangential<N, Ts...>::type>::type;
-};
-template <class N>
-using LawsOver = typename LawsOverTangential<N, MindlinTangential, LinearTangential, NoTangential>::type;
-template <class L>
-struct VariantOf;
-template <class... Ls>
-struct VariantOf<TypeList<Ls...>> {
-  using type = std::variant<Ls...>;
+template <class... Chosen, class First, class... Others, class... Rest>
+struct Laws<PartList<Chosen...>, PartList<First, Others...>, Rest...> {
+  using type = typename Concat<typename Laws<PartList<Chosen..., First>, Rest...>::type,
+                               typename Laws<PartList<Chosen...>, PartList<Others...>,
+                                             Rest...>::type>::type;
 };
 }  // namespace detail
 
-// Every composition of the parts above; visited once per force evaluation.
-using ContactLawVariant = typename detail::VariantOf<typename detail::Concat<
-    detail::LawsOver<HertzNormal>, detail::LawsOver<LinearNormal>>::type>::type;
+using NormalPart = detail::VariantOf<NormalParts>::type;
+using TangentialPart = detail::VariantOf<TangentialParts>::type;
+using RollingPart = detail::VariantOf<RollingParts>::type;
+using TwistingPart = detail::VariantOf<TwistingParts>::type;
 
+// Every composition of the parts above (the product of the slot lists); visited once per force
+// evaluation.
+using ContactLawVariant = detail::VariantOf<typename detail::Laws<
+    PartList<>, NormalParts, TangentialParts, RollingParts, TwistingParts>::type>::type;
+
+// The part with its derived constants filled from the material (a no-op for parts without).
+template <class Part>
+Part derived(Part part, const Material& material) {
+  if constexpr (requires { part.derive(material); }) part.derive(material);
+  return part;
+}
+
+// The law of the chosen parts, used as given (their derived constants already set).
 inline ContactLawVariant compose_contact_law(const NormalPart& n, const TangentialPart& t,
                                              const RollingPart& r, const TwistingPart& w) {
   return std::visit(
       [](const auto& nn, const auto& tt, const auto& rr, const auto& ww) -> ContactLawVariant {
         return ContactLaw<std::decay_t<decltype(nn)>, std::decay_t<decltype(tt)>,
                           std::decay_t<decltype(rr)>, std::decay_t<decltype(ww)>>{nn, tt, rr, ww};
+      },
+      n, t, r, w);
+}
+
+// The law of the chosen parts with E*, G*, tan μ derived from the material and the angles.
+inline ContactLawVariant compose_contact_law(const NormalPart& n, const TangentialPart& t,
+                                             const RollingPart& r, const TwistingPart& w,
+                                             const Material& material) {
+  return std::visit(
+      [&material](const auto& nn, const auto& tt, const auto& rr,
+                  const auto& ww) -> ContactLawVariant {
+        return ContactLaw<std::decay_t<decltype(nn)>, std::decay_t<decltype(tt)>,
+                          std::decay_t<decltype(rr)>, std::decay_t<decltype(ww)>>{
+            derived(nn, material), derived(tt, material), derived(rr, material),
+            derived(ww, material)};
       },
       n, t, r, w);
 }

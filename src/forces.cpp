@@ -13,7 +13,9 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "integrator.hpp"
+#include "forces.hpp"
+#include "neighbor_list.hpp"
+#include "parallel.hpp"
 
 namespace granwave {
 namespace {
@@ -215,9 +217,7 @@ template <class Law, bool Deforming>
 void evaluate_contacts(State& state, const Law& law, double dt) {
   // Hertz and Mindlin have no law for a stretched contact (√δ of a negative overlap).
   const bool bonded = state.neighbors.fixed;
-  constexpr bool linear_springs = std::is_same_v<decltype(law.normal), LinearNormal> &&
-                                  !std::is_same_v<decltype(law.tangential), MindlinTangential>;
-  if (bonded && !linear_springs)
+  if (bonded && !Law::carries_tension)
     throw std::invalid_argument(
         "a fixed (bonded) contact list needs linear normal and tangential springs: Hertz and "
         "Mindlin contacts cannot carry tension");

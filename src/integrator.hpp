@@ -11,20 +11,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "forces.hpp"
 #include "parallel.hpp"
 #include "physics.hpp"
 #include "state.hpp"
 
 namespace granwave {
-
-// Evaluates every contact of the Verlet list and gathers F, τ per particle (fixed order).
-// Uses particle velocities as the ones that moved positions over the last step of length
-// `physics.time_step`; call prepare() after changing a State by hand.
-void compute_forces(State& state, const Physics& physics);
-
-// Builds the neighbour list if needed and evaluates forces without advancing contact history
-// (a zero-length increment), so that a velocity Verlet run can start.
-void prepare(State& state, const Physics& physics);
 
 // One time step.
 void advance(State& state, const Physics& physics);

@@ -57,20 +57,18 @@ std::string fmt(double v, const char* f = "%.6g") {
   return buf;
 }
 
-// The accumulating scalars of a State (step, time, boundary work, dissipated energy).
+// The accumulating scalars of a State (step, time, boundary work).
 State counters(const State& s) {
   State c;
   c.step = s.step;
   c.time = s.time;
   c.boundary_work = s.boundary_work;
-  c.dissipated_energy = s.dissipated_energy;
   return c;
 }
 void restore_counters(State& s, const State& c) {
   s.step = c.step;
   s.time = c.time;
   s.boundary_work = std::max(s.boundary_work, c.boundary_work);
-  s.dissipated_energy = std::max(s.dissipated_energy, c.dissipated_energy);
 }
 
 struct StageRunner {
@@ -423,19 +421,6 @@ struct StageRunner {
 
 }  // namespace
 
-std::string stage_name(const Stage& stage) {
-  return std::visit(
-      [](const auto& s) -> std::string {
-        using T = std::decay_t<decltype(s)>;
-        if constexpr (std::is_same_v<T, CompressStage>) return "compress";
-        else if constexpr (std::is_same_v<T, RelaxStage>) return "relax";
-        else if constexpr (std::is_same_v<T, RunStage>) return "run";
-        else if constexpr (std::is_same_v<T, StrainPathStage>) return "strain_path";
-        else return "checkpoint";
-      },
-      stage);
-}
-
 double friction_coefficient(const ContactLawVariant& law) {
   return std::visit(
       [](const auto& l) {
@@ -455,19 +440,6 @@ void set_friction_coefficient(ContactLawVariant& law, double coefficient) {
       law);
 }
 
-std::vector<int> strain_path_branches(const std::vector<double>& points) {
-  std::vector<int> branch(points.size(), 1);
-  int b = 1;
-  double direction = 0.0;
-  for (std::size_t k = 1; k < points.size(); ++k) {
-    const double d = points[k] - points[k - 1];
-    if (d != 0.0 && direction != 0.0 && (d > 0.0) != (direction > 0.0)) ++b;
-    if (d != 0.0) direction = d;
-    branch[k] = b;
-  }
-  return branch;
-}
-
 std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::size_t first_stage,
                                       const ProtocolObserver& observer, std::ostream& log) {
   StageRunner runner{scene, sim, observer, log, StabilityGuard{}};
@@ -480,8 +452,10 @@ std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::
     StageResult r = std::visit(runner, scene.stages[k]);
     r.cpu_seconds = cpu_seconds_since(cpu_start);
     r.final = measure(sim.state);
-    // A strain path has recorded its rows already.
-    if (r.stage != "checkpoint" && r.stage != "strain_path") runner.emit_row(r.stage);
+    // A strain path has recorded its rows already; a checkpoint stage records none.
+    const bool rows_recorded = std::holds_alternative<CheckpointStage>(scene.stages[k]) ||
+                               std::holds_alternative<StrainPathStage>(scene.stages[k]);
+    if (!rows_recorded) runner.emit_row(r.stage);
     log << "[" << r.stage << "] " << (r.converged ? "done" : "stopped at max_steps") << " after "
         << r.steps << " steps (" << fmt(r.cpu_seconds, "%.1f") << " s CPU): p "
         << r.final.mean_stress << " Pa, n " << r.final.porosity << ", unbalanced "

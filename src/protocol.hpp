@@ -41,14 +41,9 @@ struct StageResult {
 std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::size_t first_stage,
                                       const ProtocolObserver& observer, std::ostream& log);
 
-std::string stage_name(const Stage& stage);
-
 // tan μ of the tangential part of a law; NaN when the law has no tangential part.
 double friction_coefficient(const ContactLawVariant& law);
 // Sets tan μ of the tangential part (no effect on a law without one).
 void set_friction_coefficient(ContactLawVariant& law, double coefficient);
-
-// Branch of each point of a strain path: 1 for the start, +1 at every reversal of direction.
-std::vector<int> strain_path_branches(const std::vector<double>& points);
 
 }  // namespace granwave

@@ -16,12 +16,6 @@
 
 namespace granwave {
 
-struct Material {
-  double density = 0.0;        // ρ_s [kg/m³]
-  double young_modulus = 0.0;  // E_c [Pa]
-  double poisson_ratio = 0.0;  // ν_c [-]
-};
-
 struct DiameterDistribution {
   // `uniform`: uniform in [min, max]; `lognormal`: log-normal truncated to [min, max] whose
   // truncated number mean equals number_mean; `list`: values with weights (number fractions).
@@ -50,10 +44,13 @@ struct CheckpointPacking {
   std::filesystem::path file;  // checkpoint .h5
 };
 
+// What Δt is a fraction of (SCIENCE §2); `fixed`: Δt given in seconds.
+enum class TimeStepEstimate { p_wave, stiffness, fixed };
+
 struct TimeStepSettings {
-  std::string estimate = "p_wave";  // p_wave | stiffness | fixed
-  double fraction = 0.1;            // Δt = fraction × estimate [-]
-  double value = 0.0;               // Δt [s] when estimate = fixed
+  TimeStepEstimate estimate = TimeStepEstimate::p_wave;  // p_wave | stiffness | fixed
+  double fraction = 0.1;  // Δt = fraction × estimate [-]
+  double value = 0.0;     // Δt [s] when estimate = fixed
 };
 
 struct GuardSettings {
@@ -126,24 +123,19 @@ struct StrainPathStage {
   std::int64_t checkpoint_every = 0;   // also a checkpoint every N increments (0: none) [-]
 };
 
+// Branch of each point of a strain path: 1 for the start, +1 at every reversal of direction.
+std::vector<int> strain_path_branches(const std::vector<double>& points);
+
 using Stage = std::variant<CompressStage, RelaxStage, RunStage, CheckpointStage, StrainPathStage>;
 
-// One row of a measured record (obsdata.dat format), converted to SI.
-struct MeasuredPoint {
-  double axial_strain;  // e_a [-]
-  double mean_stress;   // p [Pa]
-  double deviatoric_stress;  // q = σ_a − σ_r [Pa]
-  double porosity;      // n [-]
-};
-
-// Reads whitespace-separated rows `e_a p q n` (p, q in MPa), `#` comments. Throws InputError
-// `<file>:<line>: ...` quoting the offending row or value on a row with other than 4 columns,
-// text in a number field, a non-finite value or |e_a| > 0.5.
-std::vector<MeasuredPoint> read_measured_record(const std::filesystem::path& file);
+enum class SnapshotFormat { none, xdmf };
 
 struct OutputSettings {
-  std::int64_t every = 0;            // steps between rows of the time series; 0: end of stages
-  std::string snapshots = "none";    // none | xdmf (snapshot at the end of every stage)
+  std::int64_t every = 0;  // steps between rows of the time series; 0: end of stages
+  // TODO(issue 18, paper scale): write the snapshot series (an XDMF/HDF5 snapshot at the end of
+  // every stage). Parsed and checked, but no writer reads it yet: `granwave run` writes only
+  // the checkpoints (with their XDMF sidecars) and the results table.
+  SnapshotFormat snapshots = SnapshotFormat::none;
 };
 
 struct Scene {
@@ -152,7 +144,8 @@ struct Scene {
   std::uint64_t seed = 0;
   std::variant<GeneratePacking, ImportPacking, CheckpointPacking> packing;
   Material material;
-  NormalPart normal = HertzNormal{0.0};
+  // The contact-law parts as read (their keys); E*, G*, tan μ are derived by physics_of.
+  NormalPart normal = HertzNormal{};
   TangentialPart tangential = NoTangential{};
   RollingPart rolling = NoRolling{};
   TwistingPart twisting = NoTwisting{};

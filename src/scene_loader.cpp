@@ -1,7 +1,7 @@
 // Case-file parsing (the only user of yaml-cpp): YAML → typed Scene, checked once at the edge.
 // Every error is one line `<file>: key '<a.b.c>': <what>` listing the valid keys or values.
+#include "measured_record.hpp"
 #include "packing.hpp"
-#include "protocol.hpp"
 #include "scene.hpp"
 #include "yaml_reader.hpp"
 
@@ -203,77 +203,92 @@ Material parse_material(const Parser& p, const YAML::Node& n) {
   return m;
 }
 
-void parse_contact(const Parser& p, const YAML::Node& n, const Material& mat, Scene& s) {
+// Reads the keys of one contact-law part for its `parse` (src/contact_law.hpp): the keys are
+// the part's field names, below the slot's key (`contact.tangential.friction_angle`).
+class PartReader {
+public:
+  PartReader(const Parser& p, const Slot& s) : p_(p), s_(s) {}
+  double positive(std::string_view key) const {
+    return p_.positive(p_.required_param(s_, std::string(key)), full(key));
+  }
+  double non_negative(std::string_view key) const {
+    return p_.non_negative(p_.required_param(s_, std::string(key)), full(key));
+  }
+  double angle(std::string_view key) const {
+    return friction_angle(p_, p_.required_param(s_, std::string(key)), full(key));
+  }
+  std::optional<double> optional_angle(std::string_view key) const {
+    const YAML::Node n = p_.param(s_, std::string(key));
+    if (!n.IsDefined()) return std::nullopt;
+    return friction_angle(p_, n, full(key));
+  }
+
+private:
+  std::string full(std::string_view key) const { return child_key(s_.key, std::string(key)); }
+  const Parser& p_;
+  const Slot& s_;
+};
+
+// Collects the keys a part's `parse` reads (each value a dummy), to list the valid keys.
+struct KeyCollector {
+  mutable Names keys;
+  double positive(std::string_view key) const { return add(key); }
+  double non_negative(std::string_view key) const { return add(key); }
+  double angle(std::string_view key) const { return add(key); }
+  std::optional<double> optional_angle(std::string_view key) const { return add(key); }
+  double add(std::string_view key) const {
+    keys.emplace_back(key);
+    return 0.0;
+  }
+};
+
+// A contact-law slot: its model name among the parts of the slot's list, then that part's keys.
+template <class... Parts>
+void parse_part(const Parser& p, const YAML::Node& n, const std::string& key, PartList<Parts...>,
+                std::variant<Parts...>& out) {
+  std::vector<std::pair<std::string, Names>> valid;
+  (
+      [&valid] {
+        KeyCollector keys;
+        Parts::parse(keys);
+        valid.emplace_back(std::string(Parts::name), keys.keys);
+      }(),
+      ...);
+  const Slot s = p.slot(n, key, valid);
+  (
+      [&] {
+        if (s.model == Parts::name) out = Parts::parse(PartReader(p, s));
+      }(),
+      ...);
+}
+
+void parse_contact(const Parser& p, const YAML::Node& n, Scene& s) {
   const std::string k = "contact";
   p.check_keys(n, k, {"normal", "tangential", "rolling", "twisting"});
-  const double e = mat.young_modulus, nu = mat.poisson_ratio;
-
-  const Slot normal = p.slot(p.required(n, k, "normal"), k + ".normal",
-                             {{"hertz", {}}, {"linear", {"normal_stiffness"}}});
-  if (normal.model == "hertz") {
-    s.normal = HertzNormal{e / (2.0 * (1.0 - nu * nu))}; // E*
-  } else {
-    s.normal = LinearNormal{
-        p.positive(p.required_param(normal, "normal_stiffness"), k + ".normal.normal_stiffness")};
-  }
-
-  if (const YAML::Node t = n["tangential"]; t.IsDefined()) {
-    const Slot sl = p.slot(t, k + ".tangential",
-                           {{"mindlin", {"friction_angle"}},
-                            {"linear", {"tangential_stiffness", "friction_angle"}},
-                            {"none", {}}});
-    if (sl.model == "mindlin") {
-      const double g = e / (2.0 * (1.0 + nu));
-      const double mu =
-          friction_angle(p, p.required_param(sl, "friction_angle"), sl.key + ".friction_angle");
-      s.tangential = MindlinTangential{g / (2.0 * (2.0 - nu)), std::tan(mu)}; // G*, tan μ
-    } else if (sl.model == "linear") {
-      const double kt = p.positive(p.required_param(sl, "tangential_stiffness"),
-                                   sl.key + ".tangential_stiffness");
-      double cap = std::numeric_limits<double>::infinity(); // no friction_angle: no cap
-      if (const YAML::Node a = p.param(sl, "friction_angle"); a.IsDefined())
-        cap = std::tan(friction_angle(p, a, sl.key + ".friction_angle"));
-      s.tangential = LinearTangential{kt, cap};
-    } else {
-      s.tangential = NoTangential{};
-    }
-  }
-
-  if (const YAML::Node r = n["rolling"]; r.IsDefined()) {
-    const Slot sl =
-        p.slot(r, k + ".rolling",
-               {{"elastic_plastic", {"rolling_stiffness", "rolling_friction"}}, {"none", {}}});
-    if (sl.model == "elastic_plastic") {
-      s.rolling = ElasticPlasticRolling{
-          p.non_negative(p.required_param(sl, "rolling_stiffness"), sl.key + ".rolling_stiffness"),
-          p.non_negative(p.required_param(sl, "rolling_friction"), sl.key + ".rolling_friction")};
-    } else {
-      s.rolling = NoRolling{};
-    }
-  }
-
-  if (const YAML::Node w = n["twisting"]; w.IsDefined()) {
-    const Slot sl = p.slot(w, k + ".twisting", {{"elastic", {"twisting_stiffness"}}, {"none", {}}});
-    if (sl.model == "elastic") {
-      s.twisting = ElasticTwisting{p.non_negative(p.required_param(sl, "twisting_stiffness"),
-                                                  sl.key + ".twisting_stiffness")};
-    } else {
-      s.twisting = NoTwisting{};
-    }
-  }
+  parse_part(p, p.required(n, k, "normal"), k + ".normal", NormalParts{}, s.normal);
+  if (const YAML::Node t = n["tangential"]; t.IsDefined())
+    parse_part(p, t, k + ".tangential", TangentialParts{}, s.tangential);
+  if (const YAML::Node r = n["rolling"]; r.IsDefined())
+    parse_part(p, r, k + ".rolling", RollingParts{}, s.rolling);
+  if (const YAML::Node w = n["twisting"]; w.IsDefined())
+    parse_part(p, w, k + ".twisting", TwistingParts{}, s.twisting);
 }
 
 TimeStepSettings parse_timestep(const Parser& p, const YAML::Node& n) {
   const std::string k = "timestep";
   p.expect_map(n, k);
   TimeStepSettings t;
+  std::string estimate = "p_wave";
   if (const YAML::Node e = n["estimate"]; e.IsDefined())
-    t.estimate = p.choice(e, k + ".estimate", {"p_wave", "stiffness", "fixed"});
-  if (t.estimate == "fixed") {
+    estimate = p.choice(e, k + ".estimate", {"p_wave", "stiffness", "fixed"});
+  t.estimate = estimate == "fixed"       ? TimeStepEstimate::fixed
+               : estimate == "stiffness" ? TimeStepEstimate::stiffness
+                                         : TimeStepEstimate::p_wave;
+  if (t.estimate == TimeStepEstimate::fixed) {
     p.check_keys(n, k, {"estimate", "value"}, " for estimate 'fixed'");
     t.value = p.positive(p.required(n, k, "value", " for estimate 'fixed'"), k + ".value");
   } else {
-    p.check_keys(n, k, {"estimate", "fraction"}, " for estimate '" + t.estimate + "'");
+    p.check_keys(n, k, {"estimate", "fraction"}, " for estimate '" + estimate + "'");
     if (const YAML::Node f = n["fraction"]; f.IsDefined()) {
       t.fraction = p.positive(f, k + ".fraction");
       if (t.fraction > 1.0) p.fail(k + ".fraction", "must lie in (0, 1], got '" + f.Scalar() + "'");
@@ -514,7 +529,7 @@ Scene parse_scene(const Parser& p, const YAML::Node& root, const std::filesystem
   if (const YAML::Node v = root["seed"]; v.IsDefined()) s.seed = p.unsigned_integer(v, "seed");
   s.packing = parse_packing(p, p.required(root, "", "packing"));
   s.material = parse_material(p, p.required(root, "", "material"));
-  parse_contact(p, p.required(root, "", "contact"), s.material, s);
+  parse_contact(p, p.required(root, "", "contact"), s);
 
   if (const YAML::Node d = root["damping"]; d.IsDefined()) {
     const Slot sl = p.slot(d, "damping", {{"cundall", {"coefficient"}}, {"none", {}}});
@@ -553,48 +568,14 @@ Scene parse_scene(const Parser& p, const YAML::Node& root, const std::filesystem
       if (s.output.every < 0) p.fail("output.every", "must be >= 0, got '" + e.Scalar() + "'");
     }
     if (const YAML::Node sn = v["snapshots"]; sn.IsDefined())
-      s.output.snapshots = p.choice(sn, "output.snapshots", {"none", "xdmf"});
+      s.output.snapshots = p.choice(sn, "output.snapshots", {"none", "xdmf"}) == "xdmf"
+                               ? SnapshotFormat::xdmf
+                               : SnapshotFormat::none;
   }
   return s;
 }
 
 } // namespace
-
-std::vector<MeasuredPoint> read_measured_record(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  std::ifstream in(file);
-  if (!in) throw InputError(name + ": cannot open measured record (no such file)");
-  std::vector<MeasuredPoint> out;
-  std::string line;
-  for (int line_no = 1; std::getline(in, line); ++line_no) {
-    const std::string where = name + ":" + std::to_string(line_no) + ": ";
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    std::istringstream ss(line);
-    std::vector<std::string> tokens;
-    for (std::string t; ss >> t;) tokens.push_back(t);
-    if (tokens.empty()) continue;
-    if (tokens.size() != 4) {
-      std::string row;
-      for (const std::string& t : tokens) row += (row.empty() ? "" : " ") + t;
-      throw InputError(where + "expected 4 columns (e_a p q n), got " +
-                       std::to_string(tokens.size()) + ": '" + row + "'");
-    }
-    double v[4];
-    for (int c = 0; c < 4; ++c) {
-      std::string_view t = tokens[static_cast<std::size_t>(c)];
-      if (!t.empty() && t.front() == '+') t.remove_prefix(1);
-      const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v[c]);
-      if (t.empty() || ec != std::errc{} || end != t.data() + t.size() || !std::isfinite(v[c]))
-        throw InputError(where + "column " + std::to_string(c + 1) + ": not a finite number: '" +
-                         tokens[static_cast<std::size_t>(c)] + "'");
-    }
-    if (!(std::abs(v[0]) <= 0.5))
-      throw InputError(where + "axial strain |e_a| above 50 %: '" + tokens[0] + "'");
-    out.push_back({v[0], v[1] * 1e6, v[2] * 1e6, v[3]});  // MPa → Pa
-  }
-  if (out.empty()) throw InputError(name + ": no data rows");
-  return out;
-}
 
 Scene load_scene(const std::filesystem::path& file) {
   const std::string name = file.string();

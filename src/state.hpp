@@ -20,7 +20,6 @@ struct State {
   std::int64_t step = 0;        // steps taken since the scene started
   double boundary_work = 0.0;   // W [J], work done on the particles by the cell and by
                                 // kinematic particles (stability guard's energy balance)
-  double dissipated_energy = 0.0;  // [J] removed by damping and sliding (estimate)
 };
 
 }  // namespace granwave

@@ -19,8 +19,8 @@ MomentStiffness moment_stiffness(const ContactLawVariant& law) {
       [](const auto& l) {
         MomentStiffness m;
         using L = std::decay_t<decltype(l)>;
-        if constexpr (L::has_rolling) m.rolling = l.rolling.stiffness;
-        if constexpr (L::has_twisting) m.twisting = l.twisting.stiffness;
+        if constexpr (L::has_rolling) m.rolling = l.rolling.rolling_stiffness;
+        if constexpr (L::has_twisting) m.twisting = l.twisting.twisting_stiffness;
         return m;
       },
       law);

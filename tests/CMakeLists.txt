@@ -10,6 +10,9 @@ function(granwave_test name label)
                        DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endfunction()
 granwave_test(test_checkpoint unit test_checkpoint.cpp)
+# test_checkpoint writes an older checkpoint layout with the HDF5 C API.
+target_include_directories(test_checkpoint PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(test_checkpoint PRIVATE ${HDF5_C_LIBRARIES})
 granwave_test(test_results_writer unit test_results_writer.cpp)
 # test_results_writer reads the HDF5 file back with the HDF5 C API.
 target_include_directories(test_results_writer PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -41,6 +44,9 @@ granwave_test(test_probe_case unit ${CMAKE_SOURCE_DIR}/probes/test_probe_case.cp
 target_link_libraries(test_probe_case PRIVATE granwave_probe_case)
 granwave_test(test_threads unit test_threads.cpp)
 granwave_test(test_kernel_reference unit test_kernel_reference.cpp)
+granwave_test(test_stress unit test_stress.cpp)
+granwave_test(test_integrator unit test_integrator.cpp)
+granwave_test(test_timestep unit test_timestep.cpp)
 # End-to-end `granwave calibrate` on the linear model (calibration/test_cli.sh): SIGKILL
 # mid-iteration and --resume; 2 MPI ranks (granwave-mpi) against 1 process. Exit 77: skipped.
 if(TARGET granwave-mpi)

@@ -3,6 +3,7 @@
 #include "src/checkpoint.hpp"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <unistd.h>
 
 #include <bit>
@@ -122,7 +123,6 @@ State make_state(std::size_t particles, std::size_t contacts, std::uint64_t seed
   s.time = random();
   s.step = -(std::int64_t{1} << 53) - 7;
   s.boundary_work = std::numeric_limits<double>::denorm_min();
-  s.dissipated_energy = -0.0;
   return s;
 }
 
@@ -199,7 +199,6 @@ void expect_bit_identical(const State& a, const State& b) {
   EXPECT_TRUE(same_bits(a.time, b.time));
   EXPECT_EQ(a.step, b.step);
   EXPECT_TRUE(same_bits(a.boundary_work, b.boundary_work));
-  EXPECT_TRUE(same_bits(a.dissipated_energy, b.dissipated_energy));
 }
 
 std::string read_text(const fs::path& file) {
@@ -316,6 +315,27 @@ TEST_F(CheckpointTest, TruncatedCheckpointIsInputError) {
   write_checkpoint(file, make_state(50, 40, 9), {});
   fs::resize_file(file, fs::file_size(file) / 2);
   EXPECT_THROW(read_checkpoint(file), InputError);
+}
+
+TEST_F(CheckpointTest, CheckpointWithTheRemovedDissipatedEnergyStillLoads) {
+  // Older checkpoints carry a scalar /dissipated_energy (never accumulated, since removed from
+  // State): such a file must still load, bit-identical in everything else.
+  const State state = make_state(3, 2, 5);
+  const fs::path file = dir_ / "old.h5";
+  write_checkpoint(file, state, {"old", "name: old\n", "0123", "granwave 0.1.0"});
+  {
+    const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(h5, 0);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t set = H5Dcreate2(h5, "/dissipated_energy", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
+                                 H5P_DEFAULT, H5P_DEFAULT);
+    const double value = 1.5;
+    ASSERT_GE(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), 0);
+    H5Dclose(set);
+    H5Sclose(space);
+    H5Fclose(h5);
+  }
+  expect_bit_identical(state, read_checkpoint(file));
 }
 
 TEST_F(CheckpointTest, OtherHdf5FileIsInputError) {

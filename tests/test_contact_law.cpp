@@ -5,6 +5,7 @@
 // k_n = 1.5F/δ = 2E*a and k_t = 8G*a, and the first history increments of every part.
 #include "src/integrator.hpp"
 #include "src/physics.hpp"
+#include "tests/contact_part_references.hpp"
 #include "verification/references.hpp"
 
 #include <cmath>
@@ -19,66 +20,23 @@ namespace granwave {
 namespace {
 
 namespace ref = verification;
+using test::make_law;
+using test::test_part_values;
 
-// Glass-like spheres of different radii (R* ≠ R/2 exercises the mixing rule).
+// Glass-like spheres of different radii (R* ≠ R/2 exercises the mixing rule), of the material
+// and with the part parameters of tests/contact_part_references.hpp.
 constexpr double radius_i = 1.0e-3;    // R_i [m]
 constexpr double radius_j = 0.7e-3;    // R_j [m]
-constexpr double density = 2500.0;     // ρ [kg/m³]
-constexpr double young = 70.0e9;       // E [Pa]
-constexpr double poisson = 0.2;        // ν [-]
-constexpr double friction_angle = 0.5; // μ [rad]
+const double density = test::test_material.density;       // ρ [kg/m³]
+const double friction_angle = test_part_values.at("friction_angle");          // μ [rad]
+const double rolling_stiffness = test_part_values.at("rolling_stiffness");    // k_m [N·m/rad]
+const double rolling_friction = test_part_values.at("rolling_friction");      // η_m [-]
+const double twisting_stiffness = test_part_values.at("twisting_stiffness");  // k_tw [N·m/rad]
 constexpr double time_step = 1.0e-7;   // Δt [s]; ω_n Δt ≈ 0.06 for this pair
-const double e_star = ref::effective_young_modulus(young, poisson, young, poisson);
-const double g_star = ref::effective_shear_modulus(ref::shear_modulus(young, poisson), poisson,
-                                                   ref::shear_modulus(young, poisson), poisson);
 const double r_star = ref::effective_radius(radius_i, radius_j);
 const double base_overlap = 1.0e-3 * r_star; // δ₀ [m]
-// Linear springs of the size of the Hertz ones at δ₀ (k_n = 2E*√(R*δ₀) ≈ 1e6 N/m).
-constexpr double linear_normal = 1.0e6;       // [N/m]
-constexpr double linear_tangential = 8.0e5;   // [N/m]
-constexpr double rolling_stiffness = 8.0e-3;  // k_m [N·m/rad], ~1 % of k_t R²
-constexpr double rolling_friction = 0.4;      // η_m [-]
-constexpr double twisting_stiffness = 5.0e-3; // k_tw [N·m/rad]
 // The contact normal: a generic unit vector (exactly unit: 0.48² + 0.6² + 0.64² = 1).
 const Vec3 normal0 = Vec3(0.48, -0.6, 0.64);
-
-template <class Part> Part make_part();
-template <> HertzNormal make_part<HertzNormal>() {
-  return {e_star};
-}
-template <> LinearNormal make_part<LinearNormal>() {
-  return {linear_normal};
-}
-template <> MindlinTangential make_part<MindlinTangential>() {
-  return {g_star, std::tan(friction_angle)};
-}
-template <> LinearTangential make_part<LinearTangential>() {
-  return {linear_tangential, std::tan(friction_angle)};
-}
-template <> NoTangential make_part<NoTangential>() {
-  return {};
-}
-template <> ElasticPlasticRolling make_part<ElasticPlasticRolling>() {
-  return {rolling_stiffness, rolling_friction};
-}
-template <> NoRolling make_part<NoRolling>() {
-  return {};
-}
-template <> ElasticTwisting make_part<ElasticTwisting>() {
-  return {twisting_stiffness};
-}
-template <> NoTwisting make_part<NoTwisting>() {
-  return {};
-}
-
-template <class Law> Law make_law() {
-  return Law{make_part<decltype(Law::normal)>(), make_part<decltype(Law::tangential)>(),
-             make_part<decltype(Law::rolling)>(), make_part<decltype(Law::twisting)>()};
-}
-
-template <class Law> constexpr bool hertz = std::is_same_v<decltype(Law::normal), HertzNormal>;
-template <class Law>
-constexpr bool mindlin = std::is_same_v<decltype(Law::tangential), MindlinTangential>;
 
 // Two spheres overlapping by δ along normal0 (gap when δ < 0), i at the box centre.
 State make_pair(double overlap) {
@@ -140,13 +98,7 @@ template <class... Ls> struct TypesOf<std::variant<Ls...>> {
 using AllLaws = TypesOf<ContactLawVariant>::type;
 
 struct LawName {
-  template <class Law> static std::string GetName(int) {
-    std::string name = hertz<Law> ? "Hertz" : "Linear";
-    name += mindlin<Law> ? "_Mindlin" : Law::has_tangential ? "_LinearTangential" : "_NoTangential";
-    name += Law::has_rolling ? "_Rolling" : "_NoRolling";
-    name += Law::has_twisting ? "_Twisting" : "_NoTwisting";
-    return name;
-  }
+  template <class Law> static std::string GetName(int) { return test::law_name<Law>(); }
 };
 
 TYPED_TEST_SUITE(ContactLawProperties, AllLaws, LawName);
@@ -302,19 +254,12 @@ TYPED_TEST(ContactLawProperties, StoredEnergyIsThatOfTheCappedSprings) {
     }
     prepare(s, this->physics);
     compute_forces(s, this->physics);
+    // The reference evaluates the same increment from the history before it.
+    const State before = s;
+    compute_forces(s, this->physics);
     const ContactList& c = s.contacts;
-    const double d = c.overlap[0];
-    double u = hertz<TypeParam> ? ref::hertz_potential_energy(e_star, r_star, d)
-                                : 0.5 * linear_normal * d * d;
-    if constexpr (TypeParam::has_tangential) {
-      u += 0.5 * c.shear_force[0].squaredNorm() / c.tangential_stiffness[0];
-    }
-    if constexpr (TypeParam::has_rolling) {
-      u += 0.5 * c.rolling_moment[0].squaredNorm() / rolling_stiffness;
-    }
-    if constexpr (TypeParam::has_twisting) {
-      u += 0.5 * c.twisting_moment[0] * c.twisting_moment[0] / twisting_stiffness;
-    }
+    const test::ContactReference r = test::reference_contact(before, 0, this->law, time_step);
+    const double u = r.energy;
     // Same closed forms in another order: a few ulp.
     EXPECT_NEAR(c.potential_energy[0] / u, 1.0, 1e-12) << (at_caps ? "at the caps" : "below");
   }
@@ -366,26 +311,17 @@ TYPED_TEST(ContactLawProperties, StiffnessesAndEnergyMatchTheFormulas) {
     State s = make_pair(overlap);
     prepare(s, this->physics);
     const ContactList& c = s.contacts;
-    const double d = c.overlap[0]; // realised δ
     const double f = c.normal_force[0];
     const double kn = c.normal_stiffness[0];
     const double kt = c.tangential_stiffness[0];
-    // Closed forms evaluated in a different order: agreement to a few ulp, hence 1e-12.
-    if constexpr (hertz<TypeParam>) {
-      EXPECT_NEAR(kn / ref::hertz_normal_stiffness(e_star, r_star, d), 1.0, 1e-12); // 2E*a
-      EXPECT_NEAR(kn / (1.5 * f / d), 1.0, 1e-12);
-      EXPECT_NEAR(f / ref::hertz_normal_force(e_star, r_star, d), 1.0, 1e-12);
-      EXPECT_NEAR(c.potential_energy[0] / ref::hertz_potential_energy(e_star, r_star, d), 1.0,
-                  1e-12);
-    } else {
-      EXPECT_EQ(kn, linear_normal);
-      EXPECT_NEAR(f / (linear_normal * d), 1.0, 1e-12);
-      EXPECT_NEAR(c.potential_energy[0] / (0.5 * linear_normal * d * d), 1.0, 1e-12);
-    }
-    if constexpr (mindlin<TypeParam>) {
-      EXPECT_NEAR(kt / ref::mindlin_tangential_stiffness(g_star, r_star, d), 1.0, 1e-12); // 8G*a
-    } else if constexpr (TypeParam::has_tangential) {
-      EXPECT_EQ(kt, linear_tangential);
+    // The part's reference formula (tests/contact_part_references.hpp; Hertz and Mindlin from
+    // the verification references) in a different order: a few ulp, hence 1e-12.
+    const test::ContactReference r = test::reference_contact(s, 0, this->law, 0.0);
+    EXPECT_NEAR(kn / r.normal_stiffness, 1.0, 1e-12);
+    EXPECT_NEAR(f / r.normal_force, 1.0, 1e-12);
+    EXPECT_NEAR(c.potential_energy[0] / r.energy, 1.0, 1e-12);
+    if constexpr (TypeParam::has_tangential) {
+      EXPECT_NEAR(kt / r.tangential_stiffness, 1.0, 1e-12);
     } else {
       EXPECT_EQ(kt, 0.0);
     }

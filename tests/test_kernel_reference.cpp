@@ -1,7 +1,9 @@
 // The vectorised contact kernel against a plain scalar reference written here from the
 // formulas (SCIENCE §1: Hertz or linear normal, Mindlin or linear tangential with the Coulomb
 // cap, elastic–plastic rolling, elastic twisting; history rotated with the contact frame), on
-// a dense random packing with random velocities, spins and history, for all 24 laws.
+// a dense random packing with random velocities, spins and history, for every composition of
+// every test instance of the parts (tests/contact_part_references.hpp, which holds the
+// reference formula of each part).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,93 +13,10 @@
 
 #include "src/integrator.hpp"
 #include "src/packing.hpp"
+#include "tests/contact_part_references.hpp"
 
 namespace granwave {
 namespace {
-
-struct Reference {
-  Vec3 force, torque_i, torque_j, shear_force, rolling_moment, normal;
-  double twisting_moment = 0.0, normal_force = 0.0, normal_stiffness = 0.0,
-         tangential_stiffness = 0.0, energy = 0.0, overlap = 0.0;
-};
-
-Vec3 capped(const Vec3& v, double limit) {
-  return v.norm() > limit ? Vec3(v * (limit / v.norm())) : v;
-}
-
-// One contact evaluated the straightforward way, with Eigen vectors and branches.
-Reference reference_contact(const State& s, std::size_t k, const NormalPart& normal,
-                            const TangentialPart& tangential, const RollingPart& rolling,
-                            const TwistingPart& twisting, double dt) {
-  const Particles& p = s.particles;
-  const ContactList& c = s.contacts;
-  const int i = c.i[k], j = c.j[k];
-  const Vec3 d = p.position[j] + s.cell.h * c.shift[k].cast<double>() - p.position[i];
-  const double ri = p.radius[i], rj = p.radius[j];
-  Reference r;
-  r.overlap = ri + rj - d.norm();
-  r.force = r.torque_i = r.torque_j = r.shear_force = r.rolling_moment = r.normal = Vec3::Zero();
-  if (r.overlap <= 0.0) return r;
-  const double delta = r.overlap;
-  const Vec3 n = d.normalized();
-  r.normal = n;
-  const double a = std::sqrt(ri * rj / (ri + rj) * delta);
-  const Vec3 wi = p.angular_velocity[i], wj = p.angular_velocity[j];
-  const Vec3 rotation = c.normal[k].cross(n) + 0.5 * dt * (wi + wj).dot(n) * n;
-  const auto rotate = [&](Vec3 v) {
-    v += rotation.cross(v);
-    return Vec3(v - v.dot(n) * n);
-  };
-  if (const auto* h = std::get_if<HertzNormal>(&normal)) {
-    r.normal_stiffness = 2 * h->effective_modulus * a;
-    r.normal_force = 4.0 / 3.0 * h->effective_modulus * std::sqrt(ri * rj / (ri + rj)) *
-                     std::pow(delta, 1.5);
-    r.energy = 8.0 / 15.0 * h->effective_modulus * std::sqrt(ri * rj / (ri + rj)) *
-               std::pow(delta, 2.5);
-  } else {
-    const double kn = std::get<LinearNormal>(normal).stiffness;
-    r.normal_stiffness = kn;
-    r.normal_force = kn * delta;
-    r.energy = 0.5 * kn * delta * delta;
-  }
-  const double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
-  if (!std::holds_alternative<NoTangential>(tangential)) {
-    double kt = 0.0, mu = 0.0;
-    if (const auto* m = std::get_if<MindlinTangential>(&tangential)) {
-      kt = 8 * m->effective_shear_modulus * a;
-      mu = m->friction_coefficient;
-    } else {
-      kt = std::get<LinearTangential>(tangential).stiffness;
-      mu = std::get<LinearTangential>(tangential).friction_coefficient;
-    }
-    const Vec3 v = p.velocity[j] - p.velocity[i] + s.cell.velocity_gradient * d -
-                   (li * wi + lj * wj).cross(n);
-    const Vec3 du = dt * (v - v.dot(n) * n);
-    Vec3 fs = rotate(c.shear_force[k]) - kt * du;
-    if (std::isfinite(mu)) fs = capped(fs, mu * r.normal_force);
-    r.shear_force = fs;
-    r.tangential_stiffness = kt;
-    r.energy += 0.5 * fs.squaredNorm() / kt;
-  }
-  const Vec3 spin = wj - wi;
-  Vec3 moment = Vec3::Zero();
-  if (const auto* roll = std::get_if<ElasticPlasticRolling>(&rolling)) {
-    const Vec3 increment = dt * (spin - spin.dot(n) * n);
-    r.rolling_moment = capped(rotate(c.rolling_moment[k]) - roll->stiffness * increment,
-                              roll->friction * r.normal_force * 0.5 * (ri + rj));
-    r.energy += 0.5 * r.rolling_moment.squaredNorm() / roll->stiffness;
-    moment += r.rolling_moment;
-  }
-  if (const auto* twist = std::get_if<ElasticTwisting>(&twisting)) {
-    r.twisting_moment = c.twisting_moment[k] - twist->stiffness * dt * spin.dot(n);
-    r.energy += 0.5 * r.twisting_moment * r.twisting_moment / twist->stiffness;
-    moment += r.twisting_moment * n;
-  }
-  r.force = r.normal_force * n + r.shear_force;
-  r.torque_i = -li * n.cross(r.shear_force) - moment;
-  r.torque_j = -lj * n.cross(r.shear_force) + moment;
-  return r;
-}
 
 class KernelReference : public ::testing::Test {
  protected:
@@ -145,13 +64,11 @@ class KernelReference : public ::testing::Test {
 State* KernelReference::state_ = nullptr;
 
 TEST_F(KernelReference, AllLawsMatchTheScalarReferenceToRoundOff) {
-  const double e = 70e9, nu = 0.2, shear = e / (2 * (1 + nu));
-  const std::vector<NormalPart> normals = {HertzNormal{e / (2 * (1 - nu * nu))}, LinearNormal{2e5}};
-  const std::vector<TangentialPart> tangentials = {
-      MindlinTangential{shear / (2 * (2 - nu)), 0.4}, LinearTangential{1.6e5, 0.5},
-      LinearTangential{1.6e5, std::numeric_limits<double>::infinity()}, NoTangential{}};
-  const std::vector<RollingPart> rollings = {ElasticPlasticRolling{5e-6, 0.4}, NoRolling{}};
-  const std::vector<TwistingPart> twistings = {ElasticTwisting{5e-6}, NoTwisting{}};
+  const auto normals = test::slot_instances<NormalPart>(NormalParts{});
+  const auto tangentials = test::slot_instances<TangentialPart>(TangentialParts{});
+  const auto rollings = test::slot_instances<RollingPart>(RollingParts{});
+  const auto twistings = test::slot_instances<TwistingPart>(TwistingParts{});
+  const std::size_t laws = normals.size() * tangentials.size() * rollings.size() * twistings.size();
   const double dt = 2e-8;
   int touching = 0, capped_shear = 0;
   double worst = 0.0;
@@ -165,7 +82,7 @@ TEST_F(KernelReference, AllLawsMatchTheScalarReferenceToRoundOff) {
           ph.time_step = dt;
           compute_forces(s, ph);
           for (std::size_t k = 0; k < s.contacts.size(); ++k) {
-            const Reference r = reference_contact(*state_, k, normal, tangential, rolling, twisting, dt);
+            const test::ContactReference r = test::reference_contact(*state_, k, normal, tangential, rolling, twisting, dt);
             const ContactList& c = s.contacts;
             // Round-off bound: both paths evaluate the same formulas in a different order
             // (pow vs products, Eigen vs scalar reductions) over ~100 operations, each with
@@ -209,7 +126,7 @@ TEST_F(KernelReference, AllLawsMatchTheScalarReferenceToRoundOff) {
           }
         }
   // The packing really exercises the kernel: many touching pairs, some at the Coulomb cap.
-  EXPECT_GT(touching, 24 * 200);
+  EXPECT_GT(touching, static_cast<int>(laws) * 200);
   EXPECT_GT(capped_shear, 100);
   std::printf("largest relative difference to the scalar reference: %.3g\n", worst);
 }

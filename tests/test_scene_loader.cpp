@@ -1,8 +1,8 @@
 // Tests of src/scene_loader: a full case parses into the expected typed values; every bad input
 // fails with one line naming the file, the key and (for names) the valid choices.
+#include "src/build_state.hpp"
+#include "src/measured_record.hpp"
 #include "src/scene.hpp"
-
-#include "src/protocol.hpp"  // strain_path_branches
 
 #include <cmath>
 #include <fstream>
@@ -80,27 +80,33 @@ TEST(LoadScene, FullCase) {
   EXPECT_EQ(s.material.young_modulus, 1.37e11);
   EXPECT_EQ(s.material.poisson_ratio, 0.2);
 
-  // E* = E / (2 (1 − ν²)); G* = G / (2 (2 − ν)) with G = E / (2 (1 + ν)).
+  // The scene holds the keys; physics_of derives E* = E / (2 (1 − ν²)), G* = G / (2 (2 − ν))
+  // with G = E / (2 (1 + ν)), and tan μ, once.
   const double e = 1.37e11, nu = 0.2;
-  EXPECT_DOUBLE_EQ(std::get<HertzNormal>(s.normal).effective_modulus, e / (2 * (1 - nu * nu)));
-  const auto& t = std::get<MindlinTangential>(s.tangential);
+  EXPECT_TRUE(std::holds_alternative<HertzNormal>(s.normal));
+  EXPECT_EQ(std::get<MindlinTangential>(s.tangential).friction_angle, 0.36);
+  const Physics physics = physics_of(s);
+  const auto& law = std::get<ContactLaw<HertzNormal, MindlinTangential, ElasticPlasticRolling,
+                                        ElasticTwisting>>(physics.law);
+  EXPECT_DOUBLE_EQ(law.normal.effective_modulus, e / (2 * (1 - nu * nu)));
+  const MindlinTangential& t = law.tangential;
   EXPECT_DOUBLE_EQ(t.effective_shear_modulus, e / (2 * (1 + nu)) / (2 * (2 - nu)));
   EXPECT_DOUBLE_EQ(t.friction_coefficient, std::tan(0.36));
   // 8 G* = 2 E / ((1 + ν)(2 − ν)) (SCIENCE §1).
   EXPECT_DOUBLE_EQ(8 * t.effective_shear_modulus, 2 * e / ((1 + nu) * (2 - nu)));
   const auto& r = std::get<ElasticPlasticRolling>(s.rolling);
-  EXPECT_EQ(r.stiffness, 2.46e-6);
-  EXPECT_EQ(r.friction, 0.4);
-  EXPECT_EQ(std::get<ElasticTwisting>(s.twisting).stiffness, 2.46e-6);
+  EXPECT_EQ(r.rolling_stiffness, 2.46e-6);
+  EXPECT_EQ(r.rolling_friction, 0.4);
+  EXPECT_EQ(std::get<ElasticTwisting>(s.twisting).twisting_stiffness, 2.46e-6);
   EXPECT_EQ(s.damping, 0.2);
   EXPECT_EQ(s.scheme, IntegratorScheme::leapfrog);
-  EXPECT_EQ(s.time_step.estimate, "p_wave");
+  EXPECT_EQ(s.time_step.estimate, TimeStepEstimate::p_wave);
   EXPECT_EQ(s.time_step.fraction, 0.3);
   EXPECT_EQ(s.skin, 4.0e-6);
   EXPECT_EQ(s.guard.check_every, 50);
   EXPECT_EQ(s.guard.energy_growth, 100.0);
   EXPECT_EQ(s.output.every, 1000);
-  EXPECT_EQ(s.output.snapshots, "xdmf");
+  EXPECT_EQ(s.output.snapshots, SnapshotFormat::xdmf);
 
   ASSERT_EQ(s.stages.size(), 4u);
   const auto& c = std::get<CompressStage>(s.stages[0]);
@@ -139,10 +145,11 @@ damping: none
 )");
   const Scene s = load_scene(file);
   EXPECT_EQ(s.seed, 0u);
-  EXPECT_EQ(std::get<LinearNormal>(s.normal).stiffness, 1e5);
+  EXPECT_EQ(std::get<LinearNormal>(s.normal).normal_stiffness, 1e5);
   const auto& t = std::get<LinearTangential>(s.tangential);
-  EXPECT_EQ(t.stiffness, 8e4);
-  EXPECT_EQ(t.friction_coefficient, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(t.tangential_stiffness, 8e4);
+  EXPECT_FALSE(t.friction_angle.has_value());  // no cap
+  EXPECT_EQ(derived(t, s.material).friction_coefficient, std::numeric_limits<double>::infinity());
   EXPECT_TRUE(std::holds_alternative<NoRolling>(s.rolling));
   EXPECT_TRUE(std::holds_alternative<NoTwisting>(s.twisting));
   EXPECT_EQ(s.damping, 0.0);
@@ -163,9 +170,10 @@ timestep: {estimate: fixed, value: 1e-9}
 stages: []
 )");
   const Scene f = load_scene(fixed);
-  EXPECT_EQ(f.time_step.estimate, "fixed");
+  EXPECT_EQ(f.time_step.estimate, TimeStepEstimate::fixed);
   EXPECT_EQ(f.time_step.value, 1e-9);
-  EXPECT_DOUBLE_EQ(std::get<LinearTangential>(f.tangential).friction_coefficient, std::tan(0.5));
+  EXPECT_DOUBLE_EQ(derived(std::get<LinearTangential>(f.tangential), f.material).friction_coefficient,
+                   std::tan(0.5));
 }
 
 TEST(LoadScene, ImportResolvesRelativePathsAndStoresCellRowsAsColumns) {

@@ -75,13 +75,13 @@ std::string json_string(const std::string& s) {
 }
 
 std::string reference_text(const CheckRow& r) {
-  if (r.kind == "band") {
+  if (r.kind == CheckKind::band) {
     // snprintf rather than "[" + std::string: GCC 12 -Wrestrict false positive (PR 105651).
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, "[%.4g, %.4g]", r.lower, r.upper);
     return buffer;
   }
-  if (r.kind == "caught") return "caught";
+  if (r.kind == CheckKind::caught) return "caught";
   return format("%.7e", r.reference);
 }
 
@@ -93,7 +93,7 @@ void print_header() {
 void print_row(const CheckRow& r) {
   const std::string rel = std::isfinite(r.rel_error) ? format("%.2e", r.rel_error) : "-";
   const std::string tol =
-      (r.kind == "compare" && std::isfinite(r.tolerance)) ? format("%.1e", r.tolerance) : "-";
+      (r.kind == CheckKind::compare && std::isfinite(r.tolerance)) ? format("%.1e", r.tolerance) : "-";
   std::printf("%-22s %-26s %-8s %15.8e %24s %10s %9s %8.3f  %s\n", r.name.c_str(),
               r.quantity.c_str(), r.unit.c_str(), r.simulated, reference_text(r).c_str(),
               rel.c_str(), tol.c_str(), r.wall_s, r.pass ? "PASS" : "FAIL");
@@ -103,11 +103,20 @@ void print_row(const CheckRow& r) {
 
 } // namespace
 
+const char* kind_name(CheckKind kind) {
+  switch (kind) {
+    case CheckKind::compare: return "compare";
+    case CheckKind::band: return "band";
+    case CheckKind::caught: return "caught";
+  }
+  return "compare";
+}
+
 CheckRow compare_row(std::string name, std::string quantity, std::string unit, double simulated,
                      double reference, double tolerance, double wall_s) {
   CheckRow r;
   r.name = std::move(name);
-  r.kind = "compare";
+  r.kind = CheckKind::compare;
   r.quantity = std::move(quantity);
   r.unit = std::move(unit);
   r.simulated = simulated;
@@ -127,7 +136,7 @@ CheckRow band_row(std::string name, std::string quantity, std::string unit, doub
                   double lower, double upper, double wall_s) {
   CheckRow r;
   r.name = std::move(name);
-  r.kind = "band";
+  r.kind = CheckKind::band;
   r.quantity = std::move(quantity);
   r.unit = std::move(unit);
   r.simulated = simulated;
@@ -145,7 +154,7 @@ CheckRow caught_row(std::string name, std::string quantity, bool caught, std::st
                     double wall_s) {
   CheckRow r;
   r.name = std::move(name);
-  r.kind = "caught";
+  r.kind = CheckKind::caught;
   r.quantity = std::move(quantity);
   r.unit.assign(1, '-'); // not operator=(const char*): GCC 12 -Wrestrict false positive
   r.simulated = caught ? 1.0 : 0.0;
@@ -299,7 +308,7 @@ void write_report_json(const std::filesystem::path& file, const Report& report) 
   for (std::size_t k = 0; k < report.rows.size(); ++k) {
     const CheckRow& r = report.rows[k];
     o << (k ? ",\n    " : "\n    ") << "{\"name\": " << json_string(r.name)
-      << ", \"kind\": " << json_string(r.kind) << ", \"quantity\": " << json_string(r.quantity)
+      << ", \"kind\": " << json_string(kind_name(r.kind)) << ", \"quantity\": " << json_string(r.quantity)
       << ", \"unit\": " << json_string(r.unit) << ", \"simulated\": " << json_number(r.simulated)
       << ", \"reference\": " << json_number(r.reference)
       << ", \"rel_error\": " << json_number(r.rel_error)
@@ -398,7 +407,7 @@ void write_report_markdown(const std::filesystem::path& file, const Report& repo
   for (const CheckRow& r : report.rows) {
     const std::string rel = std::isfinite(r.rel_error) ? format("%.2e", r.rel_error) : "-";
     const std::string tol =
-        (r.kind == "compare" && std::isfinite(r.tolerance)) ? format("%.1e", r.tolerance) : "-";
+        (r.kind == CheckKind::compare && std::isfinite(r.tolerance)) ? format("%.1e", r.tolerance) : "-";
     std::string note = r.note;
     std::replace(note.begin(), note.end(), '|', '/');
     std::replace(note.begin(), note.end(), '\n', ' ');

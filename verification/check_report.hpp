@@ -8,11 +8,15 @@
 
 namespace granwave::verification {
 
-// One compared quantity. kind: "compare" (|simulated − reference| ≤ tolerance·|reference|),
-// "band" (lower ≤ simulated ≤ upper), "caught" (the run was stopped with the expected message).
+// How a row passes: compare (|simulated − reference| ≤ tolerance·|reference|), band
+// (lower ≤ simulated ≤ upper), caught (the run was stopped with the expected message).
+enum class CheckKind { compare, band, caught };
+const char* kind_name(CheckKind kind);  // "compare" | "band" | "caught" (report files)
+
+// One compared quantity.
 struct CheckRow {
   std::string name;      // check name, e.g. hertz_collision
-  std::string kind;      // compare | band | caught
+  CheckKind kind = CheckKind::compare;
   std::string quantity;  // e.g. delta_max
   std::string unit;      // SI unit of simulated / reference
   double simulated = 0.0;

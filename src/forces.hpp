@@ -1,0 +1,21 @@
+// Contact forces of a State (forces.cpp): the contact law on every listed pair, then F, τ
+// gathered per particle in a fixed order (bit-identical for any thread count).
+#pragma once
+
+#include "physics.hpp"
+#include "state.hpp"
+
+namespace granwave {
+
+// Evaluates every contact of the Verlet list and gathers F, τ per particle (fixed order).
+// Uses particle velocities as the ones that moved positions over the last step of length
+// `physics.time_step`; call prepare() after changing a State by hand. Throws
+// std::invalid_argument for a fixed (bonded) contact list under a law that cannot carry
+// tension.
+void compute_forces(State& state, const Physics& physics);
+
+// Builds the neighbour list if needed and evaluates forces without advancing contact history
+// (a zero-length increment), so that a velocity Verlet run can start.
+void prepare(State& state, const Physics& physics);
+
+}  // namespace granwave
