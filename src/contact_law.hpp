@@ -144,22 +144,6 @@ struct LinearNormal {
   }
 };
 
-// Dummy quadratic spring (demonstration of adding a part): F_n = c δ², k_n = 2 c δ, U = c δ³/3.
-struct QuadraticNormal {
-  static constexpr std::string_view name = "quadratic";
-  static constexpr bool carries_tension = false;
-  double quadratic_stiffness = 0.0;  // c [N/m²]
-  template <class Reader>
-  static QuadraticNormal parse(const Reader& r) {
-    return {r.positive("quadratic_stiffness")};
-  }
-  void evaluate(const ContactGeometry& g, ContactResponse& r) const {
-    r.normal_stiffness = 2.0 * quadratic_stiffness * g.overlap;
-    r.normal_force = 0.5 * r.normal_stiffness * g.overlap;
-    r.potential_energy = (1.0 / 3.0) * r.normal_force * g.overlap;
-  }
-};
-
 // ---- tangential parts ----------------------------------------------------------------------
 
 // Incremental Mindlin (no-slip stiffness) with Coulomb cap |F_s| ≤ tan(μ) F_n:
@@ -295,7 +279,7 @@ struct NoTwisting {
 template <class... Parts>
 struct PartList {};
 
-using NormalParts = PartList<HertzNormal, LinearNormal, QuadraticNormal>;
+using NormalParts = PartList<HertzNormal, LinearNormal>;
 using TangentialParts = PartList<MindlinTangential, LinearTangential, NoTangential>;
 using RollingParts = PartList<ElasticPlasticRolling, NoRolling>;
 using TwistingParts = PartList<ElasticTwisting, NoTwisting>;

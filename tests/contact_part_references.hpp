@@ -33,7 +33,6 @@ inline const std::map<std::string, double, std::less<>> test_part_values = {
     {"rolling_stiffness", 8.0e-3},    // k_m [N·m/rad], ~1 % of k_t R² at R = 1 mm
     {"rolling_friction", 0.4},        // η_m [-]
     {"twisting_stiffness", 5.0e-3},   // k_tw [N·m/rad]
-    {"quadratic_stiffness", 2.5e12},  // c [N/m²]: c δ₀² ≈ k_n δ₀ at δ₀ = 4e-7 m
 };
 
 // The reader interface of Part::parse over test_part_values; optional keys are given or not.
@@ -121,11 +120,6 @@ inline NormalReference reference_normal(const HertzNormal&, double r_star, doubl
 inline NormalReference reference_normal(const LinearNormal& l, double, double delta) {
   return {l.normal_stiffness * delta, l.normal_stiffness,
           0.5 * l.normal_stiffness * delta * delta};
-}
-
-inline NormalReference reference_normal(const QuadraticNormal& q, double, double delta) {
-  return {q.quadratic_stiffness * delta * delta, 2.0 * q.quadratic_stiffness * delta,
-          q.quadratic_stiffness * delta * delta * delta / 3.0};
 }
 
 struct ShearReference {

@@ -267,7 +267,7 @@ const std::vector<ErrorCase> error_cases = {
     {"unknown_tangential_scalar",
      {{"contact", "{normal: hertz, tangential: mindlinn}"}},
      {"key 'contact.tangential'", "'mindlinn' (valid: mindlin, linear, none)"}},
-    {"unknown_normal_model", {{"contact", "{normal: hartz}"}}, {"'hartz' (valid: hertz, linear, quadratic)"}},
+    {"unknown_normal_model", {{"contact", "{normal: hartz}"}}, {"'hartz' (valid: hertz, linear)"}},
     {"unknown_rolling_model",
      {{"contact", "{normal: hertz, rolling: elastic}"}},
      {"contact.rolling", "(valid: elastic_plastic, none)"}},
