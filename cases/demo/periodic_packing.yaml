@@ -70,4 +70,4 @@ stages:
 
 output:
   every: 1000                        # steps between time-series rows [-]
-  snapshots: xdmf                    # none | xdmf: a snapshot at the end of every stage
+  snapshots: xdmf                    # none | xdmf: parsed, not written yet (issue 18)
