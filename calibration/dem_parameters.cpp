@@ -2,7 +2,6 @@
 #include "calibration/dem_parameters.hpp"
 
 #include <algorithm>
-#include <cmath>
 
 #include "src/input_error.hpp"
 
@@ -25,23 +24,18 @@ void check_dem_parameter_names(const std::vector<std::string>& names, const std:
 }
 
 void apply_parameters(Scene& s, const std::vector<std::string>& names, const Eigen::VectorXd& theta) {
-  for (std::size_t j = 0; j < names.size(); ++j)
-    if (names[j] == "young_modulus") s.material.young_modulus = theta(static_cast<Eigen::Index>(j));
-  // E* = E/(2(1 − ν²)) and G* = G/(2(2 − ν)), G = E/(2(1 + ν)), for identical spheres.
-  const double nu = s.material.poisson_ratio;
-  const double e = s.material.young_modulus;
-  if (auto* h = std::get_if<HertzNormal>(&s.normal)) h->effective_modulus = e / (2.0 * (1.0 - nu * nu));
-  if (auto* m = std::get_if<MindlinTangential>(&s.tangential))
-    m->effective_shear_modulus = e / (2.0 * (1.0 + nu)) / (2.0 * (2.0 - nu));
+  // The scene holds the case keys; physics_of derives E*, G* and tan μ from them.
   for (std::size_t j = 0; j < names.size(); ++j) {
     const double v = theta(static_cast<Eigen::Index>(j));
-    if (names[j] == "friction_angle") {
-      if (auto* m = std::get_if<MindlinTangential>(&s.tangential)) m->friction_coefficient = std::tan(v);
+    if (names[j] == "young_modulus") {
+      s.material.young_modulus = v;
+    } else if (names[j] == "friction_angle") {
+      if (auto* m = std::get_if<MindlinTangential>(&s.tangential)) m->friction_angle = v;
     } else if (names[j] == "rolling_stiffness") {
-      if (auto* r = std::get_if<ElasticPlasticRolling>(&s.rolling)) r->stiffness = v;
-      if (auto* t = std::get_if<ElasticTwisting>(&s.twisting)) t->stiffness = v;  // k_tw follows k_m
+      if (auto* r = std::get_if<ElasticPlasticRolling>(&s.rolling)) r->rolling_stiffness = v;
+      if (auto* t = std::get_if<ElasticTwisting>(&s.twisting)) t->twisting_stiffness = v;  // k_tw follows k_m
     } else if (names[j] == "rolling_friction") {
-      if (auto* r = std::get_if<ElasticPlasticRolling>(&s.rolling)) r->friction = v;
+      if (auto* r = std::get_if<ElasticPlasticRolling>(&s.rolling)) r->rolling_friction = v;
     }
   }
 }

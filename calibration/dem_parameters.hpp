@@ -19,9 +19,10 @@ const std::vector<std::string>& dem_parameter_names();
 // outside dem_parameter_names().
 void check_dem_parameter_names(const std::vector<std::string>& names, const std::string& where);
 
-// Sets θ_j of parameter names[j] in the scene's material and contact law, with the law constants
-// that derive from them (E*, G* from E_c and ν_c; tan μ). A parameter whose part the scene does
-// not have (e.g. rolling_friction without rolling resistance) leaves the scene unchanged.
+// Sets θ_j of parameter names[j] as the scene's case keys (material and contact law); the law
+// constants that derive from them (E*, G*, tan μ) follow in physics_of. A parameter whose part
+// the scene does not have (e.g. rolling_friction without rolling resistance) leaves the scene
+// unchanged.
 void apply_parameters(Scene& scene, const std::vector<std::string>& names, const Eigen::VectorXd& theta);
 
 }  // namespace granwave::calibration

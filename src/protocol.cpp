@@ -58,20 +58,18 @@ std::string fmt(double v, const char* f = "%.6g") {
   return buf;
 }
 
-// The accumulating scalars of a State (step, time, boundary work, dissipated energy).
+// The accumulating scalars of a State (step, time, boundary work).
 State counters(const State& s) {
   State c;
   c.step = s.step;
   c.time = s.time;
   c.boundary_work = s.boundary_work;
-  c.dissipated_energy = s.dissipated_energy;
   return c;
 }
 void restore_counters(State& s, const State& c) {
   s.step = c.step;
   s.time = c.time;
   s.boundary_work = std::max(s.boundary_work, c.boundary_work);
-  s.dissipated_energy = std::max(s.dissipated_energy, c.dissipated_energy);
 }
 
 struct StageRunner {
@@ -463,19 +461,6 @@ struct StageRunner {
 
 }  // namespace
 
-std::string stage_name(const Stage& stage) {
-  return std::visit(
-      [](const auto& s) -> std::string {
-        using T = std::decay_t<decltype(s)>;
-        if constexpr (std::is_same_v<T, CompressStage>) return "compress";
-        else if constexpr (std::is_same_v<T, RelaxStage>) return "relax";
-        else if constexpr (std::is_same_v<T, RunStage>) return "run";
-        else if constexpr (std::is_same_v<T, StrainPathStage>) return "strain_path";
-        else return "checkpoint";
-      },
-      stage);
-}
-
 double friction_coefficient(const ContactLawVariant& law) {
   return std::visit(
       [](const auto& l) {
@@ -495,33 +480,6 @@ void set_friction_coefficient(ContactLawVariant& law, double coefficient) {
       law);
 }
 
-bool insert_strain_checkpoint(StrainPathStage& st, const StrainCheckpoint& cp) {
-  const std::vector<int> branch = strain_path_branches(st.points);
-  for (std::size_t q = 1; q < st.points.size(); ++q) {
-    if (branch[q] != cp.branch) continue;
-    const double a = st.points[q - 1], b = st.points[q];
-    if (cp.axial_strain < std::min(a, b) || cp.axial_strain > std::max(a, b)) continue;
-    if (std::abs(cp.axial_strain - a) > 1e-12 && std::abs(cp.axial_strain - b) > 1e-12)
-      st.points.insert(st.points.begin() + static_cast<std::ptrdiff_t>(q), cp.axial_strain);
-    st.checkpoints.push_back(cp);
-    return true;
-  }
-  return false;
-}
-
-std::vector<int> strain_path_branches(const std::vector<double>& points) {
-  std::vector<int> branch(points.size(), 1);
-  int b = 1;
-  double direction = 0.0;
-  for (std::size_t k = 1; k < points.size(); ++k) {
-    const double d = points[k] - points[k - 1];
-    if (d != 0.0 && direction != 0.0 && (d > 0.0) != (direction > 0.0)) ++b;
-    if (d != 0.0) direction = d;
-    branch[k] = b;
-  }
-  return branch;
-}
-
 std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::size_t first_stage,
                                       const ProtocolObserver& observer, std::ostream& log,
                                       const StageProgress& progress) {
@@ -537,8 +495,10 @@ std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::
     runner.resume_from.reset();  // only ever for the first stage run
     r.cpu_seconds = cpu_seconds_since(cpu_start);
     r.final = measure(sim.state);
-    // A strain path has recorded its rows already.
-    if (r.stage != "checkpoint" && r.stage != "strain_path") runner.emit_row(r.stage);
+    // A strain path has recorded its rows already; a checkpoint stage records none.
+    const bool rows_recorded = std::holds_alternative<CheckpointStage>(scene.stages[k]) ||
+                               std::holds_alternative<StrainPathStage>(scene.stages[k]);
+    if (!rows_recorded) runner.emit_row(r.stage);
     log << "[" << r.stage << "] " << (r.converged ? "done" : "stopped at max_steps") << " after "
         << r.steps << " steps (" << fmt(r.cpu_seconds, "%.1f") << " s CPU): p "
         << r.final.mean_stress << " Pa, n " << r.final.porosity << ", unbalanced "

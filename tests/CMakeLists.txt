@@ -11,6 +11,9 @@ function(granwave_test name label)
 endfunction()
 granwave_test(test_checkpoint unit test_checkpoint.cpp)
 granwave_test(test_checkpoint_validation unit test_checkpoint_validation.cpp)
+# test_checkpoint writes an older checkpoint layout with the HDF5 C API.
+target_include_directories(test_checkpoint PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(test_checkpoint PRIVATE ${HDF5_C_LIBRARIES})
 granwave_test(test_results_writer unit test_results_writer.cpp)
 # test_results_writer reads the HDF5 file back with the HDF5 C API.
 target_include_directories(test_results_writer PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -47,6 +50,9 @@ granwave_test(test_threads unit test_threads.cpp)
 granwave_test(test_kernel_reference unit test_kernel_reference.cpp)
 granwave_test(test_child_process unit test_child_process.cpp)
 target_link_libraries(test_child_process PRIVATE granwave_app_child_process)
+granwave_test(test_stress unit test_stress.cpp)
+granwave_test(test_integrator unit test_integrator.cpp)
+granwave_test(test_timestep unit test_timestep.cpp)
 # End-to-end `granwave calibrate` on the linear model (calibration/test_cli.sh): SIGKILL
 # mid-iteration and --resume; 2 MPI ranks (granwave-mpi) against 1 process. Exit 77: skipped.
 if(TARGET granwave-mpi)

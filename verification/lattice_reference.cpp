@@ -44,8 +44,8 @@ LatticeSprings closed_form_springs(const Scene& scene, double radius, double ove
           s.normal_stiffness = hertz_normal_stiffness(e_eff, r_eff, overlap);
           s.normal_force = hertz_normal_force(e_eff, r_eff, overlap);
         } else {
-          s.normal_stiffness = normal.stiffness;
-          s.normal_force = normal.stiffness * overlap;
+          s.normal_stiffness = normal.normal_stiffness;
+          s.normal_force = normal.normal_stiffness * overlap;
         }
       },
       scene.normal);
@@ -57,14 +57,14 @@ LatticeSprings closed_form_springs(const Scene& scene, double radius, double ove
           s.tangential_stiffness =
               mindlin_tangential_stiffness(effective_shear_modulus(g, nu, g, nu), r_eff, overlap);
         } else if constexpr (std::is_same_v<T, LinearTangential>) {
-          s.tangential_stiffness = tangential.stiffness;
+          s.tangential_stiffness = tangential.tangential_stiffness;
         }
       },
       scene.tangential);
   if (const auto* r = std::get_if<ElasticPlasticRolling>(&scene.rolling))
-    s.rolling_stiffness = r->stiffness;
+    s.rolling_stiffness = r->rolling_stiffness;
   if (const auto* t = std::get_if<ElasticTwisting>(&scene.twisting))
-    s.twisting_stiffness = t->stiffness;
+    s.twisting_stiffness = t->twisting_stiffness;
   return s;
 }
 
