@@ -11,6 +11,7 @@ add_executable(granwave
   main.cpp
   options.cpp
   run.cpp
+  run_outputs.cpp
   verify.cpp
   bench.cpp
   calibrate.cpp

@@ -77,7 +77,6 @@ void validate_state(const State& state, const std::string& source, const StateLi
   if (!(std::isfinite(state.time) && state.time >= 0.0))
     check.fail("/time", 0, exact(state.time) + " s", "must be finite and >= 0");
   check.finite("/boundary_work", 0, state.boundary_work, "J");
-  check.finite("/dissipated_energy", 0, state.dissipated_energy, "J");
 
   // Particles.
   check.positive("/particles/radius", p.radius, "m");

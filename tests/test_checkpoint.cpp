@@ -333,7 +333,7 @@ TEST_F(CheckpointTest, CheckpointWithTheRemovedDissipatedEnergyStillLoads) {
   // State): such a file must still load, bit-identical in everything else.
   const State state = make_state(3, 2, 5);
   const fs::path file = dir_ / "old.h5";
-  write_checkpoint(file, state, {"old", "name: old\n", "0123", "granwave 0.1.0"});
+  write_checkpoint(file, state, {"old", "name: old\n", "0123", "granwave 0.1.0", ""});
   {
     const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(h5, 0);

@@ -19,8 +19,8 @@ trap 'rm -rf "$work"' EXIT
   exit 1
 }
 rows=$(grep -cE "^lattice_cases +[a-z]+_[0-9]+_[a-z]+\..*PASS$" "$work/verify.log" || true)
-if [ "$rows" -ne 12 ]; then
-  echo "expected 12 passing lattice_cases rows, got $rows"; exit 1
+if [ "$rows" -ne 18 ]; then
+  echo "expected 18 passing lattice_cases rows (3 cases x 6), got $rows"; exit 1
 fi
 
 base=cases/verification/lattices/lattice_bcc_110_bonded.yaml
