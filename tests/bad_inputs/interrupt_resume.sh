@@ -3,7 +3,7 @@
 #  1. a reference run of long.yaml without interruption;
 #  2. run A into another folder; while it runs, run B into the same folder must exit 2 naming A's
 #     pid (the folder lock);
-#  3. SIGTERM to A inside its 100,000-step run stage: exit 143, a mid-stage resume marker, no
+#  3. SIGTERM to A inside its 300,000-step run stage: exit 143, a mid-stage resume marker, no
 #     temporary file left;
 #  4. --resume: final.h5 (every dataset, bit for bit) and timeseries.csv equal the reference's.
 # Usage: interrupt_resume.sh GRANWAVE SOURCE_DIR. Exit 77 without /usr/bin/python3 + h5py.
@@ -37,7 +37,7 @@ grep -Eq "^granwave: error: granwave run: --out 'shared': the folder is in use b
   fail "run B's message does not name A (pid $pid_a): $(cat b.log)"
 echo "ok   second run refused: $(grep error b.log)"
 
-sleep 0.5
+sleep 0.2
 kill -TERM "$pid_a"
 wait "$pid_a"
 rc_a=$?

@@ -23,8 +23,8 @@ stages:
     unbalanced_force: 1.0e-2         # [-]
     max_steps: 300                   # [-]
   - stage: run                       # cell held, particles keep moving
-    steps: 100000
+    steps: 300000
     damping: 0.05                    # λ [-]
   - stage: checkpoint
     name: state                      # → <out>/state.h5 [-]
-output: {every: 100}                 # steps between rows [-]
+output: {every: 1000}                # steps between rows [-]
