@@ -2,20 +2,19 @@
 // about 5 MPa, and its 2×2×2 copy of 16,000), cell fixed and deforming, on 1 and 2 threads; its
 // 4³ and 8³ copies (128,000 and 1,024,000) for a few steps. The packing is made once by servo
 // compression and cached in out/bench/.
-#include <omp.h>
+#include "app/bench_packing.hpp"
+#include "app/commands.hpp"
+#include "granwave_version.hpp"
+#include "src/integrator.hpp"
+#include "src/results_writer.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <omp.h>
 #include <sstream>
-
-#include "app/bench_packing.hpp"
-#include "app/commands.hpp"
-#include "granwave_version.hpp"
-#include "src/integrator.hpp"
-#include "src/results_writer.hpp"
 
 namespace granwave::app {
 namespace {
@@ -33,29 +32,29 @@ struct BenchRun {
   double bytes_per_particle;
 };
 
-template <class T>
-double bytes_of(const std::vector<T>& v) {
+template <class T> double bytes_of(const std::vector<T>& v) {
   return static_cast<double>(v.size() * sizeof(T));
 }
 
-double bytes_of(const Vec3Array& v) { return bytes_of(v.x) + bytes_of(v.y) + bytes_of(v.z); }
+double bytes_of(const Vec3Array& v) {
+  return bytes_of(v.x) + bytes_of(v.y) + bytes_of(v.z);
+}
 
 // Memory the step touches: particle, contact and neighbour-list arrays, per particle [bytes].
 double state_bytes_per_particle(const State& s) {
   const Particles& p = s.particles;
   const ContactList& c = s.contacts;
   const NeighborList& nl = s.neighbors;
-  const double bytes = bytes_of(p.position) + bytes_of(p.velocity) + bytes_of(p.angular_velocity) +
-                       bytes_of(p.force) + bytes_of(p.torque) + bytes_of(p.radius) +
-                       bytes_of(p.mass) + bytes_of(p.inertia) + bytes_of(p.motion) +
-                       bytes_of(c.i) + bytes_of(c.j) + bytes_of(c.shift) + bytes_of(c.shear_force) +
-                       bytes_of(c.rolling_moment) + bytes_of(c.twisting_moment) +
-                       bytes_of(c.normal) + bytes_of(c.overlap) + bytes_of(c.branch) +
-                       bytes_of(c.force) + bytes_of(c.torque_i) + bytes_of(c.torque_j) +
-                       bytes_of(c.normal_force) + bytes_of(c.normal_stiffness) +
-                       bytes_of(c.tangential_stiffness) + bytes_of(c.potential_energy) +
-                       bytes_of(nl.reference_position) + bytes_of(nl.offset) +
-                       bytes_of(nl.contact_of);
+  const double bytes =
+      bytes_of(p.position) + bytes_of(p.velocity) + bytes_of(p.angular_velocity) +
+      bytes_of(p.force) + bytes_of(p.torque) + bytes_of(p.radius) + bytes_of(p.mass) +
+      bytes_of(p.inertia) + bytes_of(p.motion) + bytes_of(c.i) + bytes_of(c.j) + bytes_of(c.shift) +
+      bytes_of(c.shear_force) + bytes_of(c.rolling_moment) + bytes_of(c.twisting_moment) +
+      bytes_of(c.normal) + bytes_of(c.overlap) + bytes_of(c.branch) + bytes_of(c.force) +
+      bytes_of(c.torque_i) + bytes_of(c.torque_j) + bytes_of(c.normal_force) +
+      bytes_of(c.normal_stiffness) + bytes_of(c.tangential_stiffness) +
+      bytes_of(c.potential_energy) + bytes_of(nl.reference_position) + bytes_of(nl.offset) +
+      bytes_of(nl.contact_of);
   return bytes / static_cast<double>(p.size());
 }
 
@@ -67,28 +66,36 @@ BenchRun time_run(const Simulation& base, int threads, bool deforming, std::int6
     sim.state.cell.velocity_gradient.setZero();
     sim.state.cell.velocity_gradient(2, 2) = -1e-6 / sim.physics.time_step;
   }
-  advance(sim.state, sim.physics);  // warm caches
+  advance(sim.state, sim.physics); // warm caches
   const auto start = std::chrono::steady_clock::now();
-  for (std::int64_t k = 0; k < steps; ++k) advance(sim.state, sim.physics);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (std::int64_t k = 0; k < steps; ++k)
+    advance(sim.state, sim.physics);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double n = static_cast<double>(sim.state.particles.size());
-  return {sim.state.particles.size(), threads, deforming ? "deforming" : "fixed", steps, wall,
-          n * static_cast<double>(steps) / wall, 1e9 * wall / (n * static_cast<double>(steps)),
+  return {sim.state.particles.size(),
+          threads,
+          deforming ? "deforming" : "fixed",
+          steps,
+          wall,
+          n * static_cast<double>(steps) / wall,
+          1e9 * wall / (n * static_cast<double>(steps)),
           state_bytes_per_particle(sim.state)};
 }
 
-}  // namespace
+} // namespace
 
 int bench_command(const std::vector<std::string>& args) {
   const Options o = parse_options("bench", args, {"--json", "--steps"}, {"--help", "--quick"});
   if (o.has("--help")) {
-    std::cout << "usage: granwave bench [--json FILE] [--steps N] [--quick]\n\n"
-                 "Times DEM steps (full model: Hertz, Mindlin, Coulomb, rolling, twisting, Cundall\n"
-                 "damping 0.2) on a dense packing of 2,000 spheres at ~5 MPa and its 2x2x2 copy,\n"
-                 "cell fixed and deforming, on 1 and 2 threads; then its 4x4x4 and 8x8x8 copies\n"
-                 "(128,000 and 1,024,000 spheres, about 1 GB) for a few steps, to show the cost\n"
-                 "per particle-step stays flat. The packing is cached in out/bench.\n"
-                 "--quick: fewer steps, no 128k/1M runs.\n";
+    std::cout
+        << "usage: granwave bench [--json FILE] [--steps N] [--quick]\n\n"
+           "Times DEM steps (full model: Hertz, Mindlin, Coulomb, rolling, twisting, Cundall\n"
+           "damping 0.2) on a dense packing of 2,000 spheres at ~5 MPa and its 2x2x2 copy,\n"
+           "cell fixed and deforming, on 1 and 2 threads; then its 4x4x4 and 8x8x8 copies\n"
+           "(128,000 and 1,024,000 spheres, about 1 GB) for a few steps, to show the cost\n"
+           "per particle-step stays flat. The packing is cached in out/bench.\n"
+           "--quick: fewer steps, no 128k/1M runs.\n";
     return 0;
   }
   const bool quick = o.has("--quick");
@@ -109,13 +116,15 @@ int bench_command(const std::vector<std::string>& args) {
     const Simulation sim = bench_simulation(cache, copies, std::cout);
     const std::int64_t n_steps = copies == 1 ? steps : std::max<std::int64_t>(steps / 8, 20);
     for (bool deforming : {false, true})
-      for (int threads : {1, 2}) report(time_run(sim, threads, deforming, n_steps));
+      for (int threads : {1, 2})
+        report(time_run(sim, threads, deforming, n_steps));
   }
   // Linearity in N: 128,000 and 1,024,000 spheres (4³ and 8³ copies), a few steps each.
   if (!quick) {
     for (int copies : {4, 8}) {
       const Simulation sim = bench_simulation(cache, copies, std::cout);
-      for (int threads : {1, 2}) report(time_run(sim, threads, false, copies == 4 ? 40 : 10));
+      for (int threads : {1, 2})
+        report(time_run(sim, threads, false, copies == 4 ? 40 : 10));
     }
   }
   const std::string json_file = o.value("--json");
@@ -125,8 +134,9 @@ int bench_command(const std::vector<std::string>& args) {
     js << "{\"git\": \"" << git_hash << "\", \"runs\": [";
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const BenchRun& r = runs[k];
-      js << (k ? ", " : "") << "{\"n_particles\": " << r.n_particles << ", \"threads\": " << r.threads
-         << ", \"cell\": \"" << r.cell << "\", \"steps\": " << r.steps << ", \"wall_s\": " << r.wall_s
+      js << (k ? ", " : "") << "{\"n_particles\": " << r.n_particles
+         << ", \"threads\": " << r.threads << ", \"cell\": \"" << r.cell
+         << "\", \"steps\": " << r.steps << ", \"wall_s\": " << r.wall_s
          << ", \"particle_steps_per_s\": " << r.particle_steps_per_s
          << ", \"ns_per_particle_step\": " << r.ns_per_particle_step
          << ", \"bytes_per_particle\": " << r.bytes_per_particle << "}";
@@ -138,4 +148,4 @@ int bench_command(const std::vector<std::string>& args) {
   return 0;
 }
 
-}  // namespace granwave::app
+} // namespace granwave::app

@@ -1,17 +1,17 @@
 // Google Benchmark on the cached bench packing (run `granwave bench` once to make it, else it
 // is made here): the contact kernel alone (force evaluation + gather), and the whole step.
-#include <benchmark/benchmark.h>
-#include <omp.h>
-
-#include <iostream>
-
 #include "app/bench_packing.hpp"
 #include "src/integrator.hpp"
+
+#include <benchmark/benchmark.h>
+#include <iostream>
+#include <omp.h>
 
 namespace {
 
 void BM_ContactKernel(benchmark::State& bench) {
-  static const granwave::Simulation base = granwave::app::bench_simulation("out/bench", 1, std::cerr);
+  static const granwave::Simulation base =
+      granwave::app::bench_simulation("out/bench", 1, std::cerr);
   granwave::Simulation sim = base;
   omp_set_num_threads(static_cast<int>(bench.range(0)));
   for (auto _ : bench) {
@@ -19,8 +19,9 @@ void BM_ContactKernel(benchmark::State& bench) {
     benchmark::DoNotOptimize(sim.state.particles.force.data());
   }
   bench.counters["contacts"] = static_cast<double>(sim.state.contacts.size());
-  bench.counters["particles_per_s"] = benchmark::Counter(
-      static_cast<double>(sim.state.particles.size()), benchmark::Counter::kIsIterationInvariantRate);
+  bench.counters["particles_per_s"] =
+      benchmark::Counter(static_cast<double>(sim.state.particles.size()),
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_ContactKernel)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
@@ -35,11 +36,13 @@ void BM_Step(benchmark::State& bench) {
     granwave::advance(sim.state, sim.physics);
     benchmark::DoNotOptimize(sim.state.particles.position.data());
   }
-  bench.counters["particle_steps_per_s"] = benchmark::Counter(
-      static_cast<double>(sim.state.particles.size()), benchmark::Counter::kIsIterationInvariantRate);
+  bench.counters["particle_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(sim.state.particles.size()),
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_Step)->Args({1, 1})->Args({2, 1})->Args({1, 2})->Args({2, 2})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step)->Args({1, 1})->Args({2, 1})->Args({1, 2})->Args({2, 2})->Unit(
+    benchmark::kMicrosecond);
 
-}  // namespace
+} // namespace
 
 BENCHMARK_MAIN();

@@ -1,12 +1,12 @@
 // Benchmark packing: servo-compressed once, cached as a packing text file.
 #include "app/bench_packing.hpp"
 
-#include <cmath>
-#include <ostream>
-
 #include "src/integrator.hpp"
 #include "src/packing.hpp"
 #include "src/protocol.hpp"
+
+#include <cmath>
+#include <ostream>
 
 namespace granwave::app {
 
@@ -22,7 +22,7 @@ Scene bench_scene() {
   g.solid_fraction = 0.35;
   s.packing = g;
   s.material = {2500.0, 70e9, 0.2};
-  s.normal = HertzNormal{};  // E*, G*, tan μ are derived by physics_of
+  s.normal = HertzNormal{}; // E*, G*, tan μ are derived by physics_of
   s.tangential = MindlinTangential{.friction_angle = std::atan(0.4)};
   s.rolling = ElasticPlasticRolling{5e-6, 0.4};
   s.twisting = ElasticTwisting{5e-6};
@@ -73,4 +73,4 @@ Simulation bench_simulation(const std::filesystem::path& cache_dir, int copies, 
   return sim;
 }
 
-}  // namespace granwave::app
+} // namespace granwave::app

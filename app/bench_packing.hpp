@@ -1,10 +1,10 @@
 // The benchmark packing of `granwave bench` and the kernel benchmark: made once, cached on disk.
 #pragma once
 
+#include "src/build_state.hpp"
+
 #include <filesystem>
 #include <iosfwd>
-
-#include "src/build_state.hpp"
 
 namespace granwave::app {
 
@@ -16,4 +16,4 @@ Scene bench_scene();
 // forces evaluated and the time step set. Reads the cached packing from `cache_dir` or makes it.
 Simulation bench_simulation(const std::filesystem::path& cache_dir, int copies, std::ostream& log);
 
-}  // namespace granwave::app
+} // namespace granwave::app

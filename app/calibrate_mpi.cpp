@@ -3,16 +3,15 @@
 // (calibration/README.md). A program of its own so that granwave itself needs no MPI runtime.
 // Exit codes as granwave's; an error on any rank aborts all ranks (MPI_Abort with its code), so
 // that no rank is left waiting at a barrier.
-#include <mpi.h>
-
-#include <exception>
-#include <iostream>
-#include <string>
-#include <vector>
-
 #include "app/commands.hpp"
 #include "src/integrator.hpp"
 #include "src/scene.hpp"
+
+#include <exception>
+#include <iostream>
+#include <mpi.h>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -22,7 +21,7 @@ int fail(int rank, const std::string& message, int code) {
   return code;
 }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char** argv) {
   int provided = 0;
@@ -35,14 +34,16 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] != "calibrate") {
     if (group.rank == 0)
-      std::cerr << "usage: mpirun -np K granwave-mpi calibrate CASE.yaml [--out DIR] [--resume]\n"
-                << "(granwave-mpi runs only the calibrate command; see granwave calibrate --help)\n";
+      std::cerr
+          << "usage: mpirun -np K granwave-mpi calibrate CASE.yaml [--out DIR] [--resume]\n"
+          << "(granwave-mpi runs only the calibrate command; see granwave calibrate --help)\n";
     MPI_Finalize();
     return 2;
   }
   int code = 0;
   try {
-    code = granwave::app::calibrate_command(std::vector<std::string>(args.begin() + 1, args.end()), group);
+    code = granwave::app::calibrate_command(std::vector<std::string>(args.begin() + 1, args.end()),
+                                            group);
   } catch (const granwave::InputError& e) {
     return fail(group.rank, std::string("error: ") + e.what(), 2);
   } catch (const granwave::StabilityError& e) {

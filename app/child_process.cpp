@@ -1,11 +1,10 @@
 // run_child: posix_spawnp with an argument vector and waitpid (child_process.hpp).
 #include "app/child_process.hpp"
 
+#include <cerrno>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
-
-#include <cerrno>
 
 extern char** environ;
 
@@ -15,7 +14,8 @@ int run_child(const std::vector<std::string>& argv, const ChildOptions& options)
   if (argv.empty()) return -1;
   std::vector<char*> pointers;
   pointers.reserve(argv.size() + 1);
-  for (const std::string& a : argv) pointers.push_back(const_cast<char*>(a.c_str()));
+  for (const std::string& a : argv)
+    pointers.push_back(const_cast<char*>(a.c_str()));
   pointers.push_back(nullptr);
 
   posix_spawn_file_actions_t actions;
@@ -27,7 +27,8 @@ int run_child(const std::vector<std::string>& argv, const ChildOptions& options)
          posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO) == 0;
   }
   pid_t pid = -1;
-  const int spawned = ok ? posix_spawnp(&pid, pointers[0], &actions, nullptr, pointers.data(), environ) : -1;
+  const int spawned =
+      ok ? posix_spawnp(&pid, pointers[0], &actions, nullptr, pointers.data(), environ) : -1;
   posix_spawn_file_actions_destroy(&actions);
   if (spawned != 0) return -1;
 
@@ -43,4 +44,4 @@ int run_child(const std::vector<std::string>& argv, const ChildOptions& options)
   return -1;
 }
 
-}  // namespace granwave::app
+} // namespace granwave::app

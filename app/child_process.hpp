@@ -19,4 +19,4 @@ struct ChildOptions {
 // could not be started (argv empty, program missing, spawn failed).
 int run_child(const std::vector<std::string>& argv, const ChildOptions& options = {});
 
-}  // namespace granwave::app
+} // namespace granwave::app

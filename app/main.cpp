@@ -1,18 +1,18 @@
 // granwave: one executable, subcommands run | verify | bench. Exit codes: 0 success, 1 a check
 // failed (or an unexpected error), 2 bad input or a filesystem problem, 3 the stability guard
 // stopped a run, 130 / 143 interrupted by SIGINT / SIGTERM (state saved for --resume).
-#include <cstring>
-#include <exception>
-#include <filesystem>
-#include <new>
-#include <iostream>
-#include <string>
-#include <vector>
-
 #include "app/commands.hpp"
 #include "granwave_version.hpp"
 #include "src/integrator.hpp"
 #include "src/scene.hpp"
+
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <new>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -31,13 +31,14 @@ void print_usage(std::ostream& out) {
       << "                                          posterior samples through the probes\n"
       << "  forward CASE.yaml TABLE [--out DIR] [--resume] [--iteration K]\n"
       << "                                          the case's forward model for every row of a\n"
-      << "                                          parameter table (granwave's or GrainLearning's)\n"
+      << "                                          parameter table (granwave's or "
+         "GrainLearning's)\n"
       << "  --version                               version and git hash\n\n"
       << "`granwave <command> --help` describes each command.\n"
       << "exit codes: 0 ok, 1 a check failed, 2 bad input, 3 stopped by the stability guard\n";
 }
 
-}  // namespace
+} // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -59,7 +60,8 @@ int main(int argc, char** argv) {
     if (command == "probe") return granwave::app::probe_command(rest);
     if (command == "propagate") return granwave::app::propagate_command(rest);
     if (command == "forward") return granwave::app::forward_command(rest);
-    std::cerr << "granwave: error: unknown command '" << command << "' (valid: run, verify, bench, calibrate, probe, propagate, forward, --version)\n";
+    std::cerr << "granwave: error: unknown command '" << command
+              << "' (valid: run, verify, bench, calibrate, probe, propagate, forward, --version)\n";
     return 2;
   } catch (const granwave::InputError& e) {
     std::cerr << "granwave: error: " << e.what() << "\n";
@@ -73,8 +75,9 @@ int main(int argc, char** argv) {
               << (e.path2().empty() ? "" : " -> '" + e.path2().string() + "'") << "\n";
     return 2;
   } catch (const std::bad_alloc&) {
-    std::cerr << "granwave: error: out of memory (a case too large for this machine? the packing's count "
-                 "is checked against the memory; other sizes are not)\n";
+    std::cerr
+        << "granwave: error: out of memory (a case too large for this machine? the packing's count "
+           "is checked against the memory; other sizes are not)\n";
     return 2;
   } catch (const granwave::StabilityError& e) {
     std::cerr << "granwave: " << e.what() << "\n";

@@ -1,9 +1,9 @@
 // Command-line option parsing shared by the subcommands.
-#include <algorithm>
-#include <charconv>
-
 #include "app/commands.hpp"
 #include "src/scene.hpp"
+
+#include <algorithm>
+#include <charconv>
 
 namespace granwave::app {
 
@@ -17,7 +17,8 @@ std::string Options::value(const std::string& key, const std::string& fallback) 
   return fallback;
 }
 
-std::int64_t Options::integer(const std::string& key, std::int64_t fallback, std::int64_t minimum) const {
+std::int64_t Options::integer(const std::string& key, std::int64_t fallback,
+                              std::int64_t minimum) const {
   const std::string text = value(key);
   if (text.empty()) return fallback;
   std::int64_t v = 0;
@@ -35,8 +36,10 @@ Options parse_options(const std::string& command, const std::vector<std::string>
   o.command = command;
   auto valid = [&] {
     std::string s;
-    for (const auto& k : value_keys) s += (s.empty() ? "" : ", ") + k + " VALUE";
-    for (const auto& k : flag_keys) s += (s.empty() ? "" : ", ") + k;
+    for (const auto& k : value_keys)
+      s += (s.empty() ? "" : ", ") + k + " VALUE";
+    for (const auto& k : flag_keys)
+      s += (s.empty() ? "" : ", ") + k;
     return s.empty() ? std::string("none") : s;
   };
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -52,10 +55,11 @@ Options parse_options(const std::string& command, const std::vector<std::string>
         throw InputError("granwave " + command + ": option '" + a + "' needs a value");
       o.values.emplace_back(a, args[++i]);
     } else {
-      throw InputError("granwave " + command + ": unknown option '" + a + "' (valid: " + valid() + ")");
+      throw InputError("granwave " + command + ": unknown option '" + a + "' (valid: " + valid() +
+                       ")");
     }
   }
   return o;
 }
 
-}  // namespace granwave::app
+} // namespace granwave::app

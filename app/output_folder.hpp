@@ -11,7 +11,7 @@
 namespace granwave::app {
 
 class OutputFolder {
- public:
+public:
   // Creates `directory` (and its parents), takes the lock, removes stale *.tmp files in it and
   // in its subfolders `sweep` (relative names, e.g. "resume"). `command` names the command in
   // messages and in the lock file. Throws InputError when `directory` or a parent is a file,
@@ -21,15 +21,15 @@ class OutputFolder {
                const std::vector<std::string>& sweep = {});
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
-  ~OutputFolder();  // releases the lock (the lock file stays: removing it would race)
+  ~OutputFolder(); // releases the lock (the lock file stays: removing it would race)
 
   const std::filesystem::path& path() const { return directory_; }
   std::size_t stale_removed() const { return stale_removed_; }
 
- private:
+private:
   std::filesystem::path directory_;
   int lock_fd_ = -1;
   std::size_t stale_removed_ = 0;
 };
 
-}  // namespace granwave::app
+} // namespace granwave::app

@@ -2,16 +2,6 @@
 // a probe case. States are probed in parallel (std::threads, one OpenMP thread each); each
 // finished state's folder appears at once (written as <stem>.partial/ and renamed), so --resume
 // skips the finished ones. Every input is checked before anything is written.
-#include <atomic>
-#include <filesystem>
-#include <iostream>
-#include <map>
-#include <mutex>
-#include <sstream>
-#include <thread>
-
-#include <omp.h>
-
 #include "app/child_process.hpp"
 #include "app/commands.hpp"
 #include "granwave_version.hpp"
@@ -20,6 +10,15 @@
 #include "src/build_state.hpp"
 #include "src/checkpoint.hpp"
 #include "src/results_writer.hpp"
+
+#include <atomic>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <omp.h>
+#include <sstream>
+#include <thread>
 
 namespace granwave::app {
 namespace {
@@ -66,16 +65,18 @@ std::string fmt(double v, int digits = 4) {
 struct LoadedState {
   fs::path file;
   Simulation sim;
-  StateLabel label;  // branch and e_a from a strain-path checkpoint name state_b<branch>_e<e_a>
+  StateLabel label; // branch and e_a from a strain-path checkpoint name state_b<branch>_e<e_a>
 };
 
-LoadedState load_state(const fs::path& file, std::size_t index, const Scene& scene, const ProbeCase& pc) {
+LoadedState load_state(const fs::path& file, std::size_t index, const Scene& scene,
+                       const ProbeCase& pc) {
   CheckpointMeta meta;
   State state;
   try {
     state = read_valid_checkpoint(file, &meta);
-  } catch (const InputError& e) {  // missing, not HDF5, not a checkpoint
-    throw InputError(pc.file.string() + ": key 'checkpoints[" + std::to_string(index) + "]': " + e.what());
+  } catch (const InputError& e) { // missing, not HDF5, not a checkpoint
+    throw InputError(pc.file.string() + ": key 'checkpoints[" + std::to_string(index) +
+                     "]': " + e.what());
   }
   if (meta.scene_name != scene.name)
     throw InputError(file.string() + ": checkpoint of scene '" + meta.scene_name + "', not of '" +
@@ -83,7 +84,7 @@ LoadedState load_state(const fs::path& file, std::size_t index, const Scene& sce
                      pc.file.string() + ")");
   LoadedState l;
   l.file = file;
-  std::ostringstream log;  // Δt estimates: Δt itself is printed and goes to the summary
+  std::ostringstream log; // Δt estimates: Δt itself is printed and goes to the summary
   l.sim = simulation_from_state(scene, std::move(state), log);
   check_frequencies(pc, l.sim.physics.time_step, file);
   l.label = state_label(file, index);
@@ -91,8 +92,10 @@ LoadedState load_state(const fs::path& file, std::size_t index, const Scene& sce
 }
 
 std::map<std::string, std::string> attributes(const ProbeCase& pc, const fs::path& state) {
-  return {{"probe_case", pc.file.string()},  {"scene", pc.scene.string()},
-          {"checkpoint", state.string()},   {"git_hash", git_hash},
+  return {{"probe_case", pc.file.string()},
+          {"scene", pc.scene.string()},
+          {"checkpoint", state.string()},
+          {"git_hash", git_hash},
           {"created_by", std::string("granwave ") + version_string}};
 }
 
@@ -106,11 +109,11 @@ bool read_summary(const fs::path& dir, SummaryRow& sum) {
     sum.values = d.rows.front();
     return true;
   } catch (const std::exception&) {
-    return false;  // unreadable: probed again
+    return false; // unreadable: probed again
   }
 }
 
-}  // namespace
+} // namespace
 
 int probe_command(const std::vector<std::string>& args) {
   const Options o = parse_options("probe", args, {"--out"}, {"--resume", "--help"});
@@ -118,7 +121,8 @@ int probe_command(const std::vector<std::string>& args) {
     std::cout << probe_help;
     return 0;
   }
-  if (o.positional.size() != 1) throw InputError("granwave probe: expected one probe case file (see --help)");
+  if (o.positional.size() != 1)
+    throw InputError("granwave probe: expected one probe case file (see --help)");
   const ProbeCase pc = load_probe_case(o.positional[0]);
   const Scene scene = [&] {
     try {
@@ -148,14 +152,16 @@ int probe_command(const std::vector<std::string>& args) {
   }
   fs::create_directories(out);
   say(pc.name + ": " + std::to_string(states.size()) + " states (" + std::to_string(todo.size()) +
-      " to probe), Δt " + fmt(states.front().sim.physics.time_step) + " s, output in " + out.string());
+      " to probe), Δt " + fmt(states.front().sim.physics.time_step) + " s, output in " +
+      out.string());
 
-  const int workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(pc.threads), todo.size()));
+  const int workers =
+      static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(pc.threads), todo.size()));
   std::atomic<std::size_t> next{0};
   std::mutex error_mutex;
   std::exception_ptr error;
   auto work = [&] {
-    if (workers > 1) omp_set_num_threads(1);  // states in parallel, each on one core
+    if (workers > 1) omp_set_num_threads(1); // states in parallel, each on one core
     while (true) {
       const std::size_t k = next.fetch_add(1);
       if (k >= todo.size()) return;
@@ -183,23 +189,29 @@ int probe_command(const std::vector<std::string>& args) {
     }
   };
   std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  for (int w = 1; w < workers; ++w)
+    pool.emplace_back(work);
   if (workers > 0) work();
-  for (std::thread& t : pool) t.join();
+  for (std::thread& t : pool)
+    t.join();
   if (error) std::rethrow_exception(error);
 
   std::string list;
-  for (const LoadedState& s : states) list += s.file.string() + "\n";
+  for (const LoadedState& s : states)
+    list += s.file.string() + "\n";
   std::map<std::string, std::string> attrs = attributes(pc, "");
   attrs["affine_modulus"] = affine_modulus_meaning;
   attrs["checkpoints"] = list;
   ResultsTable summary(out, "summary", rows.front().columns, attrs);
-  for (const SummaryRow& r : rows) summary.append(r.values);
+  for (const SummaryRow& r : rows)
+    summary.append(r.values);
   summary.close();
-  if (run_child({"/usr/bin/python3", (fs::path(GRANWAVE_SOURCE_DIR) / "probes" / "plot_probes.py").string(), out.string()}) != 0)
+  if (run_child({"/usr/bin/python3",
+                 (fs::path(GRANWAVE_SOURCE_DIR) / "probes" / "plot_probes.py").string(),
+                 out.string()}) != 0)
     warn("could not plot with probes/plot_probes.py (needs /usr/bin/python3 with matplotlib)");
   say("wrote " + (out / "summary.csv").string() + ", per-state folders and PNG plots");
   return 0;
 }
 
-}  // namespace granwave::app
+} // namespace granwave::app

@@ -1,13 +1,13 @@
 // `granwave propagate CALIBRATION_DIR PROBES.yaml`: the posterior of a calibration carried
 // through the probes (calibration/propagation.hpp); this file parses the options, prints the
 // bands and starts the plot.
-#include <filesystem>
-#include <iostream>
-
 #include "app/child_process.hpp"
 #include "app/commands.hpp"
 #include "calibration/propagation.hpp"
 #include "src/input_error.hpp"
+
+#include <filesystem>
+#include <iostream>
 
 namespace granwave::app {
 namespace {
@@ -33,11 +33,11 @@ const char* propagate_help =
     "--resume keeps the finished samples (marked by samples/sample_NNNNN/done.txt); when only the\n"
     "probe case changed, it reruns the probes on the kept stress paths.\n";
 
-
-}  // namespace
+} // namespace
 
 int propagate_command(const std::vector<std::string>& args) {
-  const Options o = parse_options("propagate", args, {"--out", "--samples"}, {"--resume", "--help"});
+  const Options o =
+      parse_options("propagate", args, {"--out", "--samples"}, {"--resume", "--help"});
   if (o.has("--help")) {
     std::cout << propagate_help;
     return 0;
@@ -57,24 +57,31 @@ int propagate_command(const std::vector<std::string>& args) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != v.size()) throw InputError("granwave propagate: --samples: expected an integer >= 1, got '" + v + "'");
+    if (used != v.size())
+      throw InputError("granwave propagate: --samples: expected an integer >= 1, got '" + v + "'");
   }
   const probes::ProbeLog log{[](const std::string& line) { std::cout << line << std::endl; },
-                             [](const std::string& line) { std::cerr << "granwave propagate: warning: " << line << std::endl; }};
+                             [](const std::string& line) {
+                               std::cerr << "granwave propagate: warning: " << line << std::endl;
+                             }};
   const calibration::PropagationReport r = calibration::propagate(settings, log);
 
-  if (run_child({"/usr/bin/python3",
-                 (std::filesystem::path(GRANWAVE_SOURCE_DIR) / "calibration" / "plot_propagation.py").string(),
-                 r.out.string()}) != 0)
-    std::cerr << "granwave propagate: warning: could not plot with calibration/plot_propagation.py (needs "
+  if (run_child(
+          {"/usr/bin/python3",
+           (std::filesystem::path(GRANWAVE_SOURCE_DIR) / "calibration" / "plot_propagation.py")
+               .string(),
+           r.out.string()}) != 0)
+    std::cerr << "granwave propagate: warning: could not plot with calibration/plot_propagation.py "
+                 "(needs "
                  "/usr/bin/python3 with matplotlib)\n";
 
-  std::cout << "propagate: " << r.fresh << " new samples, " << r.reprobed << " probed again, " << r.read_back
-            << " read back; wrote " << (r.out / "propagation.csv").string() << std::endl;
+  std::cout << "propagate: " << r.fresh << " new samples, " << r.reprobed << " probed again, "
+            << r.read_back << " read back; wrote " << (r.out / "propagation.csv").string()
+            << std::endl;
   for (const auto& l : r.lines)
-    std::cout << "  " << l.state << ": " << l.quantity << " " << l.stats.mean << " [" << l.stats.q05 << ", "
-              << l.stats.q95 << "] " << l.unit << "\n";
+    std::cout << "  " << l.state << ": " << l.quantity << " " << l.stats.mean << " [" << l.stats.q05
+              << ", " << l.stats.q95 << "] " << l.unit << "\n";
   return 0;
 }
 
-}  // namespace granwave::app
+} // namespace granwave::app

@@ -2,6 +2,17 @@
 // HDF5), checkpoints, an XDMF snapshot and a PNG plot into the output folder. After every stage
 // the state is checkpointed, so a killed run continues with --resume from the last finished
 // stage.
+#include "app/child_process.hpp"
+#include "app/commands.hpp"
+#include "app/output_folder.hpp"
+#include "app/run_outputs.hpp"
+#include "granwave_version.hpp"
+#include "src/build_state.hpp"
+#include "src/checkpoint.hpp"
+#include "src/protocol.hpp"
+#include "src/results_writer.hpp"
+#include "src/scene.hpp"
+
 #include <atomic>
 #include <charconv>
 #include <csignal>
@@ -9,17 +20,6 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
-
-#include "app/child_process.hpp"
-#include "app/commands.hpp"
-#include "app/run_outputs.hpp"
-#include "app/output_folder.hpp"
-#include "granwave_version.hpp"
-#include "src/build_state.hpp"
-#include "src/checkpoint.hpp"
-#include "src/protocol.hpp"
-#include "src/results_writer.hpp"
-#include "src/scene.hpp"
 
 namespace granwave::app {
 namespace {
@@ -49,7 +49,9 @@ std::string read_text(const fs::path& file) {
 std::atomic<int> received_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free);
 
-extern "C" void on_stop_signal(int signal) { received_signal.store(signal); }
+extern "C" void on_stop_signal(int signal) {
+  received_signal.store(signal);
+}
 
 void install_stop_handlers() {
   struct sigaction action {};
@@ -60,7 +62,7 @@ void install_stop_handlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-}  // namespace
+} // namespace
 
 int run_command(const std::vector<std::string>& args) {
   const Options o = parse_options("run", args, {"--out"}, {"--resume", "--help"});
@@ -68,7 +70,8 @@ int run_command(const std::vector<std::string>& args) {
     std::cout << run_help;
     return 0;
   }
-  if (o.positional.size() != 1) throw InputError("granwave run: expected one case file (see --help)");
+  if (o.positional.size() != 1)
+    throw InputError("granwave run: expected one case file (see --help)");
   const Scene scene = load_scene(o.positional[0]);
   const fs::path out = o.value("--out", (fs::path("out") / scene.name).string());
   const fs::path resume_dir = out / "resume";
@@ -80,7 +83,8 @@ int run_command(const std::vector<std::string>& args) {
   ResumeMarker marker;
   const bool resume = o.has("--resume") && fs::exists(resume_dir / "stage.txt");
   if (o.has("--resume") && !resume)
-    std::cout << "nothing to resume in " << resume_dir.string() << " (no stage.txt): starting afresh\n";
+    std::cout << "nothing to resume in " << resume_dir.string()
+              << " (no stage.txt): starting afresh\n";
   if (!resume) {
     // Every input is read and checked before the output folder is touched.
     if (const auto* c = std::get_if<CheckpointPacking>(&scene.packing)) {
@@ -88,43 +92,52 @@ int run_command(const std::vector<std::string>& args) {
       std::cout << "starting from checkpoint " << c->file.string() << "\n";
       sim = simulation_from_state(scene, read_valid_checkpoint(c->file), std::cout);
     } else {
-      sim = build_simulation(scene, std::cout);  // throws InputError before anything is written
+      sim = build_simulation(scene, std::cout); // throws InputError before anything is written
     }
   }
 
   // The folder is ours from here (lock) and holds no stale temporaries of a killed run.
   const OutputFolder folder(out, "run", {"resume"});
   if (folder.stale_removed() > 0)
-    std::cout << "removed " << folder.stale_removed() << " stale temporary files of an interrupted run\n";
+    std::cout << "removed " << folder.stale_removed()
+              << " stale temporary files of an interrupted run\n";
   if (resume) {
     marker = read_resume_marker(resume_dir / "stage.txt", scene.stages.size());
     first_stage = marker.stage;
     CheckpointMeta stored;
     sim.state = read_valid_checkpoint(resume_dir / "state.h5", &stored);
     if (stored.scene_fingerprint.empty()) {
-      std::cerr << "granwave run: warning: " << (resume_dir / "state.h5").string()
-                << " has no scene fingerprint (written before fingerprints): resuming on the scene name '"
-                << stored.scene_name << "' only\n";
+      std::cerr
+          << "granwave run: warning: " << (resume_dir / "state.h5").string()
+          << " has no scene fingerprint (written before fingerprints): resuming on the scene name '"
+          << stored.scene_name << "' only\n";
       if (stored.scene_name != scene.name)
-        throw InputError((resume_dir / "state.h5").string() + ": key 'scene_name': state of scene '" +
-                         stored.scene_name + "', not of '" + scene.name + "' (" + scene.file.string() + ")");
+        throw InputError((resume_dir / "state.h5").string() +
+                         ": key 'scene_name': state of scene '" + stored.scene_name +
+                         "', not of '" + scene.name + "' (" + scene.file.string() + ")");
     } else if (stored.scene_fingerprint != fingerprint) {
-      throw InputError((resume_dir / "state.h5").string() + ": key 'scene_fingerprint': " + stored.scene_fingerprint +
-                       " (scene '" + stored.scene_name + "') differs from " + fingerprint + " of " +
-                       scene.file.string() + ": the state was written by another scene; use another --out or "
+      throw InputError((resume_dir / "state.h5").string() + ": key 'scene_fingerprint': " +
+                       stored.scene_fingerprint + " (scene '" + stored.scene_name +
+                       "') differs from " + fingerprint + " of " + scene.file.string() +
+                       ": the state was written by another scene; use another --out or "
                        "run without --resume");
     }
     sim.physics = physics_of(scene);
     sim.time_step = choose_time_step(scene, sim.state, sim.physics);
     std::cout << "resuming " << scene.name << " at stage " << first_stage
-              << (marker.mid_stage ? " after " + std::to_string(marker.progress.steps) + " of its steps" : "")
+              << (marker.mid_stage
+                      ? " after " + std::to_string(marker.progress.steps) + " of its steps"
+                      : "")
               << " (step " << sim.state.step << ")\n";
   }
   fs::create_directories(resume_dir);
 
-  CheckpointMeta meta{scene.name, scene_text, git_hash, std::string("granwave ") + version_string, fingerprint};
+  CheckpointMeta meta{scene.name, scene_text, git_hash, std::string("granwave ") + version_string,
+                      fingerprint};
   ResultsTable table(out, "timeseries", timeseries_columns(),
-                     {{"scene_name", scene.name}, {"scene", meta.scene_text}, {"git_hash", git_hash},
+                     {{"scene_name", scene.name},
+                      {"scene", meta.scene_text},
+                      {"git_hash", git_hash},
                       {"created_by", meta.created_by}},
                      resume ? TableMode::append : TableMode::create);
   // The killed run may have written rows of the stage it did not finish (and, killed between a
@@ -140,7 +153,8 @@ int run_command(const std::vector<std::string>& args) {
   }
   std::size_t current_stage = first_stage;
   ProtocolObserver observer;
-  observer.on_row = [&](const std::string&, const State& s, const Measures& m, const PathPoint& at) {
+  observer.on_row = [&](const std::string&, const State& s, const Measures& m,
+                        const PathPoint& at) {
     table.append(timeseries_row(s, current_stage, m, at));
   };
   observer.on_checkpoint = [&](const std::string& name, const State& s) {
@@ -159,7 +173,8 @@ int run_command(const std::vector<std::string>& args) {
   observer.stop_requested = [] { return received_signal.load() != 0; };
   install_stop_handlers();
   try {
-    run_protocol(scene, sim, first_stage, observer, std::cout, marker.mid_stage ? marker.progress : StageProgress{});
+    run_protocol(scene, sim, first_stage, observer, std::cout,
+                 marker.mid_stage ? marker.progress : StageProgress{});
   } catch (const Interrupted& stop) {
     // A consistent state at a block boundary: rows so far are flushed; the state and marker go
     // to resume/ (a stage that cannot continue mid-way restarts from its saved start state).
@@ -168,15 +183,17 @@ int run_command(const std::vector<std::string>& args) {
     if (stop.resumable) {
       write_checkpoint(resume_dir / "state.h5", sim.state, meta);
       const StageProgress& q = stop.progress;
-      write_text_atomic(resume_dir / "stage.txt",
-                        std::to_string(stop.stage_index) + " steps " + std::to_string(q.steps) + " pass " +
-                            std::to_string(q.pass) + " pass_start " + std::to_string(q.pass_start) +
-                            " converged " + (q.converged ? "1" : "0") + "\n");
+      write_text_atomic(resume_dir / "stage.txt", std::to_string(stop.stage_index) + " steps " +
+                                                      std::to_string(q.steps) + " pass " +
+                                                      std::to_string(q.pass) + " pass_start " +
+                                                      std::to_string(q.pass_start) + " converged " +
+                                                      (q.converged ? "1" : "0") + "\n");
       std::cout << "stopped by signal " << signal << " in stage " << stop.stage_index << " at step "
                 << sim.state.step << ": state saved, continue with --resume\n";
     } else {
       std::cout << "stopped by signal " << signal << " in stage " << stop.stage_index
-                << ": --resume restarts this stage from its start (a " << stage_keyword(scene.stages[stop.stage_index])
+                << ": --resume restarts this stage from its start (a "
+                << stage_keyword(scene.stages[stop.stage_index])
                 << " stage cannot continue mid-way)\n";
     }
     return 128 + signal;
@@ -190,4 +207,4 @@ int run_command(const std::vector<std::string>& args) {
   return 0;
 }
 
-}  // namespace granwave::app
+} // namespace granwave::app

@@ -2,20 +2,21 @@
 // (resume/stage.txt) and the plots.
 #pragma once
 
-#include <cstddef>
-#include <filesystem>
-#include <string>
-#include <vector>
-
 #include "src/protocol.hpp"
 #include "src/results_writer.hpp"
 #include "src/scene.hpp"
 #include "src/stress.hpp"
 
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
 namespace granwave::app {
 
 std::vector<Column> timeseries_columns();
-std::vector<double> timeseries_row(const State& s, std::size_t stage, const Measures& m, const PathPoint& at);
+std::vector<double> timeseries_row(const State& s, std::size_t stage, const Measures& m,
+                                   const PathPoint& at);
 
 // The stage to resume from. resume/stage.txt is one line: the stage number k (0..stages: stage k
 // starts afresh from resume/state.h5) or, after SIGINT/SIGTERM inside a stage,
@@ -39,4 +40,4 @@ std::filesystem::path compare_file(const Scene& scene);
 // missing one only warns).
 void plot(const std::filesystem::path& out, const Scene& scene);
 
-}  // namespace granwave::app
+} // namespace granwave::app

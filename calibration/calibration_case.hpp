@@ -3,13 +3,12 @@
 // here into typed structs; nothing downstream reads YAML.
 #pragma once
 
+#include "calibration/sis.hpp"
+
+#include <Eigen/Dense>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
-
-#include "calibration/sis.hpp"
 
 namespace granwave::calibration {
 
@@ -18,17 +17,17 @@ namespace granwave::calibration {
 // non-numeric value.
 struct TextTable {
   std::vector<std::string> names;
-  Eigen::MatrixXd values;  // rows × columns
-  Eigen::Index column(const std::string& name) const;  // -1 if absent
+  Eigen::MatrixXd values;                             // rows × columns
+  Eigen::Index column(const std::string& name) const; // -1 if absent
 };
 TextTable read_text_table(const std::filesystem::path& file);
 
 struct DataSpec {
-  std::filesystem::path file = "../shared/data/glass_beads_oedometer/obsdata.dat";  // from the cwd
+  std::filesystem::path file = "../shared/data/glass_beads_oedometer/obsdata.dat"; // from the cwd
   std::string control = "e_a";
   std::vector<std::string> observables{"p", "q", "n"};
-  std::vector<std::string> units{"MPa", "MPa", "1"};  // as in the file; MPa, kPa → Pa at load
-  std::vector<double> covariance_factors{1.0, 1.0, 0.01};  // W_k as published (p, q, n)
+  std::vector<std::string> units{"MPa", "MPa", "1"};      // as in the file; MPa, kPa → Pa at load
+  std::vector<double> covariance_factors{1.0, 1.0, 0.01}; // W_k as published (p, q, n)
   // A missing file is an error (exit 2) unless the case marks the data optional (a measured
   // record kept outside the repo): then the calibration is skipped with a message (exit 0).
   bool optional = false;
@@ -51,27 +50,28 @@ struct OfflineIteration {
   // GrainLearning checks its runs). GrainLearning's _sim.txt runs are checked against their
   // _param.txt files when those exist.
   std::filesystem::path run_parameters;
-  double sigma = 0.0;                 // > 0: σ fixed for this iteration (no search)
-  std::string proposal = "none";      // none | previous | column | mixture: the density q the
-                                      // runs were drawn from (weights × 1/q, ESS-guarded)
-  std::string proposal_column;        // column: the table column holding q(θ_i) (> 0)
-  std::filesystem::path proposal_mixture;  // mixture: a mixture text file (grainlearning_convert.py gmm)
+  double sigma = 0.0;            // > 0: σ fixed for this iteration (no search)
+  std::string proposal = "none"; // none | previous | column | mixture: the density q the
+                                 // runs were drawn from (weights × 1/q, ESS-guarded)
+  std::string proposal_column;   // column: the table column holding q(θ_i) (> 0)
+  std::filesystem::path
+      proposal_mixture; // mixture: a mixture text file (grainlearning_convert.py gmm)
 };
 
 struct ModelSpec {
-  std::string type = "offline";  // offline | dem_oedometer | linear
-  std::filesystem::path parameter_table;  // offline: one row per run, columns named by parameter
-  std::string observables;                // offline: file pattern, "{index}" → row index
-  std::vector<OfflineIteration> iterations;  // offline: iterations 0…K in order (≥ 1)
-  std::string outside_box = "error";      // offline: a parameter outside its box: error | zero_weight
+  std::string type = "offline";             // offline | dem_oedometer | linear
+  std::filesystem::path parameter_table;    // offline: one row per run, columns named by parameter
+  std::string observables;                  // offline: file pattern, "{index}" → row index
+  std::vector<OfflineIteration> iterations; // offline: iterations 0…K in order (≥ 1)
+  std::string outside_box = "error"; // offline: a parameter outside its box: error | zero_weight
   // offline: none, or the forward model whose own iterations continue the chain (mixed mode):
   // dem_oedometer (needs scene) or linear (needs matrix).
   std::string continue_with = "none";
-  std::filesystem::path scene;            // dem_oedometer: the scene of the prepared RV
+  std::filesystem::path scene; // dem_oedometer: the scene of the prepared RV
   // linear: y_tk = Σ_j A(t·K + k, j) θ_j, in the data's SI units. A forward model with a
   // closed-form posterior, to check the filter and its process, thread and resume machinery
   // without DEM.
-  Eigen::MatrixXd matrix;  // (T·K) × d
+  Eigen::MatrixXd matrix; // (T·K) × d
 };
 
 struct CalibrationCase {
@@ -98,10 +98,10 @@ ForwardModel make_linear_model(const CalibrationCase& c, const Observations& dat
 // the same unit conversion as the data). A missing or bad file is a failed run with its reason.
 // Bad inputs (offline_calibration.hpp) throw granwave::InputError.
 struct OfflineRuns {
-  Eigen::MatrixXd samples;  // N × d, SI
+  Eigen::MatrixXd samples; // N × d, SI
   std::vector<RunRecord> runs;
-  Eigen::VectorXd log_proposal;             // log q(θ_i) when the table has a proposal column
-  std::vector<std::filesystem::path> inputs;  // every file read (for the provenance checksums)
+  Eigen::VectorXd log_proposal;              // log q(θ_i) when the table has a proposal column
+  std::vector<std::filesystem::path> inputs; // every file read (for the provenance checksums)
 };
 OfflineRuns load_offline_runs(const std::vector<Parameter>& parameters, const DataSpec& data,
                               const std::filesystem::path& parameter_table,
@@ -113,4 +113,4 @@ IterationResult run_offline(const std::vector<Parameter>& parameters, const Obse
                             const OfflineRuns& runs, const SisSettings& settings,
                             const std::filesystem::path& out);
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

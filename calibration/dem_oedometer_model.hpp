@@ -4,11 +4,11 @@
 // the data's strain points.
 #pragma once
 
+#include "calibration/sis.hpp"
+
 #include <filesystem>
 #include <memory>
 #include <vector>
-
-#include "calibration/sis.hpp"
 
 namespace granwave::calibration {
 
@@ -21,4 +21,4 @@ ForwardModel make_dem_oedometer_model(const std::filesystem::path& scene_file,
                                       const std::vector<Parameter>& parameters,
                                       const Observations& data);
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

@@ -2,12 +2,11 @@
 // scene: the one mapping used by the DEM forward model and by the posterior propagation.
 #pragma once
 
-#include <string>
-#include <vector>
+#include "src/scene.hpp"
 
 #include <Eigen/Core>
-
-#include "src/scene.hpp"
+#include <string>
+#include <vector>
 
 namespace granwave::calibration {
 
@@ -23,6 +22,7 @@ void check_dem_parameter_names(const std::vector<std::string>& names, const std:
 // constants that derive from them (E*, G*, tan μ) follow in physics_of. A parameter whose part
 // the scene does not have (e.g. rolling_friction without rolling resistance) leaves the scene
 // unchanged.
-void apply_parameters(Scene& scene, const std::vector<std::string>& names, const Eigen::VectorXd& theta);
+void apply_parameters(Scene& scene, const std::vector<std::string>& names,
+                      const Eigen::VectorXd& theta);
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

@@ -14,7 +14,8 @@ double log_gaussian(const Eigen::VectorXd& x, const Eigen::VectorXd& mean,
   const Eigen::VectorXd z = llt.matrixL().solve(x - mean);
   const Eigen::MatrixXd& l = llt.matrixLLT();
   double log_det = 0.0;
-  for (Eigen::Index i = 0; i < l.rows(); ++i) log_det += 2.0 * std::log(l(i, i));
+  for (Eigen::Index i = 0; i < l.rows(); ++i)
+    log_det += 2.0 * std::log(l(i, i));
   return -0.5 * (z.squaredNorm() + log_det +
                  static_cast<double>(x.size()) * std::log(2.0 * std::numbers::pi));
 }
@@ -28,9 +29,9 @@ double log_sum_exp(const Eigen::VectorXd& v) {
 // Draws a standard normal with Box–Muller from the engine's uniform bits (std::normal_distribution
 // is implementation-defined; this keeps the stream reproducible across standard libraries).
 double standard_normal(std::mt19937_64& engine) {
-  constexpr double scale = 1.0 / 9007199254740992.0;  // 2⁻⁵³
-  const double u1 = (static_cast<double>(engine() >> 11) + 1.0) * scale;  // (0, 1]
-  const double u2 = static_cast<double>(engine() >> 11) * scale;          // [0, 1)
+  constexpr double scale = 1.0 / 9007199254740992.0;                     // 2⁻⁵³
+  const double u1 = (static_cast<double>(engine() >> 11) + 1.0) * scale; // (0, 1]
+  const double u2 = static_cast<double>(engine() >> 11) * scale;         // [0, 1)
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
@@ -38,7 +39,7 @@ double uniform01(std::mt19937_64& engine) {
   return static_cast<double>(engine() >> 11) * (1.0 / 9007199254740992.0);
 }
 
-}  // namespace
+} // namespace
 
 GaussianMixture fit_gaussian_mixture(const Eigen::MatrixXd& points, const Eigen::VectorXd& weights,
                                      const EmSettings& settings) {
@@ -52,7 +53,8 @@ GaussianMixture fit_gaussian_mixture(const Eigen::MatrixXd& points, const Eigen:
 
   // Weighted ensemble mean and covariance.
   Eigen::VectorXd mean0 = Eigen::VectorXd::Zero(d);
-  for (Eigen::Index i = 0; i < n; ++i) mean0 += w(i) * points.row(i).transpose();
+  for (Eigen::Index i = 0; i < n; ++i)
+    mean0 += w(i) * points.row(i).transpose();
   Eigen::MatrixXd cov0 = Eigen::MatrixXd::Zero(d, d);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::VectorXd r = points.row(i).transpose() - mean0;
@@ -72,11 +74,12 @@ GaussianMixture fit_gaussian_mixture(const Eigen::MatrixXd& points, const Eigen:
         best_score = score(i);
         best = i;
       }
-    if (best < 0) break;  // no distinct positive-weight point left
+    if (best < 0) break; // no distinct positive-weight point left
     chosen.push_back(best);
     for (Eigen::Index i = 0; i < n; ++i) {
       double d2 = std::numeric_limits<double>::infinity();
-      for (const Eigen::Index j : chosen) d2 = std::min(d2, (points.row(i) - points.row(j)).squaredNorm());
+      for (const Eigen::Index j : chosen)
+        d2 = std::min(d2, (points.row(i) - points.row(j)).squaredNorm());
       score(i) = w(i) * d2;
     }
   }
@@ -93,7 +96,8 @@ GaussianMixture fit_gaussian_mixture(const Eigen::MatrixXd& points, const Eigen:
   for (std::size_t it = 0; it < settings.max_iterations; ++it) {
     // E step.
     std::vector<Eigen::LLT<Eigen::MatrixXd>> llts;
-    for (const auto& c : g.covariances) llts.emplace_back(c);
+    for (const auto& c : g.covariances)
+      llts.emplace_back(c);
     double log_likelihood = 0.0;
     Eigen::VectorXd row(static_cast<Eigen::Index>(k));
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -113,7 +117,8 @@ GaussianMixture fit_gaussian_mixture(const Eigen::MatrixXd& points, const Eigen:
       if (nc < 1e-10) continue;
       keep.push_back(c);
       Eigen::VectorXd mu = Eigen::VectorXd::Zero(d);
-      for (Eigen::Index i = 0; i < n; ++i) mu += w(i) * resp(i, ci) * points.row(i).transpose();
+      for (Eigen::Index i = 0; i < n; ++i)
+        mu += w(i) * resp(i, ci) * points.row(i).transpose();
       mu /= nc;
       Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(d, d);
       for (Eigen::Index i = 0; i < n; ++i) {
@@ -138,7 +143,7 @@ GaussianMixture fit_gaussian_mixture(const Eigen::MatrixXd& points, const Eigen:
     g.weights /= g.weights.sum();
     if (std::abs(log_likelihood - previous) < settings.tolerance) break;
     previous = log_likelihood;
-    k = g.means.size();  // dropped components stay dropped
+    k = g.means.size(); // dropped components stay dropped
   }
   return g;
 }
@@ -147,8 +152,8 @@ double log_density(const GaussianMixture& mixture, const Eigen::VectorXd& x) {
   Eigen::VectorXd terms(mixture.weights.size());
   for (std::size_t c = 0; c < mixture.means.size(); ++c) {
     const Eigen::LLT<Eigen::MatrixXd> llt(mixture.covariances[c]);
-    terms(static_cast<Eigen::Index>(c)) =
-        std::log(mixture.weights(static_cast<Eigen::Index>(c))) + log_gaussian(x, mixture.means[c], llt);
+    terms(static_cast<Eigen::Index>(c)) = std::log(mixture.weights(static_cast<Eigen::Index>(c))) +
+                                          log_gaussian(x, mixture.means[c], llt);
   }
   return log_sum_exp(terms);
 }
@@ -158,7 +163,8 @@ Eigen::MatrixXd sample_in_box(const GaussianMixture& mixture, std::size_t n,
                               std::mt19937_64& engine) {
   const Eigen::Index d = lower.size();
   std::vector<Eigen::MatrixXd> factors;
-  for (const auto& c : mixture.covariances) factors.push_back(Eigen::LLT<Eigen::MatrixXd>(c).matrixL());
+  for (const auto& c : mixture.covariances)
+    factors.push_back(Eigen::LLT<Eigen::MatrixXd>(c).matrixL());
   Eigen::MatrixXd out(static_cast<Eigen::Index>(n), d);
   for (std::size_t r = 0; r < n; ++r) {
     bool accepted = false;
@@ -174,16 +180,18 @@ Eigen::MatrixXd sample_in_box(const GaussianMixture& mixture, std::size_t n,
         }
       }
       Eigen::VectorXd z(d);
-      for (Eigen::Index i = 0; i < d; ++i) z(i) = standard_normal(engine);
+      for (Eigen::Index i = 0; i < d; ++i)
+        z(i) = standard_normal(engine);
       const Eigen::VectorXd x = mixture.means[c] + factors[c] * z;
       if ((x.array() >= lower.array()).all() && (x.array() <= upper.array()).all()) {
         out.row(static_cast<Eigen::Index>(r)) = x.transpose();
         accepted = true;
       }
     }
-    if (!accepted) throw std::runtime_error("sample_in_box: proposal has no mass inside the bounds");
+    if (!accepted)
+      throw std::runtime_error("sample_in_box: proposal has no mass inside the bounds");
   }
   return out;
 }
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

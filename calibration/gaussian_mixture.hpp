@@ -4,26 +4,25 @@
 // regularisation is the same for every parameter.
 #pragma once
 
+#include <Eigen/Dense>
 #include <cstddef>
 #include <cstdint>
 #include <random>
 #include <vector>
 
-#include <Eigen/Dense>
-
 namespace granwave::calibration {
 
 struct GaussianMixture {
-  Eigen::VectorXd weights;               // π_c, Σ π_c = 1
-  std::vector<Eigen::VectorXd> means;    // μ_c
-  std::vector<Eigen::MatrixXd> covariances;  // Σ_c (symmetric positive definite)
+  Eigen::VectorXd weights;                  // π_c, Σ π_c = 1
+  std::vector<Eigen::VectorXd> means;       // μ_c
+  std::vector<Eigen::MatrixXd> covariances; // Σ_c (symmetric positive definite)
 };
 
 struct EmSettings {
-  std::size_t components = 2;     // K (the filter uses ≤ N/10)
+  std::size_t components = 2; // K (the filter uses ≤ N/10)
   std::size_t max_iterations = 200;
-  double tolerance = 1e-8;        // stop when the weighted log-likelihood gains less (per sample)
-  double regularisation = 1e-6;   // added to every covariance diagonal (in data units²)
+  double tolerance = 1e-8;      // stop when the weighted log-likelihood gains less (per sample)
+  double regularisation = 1e-6; // added to every covariance diagonal (in data units²)
 };
 
 // Weighted EM (Dempster et al. 1977) on the rows of `points` with sample weights `weights`
@@ -46,4 +45,4 @@ Eigen::MatrixXd sample_in_box(const GaussianMixture& mixture, std::size_t n,
                               const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                               std::mt19937_64& engine);
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

@@ -7,11 +7,10 @@
 // needs Python to read: calibration/grainlearning_convert.py turns it into these plain files.
 #pragma once
 
+#include <Eigen/Dense>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 namespace granwave::calibration {
 
@@ -19,13 +18,13 @@ namespace granwave::calibration {
 // Iter0_Sample07 or linear_Iter0_Sample07) kept per row. Throws std::runtime_error naming the
 // file and row for a missing `!` header, a ragged row or a non-numeric value in another column.
 struct GrainLearningTable {
-  std::vector<std::string> names;          // every column, as in the header
-  std::vector<std::string> descriptions;   // the `description` column ("" if there is none)
-  Eigen::MatrixXd values;                  // rows × columns (NaN in the text column)
-  Eigen::Index column(const std::string& name) const;  // -1 if absent
+  std::vector<std::string> names;        // every column, as in the header
+  std::vector<std::string> descriptions; // the `description` column ("" if there is none)
+  Eigen::MatrixXd values;                // rows × columns (NaN in the text column)
+  Eigen::Index column(const std::string& name) const; // -1 if absent
 };
 GrainLearningTable read_grainlearning_table(const std::filesystem::path& file);
-bool is_grainlearning_table(const std::filesystem::path& file);  // first non-blank char is '!'
+bool is_grainlearning_table(const std::filesystem::path& file); // first non-blank char is '!'
 
 // The sample number in a description ("..._Sample007" → 7), or -1 when there is none.
 long sample_number(const std::string& description);
@@ -65,14 +64,14 @@ struct GrainLearningEnsemble {
   std::string sim_name;
   std::size_t iteration = 0;
   std::vector<std::string> parameter_names;
-  std::vector<double> parameter_factors;  // θ_SI = table value × factor
-  Eigen::MatrixXd parameters;             // N × d, SI
+  std::vector<double> parameter_factors; // θ_SI = table value × factor
+  Eigen::MatrixXd parameters;            // N × d, SI
   std::string control_name;
-  Eigen::VectorXd control;                // T, as in the data file
+  Eigen::VectorXd control; // T, as in the data file
   std::vector<std::string> observable_names;
-  std::vector<double> observable_scales;  // SI = file value × scale
-  std::vector<Eigen::MatrixXd> observables;  // N of T × K, SI (empty: failed)
+  std::vector<double> observable_scales;    // SI = file value × scale
+  std::vector<Eigen::MatrixXd> observables; // N of T × K, SI (empty: failed)
 };
 void write_grainlearning_ensemble(const std::filesystem::path& dir, const GrainLearningEnsemble& e);
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

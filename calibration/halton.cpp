@@ -39,4 +39,4 @@ Eigen::MatrixXd halton_points(std::size_t n, std::size_t dim, std::uint64_t skip
   return points;
 }
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

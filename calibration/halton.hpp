@@ -5,10 +5,9 @@
 // calibration the correlation between neighbouring prime bases stays small at N ≈ 100.
 #pragma once
 
+#include <Eigen/Dense>
 #include <cstddef>
 #include <cstdint>
-
-#include <Eigen/Dense>
 
 namespace granwave::calibration {
 
@@ -21,4 +20,4 @@ Eigen::VectorXi first_primes(std::size_t count);
 // n × dim matrix; row r is the Halton point of index skip + r.
 Eigen::MatrixXd halton_points(std::size_t n, std::size_t dim, std::uint64_t skip = 1);
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

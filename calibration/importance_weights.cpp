@@ -50,7 +50,7 @@ Eigen::VectorXd normalise_log_weights(const Eigen::VectorXd& log_weights) {
     if (std::isfinite(log_weights(i)) && log_weights(i) > top) top = log_weights(i);
   Eigen::VectorXd w = Eigen::VectorXd::Zero(log_weights.size());
   if (!std::isfinite(top)) return w;
-  double sum = 0.0;  // fixed order: i = 0, 1, ...
+  double sum = 0.0; // fixed order: i = 0, 1, ...
   for (Eigen::Index i = 0; i < log_weights.size(); ++i)
     if (std::isfinite(log_weights(i))) {
       w(i) = std::exp(log_weights(i) - top);
@@ -78,7 +78,8 @@ SigmaSearch search_sigma(const Eigen::VectorXd& misfits, double target, double s
                          const Eigen::VectorXd& log_correction) {
   if (!(target > 0.0 && target < 1.0)) throw std::invalid_argument("target ESS must be in (0, 1)");
   auto ess = [&](double sigma) {
-    return effective_sample_fraction(normalise_log_weights(log_weights(misfits, sigma, log_correction)));
+    return effective_sample_fraction(
+        normalise_log_weights(log_weights(misfits, sigma, log_correction)));
   };
   double e_max = 0.0;
   for (Eigen::Index i = 0; i < misfits.size(); ++i)
@@ -111,11 +112,12 @@ SigmaSearch search_sigma(const Eigen::VectorXd& misfits, double target, double s
 double weighted_quantile(const Eigen::VectorXd& values, const Eigen::VectorXd& weights, double p) {
   std::vector<Eigen::Index> order(static_cast<std::size_t>(values.size()));
   std::iota(order.begin(), order.end(), Eigen::Index{0});
-  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return values(a) < values(b); });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](Eigen::Index a, Eigen::Index b) { return values(a) < values(b); });
   double cumulative = 0.0;
   for (std::size_t i = 0; i < order.size(); ++i) {
     cumulative += weights(order[i]);
-    if (i + 1 < order.size() && values(order[i + 1]) == values(order[i])) continue;  // a tie
+    if (i + 1 < order.size() && values(order[i + 1]) == values(order[i])) continue; // a tie
     if (cumulative >= p && cumulative > 0.0) return values(order[i]);
   }
   // Round-off: the weights sum to 1 − ε < p; the largest value with weight.
@@ -124,4 +126,4 @@ double weighted_quantile(const Eigen::VectorXd& values, const Eigen::VectorXd& w
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

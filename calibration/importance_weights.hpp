@@ -3,10 +3,9 @@
 // effective sample size and the log-scale search for σ.
 #pragma once
 
+#include <Eigen/Dense>
 #include <cstddef>
 #include <vector>
-
-#include <Eigen/Dense>
 
 namespace granwave::calibration {
 
@@ -43,8 +42,8 @@ double weighted_quantile(const Eigen::VectorXd& values, const Eigen::VectorXd& w
 
 struct SigmaSearch {
   double sigma = 0.0;
-  double ess_fraction = 0.0;  // at the returned σ
-  bool capped = false;        // σ was limited by sigma_max (it never increases)
+  double ess_fraction = 0.0; // at the returned σ
+  bool capped = false;       // σ was limited by sigma_max (it never increases)
 };
 
 // σ such that effective_sample_fraction(weights(σ)) = target, by bisection in log σ between
@@ -56,4 +55,4 @@ struct SigmaSearch {
 SigmaSearch search_sigma(const Eigen::VectorXd& misfits, double target, double sigma_max,
                          const Eigen::VectorXd& log_correction);
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

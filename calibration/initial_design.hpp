@@ -5,12 +5,11 @@
 // deterministic from the seed.
 #pragma once
 
+#include <Eigen/Dense>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 namespace granwave::calibration {
 
@@ -18,7 +17,7 @@ enum class InitialDesign { halton, sobol, latin_hypercube };
 
 // The case-file names (filter.initial_design) of the designs, in enum order.
 const std::vector<std::string>& initial_design_names();
-InitialDesign initial_design_from_name(const std::string& name);  // throws std::invalid_argument
+InitialDesign initial_design_from_name(const std::string& name); // throws std::invalid_argument
 std::string initial_design_name(InitialDesign design);
 
 // n × dim Sobol' points: the origin then Boost's sequence (which starts after it), so that for
@@ -43,4 +42,4 @@ Eigen::MatrixXd initial_design_points(InitialDesign design, std::size_t n, std::
 // − ½|x_ik − x_jk|), z = x − ½. O(n² d).
 double centred_l2_discrepancy_squared(const Eigen::MatrixXd& x);
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

@@ -1,24 +1,26 @@
 // Chained offline calibration of foreign ensembles, with its input checks (SCIENCE §8).
 #include "calibration/offline_calibration.hpp"
 
+#include "calibration/grainlearning_format.hpp"
+#include "src/input_error.hpp"
+#include "src/results_writer.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
-#include "calibration/grainlearning_format.hpp"
-#include "src/input_error.hpp"
-#include "src/results_writer.hpp"
-
 namespace granwave::calibration {
 namespace fs = std::filesystem;
 namespace {
 
 // The parameter's column in offline tables: `column:`, or its name.
-const std::string& table_column(const Parameter& p) { return p.column.empty() ? p.name : p.column; }
+const std::string& table_column(const Parameter& p) {
+  return p.column.empty() ? p.name : p.column;
+}
 
-double observable_scale(const std::string& unit) {  // as load_observations: file value × this = SI
+double observable_scale(const std::string& unit) { // as load_observations: file value × this = SI
   return unit == "MPa" ? 1e6 : unit == "kPa" ? 1e3 : 1.0;
 }
 
@@ -29,14 +31,16 @@ std::string number(double v) {
 }
 
 std::string substitute(std::string pattern, const std::string& key, const std::string& value) {
-  for (auto at = pattern.find(key); at != std::string::npos; at = pattern.find(key, at + value.size()))
+  for (auto at = pattern.find(key); at != std::string::npos;
+       at = pattern.find(key, at + value.size()))
     pattern.replace(at, key.size(), value);
   return pattern;
 }
 
 std::string padded(std::size_t i, int digits) {
   std::string number = std::to_string(i);
-  if (static_cast<int>(number.size()) < digits) number.insert(0, static_cast<std::size_t>(digits) - number.size(), '0');
+  if (static_cast<int>(number.size()) < digits)
+    number.insert(0, static_cast<std::size_t>(digits) - number.size(), '0');
   return number;
 }
 
@@ -46,20 +50,25 @@ bool ends_with(const std::string& s, const std::string& tail) {
 
 // GrainLearning checks a run's own parameters against its table row with rtol 1e-5
 // (dynamic_systems.load_sim_data): the same test here, so that what it accepts is accepted.
-bool same_parameter(double run, double table) { return std::abs(run - table) <= 1e-5 * std::abs(table); }
+bool same_parameter(double run, double table) {
+  return std::abs(run - table) <= 1e-5 * std::abs(table);
+}
 
 // A run's own parameter table (`#` header, first row) against row i of the parameter table.
-void check_run_parameters(const fs::path& file, const TextTable& own, Eigen::Index row, const std::vector<Parameter>& parameters,
-                          const Eigen::MatrixXd& table_values, std::size_t sample, const fs::path& table) {
+void check_run_parameters(const fs::path& file, const TextTable& own, Eigen::Index row,
+                          const std::vector<Parameter>& parameters,
+                          const Eigen::MatrixXd& table_values, std::size_t sample,
+                          const fs::path& table) {
   for (std::size_t j = 0; j < parameters.size(); ++j) {
     const Eigen::Index c = own.column(table_column(parameters[j]));
     if (c < 0) continue;
     const double run = own.values(row, c);
-    const double tab = table_values(static_cast<Eigen::Index>(sample), static_cast<Eigen::Index>(j));
+    const double tab =
+        table_values(static_cast<Eigen::Index>(sample), static_cast<Eigen::Index>(j));
     if (!same_parameter(run, tab))
-      throw InputError(file.string() + ": " + table_column(parameters[j]) + " = " + number(run) + " differs from row " +
-                       std::to_string(sample) + " of " + table.string() + " (" + number(tab) +
-                       "): the run does not belong to that row");
+      throw InputError(file.string() + ": " + table_column(parameters[j]) + " = " + number(run) +
+                       " differs from row " + std::to_string(sample) + " of " + table.string() +
+                       " (" + number(tab) + "): the run does not belong to that row");
   }
 }
 
@@ -73,9 +82,10 @@ Eigen::MatrixXd to_unit(const Eigen::MatrixXd& theta, const std::vector<Paramete
   return u;
 }
 
-}  // namespace
+} // namespace
 
-ParameterTable read_parameter_table(const std::vector<Parameter>& parameters, const fs::path& table_file) {
+ParameterTable read_parameter_table(const std::vector<Parameter>& parameters,
+                                    const fs::path& table_file) {
   const std::string tname = table_file.string();
   ParameterTable t;
   try {
@@ -105,24 +115,29 @@ ParameterTable read_parameter_table(const std::vector<Parameter>& parameters, co
       if (t.columns[k] == table_column(p)) c = static_cast<Eigen::Index>(k);
     if (c < 0) {
       std::string valid;
-      for (const auto& name : t.columns) valid += (valid.empty() ? "" : ", ") + name;
-      throw InputError(tname + ": no column '" + table_column(p) + "' for parameter " + p.name + " (columns: " + valid + ")");
+      for (const auto& name : t.columns)
+        valid += (valid.empty() ? "" : ", ") + name;
+      throw InputError(tname + ": no column '" + table_column(p) + "' for parameter " + p.name +
+                       " (columns: " + valid + ")");
     }
     t.table_units.col(j) = t.values.col(c);
   }
   t.samples = t.table_units;
-  for (Eigen::Index j = 0; j < d; ++j) t.samples.col(j) *= parameters[static_cast<std::size_t>(j)].table_factor;
+  for (Eigen::Index j = 0; j < d; ++j)
+    t.samples.col(j) *= parameters[static_cast<std::size_t>(j)].table_factor;
   for (std::size_t i = 0; i < t.descriptions.size(); ++i) {
     const long s = sample_number(t.descriptions[i]);
     if (s >= 0 && s != static_cast<long>(i))
-      throw InputError(tname + ": row " + std::to_string(i) + " is described as '" + t.descriptions[i] +
-                       "' (sample " + std::to_string(s) + "): rows and runs do not correspond");
+      throw InputError(tname + ": row " + std::to_string(i) + " is described as '" +
+                       t.descriptions[i] + "' (sample " + std::to_string(s) +
+                       "): rows and runs do not correspond");
   }
   return t;
 }
 
 OfflineRuns load_offline_iteration(const std::vector<Parameter>& parameters, const DataSpec& data,
-                                   const OfflineIteration& spec, std::size_t iteration, const std::string& outside_box) {
+                                   const OfflineIteration& spec, std::size_t iteration,
+                                   const std::string& outside_box) {
   const fs::path& table_file = spec.parameter_table;
   const std::string tname = table_file.string();
   const ParameterTable table = read_parameter_table(parameters, table_file);
@@ -137,16 +152,19 @@ OfflineRuns load_offline_iteration(const std::vector<Parameter>& parameters, con
   const auto d = static_cast<Eigen::Index>(parameters.size());
   OfflineRuns r;
   r.inputs.push_back(table_file);
-  const Eigen::MatrixXd& table_units = table.table_units;  // as in the table (checked against the runs' own values)
+  const Eigen::MatrixXd& table_units =
+      table.table_units; // as in the table (checked against the runs' own values)
   r.samples = table.samples;
   if (spec.proposal == "column") {
     const Eigen::Index c = column(spec.proposal_column);
-    if (c < 0) throw InputError(tname + ": no column '" + spec.proposal_column + "' (the proposal density)");
+    if (c < 0)
+      throw InputError(tname + ": no column '" + spec.proposal_column + "' (the proposal density)");
     r.log_proposal.resize(n);
     for (Eigen::Index i = 0; i < n; ++i) {
       if (!(values(i, c) > 0.0) || !std::isfinite(values(i, c)))
         throw InputError(tname + ": row " + std::to_string(i) + ", column " + spec.proposal_column +
-                         ": the proposal density must be finite and > 0, got '" + number(values(i, c)) + "'");
+                         ": the proposal density must be finite and > 0, got '" +
+                         number(values(i, c)) + "'");
       r.log_proposal(i) = std::log(values(i, c));
     }
   }
@@ -161,7 +179,7 @@ OfflineRuns load_offline_iteration(const std::vector<Parameter>& parameters, con
   const auto k_count = static_cast<Eigen::Index>(data.observables.size());
   const double control_tolerance = 1e-6 * std::max(record.control.cwiseAbs().maxCoeff(), 1e-300);
 
-  TextTable own;  // the runs' own parameters (run_parameters:), row i for run i
+  TextTable own; // the runs' own parameters (run_parameters:), row i for run i
   if (!spec.run_parameters.empty()) {
     try {
       own = read_text_table(spec.run_parameters);
@@ -170,10 +188,12 @@ OfflineRuns load_offline_iteration(const std::vector<Parameter>& parameters, con
     }
     r.inputs.push_back(spec.run_parameters);
     if (own.values.rows() != n)
-      throw InputError(spec.run_parameters.string() + ": " + std::to_string(own.values.rows()) + " rows, " + tname +
-                       " has " + std::to_string(n) + ": rows and runs do not correspond");
+      throw InputError(spec.run_parameters.string() + ": " + std::to_string(own.values.rows()) +
+                       " rows, " + tname + " has " + std::to_string(n) +
+                       ": rows and runs do not correspond");
     for (Eigen::Index i = 0; i < n; ++i)
-      check_run_parameters(spec.run_parameters, own, i, parameters, table_units, static_cast<std::size_t>(i), table_file);
+      check_run_parameters(spec.run_parameters, own, i, parameters, table_units,
+                           static_cast<std::size_t>(i), table_file);
   }
 
   const bool one_array = spec.observables.find('{') == std::string::npos;
@@ -186,14 +206,18 @@ OfflineRuns load_offline_iteration(const std::vector<Parameter>& parameters, con
     }
     r.inputs.push_back(spec.observables);
     const auto& s = ensemble.shape;
-    const bool shape_ok = (s.size() == 3 && s[0] == static_cast<std::size_t>(n) && s[1] == static_cast<std::size_t>(k_count) &&
-                           s[2] == static_cast<std::size_t>(t_count)) ||
-                          (s.size() == 2 && k_count == 1 && s[0] == static_cast<std::size_t>(n) && s[1] == static_cast<std::size_t>(t_count));
+    const bool shape_ok =
+        (s.size() == 3 && s[0] == static_cast<std::size_t>(n) &&
+         s[1] == static_cast<std::size_t>(k_count) && s[2] == static_cast<std::size_t>(t_count)) ||
+        (s.size() == 2 && k_count == 1 && s[0] == static_cast<std::size_t>(n) &&
+         s[1] == static_cast<std::size_t>(t_count));
     if (!shape_ok) {
       std::string shape;
-      for (const auto v : s) shape += (shape.empty() ? "" : " × ") + std::to_string(v);
-      throw InputError(spec.observables + ": shape " + shape + ", expected runs × observables × points = " +
-                       std::to_string(n) + " × " + std::to_string(k_count) + " × " + std::to_string(t_count));
+      for (const auto v : s)
+        shape += (shape.empty() ? "" : " × ") + std::to_string(v);
+      throw InputError(spec.observables + ": shape " + shape +
+                       ", expected runs × observables × points = " + std::to_string(n) + " × " +
+                       std::to_string(k_count) + " × " + std::to_string(t_count));
     }
   }
   const int digits = sample_digits(static_cast<std::size_t>(n));
@@ -204,10 +228,12 @@ OfflineRuns load_offline_iteration(const std::vector<Parameter>& parameters, con
       const Parameter& p = parameters[static_cast<std::size_t>(j)];
       const double v = run.parameters(j);
       if (v >= p.lower && v <= p.upper) continue;
-      const std::string what = "row " + std::to_string(i) + ": " + p.name + " = " + number(v) + " " + p.unit +
-                               " outside the box [" + number(p.lower) + ", " + number(p.upper) + "]";
+      const std::string what = "row " + std::to_string(i) + ": " + p.name + " = " + number(v) +
+                               " " + p.unit + " outside the box [" + number(p.lower) + ", " +
+                               number(p.upper) + "]";
       if (outside_box == "error")
-        throw InputError(tname + ": " + what + " (model.outside_box: zero_weight gives it weight 0 instead)");
+        throw InputError(tname + ": " + what +
+                         " (model.outside_box: zero_weight gives it weight 0 instead)");
       run.reason = what;
     }
     if (!run.reason.empty()) {
@@ -218,8 +244,9 @@ OfflineRuns load_offline_iteration(const std::vector<Parameter>& parameters, con
       run.observables.resize(t_count, k_count);
       for (Eigen::Index k = 0; k < k_count; ++k)
         for (Eigen::Index t = 0; t < t_count; ++t)
-          run.observables(t, k) = ensemble.values[static_cast<std::size_t>((i * k_count + k) * t_count + t)] *
-                                  observable_scale(data.units[static_cast<std::size_t>(k)]);
+          run.observables(t, k) =
+              ensemble.values[static_cast<std::size_t>((i * k_count + k) * t_count + t)] *
+              observable_scale(data.units[static_cast<std::size_t>(k)]);
       run.ok = run.observables.allFinite();
       if (!run.ok) run.reason = "non-finite observable in " + spec.observables;
       r.runs.push_back(std::move(run));
@@ -229,7 +256,9 @@ OfflineRuns load_offline_iteration(const std::vector<Parameter>& parameters, con
     name = substitute(name, "{sample}", padded(static_cast<std::size_t>(i), digits));
     name = substitute(name, "{iteration}", std::to_string(iteration));
     if (name.find("{description}") != std::string::npos) {
-      if (descriptions.empty()) throw InputError(tname + ": no description column for the {description} of '" + spec.observables + "'");
+      if (descriptions.empty())
+        throw InputError(tname + ": no description column for the {description} of '" +
+                         spec.observables + "'");
       name = substitute(name, "{description}", descriptions[static_cast<std::size_t>(i)]);
     }
     if (!fs::exists(name)) {
@@ -241,35 +270,46 @@ OfflineRuns load_offline_iteration(const std::vector<Parameter>& parameters, con
     try {
       if (ends_with(name, ".npy")) {
         const NpyArray a = read_npy(name);
-        const bool shape_ok = (a.shape.size() == 2 && a.shape[0] == static_cast<std::size_t>(k_count) &&
-                               a.shape[1] == static_cast<std::size_t>(t_count)) ||
-                              (a.shape.size() == 1 && k_count == 1 && a.shape[0] == static_cast<std::size_t>(t_count));
-        if (!shape_ok) throw std::runtime_error(name + ": expected observables × points = " + std::to_string(k_count) + " × " + std::to_string(t_count));
+        const bool shape_ok =
+            (a.shape.size() == 2 && a.shape[0] == static_cast<std::size_t>(k_count) &&
+             a.shape[1] == static_cast<std::size_t>(t_count)) ||
+            (a.shape.size() == 1 && k_count == 1 &&
+             a.shape[0] == static_cast<std::size_t>(t_count));
+        if (!shape_ok)
+          throw std::runtime_error(name + ": expected observables × points = " +
+                                   std::to_string(k_count) + " × " + std::to_string(t_count));
         run.observables.resize(t_count, k_count);
         for (Eigen::Index k = 0; k < k_count; ++k)
           for (Eigen::Index t = 0; t < t_count; ++t)
-            run.observables(t, k) = a.values[static_cast<std::size_t>(k * t_count + t)] * observable_scale(data.units[static_cast<std::size_t>(k)]);
+            run.observables(t, k) = a.values[static_cast<std::size_t>(k * t_count + t)] *
+                                    observable_scale(data.units[static_cast<std::size_t>(k)]);
       } else {
         const TextTable t = read_text_table(name);
         if (t.values.rows() != t_count)
-          throw std::runtime_error(name + ": " + std::to_string(t.values.rows()) + " rows, the data has " + std::to_string(t_count));
+          throw std::runtime_error(name + ": " + std::to_string(t.values.rows()) +
+                                   " rows, the data has " + std::to_string(t_count));
         const Eigen::Index c = t.column(data.control);
         if (c >= 0)
           for (Eigen::Index p = 0; p < t_count; ++p)
             if (!(std::abs(t.values(p, c) - record.control(p)) <= control_tolerance))
-              throw InputError(name + ": row " + std::to_string(p + 1) + ": " + data.control + " = " + number(t.values(p, c)) +
-                               ", the data has " + number(record.control(p)) + " (" + data.file.string() +
+              throw InputError(name + ": row " + std::to_string(p + 1) + ": " + data.control +
+                               " = " + number(t.values(p, c)) + ", the data has " +
+                               number(record.control(p)) + " (" + data.file.string() +
                                "): the run is not at the data's control points");
         run.observables.resize(t_count, k_count);
         for (Eigen::Index k = 0; k < k_count; ++k) {
           const Eigen::Index j = t.column(data.observables[static_cast<std::size_t>(k)]);
-          if (j < 0) throw std::runtime_error(name + ": no column " + data.observables[static_cast<std::size_t>(k)]);
-          run.observables.col(k) = t.values.col(j) * observable_scale(data.units[static_cast<std::size_t>(k)]);
+          if (j < 0)
+            throw std::runtime_error(name + ": no column " +
+                                     data.observables[static_cast<std::size_t>(k)]);
+          run.observables.col(k) =
+              t.values.col(j) * observable_scale(data.units[static_cast<std::size_t>(k)]);
         }
-        if (ends_with(name, "_sim.txt")) {  // GrainLearning's text layout: its _param.txt twin
+        if (ends_with(name, "_sim.txt")) { // GrainLearning's text layout: its _param.txt twin
           const fs::path twin = name.substr(0, name.size() - 8) + "_param.txt";
           if (fs::exists(twin)) {
-            check_run_parameters(twin, read_text_table(twin), 0, parameters, table_units, static_cast<std::size_t>(i), table_file);
+            check_run_parameters(twin, read_text_table(twin), 0, parameters, table_units,
+                                 static_cast<std::size_t>(i), table_file);
             r.inputs.push_back(twin);
           }
         }
@@ -302,11 +342,16 @@ ScaledMixture read_mixture_text(const fs::path& file) {
   std::string line, word;
   std::size_t components = 0;
   std::vector<double> weights;
-  const auto fail = [&](const std::string& what) { return InputError(file.string() + ": " + what); };
+  const auto fail = [&](const std::string& what) {
+    return InputError(file.string() + ": " + what);
+  };
   const auto numbers = [&](std::istringstream& s, std::size_t count, const std::string& key) {
     std::vector<double> v;
-    for (double x; s >> x;) v.push_back(x);
-    if (v.size() != count) throw fail("'" + key + "' has " + std::to_string(v.size()) + " values, expected " + std::to_string(count));
+    for (double x; s >> x;)
+      v.push_back(x);
+    if (v.size() != count)
+      throw fail("'" + key + "' has " + std::to_string(v.size()) + " values, expected " +
+                 std::to_string(count));
     return v;
   };
   std::size_t d = 0;
@@ -314,33 +359,42 @@ ScaledMixture read_mixture_text(const fs::path& file) {
     std::istringstream s(line);
     if (!(s >> word) || word[0] == '#') continue;
     if (word == "parameters") {
-      for (std::string name; s >> name;) m.parameters.push_back(name);
+      for (std::string name; s >> name;)
+        m.parameters.push_back(name);
       d = m.parameters.size();
     } else if (word == "offset" || word == "scale") {
       const auto v = numbers(s, d, word);
-      (word == "offset" ? m.offset : m.scale) = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(d));
+      (word == "offset" ? m.offset : m.scale) =
+          Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(d));
     } else if (word == "components") {
       s >> components;
     } else if (word == "weight") {
       weights.push_back(numbers(s, 1, word)[0]);
     } else if (word == "mean") {
       const auto v = numbers(s, d, word);
-      m.mixture.means.emplace_back(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(d)));
+      m.mixture.means.emplace_back(
+          Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(d)));
     } else if (word == "covariance") {
       const auto v = numbers(s, d * d, word);
       Eigen::MatrixXd c(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(d));
       for (std::size_t a = 0; a < d; ++a)
-        for (std::size_t b = 0; b < d; ++b) c(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = v[a * d + b];
-      if (Eigen::LLT<Eigen::MatrixXd>(c).info() != Eigen::Success) throw fail("a covariance is not positive definite");
+        for (std::size_t b = 0; b < d; ++b)
+          c(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = v[a * d + b];
+      if (Eigen::LLT<Eigen::MatrixXd>(c).info() != Eigen::Success)
+        throw fail("a covariance is not positive definite");
       m.mixture.covariances.push_back(c);
     } else {
-      throw fail("unknown line '" + word + "' (valid: parameters, offset, scale, components, weight, mean, covariance)");
+      throw fail("unknown line '" + word +
+                 "' (valid: parameters, offset, scale, components, weight, mean, covariance)");
     }
   }
-  if (d == 0 || m.offset.size() == 0 || m.scale.size() == 0 || components == 0 || weights.size() != components ||
-      m.mixture.means.size() != components || m.mixture.covariances.size() != components)
-    throw fail("incomplete mixture (parameters, offset, scale, components, then weight, mean, covariance per component)");
-  m.mixture.weights = Eigen::Map<const Eigen::VectorXd>(weights.data(), static_cast<Eigen::Index>(components));
+  if (d == 0 || m.offset.size() == 0 || m.scale.size() == 0 || components == 0 ||
+      weights.size() != components || m.mixture.means.size() != components ||
+      m.mixture.covariances.size() != components)
+    throw fail("incomplete mixture (parameters, offset, scale, components, then weight, mean, "
+               "covariance per component)");
+  m.mixture.weights =
+      Eigen::Map<const Eigen::VectorXd>(weights.data(), static_cast<Eigen::Index>(components));
   m.mixture.weights /= m.mixture.weights.sum();
   return m;
 }
@@ -357,7 +411,8 @@ void write_mixture_text(const fs::path& file, const ScaledMixture& m, const std:
     s << '\n';
   };
   s << "# " << comment << ": u = (theta - offset) / scale, theta in the table's units\nparameters";
-  for (const auto& p : m.parameters) s << ' ' << p;
+  for (const auto& p : m.parameters)
+    s << ' ' << p;
   s << '\n';
   put("offset", m.offset);
   put("scale", m.scale);
@@ -371,30 +426,37 @@ void write_mixture_text(const fs::path& file, const ScaledMixture& m, const std:
   write_text_atomic(file, s.str());
 }
 
-Eigen::VectorXd mixture_log_density(const ScaledMixture& m, const std::vector<Parameter>& parameters,
+Eigen::VectorXd mixture_log_density(const ScaledMixture& m,
+                                    const std::vector<Parameter>& parameters,
                                     const Eigen::MatrixXd& samples) {
   std::vector<Eigen::Index> order;
   for (const auto& name : m.parameters) {
     Eigen::Index j = -1;
     for (std::size_t p = 0; p < parameters.size(); ++p)
-      if (table_column(parameters[p]) == name || parameters[p].name == name) j = static_cast<Eigen::Index>(p);
-    if (j < 0) throw InputError("proposal mixture: parameter '" + name + "' is not a parameter of the case");
+      if (table_column(parameters[p]) == name || parameters[p].name == name)
+        j = static_cast<Eigen::Index>(p);
+    if (j < 0)
+      throw InputError("proposal mixture: parameter '" + name + "' is not a parameter of the case");
     order.push_back(j);
   }
-  if (order.size() != parameters.size()) throw InputError("proposal mixture: it has other parameters than the case");
+  if (order.size() != parameters.size())
+    throw InputError("proposal mixture: it has other parameters than the case");
   Eigen::VectorXd out(samples.rows());
   Eigen::VectorXd u(static_cast<Eigen::Index>(order.size()));
   for (Eigen::Index i = 0; i < samples.rows(); ++i) {
     for (std::size_t a = 0; a < order.size(); ++a) {
       const auto aa = static_cast<Eigen::Index>(a);
-      u(aa) = (samples(i, order[a]) / parameters[static_cast<std::size_t>(order[a])].table_factor - m.offset(aa)) / m.scale(aa);
+      u(aa) = (samples(i, order[a]) / parameters[static_cast<std::size_t>(order[a])].table_factor -
+               m.offset(aa)) /
+              m.scale(aa);
     }
     out(i) = log_density(m.mixture, u);
   }
   return out;
 }
 
-OfflineChainResult run_offline_chain(const CalibrationCase& c, const Observations& data, const fs::path& out) {
+OfflineChainResult run_offline_chain(const CalibrationCase& c, const Observations& data,
+                                     const fs::path& out) {
   OfflineChainResult result;
   double sigma_max = std::numeric_limits<double>::infinity();
   GaussianMixture previous;
@@ -412,20 +474,23 @@ OfflineChainResult run_offline_chain(const CalibrationCase& c, const Observation
     if (spec.proposal == "column") {
       log_q = runs.log_proposal;
     } else if (spec.proposal == "mixture") {
-      log_q = mixture_log_density(read_mixture_text(spec.proposal_mixture), c.parameters, runs.samples);
+      log_q =
+          mixture_log_density(read_mixture_text(spec.proposal_mixture), c.parameters, runs.samples);
       result.inputs.push_back(spec.proposal_mixture);
     } else if (spec.proposal == "previous") {
       const Eigen::MatrixXd u = to_unit(runs.samples, c.parameters);
       log_q.resize(u.rows());
-      for (Eigen::Index i = 0; i < u.rows(); ++i) log_q(i) = log_density(previous, u.row(i).transpose());
+      for (Eigen::Index i = 0; i < u.rows(); ++i)
+        log_q(i) = log_density(previous, u.row(i).transpose());
     }
     SisSettings s = c.filter;
     s.proposal_correction = log_q.size() > 0;
     if (spec.sigma > 0.0) s.fixed_sigma = spec.sigma;
-    result.iterations.push_back(reweight(c.parameters, data, runs.samples, std::move(runs.runs), log_q, sigma_max, s));
+    result.iterations.push_back(
+        reweight(c.parameters, data, runs.samples, std::move(runs.runs), log_q, sigma_max, s));
     IterationResult& it = result.iterations.back();
     it.iteration = k;
-    sigma_max = it.sigma;  // σ never increases (the search is capped by it)
+    sigma_max = it.sigma; // σ never increases (the search is capped by it)
     result.proposals.push_back(spec.proposal);
     write_iteration_outputs(c.parameters, data, result.iterations, out);
 
@@ -444,17 +509,23 @@ OfflineChainResult run_offline_chain(const CalibrationCase& c, const Observation
     char dir[32];
     std::snprintf(dir, sizeof dir, "iter_%03zu", k);
     write_mixture_text(out / dir / "next_proposal.txt", next,
-                       "granwave proposal fitted to the posterior of iteration " + std::to_string(k));
+                       "granwave proposal fitted to the posterior of iteration " +
+                           std::to_string(k));
     const auto n = static_cast<std::size_t>(it.parameters.rows());
-    const Eigen::MatrixXd samples = draw_proposal_samples(c.parameters, previous, n, k + 1, c.filter, nullptr);
-    write_grainlearning_table(out / dir / "next_samples" / (c.name + "_Iter" + std::to_string(k + 1) + "_Samples.txt"), c.name,
-                              k + 1, columns, factors, samples);
+    const Eigen::MatrixXd samples =
+        draw_proposal_samples(c.parameters, previous, n, k + 1, c.filter, nullptr);
+    write_grainlearning_table(out / dir / "next_samples" /
+                                  (c.name + "_Iter" + std::to_string(k + 1) + "_Samples.txt"),
+                              c.name, k + 1, columns, factors, samples);
     std::vector<Column> cols{{"sample", "1"}};
-    for (const auto& p : c.parameters) cols.push_back({p.name, p.unit});
-    ResultsTable table(out / dir, "next_samples", cols, {{"program", "granwave calibrate (offline)"}});
+    for (const auto& p : c.parameters)
+      cols.push_back({p.name, p.unit});
+    ResultsTable table(out / dir, "next_samples", cols,
+                       {{"program", "granwave calibrate (offline)"}});
     for (Eigen::Index i = 0; i < samples.rows(); ++i) {
       std::vector<double> row{static_cast<double>(i)};
-      for (Eigen::Index j = 0; j < samples.cols(); ++j) row.push_back(samples(i, j));
+      for (Eigen::Index j = 0; j < samples.cols(); ++j)
+        row.push_back(samples(i, j));
       table.append(row);
     }
     table.close();
@@ -462,8 +533,8 @@ OfflineChainResult run_offline_chain(const CalibrationCase& c, const Observation
   return result;
 }
 
-void export_grainlearning(const CalibrationCase& c, const Observations& data, const std::vector<IterationResult>& iterations,
-                          const fs::path& out) {
+void export_grainlearning(const CalibrationCase& c, const Observations& data,
+                          const std::vector<IterationResult>& iterations, const fs::path& out) {
   for (const auto& it : iterations) {
     GrainLearningEnsemble e;
     e.sim_name = c.name;
@@ -476,10 +547,13 @@ void export_grainlearning(const CalibrationCase& c, const Observations& data, co
     e.control_name = data.control_name;
     e.control = data.control;
     e.observable_names = data.names;
-    for (const auto& u : c.data.units) e.observable_scales.push_back(observable_scale(u));
-    for (const auto& run : it.runs) e.observables.push_back(run.ok ? run.observables : Eigen::MatrixXd());
-    write_grainlearning_ensemble(out / "grainlearning" / ("iter" + std::to_string(it.iteration)), e);
+    for (const auto& u : c.data.units)
+      e.observable_scales.push_back(observable_scale(u));
+    for (const auto& run : it.runs)
+      e.observables.push_back(run.ok ? run.observables : Eigen::MatrixXd());
+    write_grainlearning_ensemble(out / "grainlearning" / ("iter" + std::to_string(it.iteration)),
+                                 e);
   }
 }
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

@@ -7,12 +7,12 @@
 // parameters inside the box, table row i against run i.
 #pragma once
 
+#include "calibration/calibration_case.hpp"
+#include "calibration/gaussian_mixture.hpp"
+
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include "calibration/calibration_case.hpp"
-#include "calibration/gaussian_mixture.hpp"
 
 namespace granwave::calibration {
 
@@ -21,11 +21,12 @@ namespace granwave::calibration {
 // an unreadable table, a missing column, or a description naming another sample than its row.
 struct ParameterTable {
   std::vector<std::string> columns, descriptions;
-  Eigen::MatrixXd values;       // every column as read (NaN in a text column)
-  Eigen::MatrixXd table_units;  // N × d, the parameters in the table's units
-  Eigen::MatrixXd samples;      // N × d, SI
+  Eigen::MatrixXd values;      // every column as read (NaN in a text column)
+  Eigen::MatrixXd table_units; // N × d, the parameters in the table's units
+  Eigen::MatrixXd samples;     // N × d, SI
 };
-ParameterTable read_parameter_table(const std::vector<Parameter>& parameters, const std::filesystem::path& file);
+ParameterTable read_parameter_table(const std::vector<Parameter>& parameters,
+                                    const std::filesystem::path& file);
 
 // Iteration `iteration` of an offline case: its table and runs. Throws granwave::InputError (one
 // line naming the file, row or column, and value) for a missing table or parameter column, a
@@ -45,15 +46,17 @@ struct ScaledMixture {
   GaussianMixture mixture;
 };
 ScaledMixture read_mixture_text(const std::filesystem::path& file);
-void write_mixture_text(const std::filesystem::path& file, const ScaledMixture& m, const std::string& comment);
+void write_mixture_text(const std::filesystem::path& file, const ScaledMixture& m,
+                        const std::string& comment);
 // log q(θ_i) for the rows of samples (SI) under m; the parameters must be named as in m.
-Eigen::VectorXd mixture_log_density(const ScaledMixture& m, const std::vector<Parameter>& parameters,
+Eigen::VectorXd mixture_log_density(const ScaledMixture& m,
+                                    const std::vector<Parameter>& parameters,
                                     const Eigen::MatrixXd& samples);
 
 struct OfflineChainResult {
   std::vector<IterationResult> iterations;
-  std::vector<std::string> proposals;          // per iteration: none, previous, column, mixture
-  std::vector<std::filesystem::path> inputs;   // every file read
+  std::vector<std::string> proposals;        // per iteration: none, previous, column, mixture
+  std::vector<std::filesystem::path> inputs; // every file read
 };
 
 // Re-weights the case's model.iterations in order and writes, per iteration, the outputs of
@@ -66,6 +69,7 @@ OfflineChainResult run_offline_chain(const CalibrationCase& c, const Observation
 // Every iteration's ensemble in GrainLearning's layout (write_grainlearning_ensemble) under
 // out/grainlearning/iter{k}/, named after the case.
 void export_grainlearning(const CalibrationCase& c, const Observations& data,
-                          const std::vector<IterationResult>& iterations, const std::filesystem::path& out);
+                          const std::vector<IterationResult>& iterations,
+                          const std::filesystem::path& out);
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

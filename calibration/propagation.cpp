@@ -1,18 +1,6 @@
 // Posterior propagation through the probes (SCIENCE §8).
 #include "calibration/propagation.hpp"
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <ctime>
-#include <fstream>
-#include <limits>
-#include <map>
-#include <numeric>
-#include <sstream>
-#include <stdexcept>
-
 #include "calibration/calibration_case.hpp"
 #include "calibration/dem_parameters.hpp"
 #include "calibration/importance_weights.hpp"
@@ -24,6 +12,18 @@
 #include "src/protocol.hpp"
 #include "src/results_writer.hpp"
 #include "src/scene.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
 
 namespace granwave::calibration {
 namespace {
@@ -41,7 +41,7 @@ std::string read_file_text(const fs::path& file) {
   return s.str();
 }
 
-std::string exact(double v) {  // shortest text that reads back to the same double
+std::string exact(double v) { // shortest text that reads back to the same double
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
@@ -54,8 +54,8 @@ std::string hex(double v) {
 }
 
 struct Sample {
-  std::size_t index = 0;  // in the calibration's final iteration
-  double weight = 0.0;    // posterior weight there (normalised over the ensemble)
+  std::size_t index = 0; // in the calibration's final iteration
+  double weight = 0.0;   // posterior weight there (normalised over the ensemble)
   Eigen::VectorXd parameters;
   std::string folder() const {
     char name[32];
@@ -67,9 +67,9 @@ struct Sample {
 struct Inputs {
   fs::path calibration_dir;
   CalibrationCase calibration;
-  std::vector<std::string> names;  // parameter names
+  std::vector<std::string> names; // parameter names
   std::size_t iteration = 0;
-  Scene scene;                     // the forward scene as the case file gives it
+  Scene scene; // the forward scene as the case file gives it
   probes::ProbeCase probe_case;
   std::string probe_case_text;
   std::vector<probes::StateLabel> states;
@@ -97,14 +97,16 @@ Scene sample_scene(const Inputs& in, const Sample& s) {
 // What identifies a sample's stress path: the forward scene's text and the probe states.
 std::string stress_path_text(const Inputs& in) {
   std::string t = "scene " + in.calibration.model.scene.string() + "\nstates";
-  for (const probes::StateLabel& l : in.states) t += " " + l.name;
+  for (const probes::StateLabel& l : in.states)
+    t += " " + l.name;
   return t + "\n" + read_file_text(in.calibration.model.scene);
 }
 
 // The record of a sample (its parameters in hex: a resumed call checks them bit for bit).
 std::string done_record(const Inputs& in, const Sample& s) {
-  std::string t = "calibration " + in.calibration_dir.string() + "\niteration " + std::to_string(in.iteration) +
-                  "\nsample " + std::to_string(s.index) + "\nweight " + hex(s.weight) + "\n";
+  std::string t = "calibration " + in.calibration_dir.string() + "\niteration " +
+                  std::to_string(in.iteration) + "\nsample " + std::to_string(s.index) +
+                  "\nweight " + hex(s.weight) + "\n";
   for (std::size_t j = 0; j < in.names.size(); ++j)
     t += in.names[j] + " " + hex(s.parameters(static_cast<Eigen::Index>(j))) + "\n";
   return t;
@@ -117,15 +119,16 @@ std::string done_record(const Inputs& in, const Sample& s) {
 const std::string probe_case_mark = "probe_case\n";
 
 struct DoneRecord {
-  double run_wall = std::numeric_limits<double>::quiet_NaN();  // [s]; NaN: not recorded
+  double run_wall = std::numeric_limits<double>::quiet_NaN(); // [s]; NaN: not recorded
   double run_cpu = std::numeric_limits<double>::quiet_NaN();
   double probe_wall = std::numeric_limits<double>::quiet_NaN();
   double probe_cpu = std::numeric_limits<double>::quiet_NaN();
-  std::string probe_case;  // the probe case text that made probes/; empty: probes not finished
+  std::string probe_case; // the probe case text that made probes/; empty: probes not finished
 };
 
 std::string done_file_text(const std::string& record, const DoneRecord& d) {
-  std::string t = record + "run_wall_s " + exact(d.run_wall) + "\nrun_cpu_s " + exact(d.run_cpu) + "\n";
+  std::string t =
+      record + "run_wall_s " + exact(d.run_wall) + "\nrun_cpu_s " + exact(d.run_cpu) + "\n";
   if (d.probe_case.empty()) return t;
   return t + "probe_wall_s " + exact(d.probe_wall) + "\nprobe_cpu_s " + exact(d.probe_cpu) + "\n" +
          probe_case_mark + d.probe_case;
@@ -141,8 +144,11 @@ DoneRecord parse_done(const std::string& text, const std::string& record) {
   std::istringstream lines(times);
   std::string key, value;
   while (lines >> key >> value) {
-    double* slot = key == "run_wall_s" ? &d.run_wall : key == "run_cpu_s" ? &d.run_cpu
-                   : key == "probe_wall_s" ? &d.probe_wall : key == "probe_cpu_s" ? &d.probe_cpu : nullptr;
+    double* slot = key == "run_wall_s"     ? &d.run_wall
+                   : key == "run_cpu_s"    ? &d.run_cpu
+                   : key == "probe_wall_s" ? &d.probe_wall
+                   : key == "probe_cpu_s"  ? &d.probe_cpu
+                                           : nullptr;
     if (slot) *slot = std::strtod(value.c_str(), nullptr);
   }
   return d;
@@ -153,7 +159,8 @@ Inputs load_inputs(const PropagationSettings& settings) {
   const fs::path& dir = settings.calibration_dir;
   in.calibration_dir = dir;
   const std::string me = "granwave propagate: ";
-  if (!fs::is_directory(dir)) throw InputError(me + "calibration folder '" + dir.string() + "' does not exist");
+  if (!fs::is_directory(dir))
+    throw InputError(me + "calibration folder '" + dir.string() + "' does not exist");
   const fs::path case_file = dir / "case.yaml";
   if (!fs::is_regular_file(case_file))
     throw InputError(me + case_file.string() + " is missing (written by granwave calibrate)");
@@ -168,31 +175,37 @@ Inputs load_inputs(const PropagationSettings& settings) {
   in.iteration = static_cast<std::size_t>(
       iterations.rows.back()[static_cast<std::size_t>(iterations.index("iteration"))]);
   if (settings.samples < 1)
-    throw InputError(me + "--samples: expected an integer >= 1, got " + std::to_string(settings.samples));
+    throw InputError(me + "--samples: expected an integer >= 1, got " +
+                     std::to_string(settings.samples));
   in.calibration = load_calibration_case(case_file);
   // An offline calibration (e.g. of a GrainLearning ensemble) propagates through the forward
   // scene it names (model.scene), with its parameters named as the DEM adapter's.
   if (in.calibration.model.type == "linear" || in.calibration.model.scene.empty())
-    throw InputError(case_file.string() + ": key 'model.scene': propagate needs the DEM forward scene (model type " +
-                     "dem_oedometer, or offline with model.scene), model type '" + in.calibration.model.type + "' has none");
+    throw InputError(case_file.string() +
+                     ": key 'model.scene': propagate needs the DEM forward scene (model type " +
+                     "dem_oedometer, or offline with model.scene), model type '" +
+                     in.calibration.model.type + "' has none");
   if (!fs::is_regular_file(in.calibration.model.scene))
-    throw InputError(case_file.string() + ": key 'model.scene': '" + in.calibration.model.scene.string() +
-                     "' does not exist");
-  for (const Parameter& p : in.calibration.parameters) in.names.push_back(p.name);
+    throw InputError(case_file.string() + ": key 'model.scene': '" +
+                     in.calibration.model.scene.string() + "' does not exist");
+  for (const Parameter& p : in.calibration.parameters)
+    in.names.push_back(p.name);
   check_dem_parameter_names(in.names, in.calibration.file.string() + ": ");
   in.scene = load_scene(in.calibration.model.scene);
   std::size_t paths = 0;
-  for (const Stage& st : in.scene.stages) paths += std::holds_alternative<StrainPathStage>(st) ? 1 : 0;
+  for (const Stage& st : in.scene.stages)
+    paths += std::holds_alternative<StrainPathStage>(st) ? 1 : 0;
   if (paths != 1)
     throw InputError(in.calibration.model.scene.string() +
-                     ": key 'stages': propagate needs exactly one strain_path stage, found " + std::to_string(paths));
+                     ": key 'stages': propagate needs exactly one strain_path stage, found " +
+                     std::to_string(paths));
   in.probe_case = probes::load_probe_case(settings.probe_case);
   in.probe_case_text = read_file_text(settings.probe_case);
   for (std::size_t i = 0; i < in.probe_case.checkpoints.size(); ++i) {
     const probes::StateLabel l = probes::state_label(in.probe_case.checkpoints[i], i);
     if (l.branch == 0)
-      throw InputError(settings.probe_case.string() + ": key 'checkpoints[" + std::to_string(i) + "]': '" +
-                       l.name + "' does not name a probe state state_b<branch>_e<e_a>");
+      throw InputError(settings.probe_case.string() + ": key 'checkpoints[" + std::to_string(i) +
+                       "]': '" + l.name + "' does not name a probe state state_b<branch>_e<e_a>");
     in.states.push_back(l);
   }
   char iter_name[32];
@@ -211,7 +224,8 @@ Inputs load_inputs(const PropagationSettings& settings) {
   };
   const std::size_t c_index = column("sample"), c_ok = column("ok"), c_weight = column("weight");
   std::vector<std::size_t> c_par;
-  for (const std::string& n : in.names) c_par.push_back(column(n));
+  for (const std::string& n : in.names)
+    c_par.push_back(column(n));
   std::vector<Sample> ok;
   for (const auto& row : table.rows) {
     if (row[c_ok] != 1.0) continue;
@@ -219,40 +233,47 @@ Inputs load_inputs(const PropagationSettings& settings) {
     s.index = static_cast<std::size_t>(row[c_index]);
     s.weight = row[c_weight];
     s.parameters.resize(static_cast<Eigen::Index>(c_par.size()));
-    for (std::size_t j = 0; j < c_par.size(); ++j) s.parameters(static_cast<Eigen::Index>(j)) = row[c_par[j]];
+    for (std::size_t j = 0; j < c_par.size(); ++j)
+      s.parameters(static_cast<Eigen::Index>(j)) = row[c_par[j]];
     ok.push_back(s);
   }
   // Highest weight first; equal weights in sample order (stable).
-  std::stable_sort(ok.begin(), ok.end(), [](const Sample& a, const Sample& b) { return a.weight > b.weight; });
+  std::stable_sort(ok.begin(), ok.end(),
+                   [](const Sample& a, const Sample& b) { return a.weight > b.weight; });
   if (static_cast<long long>(ok.size()) < settings.samples)
     throw InputError(me + "--samples " + std::to_string(settings.samples) + ": iteration " +
-                     std::to_string(in.iteration) + " of " + dir.string() + " has " + std::to_string(ok.size()) +
-                     " successful samples");
+                     std::to_string(in.iteration) + " of " + dir.string() + " has " +
+                     std::to_string(ok.size()) + " successful samples");
   in.samples.assign(ok.begin(), ok.begin() + settings.samples);
-  for (const Sample& s : in.samples) in.captured_weight += s.weight;
+  for (const Sample& s : in.samples)
+    in.captured_weight += s.weight;
   if (!(in.captured_weight > 0.0))
-    throw InputError(me + "the " + std::to_string(settings.samples) + " selected samples carry no posterior weight");
+    throw InputError(me + "the " + std::to_string(settings.samples) +
+                     " selected samples carry no posterior weight");
   return in;
 }
 
 // The results of one sample that the combination needs: the summary row per state and the
 // dispersion per (state, dynamic probe with dispersion).
 struct SampleResults {
-  std::vector<probes::SummaryRow> summaries;                 // per state
-  std::map<std::pair<std::size_t, std::string>, ResultsData> dispersion;  // (state, probe)
+  std::vector<probes::SummaryRow> summaries;                             // per state
+  std::map<std::pair<std::size_t, std::string>, ResultsData> dispersion; // (state, probe)
 };
 
 // The acoustic branch of a sample at a state: per mode n of k_n = 2πn/L, these fields.
-const std::vector<Column> dispersion_fields{{"mode", "1"},           {"k", "1/m"},
-                                           {"omega", "rad/s"},      {"phase_velocity", "m/s"},
-                                           {"group_velocity", "m/s"}, {"r_squared", "1"}};
+const std::vector<Column> dispersion_fields{{"mode", "1"},
+                                            {"k", "1/m"},
+                                            {"omega", "rad/s"},
+                                            {"phase_velocity", "m/s"},
+                                            {"group_velocity", "m/s"},
+                                            {"r_squared", "1"}};
 
 ResultsData dispersion_data(const probes::Dispersion& d) {
   ResultsData r;
   r.columns = dispersion_fields;
   for (std::size_t n = 0; n < d.wavenumber.size(); ++n)
-    r.rows.push_back({static_cast<double>(d.mode[n] + 1), d.wavenumber[n], d.frequency[n], d.phase_velocity[n],
-                      d.group_velocity[n], d.r_squared[n]});
+    r.rows.push_back({static_cast<double>(d.mode[n] + 1), d.wavenumber[n], d.frequency[n],
+                      d.phase_velocity[n], d.group_velocity[n], d.r_squared[n]});
   return r;
 }
 
@@ -271,7 +292,8 @@ ResultsData acoustic_rows(const ResultsData& table, const fs::path& file) {
   for (const auto& row : table.rows) {
     if (row[static_cast<std::size_t>(branch)] != 0.0) continue;
     std::vector<double> v;
-    for (std::size_t i : at) v.push_back(row[i]);
+    for (std::size_t i : at)
+      v.push_back(row[i]);
     r.rows.push_back(std::move(v));
   }
   return r;
@@ -282,9 +304,11 @@ SampleResults read_back(const Inputs& in, const fs::path& probes_dir) {
   SampleResults r;
   const ResultsData summary = read_results_csv(probes_dir / "summary.csv");
   if (summary.rows.size() != in.states.size())
-    throw std::runtime_error((probes_dir / "summary.csv").string() + " has " + std::to_string(summary.rows.size()) +
-                             " states, expected " + std::to_string(in.states.size()));
-  for (const auto& row : summary.rows) r.summaries.push_back({summary.columns, row});
+    throw std::runtime_error((probes_dir / "summary.csv").string() + " has " +
+                             std::to_string(summary.rows.size()) + " states, expected " +
+                             std::to_string(in.states.size()));
+  for (const auto& row : summary.rows)
+    r.summaries.push_back({summary.columns, row});
   for (std::size_t k = 0; k < in.states.size(); ++k)
     for (const probes::DynamicProbeCase& dp : in.probe_case.dynamic_probes)
       if (dp.wants(probes::Analysis::dispersion))
@@ -296,8 +320,9 @@ SampleResults read_back(const Inputs& in, const fs::path& probes_dir) {
 
 // Probes every state of a sample from its checkpoints in `run_dir`, writing probes/ as
 // `granwave probe` does.
-SampleResults probe_sample(const Inputs& in, const Scene& scene, const Sample& s, const fs::path& run_dir,
-                           const fs::path& probes_dir, const probes::ProbeLog& log) {
+SampleResults probe_sample(const Inputs& in, const Scene& scene, const Sample& s,
+                           const fs::path& run_dir, const fs::path& probes_dir,
+                           const probes::ProbeLog& log) {
   SampleResults r;
   const fs::path partial = probes_dir.string() + ".partial";
   fs::remove_all(partial);
@@ -308,40 +333,50 @@ SampleResults probe_sample(const Inputs& in, const Scene& scene, const Sample& s
     Simulation sim = simulation_from_state(scene, read_valid_checkpoint(file), quiet);
     probes::check_frequencies(in.probe_case, sim.physics.time_step, file);
     const std::string tag = s.folder() + "/" + in.states[k].name;
-    const probes::StateProbeResult res = probes::probe_state(sim.state, sim.physics, in.probe_case, tag, log);
+    const probes::StateProbeResult res =
+        probes::probe_state(sim.state, sim.physics, in.probe_case, tag, log);
     r.summaries.push_back(probes::summary_row(res, in.states[k]));
     const std::map<std::string, std::string> attributes{
-        {"probe_case", in.probe_case.file.string()}, {"scene", in.calibration.model.scene.string()},
-        {"sample", std::to_string(s.index)},         {"checkpoint", file.string()},
-        {"git_hash", git_hash},                      {"created_by", std::string("granwave ") + version_string}};
-    probes::write_state_tables(partial / in.states[k].name, in.probe_case, res, r.summaries.back(), attributes);
+        {"probe_case", in.probe_case.file.string()},
+        {"scene", in.calibration.model.scene.string()},
+        {"sample", std::to_string(s.index)},
+        {"checkpoint", file.string()},
+        {"git_hash", git_hash},
+        {"created_by", std::string("granwave ") + version_string}};
+    probes::write_state_tables(partial / in.states[k].name, in.probe_case, res, r.summaries.back(),
+                               attributes);
     for (std::size_t i = 0; i < res.dynamics.size(); ++i)
       if (in.probe_case.dynamic_probes[i].wants(probes::Analysis::dispersion))
-        r.dispersion[{k, res.dynamics[i].name}] = dispersion_data(res.dynamics[i].frequency_domain->dispersion);
+        r.dispersion[{k, res.dynamics[i].name}] =
+            dispersion_data(res.dynamics[i].frequency_domain->dispersion);
   }
   std::map<std::string, std::string> attributes{{"probe_case", in.probe_case.file.string()},
                                                 {"sample", std::to_string(s.index)},
                                                 {"git_hash", git_hash},
                                                 {"affine_modulus", probes::affine_modulus_meaning}};
   ResultsTable summary(partial, "summary", r.summaries.front().columns, attributes);
-  for (const probes::SummaryRow& row : r.summaries) summary.append(row.values);
+  for (const probes::SummaryRow& row : r.summaries)
+    summary.append(row.values);
   summary.close();
   fs::remove_all(probes_dir);
   fs::rename(partial, probes_dir);
   return r;
 }
 
-}  // namespace
+} // namespace
 
-WeightedStats weighted_stats(const std::vector<double>& values, const std::vector<double>& weights) {
+WeightedStats weighted_stats(const std::vector<double>& values,
+                             const std::vector<double>& weights) {
   std::vector<double> v, w;
   for (std::size_t i = 0; i < values.size(); ++i)
     if (std::isfinite(values[i])) v.push_back(values[i]), w.push_back(weights[i]);
   const double total = std::accumulate(w.begin(), w.end(), 0.0);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!(total > 0.0)) return {nan, nan, nan, 0.0};
-  Eigen::VectorXd ve = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-  Eigen::VectorXd we = Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size())) / total;
+  Eigen::VectorXd ve =
+      Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  Eigen::VectorXd we =
+      Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size())) / total;
   return {ve.dot(we), weighted_quantile(ve, we, 0.05), weighted_quantile(ve, we, 0.95), total};
 }
 
@@ -350,9 +385,11 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
   PropagationReport report;
   report.iteration = in.iteration;
   report.captured_weight = in.captured_weight;
-  for (const probes::StateLabel& l : in.states) report.states.push_back(l.name);
-  const fs::path out =
-      settings.out.empty() ? in.calibration_dir / ("propagate_" + in.probe_case.name) : settings.out;
+  for (const probes::StateLabel& l : in.states)
+    report.states.push_back(l.name);
+  const fs::path out = settings.out.empty()
+                           ? in.calibration_dir / ("propagate_" + in.probe_case.name)
+                           : settings.out;
   report.out = out;
   if (fs::exists(out / "samples") && !settings.resume)
     throw InputError("granwave propagate: " + (out / "samples").string() +
@@ -360,7 +397,8 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
   // Every sample's scene is built before anything is written: a probe state off the path fails
   // here.
   std::vector<Scene> scenes;
-  for (const Sample& s : in.samples) scenes.push_back(sample_scene(in, s));
+  for (const Sample& s : in.samples)
+    scenes.push_back(sample_scene(in, s));
   const std::string path_text = stress_path_text(in);
 
   // What each sample needs, decided for all before any work so that a refused resume changes
@@ -377,7 +415,7 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
     if (text.compare(0, record.size(), record) != 0)
       throw InputError("granwave propagate: " + (dir / "done.txt").string() +
                        " was made from another calibration sample: choose another --out");
-    if (read_file_text(dir / "stress_path.txt") != path_text) continue;  // another scene: start over
+    if (read_file_text(dir / "stress_path.txt") != path_text) continue; // another scene: start over
     done[i] = parse_done(text, record);
     todo[i] = done[i].probe_case == in.probe_case_text ? Todo::none : Todo::probes;
   }
@@ -401,7 +439,7 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
       continue;
     }
     if (todo[i] == Todo::all) {
-      fs::remove_all(dir);  // an unfinished sample starts over
+      fs::remove_all(dir); // an unfinished sample starts over
       fs::create_directories(dir / "run");
       const std::clock_t c0 = std::clock();
       const auto t0 = std::chrono::steady_clock::now();
@@ -414,9 +452,12 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
                                 std::string("granwave ") + version_string + " propagate",
                                 scene_fingerprint(scene_text)};
       std::ostringstream quiet;
-      Simulation sim = std::holds_alternative<CheckpointPacking>(scene.packing)
-                           ? simulation_from_state(scene, read_valid_checkpoint(std::get<CheckpointPacking>(scene.packing).file), quiet)
-                           : build_simulation(scene, quiet);
+      Simulation sim =
+          std::holds_alternative<CheckpointPacking>(scene.packing)
+              ? simulation_from_state(
+                    scene, read_valid_checkpoint(std::get<CheckpointPacking>(scene.packing).file),
+                    quiet)
+              : build_simulation(scene, quiet);
       ProtocolObserver observer;
       observer.on_checkpoint = [&](const std::string& name, const State& st) {
         write_checkpoint(dir / "run" / (name + ".h5"), st, meta);
@@ -431,7 +472,7 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
       log.say(s.folder() + ": stress path kept, probe case changed: probes only (--resume)");
       ++report.reprobed;
     }
-    d.probe_case.clear();  // stress path finished, probes not (yet)
+    d.probe_case.clear(); // stress path finished, probes not (yet)
     write_text_atomic(dir / "done.txt", done_file_text(record, d));
     const std::clock_t c1 = std::clock();
     const auto t1 = std::chrono::steady_clock::now();
@@ -441,14 +482,15 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
     d.probe_case = in.probe_case_text;
     write_text_atomic(dir / "done.txt", done_file_text(record, d));
     std::ostringstream line;
-    line << s.folder() << ": done, stress path " << d.run_wall << " s wall, " << d.run_cpu << " s CPU; probes "
-         << d.probe_wall << " s wall, " << d.probe_cpu << " s CPU";
+    line << s.folder() << ": done, stress path " << d.run_wall << " s wall, " << d.run_cpu
+         << " s CPU; probes " << d.probe_wall << " s wall, " << d.probe_cpu << " s CPU";
     log.say(line.str());
   }
 
   // Combine: per state, every physical column of the probes' summary, weighted.
   std::vector<double> weights;
-  for (const Sample& s : in.samples) weights.push_back(s.weight / in.captured_weight);
+  for (const Sample& s : in.samples)
+    weights.push_back(s.weight / in.captured_weight);
   std::vector<Column> quantities;
   for (const Column& c : results.front().summaries.front().columns)
     if (probes::is_physical_quantity(c.name)) quantities.push_back(c);
@@ -457,7 +499,8 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
   };
   const auto stats_of = [&](std::size_t state, const std::string& name) {
     std::vector<double> v;
-    for (std::size_t i = 0; i < in.samples.size(); ++i) v.push_back(value(i, state, name));
+    for (std::size_t i = 0; i < in.samples.size(); ++i)
+      v.push_back(value(i, state, name));
     return weighted_stats(v, weights);
   };
 
@@ -473,14 +516,17 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
       {"iteration", std::to_string(in.iteration)},
       {"probe_case", in.probe_case.file.string()},
       {"probe_case_text", in.probe_case_text},
-      {"selection", "the " + std::to_string(in.samples.size()) +
-                        " highest-weight successful samples of the final iteration, weights renormalised"},
+      {"selection",
+       "the " + std::to_string(in.samples.size()) +
+           " highest-weight successful samples of the final iteration, weights renormalised"},
       {"captured_weight", exact(in.captured_weight)}};
   {
     std::vector<Column> cols{{"state_index", "1"}, {"branch", "1"}, {"axial_strain", "1"}};
     for (const Column& q : quantities)
-      for (const char* s : {"_mean", "_q05", "_q95"}) cols.push_back({q.name + s, q.unit});
-    for (const Column& q : quantities) cols.push_back({q.name + "_weight", "1"});
+      for (const char* s : {"_mean", "_q05", "_q95"})
+        cols.push_back({q.name + s, q.unit});
+    for (const Column& q : quantities)
+      cols.push_back({q.name + "_weight", "1"});
     ResultsTable t(scratch, "propagation", cols, attrs);
     for (std::size_t k = 0; k < in.states.size(); ++k) {
       std::vector<double> row{static_cast<double>(k), static_cast<double>(in.states[k].branch),
@@ -502,21 +548,28 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
     ResultsTable t(scratch, "values", cols, attrs);
     for (std::size_t i = 0; i < in.samples.size(); ++i)
       for (std::size_t k = 0; k < in.states.size(); ++k) {
-        std::vector<double> row{static_cast<double>(in.samples[i].index), static_cast<double>(k), weights[i]};
-        for (const Column& q : quantities) row.push_back(value(i, k, q.name));
+        std::vector<double> row{static_cast<double>(in.samples[i].index), static_cast<double>(k),
+                                weights[i]};
+        for (const Column& q : quantities)
+          row.push_back(value(i, k, q.name));
         t.append(row);
       }
     t.close();
   }
   {
     std::vector<Column> cols{{"sample", "1"}, {"calibration_weight", "1"}, {"weight", "1"}};
-    for (const auto& p : in.calibration.parameters) cols.push_back({p.name, p.unit.empty() ? "1" : p.unit});
-    cols.insert(cols.end(), {{"run_wall_s", "s"}, {"run_cpu_s", "s"}, {"probe_wall_s", "s"}, {"probe_cpu_s", "s"}});
+    for (const auto& p : in.calibration.parameters)
+      cols.push_back({p.name, p.unit.empty() ? "1" : p.unit});
+    cols.insert(
+        cols.end(),
+        {{"run_wall_s", "s"}, {"run_cpu_s", "s"}, {"probe_wall_s", "s"}, {"probe_cpu_s", "s"}});
     ResultsTable t(scratch, "samples", cols, attrs);
     for (std::size_t i = 0; i < in.samples.size(); ++i) {
-      std::vector<double> row{static_cast<double>(in.samples[i].index), in.samples[i].weight, weights[i]};
+      std::vector<double> row{static_cast<double>(in.samples[i].index), in.samples[i].weight,
+                              weights[i]};
       row.insert(row.end(), in.samples[i].parameters.begin(), in.samples[i].parameters.end());
-      row.insert(row.end(), {done[i].run_wall, done[i].run_cpu, done[i].probe_wall, done[i].probe_cpu});
+      row.insert(row.end(),
+                 {done[i].run_wall, done[i].run_cpu, done[i].probe_wall, done[i].probe_cpu});
       t.append(row);
     }
     t.close();
@@ -531,46 +584,53 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
       std::vector<std::map<long, const std::vector<double>*>> by_mode;
       for (const SampleResults& r : results) {
         std::map<long, const std::vector<double>*> m;
-        for (const auto& row : r.dispersion.at({k, dp.name}).rows) m[std::lround(row[0])] = &row;
+        for (const auto& row : r.dispersion.at({k, dp.name}).rows)
+          m[std::lround(row[0])] = &row;
         by_mode.push_back(std::move(m));
       }
       std::vector<long> common;
       for (const auto& [n, row] : by_mode.front()) {
         bool everywhere = true;
-        for (const auto& m : by_mode) everywhere = everywhere && m.count(n) > 0;
+        for (const auto& m : by_mode)
+          everywhere = everywhere && m.count(n) > 0;
         if (everywhere) common.push_back(n);
       }
       const std::vector<Column> fields(dispersion_fields.begin() + 2, dispersion_fields.end() - 1);
       std::vector<Column> cols{{"mode", "1"}};
       for (const Column& f : {Column{"k", "1/m"}})
-        for (const char* s : {"_mean", "_q05", "_q95"}) cols.push_back({f.name + s, f.unit});
+        for (const char* s : {"_mean", "_q05", "_q95"})
+          cols.push_back({f.name + s, f.unit});
       for (const Column& f : fields)
-        for (const char* s : {"_mean", "_q05", "_q95"}) cols.push_back({f.name + s, f.unit});
+        for (const char* s : {"_mean", "_q05", "_q95"})
+          cols.push_back({f.name + s, f.unit});
       cols.push_back({"r_squared_min", "1"});
       ResultsTable t(scratch, "dispersion_" + in.states[k].name + "_" + dp.name, cols, attrs);
       for (const long n : common) {
         const double kn = (*by_mode.front().at(n))[1];
         for (std::size_t i = 0; i < by_mode.size(); ++i)
           if (std::abs((*by_mode[i].at(n))[1] - kn) > 1e-3 * kn)
-            throw std::runtime_error(in.samples[i].folder() + ": " + in.states[k].name + "/" + dp.name +
-                                     "_dispersion: mode " + std::to_string(n) + " at k " +
-                                     exact((*by_mode[i].at(n))[1]) + " 1/m, not within 1e-3 of " + exact(kn) +
-                                     " as for the first sample");
+            throw std::runtime_error(in.samples[i].folder() + ": " + in.states[k].name + "/" +
+                                     dp.name + "_dispersion: mode " + std::to_string(n) + " at k " +
+                                     exact((*by_mode[i].at(n))[1]) + " 1/m, not within 1e-3 of " +
+                                     exact(kn) + " as for the first sample");
         std::vector<double> row{static_cast<double>(n)};
         for (std::size_t field = 1; field + 1 < dispersion_fields.size(); ++field) {
           std::vector<double> v;
-          for (const auto& m : by_mode) v.push_back((*m.at(n))[field]);
+          for (const auto& m : by_mode)
+            v.push_back((*m.at(n))[field]);
           const WeightedStats st = weighted_stats(v, weights);
           row.insert(row.end(), {st.mean, st.q05, st.q95});
         }
         double r_squared_min = 1.0;
-        for (const auto& m : by_mode) r_squared_min = std::min(r_squared_min, (*m.at(n))[dispersion_fields.size() - 1]);
+        for (const auto& m : by_mode)
+          r_squared_min = std::min(r_squared_min, (*m.at(n))[dispersion_fields.size() - 1]);
         row.push_back(r_squared_min);
         t.append(row);
       }
       t.close();
     }
-  for (const auto& entry : fs::directory_iterator(scratch)) fs::rename(entry.path(), out / entry.path().filename());
+  for (const auto& entry : fs::directory_iterator(scratch))
+    fs::rename(entry.path(), out / entry.path().filename());
   fs::remove_all(scratch);
 
   std::vector<std::pair<std::string, std::string>> shown{{"axial_zz_velocity", "v_p (static)"},
@@ -578,7 +638,8 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
   for (const probes::DynamicProbeCase& dp : in.probe_case.dynamic_probes)
     shown.push_back({dp.name + "_v0", dp.name + " v0"});
   for (const auto& [name, label] : shown) {
-    const auto q = std::find_if(quantities.begin(), quantities.end(), [&](const Column& c) { return c.name == name; });
+    const auto q = std::find_if(quantities.begin(), quantities.end(),
+                                [&](const Column& c) { return c.name == name; });
     if (q == quantities.end()) continue;
     for (std::size_t k = 0; k < in.states.size(); ++k)
       report.lines.push_back({in.states[k].name, label, q->unit, stats_of(k, name)});
@@ -586,4 +647,4 @@ PropagationReport propagate(const PropagationSettings& settings, const probes::P
   return report;
 }
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

@@ -7,23 +7,23 @@
 // at once, so a resumed call skips it; a changed probe case reruns only the probes.
 #pragma once
 
+#include "probes/probe_state.hpp"
+
 #include <cstddef>
 #include <filesystem>
 #include <ostream>
 #include <string>
 #include <vector>
 
-#include "probes/probe_state.hpp"
-
 namespace granwave::calibration {
 
 struct PropagationSettings {
-  std::filesystem::path calibration_dir;  // written by `granwave calibrate --out`
-  std::filesystem::path probe_case;       // PROBES.yaml: its checkpoints name the probe states
-  std::filesystem::path out;              // empty: <calibration_dir>/propagate_<probe case name>
-  long long samples = 10;                 // highest-weight successful samples [-]
+  std::filesystem::path calibration_dir; // written by `granwave calibrate --out`
+  std::filesystem::path probe_case;      // PROBES.yaml: its checkpoints name the probe states
+  std::filesystem::path out;             // empty: <calibration_dir>/propagate_<probe case name>
+  long long samples = 10;                // highest-weight successful samples [-]
   bool resume = false;
-  std::ostream* progress = nullptr;       // the stress paths' progress lines (none: quiet)
+  std::ostream* progress = nullptr; // the stress paths' progress lines (none: quiet)
 };
 
 // Weighted mean, 5 % and 95 % quantiles over the finite values, and the weight they carry.
@@ -34,10 +34,10 @@ WeightedStats weighted_stats(const std::vector<double>& values, const std::vecto
 
 struct PropagationReport {
   std::filesystem::path out;
-  std::size_t iteration = 0;       // of the calibration
-  double captured_weight = 0.0;    // Σ of the selected samples' posterior weights [-]
+  std::size_t iteration = 0;    // of the calibration
+  double captured_weight = 0.0; // Σ of the selected samples' posterior weights [-]
   std::size_t fresh = 0, reprobed = 0, read_back = 0;
-  std::vector<std::string> states;  // probe state names
+  std::vector<std::string> states; // probe state names
   // Per state, the weighted statistics of the summary quantities named here (static v_p, v_s,
   // each dynamic probe's v⁰), for a console summary.
   struct Line {
@@ -52,4 +52,4 @@ struct PropagationReport {
 // or not on the scene's path, too few successful samples, a resume of other samples.
 PropagationReport propagate(const PropagationSettings& settings, const probes::ProbeLog& log);
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

@@ -21,9 +21,11 @@ constexpr std::array<std::uint32_t, 64> round_constants{
     0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
     0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
 
-std::uint32_t rotate_right(std::uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
+std::uint32_t rotate_right(std::uint32_t x, int n) {
+  return (x >> n) | (x << (32 - n));
+}
 
-}  // namespace
+} // namespace
 
 std::string sha256_hex(const std::string& bytes) {
   std::array<std::uint32_t, 8> h{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
@@ -31,32 +33,43 @@ std::string sha256_hex(const std::string& bytes) {
   std::string m = bytes;
   const std::uint64_t bit_length = static_cast<std::uint64_t>(bytes.size()) * 8;
   m += static_cast<char>(0x80);
-  while (m.size() % 64 != 56) m += '\0';
-  for (int i = 7; i >= 0; --i) m += static_cast<char>((bit_length >> (8 * i)) & 0xff);
+  while (m.size() % 64 != 56)
+    m += '\0';
+  for (int i = 7; i >= 0; --i)
+    m += static_cast<char>((bit_length >> (8 * i)) & 0xff);
   for (std::size_t block = 0; block < m.size(); block += 64) {
     std::array<std::uint32_t, 64> w{};
     for (int t = 0; t < 16; ++t)
       for (int b = 0; b < 4; ++b)
-        w[t] = (w[t] << 8) | static_cast<unsigned char>(m[block + 4 * static_cast<std::size_t>(t) + static_cast<std::size_t>(b)]);
+        w[t] = (w[t] << 8) |
+               static_cast<unsigned char>(
+                   m[block + 4 * static_cast<std::size_t>(t) + static_cast<std::size_t>(b)]);
     for (int t = 16; t < 64; ++t) {
-      const std::uint32_t s0 = rotate_right(w[t - 15], 7) ^ rotate_right(w[t - 15], 18) ^ (w[t - 15] >> 3);
-      const std::uint32_t s1 = rotate_right(w[t - 2], 17) ^ rotate_right(w[t - 2], 19) ^ (w[t - 2] >> 10);
+      const std::uint32_t s0 =
+          rotate_right(w[t - 15], 7) ^ rotate_right(w[t - 15], 18) ^ (w[t - 15] >> 3);
+      const std::uint32_t s1 =
+          rotate_right(w[t - 2], 17) ^ rotate_right(w[t - 2], 19) ^ (w[t - 2] >> 10);
       w[t] = w[t - 16] + s0 + w[t - 7] + s1;
     }
     std::array<std::uint32_t, 8> v = h;
     for (int t = 0; t < 64; ++t) {
-      const std::uint32_t s1 = rotate_right(v[4], 6) ^ rotate_right(v[4], 11) ^ rotate_right(v[4], 25);
+      const std::uint32_t s1 =
+          rotate_right(v[4], 6) ^ rotate_right(v[4], 11) ^ rotate_right(v[4], 25);
       const std::uint32_t choose = (v[4] & v[5]) ^ (~v[4] & v[6]);
-      const std::uint32_t t1 = v[7] + s1 + choose + round_constants[static_cast<std::size_t>(t)] + w[static_cast<std::size_t>(t)];
-      const std::uint32_t s0 = rotate_right(v[0], 2) ^ rotate_right(v[0], 13) ^ rotate_right(v[0], 22);
+      const std::uint32_t t1 = v[7] + s1 + choose + round_constants[static_cast<std::size_t>(t)] +
+                               w[static_cast<std::size_t>(t)];
+      const std::uint32_t s0 =
+          rotate_right(v[0], 2) ^ rotate_right(v[0], 13) ^ rotate_right(v[0], 22);
       const std::uint32_t majority = (v[0] & v[1]) ^ (v[0] & v[2]) ^ (v[1] & v[2]);
       const std::uint32_t t2 = s0 + majority;
       v = {t1 + t2, v[0], v[1], v[2], v[3] + t1, v[4], v[5], v[6]};
     }
-    for (std::size_t i = 0; i < 8; ++i) h[i] += v[i];
+    for (std::size_t i = 0; i < 8; ++i)
+      h[i] += v[i];
   }
   char out[65];
-  for (std::size_t i = 0; i < 8; ++i) std::snprintf(out + 8 * i, 9, "%08x", h[i]);
+  for (std::size_t i = 0; i < 8; ++i)
+    std::snprintf(out + 8 * i, 9, "%08x", h[i]);
   return std::string(out, 64);
 }
 
@@ -68,4 +81,4 @@ std::string sha256_file(const std::filesystem::path& file) {
   return sha256_hex(s.str());
 }
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

@@ -6,7 +6,8 @@
 
 namespace granwave::calibration {
 
-std::string sha256_hex(const std::string& bytes);           // 64 lowercase hex digits
-std::string sha256_file(const std::filesystem::path& file);  // throws std::runtime_error if unreadable
+std::string sha256_hex(const std::string& bytes); // 64 lowercase hex digits
+std::string
+sha256_file(const std::filesystem::path& file); // throws std::runtime_error if unreadable
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

@@ -4,6 +4,10 @@
 // iteration. Knows nothing about DEM: the model is any function.
 #pragma once
 
+#include "calibration/gaussian_mixture.hpp"
+#include "calibration/initial_design.hpp"
+
+#include <Eigen/Dense>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -12,32 +16,27 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
-
-#include "calibration/gaussian_mixture.hpp"
-#include "calibration/initial_design.hpp"
-
 namespace granwave::calibration {
 
 struct Parameter {
   std::string name;   // e.g. young_modulus
-  double lower = 0.0;  // box prior, lower bound
-  double upper = 1.0;  // box prior, upper bound
+  double lower = 0.0; // box prior, lower bound
+  double upper = 1.0; // box prior, upper bound
   std::string unit = "1";
   // Offline tables: the column holding this parameter (default: its name) and its unit there,
   // θ [unit] = table value × table_factor (e.g. 1e-9 for a rolling stiffness in nN·m/rad).
-  std::string column = "";  // "": the name
+  std::string column = ""; // "": the name
   double table_factor = 1.0;
 };
 
 // The measured record: T control points (rows) × K observables (columns), in SI units.
 struct Observations {
   std::string control_name = "step";
-  Eigen::VectorXd control;              // e.g. axial strain at each data point
-  std::vector<std::string> names;       // e.g. p, q, n
-  std::vector<std::string> units;       // e.g. Pa, Pa, 1
-  Eigen::MatrixXd values;               // y_tk
-  Eigen::VectorXd covariance_factors;   // W_k as given (normalised to geometric mean 1 inside)
+  Eigen::VectorXd control;            // e.g. axial strain at each data point
+  std::vector<std::string> names;     // e.g. p, q, n
+  std::vector<std::string> units;     // e.g. Pa, Pa, 1
+  Eigen::MatrixXd values;             // y_tk
+  Eigen::VectorXd covariance_factors; // W_k as given (normalised to geometric mean 1 inside)
   // The scale s_tk of the relative error, same shape as values; empty: s = y (each point's own
   // value). GrainLearning's scale_cov_with_max: s_tk = max_t |y_tk| (relative_to: maximum).
   Eigen::MatrixXd scale;
@@ -49,24 +48,24 @@ struct Observations {
 using ForwardModel = std::function<Eigen::MatrixXd(const Eigen::VectorXd& theta)>;
 
 struct SisSettings {
-  std::size_t samples = 100;          // N per iteration
-  double target_ess = 0.25;           // (1/Σw²)/N aimed at by the σ search
-  double fixed_sigma = 0.0;           // > 0: use this σ every iteration instead of the search
-  double sigma_min = 1e-3;            // stop when σ falls below
+  std::size_t samples = 100; // N per iteration
+  double target_ess = 0.25;  // (1/Σw²)/N aimed at by the σ search
+  double fixed_sigma = 0.0;  // > 0: use this σ every iteration instead of the search
+  double sigma_min = 1e-3;   // stop when σ falls below
   std::size_t max_iterations = 10;
-  std::size_t max_runs = 1000;        // budget of forward runs over all iterations
-  std::size_t max_components = 10;    // GMM components ≤ min(this, N/10)
-  double em_regularisation = 1e-6;    // covariance diagonal in unit-cube coordinates²
-  double proposal_inflation = 1.0;    // GMM covariances × this before sampling (> 1: heavier
-                                      // tails, so that the corrected weights stay unbiased)
-  bool proposal_correction = false;   // weights × prior/q (importance correction)
-  double correction_guard = 0.5;      // keep the correction only if ESS ≥ guard × target
-  double mean_tolerance = 1e-2;       // converged: max_j |Δ mean_j / mean_j| below ...
-  double cov_tolerance = 1e-2;        // ... and max_j |Δ CoV_j| below
+  std::size_t max_runs = 1000;      // budget of forward runs over all iterations
+  std::size_t max_components = 10;  // GMM components ≤ min(this, N/10)
+  double em_regularisation = 1e-6;  // covariance diagonal in unit-cube coordinates²
+  double proposal_inflation = 1.0;  // GMM covariances × this before sampling (> 1: heavier
+                                    // tails, so that the corrected weights stay unbiased)
+  bool proposal_correction = false; // weights × prior/q (importance correction)
+  double correction_guard = 0.5;    // keep the correction only if ESS ≥ guard × target
+  double mean_tolerance = 1e-2;     // converged: max_j |Δ mean_j / mean_j| below ...
+  double cov_tolerance = 1e-2;      // ... and max_j |Δ CoV_j| below
   std::uint64_t seed = 1;
   std::uint64_t halton_skip = 1;
-  InitialDesign initial_design = InitialDesign::halton;  // iteration 0 (initial_design.hpp)
-  int threads = 0;                    // OpenMP threads for the samples (0: the default)
+  InitialDesign initial_design = InitialDesign::halton; // iteration 0 (initial_design.hpp)
+  int threads = 0; // OpenMP threads for the samples (0: the default)
   // Several processes (MPI ranks) sharing the output folder: rank r runs the missing samples
   // j with j mod ranks = r, then all read back each other's run files after `barrier` (which
   // must block until every rank has called it; MPI_Barrier). Only rank 0 writes the outputs.
@@ -80,33 +79,34 @@ struct SisSettings {
 struct RunRecord {
   Eigen::VectorXd parameters;
   bool ok = false;
-  std::string reason;           // why it failed ("" if ok)
-  Eigen::MatrixXd observables;  // T × K (empty if failed before returning)
+  std::string reason;          // why it failed ("" if ok)
+  Eigen::MatrixXd observables; // T × K (empty if failed before returning)
 };
 
 struct IterationResult {
   std::size_t iteration = 0;
-  Eigen::MatrixXd parameters;        // N × d
-  std::vector<RunRecord> runs;       // N
-  Eigen::VectorXd misfits;           // e_i (NaN for failed runs)
-  Eigen::VectorXd log_correction;    // −log q(θ_i) if the correction is used, else 0
-  Eigen::VectorXd weights;           // normalised
+  Eigen::MatrixXd parameters;     // N × d
+  std::vector<RunRecord> runs;    // N
+  Eigen::VectorXd misfits;        // e_i (NaN for failed runs)
+  Eigen::VectorXd log_correction; // −log q(θ_i) if the correction is used, else 0
+  Eigen::VectorXd weights;        // normalised
   double sigma = 0.0;
   double ess_fraction = 0.0;
   bool correction_used = false;
   std::size_t failed = 0;
-  Eigen::VectorXd mean;              // weighted posterior mean
-  Eigen::VectorXd cov;               // coefficient of variation sd/|mean|
-  Eigen::VectorXd lower90;           // weighted 5 % quantile (weighted_quantile)
-  Eigen::VectorXd upper90;           // weighted 95 % quantile: [lower90, upper90] holds 90 %
-  Eigen::Index best = 0;             // highest-weight sample
+  Eigen::VectorXd mean;    // weighted posterior mean
+  Eigen::VectorXd cov;     // coefficient of variation sd/|mean|
+  Eigen::VectorXd lower90; // weighted 5 % quantile (weighted_quantile)
+  Eigen::VectorXd upper90; // weighted 95 % quantile: [lower90, upper90] holds 90 %
+  Eigen::Index best = 0;   // highest-weight sample
 };
 
 struct SisResult {
   std::vector<IterationResult> iterations;
-  std::string stop_reason;    // converged | sigma | budget | iterations | iterations and budget | interrupted
-  std::size_t new_runs = 0;   // forward runs made by this call
-  std::size_t loaded_runs = 0;  // finished runs read back from disk
+  std::string
+      stop_reason; // converged | sigma | budget | iterations | iterations and budget | interrupted
+  std::size_t new_runs = 0;    // forward runs made by this call
+  std::size_t loaded_runs = 0; // finished runs read back from disk
 };
 
 // The inference step shared by the online filter and offline mode: misfits, σ (search, capped by
@@ -120,15 +120,15 @@ IterationResult reweight(const std::vector<Parameter>& parameters, const Observa
 // The next iteration's proposal: a Gaussian mixture fitted by weighted EM to the iteration's
 // weighted ensemble in unit-cube coordinates u = (θ − lower)/(upper − lower), with K =
 // min(max_components, N/10, n_eff/10) components, covariances × proposal_inflation.
-GaussianMixture fit_next_proposal(const std::vector<Parameter>& parameters, const IterationResult& it,
-                                  const SisSettings& settings);
+GaussianMixture fit_next_proposal(const std::vector<Parameter>& parameters,
+                                  const IterationResult& it, const SisSettings& settings);
 
 // The n samples of iteration k drawn from the proposal (a fresh engine seeded by
 // seed_seq{seed, k}, rejection outside the unit cube), in physical units; log_q (if given)
 // receives log q(u_i) in unit-cube coordinates.
-Eigen::MatrixXd draw_proposal_samples(const std::vector<Parameter>& parameters, const GaussianMixture& proposal,
-                                      std::size_t n, std::size_t k, const SisSettings& settings,
-                                      Eigen::VectorXd* log_q);
+Eigen::MatrixXd draw_proposal_samples(const std::vector<Parameter>& parameters,
+                                      const GaussianMixture& proposal, std::size_t n, std::size_t k,
+                                      const SisSettings& settings, Eigen::VectorXd* log_q);
 
 // Runs the filter. Every finished run goes at once to out/runs/iter_KKK/run_NNNNN.txt; a run
 // file already there (resume) is read instead of running (its parameters must match bit for bit,
@@ -155,4 +155,4 @@ void write_iteration_outputs(const std::vector<Parameter>& parameters, const Obs
 void write_run(const std::filesystem::path& file, const RunRecord& run);
 RunRecord read_run(const std::filesystem::path& file);
 
-}  // namespace granwave::calibration
+} // namespace granwave::calibration

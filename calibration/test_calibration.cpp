@@ -1,25 +1,24 @@
 // Unit tests of the iterated SIS calibration: Halton points, ESS and σ search on constructed
 // weights, EM on a known mixture, the filter against a closed-form linear-Gaussian posterior,
 // resume after a simulated kill, 1 vs 2 threads, offline vs online, the case loader.
+#include "calibration/calibration_case.hpp"
+#include "calibration/gaussian_mixture.hpp"
+#include "calibration/halton.hpp"
+#include "calibration/importance_weights.hpp"
+#include "calibration/initial_design.hpp"
+#include "calibration/sis.hpp"
+#include "src/input_error.hpp"
+
 #include <atomic>
 #include <barrier>
-#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <random>
 #include <sstream>
-
-#include <gtest/gtest.h>
-
-#include "calibration/calibration_case.hpp"
-#include "calibration/gaussian_mixture.hpp"
-#include "calibration/halton.hpp"
-#include "calibration/initial_design.hpp"
-#include "calibration/importance_weights.hpp"
-#include "calibration/sis.hpp"
-#include "src/input_error.hpp"
+#include <thread>
 
 namespace granwave::calibration {
 namespace {
@@ -44,11 +43,11 @@ std::string slurp(const fs::path& file) {
 TEST(Halton, RadicalInverseAndPrimes) {
   EXPECT_DOUBLE_EQ(radical_inverse(1, 2), 0.5);
   EXPECT_DOUBLE_EQ(radical_inverse(3, 2), 0.75);
-  EXPECT_DOUBLE_EQ(radical_inverse(6, 2), 0.375);       // 110₂ → 0.011₂
-  EXPECT_DOUBLE_EQ(radical_inverse(5, 3), 7.0 / 9.0);   // 12₃ → 0.21₃
+  EXPECT_DOUBLE_EQ(radical_inverse(6, 2), 0.375);     // 110₂ → 0.011₂
+  EXPECT_DOUBLE_EQ(radical_inverse(5, 3), 7.0 / 9.0); // 12₃ → 0.21₃
   const Eigen::VectorXi p = first_primes(5);
   EXPECT_EQ(p(4), 11);
-  const Eigen::MatrixXd h = halton_points(3, 2);  // skip = 1: indices 1, 2, 3
+  const Eigen::MatrixXd h = halton_points(3, 2); // skip = 1: indices 1, 2, 3
   EXPECT_DOUBLE_EQ(h(0, 0), 0.5);
   EXPECT_DOUBLE_EQ(h(0, 1), 1.0 / 3.0);
   EXPECT_DOUBLE_EQ(h(2, 1), 1.0 / 9.0);
@@ -56,7 +55,8 @@ TEST(Halton, RadicalInverseAndPrimes) {
 
 TEST(InitialDesign, DiscrepancyClosedFormExact) {
   // One point at the centre in d = 1: CD² = 13/12 − 2 + 1 = 1/12 (z = 0, |x − x| = 0).
-  EXPECT_NEAR(centred_l2_discrepancy_squared(Eigen::MatrixXd::Constant(1, 1, 0.5)), 1.0 / 12.0, 1e-15);
+  EXPECT_NEAR(centred_l2_discrepancy_squared(Eigen::MatrixXd::Constant(1, 1, 0.5)), 1.0 / 12.0,
+              1e-15);
   // Two points {0, 1} in d = 1: single terms 1 + ¼ − ⅛ = 9/8 each; pair terms 1 + ½ for i = j
   // and 1 + ½ − ½ = 1 otherwise: CD² = 13/12 − 9/4 + (3 + 2)/4 = 1/12.
   Eigen::MatrixXd two(2, 1);
@@ -79,7 +79,8 @@ TEST(InitialDesign, HalfTheDiscrepancyOfRandomPoints) {
     double iid = 0.0;
     for (int s = 0; s < 100; ++s) {
       Eigen::MatrixXd x(static_cast<Eigen::Index>(n), 4);
-      for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = uniform(engine);
+      for (Eigen::Index i = 0; i < x.size(); ++i)
+        x.data()[i] = uniform(engine);
       iid += std::sqrt(centred_l2_discrepancy_squared(x)) / 100.0;
     }
     for (const auto& name : initial_design_names()) {
@@ -103,16 +104,20 @@ TEST(InitialDesign, DeterministicFromTheSeedAndLatin) {
   const Eigen::MatrixXd l = latin_hypercube_points(37, 4, 9);
   for (Eigen::Index k = 0; k < 4; ++k) {
     std::vector<int> count(37, 0);
-    for (Eigen::Index i = 0; i < 37; ++i) ++count[static_cast<std::size_t>(std::floor(l(i, k) * 37.0))];
-    for (const int c : count) EXPECT_EQ(c, 1);
+    for (Eigen::Index i = 0; i < 37; ++i)
+      ++count[static_cast<std::size_t>(std::floor(l(i, k) * 37.0))];
+    for (const int c : count)
+      EXPECT_EQ(c, 1);
   }
   // Sobol', N = 2^5: in every coordinate each of the 32 intervals [i/32, (i+1)/32) holds one
   // point (a (t, m, s)-net stays one under a digital shift).
   const Eigen::MatrixXd s = sobol_points(32, 4, 3);
   for (Eigen::Index k = 0; k < 4; ++k) {
     std::vector<int> count(32, 0);
-    for (Eigen::Index i = 0; i < 32; ++i) ++count[static_cast<std::size_t>(std::floor(s(i, k) * 32.0))];
-    for (const int c : count) EXPECT_EQ(c, 1);
+    for (Eigen::Index i = 0; i < 32; ++i)
+      ++count[static_cast<std::size_t>(std::floor(s(i, k) * 32.0))];
+    for (const int c : count)
+      EXPECT_EQ(c, 1);
   }
   EXPECT_THROW(initial_design_from_name("random"), std::invalid_argument);
 }
@@ -166,7 +171,8 @@ TEST(ImportanceWeights, SigmaSearchEndsWhenTargetNeedsSigmaToZero) {
   const SigmaSearch s = search_sigma(misfits, 0.25, std::numeric_limits<double>::infinity(),
                                      Eigen::VectorXd::Zero(4));
   EXPECT_LT(s.sigma, 1e-290);
-  const Eigen::VectorXd w = normalise_log_weights(log_weights(misfits, s.sigma, Eigen::VectorXd::Zero(4)));
+  const Eigen::VectorXd w =
+      normalise_log_weights(log_weights(misfits, s.sigma, Eigen::VectorXd::Zero(4)));
   EXPECT_EQ(w(1), 1.0);
   EXPECT_EQ(s.ess_fraction, 0.25);
 }
@@ -176,7 +182,7 @@ TEST(ImportanceWeights, WeightedQuantileExact) {
   const Eigen::VectorXd x = (Eigen::VectorXd(5) << 3.0, 1.0, 5.0, 2.0, 4.0).finished();
   const Eigen::VectorXd w = (Eigen::VectorXd(5) << 0.4, 0.1, 0.1, 0.2, 0.2).finished();
   EXPECT_EQ(weighted_quantile(x, w, 0.05), 1.0);
-  EXPECT_EQ(weighted_quantile(x, w, 0.3), 2.0);  // cumulative 0.3 at 2 exactly
+  EXPECT_EQ(weighted_quantile(x, w, 0.3), 2.0); // cumulative 0.3 at 2 exactly
   EXPECT_EQ(weighted_quantile(x, w, 0.5), 3.0);
   EXPECT_EQ(weighted_quantile(x, w, 0.95), 5.0);
   // Zero-weight values are never returned; ties are summed before the comparison.
@@ -197,12 +203,13 @@ TEST(GaussianMixture, EmRecoversTwoComponents) {
   truth.covariances = {c0, c1};
   std::mt19937_64 engine(42);
   const std::size_t n = 4000;
-  const Eigen::MatrixXd x = sample_in_box(truth, n, Eigen::Vector2d(-10, -10), Eigen::Vector2d(10, 10), engine);
+  const Eigen::MatrixXd x =
+      sample_in_box(truth, n, Eigen::Vector2d(-10, -10), Eigen::Vector2d(10, 10), engine);
   EmSettings em;
   em.components = 2;
   const GaussianMixture fit = fit_gaussian_mixture(x, Eigen::VectorXd::Ones(n), em);
   ASSERT_EQ(fit.means.size(), 2u);
-  const int a = fit.means[0](0) < fit.means[1](0) ? 0 : 1;  // component matching truth 0
+  const int a = fit.means[0](0) < fit.means[1](0) ? 0 : 1; // component matching truth 0
   const int b = 1 - a;
   // Sampling errors with n = 4000: weight sd √(0.21/4000) ≈ 0.007, mean sd ≈ √(0.005/1200) ≈
   // 0.002, covariance entries relative sd ≈ √(2/1200) ≈ 4 %: tolerances are ≈ 4 sd.
@@ -213,7 +220,8 @@ TEST(GaussianMixture, EmRecoversTwoComponents) {
   EXPECT_NEAR((fit.covariances[b] - c1).norm() / c1.norm(), 0.0, 0.15);
   // Weighted EM: weights w ∝ 1 on points of component 0's side only recover one component.
   Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
-  for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(n); ++i) w(i) = x(i, 0) < 0.47 ? 1.0 : 0.0;
+  for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(n); ++i)
+    w(i) = x(i, 0) < 0.47 ? 1.0 : 0.0;
   const GaussianMixture one = fit_gaussian_mixture(x, w, EmSettings{1, 200, 1e-10, 1e-9});
   EXPECT_NEAR(one.means[0](0), 0.25, 0.01);
 }
@@ -242,9 +250,9 @@ TEST(Sis, LinearGaussianPosterior) {
   const std::vector<Parameter> params{{"a", 0.0, 1.0}, {"b", 0.0, 1.0}};
   SisSettings s;
   s.samples = 1000;
-  s.fixed_sigma = 1e-3;  // relative error √σ ≈ 3 %: posterior sd ≈ 0.02–0.05, far from the box
+  s.fixed_sigma = 1e-3; // relative error √σ ≈ 3 %: posterior sd ≈ 0.02–0.05, far from the box
   s.sigma_min = 0.0;
-  s.proposal_correction = true;  // weights = L / q: each iteration estimates the true posterior
+  s.proposal_correction = true; // weights = L / q: each iteration estimates the true posterior
   s.correction_guard = 0.0;
   // Covariances × 2 give the proposal heavier tails than the posterior: without, importance
   // sampling from an ensemble-fitted GMM under-estimates the variance (≈ −15 % at N = 1000).
@@ -258,7 +266,8 @@ TEST(Sis, LinearGaussianPosterior) {
   ASSERT_EQ(r.iterations.size(), 4u);
   const IterationResult& it = r.iterations.back();
   EXPECT_TRUE(it.correction_used);
-  for (const auto& x : r.iterations) std::printf("iteration %zu: ESS/N = %.3f\n", x.iteration, x.ess_fraction);
+  for (const auto& x : r.iterations)
+    std::printf("iteration %zu: ESS/N = %.3f\n", x.iteration, x.ess_fraction);
 
   Eigen::Matrix2d precision = Eigen::Matrix2d::Zero();
   Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
@@ -275,7 +284,8 @@ TEST(Sis, LinearGaussianPosterior) {
   // Importance-sampling error with n_eff = ESS·N effective samples: sd(mean) ≈ sd/√n_eff,
   // relative sd(variance) ≈ √(2/n_eff). Tolerances: 4 of these standard errors.
   const double n_eff = it.ess_fraction * static_cast<double>(s.samples);
-  std::printf("linear-Gaussian: ESS/N = %.3f, mean (%.5f, %.5f) vs (%.5f, %.5f), sd (%.5f, %.5f) vs (%.5f, %.5f)\n",
+  std::printf("linear-Gaussian: ESS/N = %.3f, mean (%.5f, %.5f) vs (%.5f, %.5f), sd (%.5f, %.5f) "
+              "vs (%.5f, %.5f)\n",
               it.ess_fraction, it.mean(0), it.mean(1), mean(0), mean(1), std::sqrt(var(0)),
               std::sqrt(var(1)), std::sqrt(cov(0, 0)), std::sqrt(cov(1, 1)));
   EXPECT_GT(n_eff, 200.0);
@@ -339,8 +349,9 @@ const std::vector<Parameter> awkward_params{{"a", 0.0, 1.0}, {"b", 0.0, 1.0}};
 
 TEST(Sis, FailedRunsRecordedWithZeroWeight) {
   const fs::path out = scratch("failures");
-  const SisResult r = run_sis(awkward_params, awkward_data(), [](const Eigen::VectorXd& t) { return awkward_model(t, nullptr); },
-                              small_settings(1), out);
+  const SisResult r = run_sis(
+      awkward_params, awkward_data(),
+      [](const Eigen::VectorXd& t) { return awkward_model(t, nullptr); }, small_settings(1), out);
   const IterationResult& it0 = r.iterations[0];
   EXPECT_GT(it0.failed, 0u);
   bool saw_throw = false, saw_nan = false;
@@ -361,7 +372,7 @@ TEST(Sis, FailedRunsRecordedWithZeroWeight) {
   // failures.txt beside samples.csv: one line `sample<TAB>reason` per failed sample, in order.
   std::ifstream failures(out / "iter_000" / "failures.txt");
   std::string line;
-  std::getline(failures, line);  // header
+  std::getline(failures, line); // header
   std::size_t listed = 0;
   for (std::size_t i = 0; i < it0.runs.size(); ++i) {
     if (it0.runs[i].ok) continue;
@@ -371,28 +382,33 @@ TEST(Sis, FailedRunsRecordedWithZeroWeight) {
   }
   EXPECT_EQ(listed, it0.failed);
   EXPECT_FALSE(std::getline(failures, line)) << "extra line: " << line;
-  for (const auto& it : r.iterations) EXPECT_LE(it.sigma, r.iterations[0].sigma);
+  for (const auto& it : r.iterations)
+    EXPECT_LE(it.sigma, r.iterations[0].sigma);
   EXPECT_TRUE(fs::exists(out / "iterations.h5"));
   EXPECT_TRUE(fs::exists(out / "iter_002" / "samples.csv"));
 }
 
 TEST(Sis, StopReasonNamesEveryLimitHit) {
   // 40 samples per iteration: after iteration 2 (120 runs) the next would need 160.
-  const std::vector<std::pair<std::size_t, std::string>> budgets{
-      {1000, "iterations"}, {159, "iterations and budget"}};
+  const std::vector<std::pair<std::size_t, std::string>> budgets{{1000, "iterations"},
+                                                                 {159, "iterations and budget"}};
   for (const auto& [max_runs, reason] : budgets) {
     SisSettings s = small_settings(1);
     s.max_runs = max_runs;
-    const SisResult r = run_sis(awkward_params, awkward_data(), [](const Eigen::VectorXd& t) { return awkward_model(t, nullptr); },
-                                s, scratch("stop_" + std::to_string(max_runs)));
+    const SisResult r = run_sis(
+        awkward_params, awkward_data(),
+        [](const Eigen::VectorXd& t) { return awkward_model(t, nullptr); }, s,
+        scratch("stop_" + std::to_string(max_runs)));
     EXPECT_EQ(r.iterations.size(), 3u);
     EXPECT_EQ(r.stop_reason, reason);
   }
   SisSettings s = small_settings(1);
   s.max_iterations = 10;
-  s.max_runs = 119;  // iteration 2 would exceed it: stop after 80 runs on the budget alone
-  const SisResult r = run_sis(awkward_params, awkward_data(), [](const Eigen::VectorXd& t) { return awkward_model(t, nullptr); },
-                              s, scratch("stop_budget"));
+  s.max_runs = 119; // iteration 2 would exceed it: stop after 80 runs on the budget alone
+  const SisResult r = run_sis(
+      awkward_params, awkward_data(),
+      [](const Eigen::VectorXd& t) { return awkward_model(t, nullptr); }, s,
+      scratch("stop_budget"));
   EXPECT_EQ(r.iterations.size(), 2u);
   EXPECT_EQ(r.stop_reason, "budget");
 }
@@ -401,21 +417,22 @@ TEST(Sis, ResumeAfterKillIsIdentical) {
   const Observations data = awkward_data();
   std::atomic<int> calls_a{0}, calls_b{0};
   const fs::path full_out = scratch("resume_full");
-  const SisResult full = run_sis(awkward_params, data, [&](const Eigen::VectorXd& t) { return awkward_model(t, &calls_a); },
-                                 small_settings(2), full_out);
+  const SisResult full = run_sis(
+      awkward_params, data, [&](const Eigen::VectorXd& t) { return awkward_model(t, &calls_a); },
+      small_settings(2), full_out);
   const fs::path out = scratch("resume_killed");
   auto model_b = [&](const Eigen::VectorXd& t) { return awkward_model(t, &calls_b); };
   SisSettings s = small_settings(2);
-  s.max_new_runs = 27;  // killed in the middle of iteration 0
+  s.max_new_runs = 27; // killed in the middle of iteration 0
   EXPECT_EQ(run_sis(awkward_params, data, model_b, s, out).stop_reason, "interrupted");
-  s.max_new_runs = 30;  // killed again in the middle of iteration 1
+  s.max_new_runs = 30; // killed again in the middle of iteration 1
   const SisResult second = run_sis(awkward_params, data, model_b, s, out);
   EXPECT_EQ(second.stop_reason, "interrupted");
   EXPECT_EQ(second.loaded_runs, 27u);
   s.max_new_runs = std::numeric_limits<std::size_t>::max();
   const SisResult resumed = run_sis(awkward_params, data, model_b, s, out);
   expect_identical(full, resumed);
-  EXPECT_EQ(calls_a.load(), calls_b.load());  // no finished run repeated, none lost
+  EXPECT_EQ(calls_a.load(), calls_b.load()); // no finished run repeated, none lost
   EXPECT_EQ(slurp(out / "iterations.csv"), slurp(full_out / "iterations.csv"));
   EXPECT_EQ(slurp(out / "iter_002" / "samples.csv"), slurp(full_out / "iter_002" / "samples.csv"));
 }
@@ -423,8 +440,10 @@ TEST(Sis, ResumeAfterKillIsIdentical) {
 TEST(Sis, OneAndTwoThreadsBitIdentical) {
   const Observations data = awkward_data();
   auto model = [](const Eigen::VectorXd& t) { return awkward_model(t, nullptr); };
-  const SisResult one = run_sis(awkward_params, data, model, small_settings(1), scratch("threads1"));
-  const SisResult two = run_sis(awkward_params, data, model, small_settings(2), scratch("threads2"));
+  const SisResult one =
+      run_sis(awkward_params, data, model, small_settings(1), scratch("threads1"));
+  const SisResult two =
+      run_sis(awkward_params, data, model, small_settings(2), scratch("threads2"));
   expect_identical(one, two);
 }
 
@@ -446,7 +465,8 @@ TEST(Sis, TwoRanksMatchOneProcess) {
       s.barrier = [&] { sync.arrive_and_wait(); };
       results[r] = run_sis(awkward_params, data, model, s, out);
     });
-  for (auto& t : ranks) t.join();
+  for (auto& t : ranks)
+    t.join();
   expect_identical(one, results[0]);
   expect_identical(one, results[1]);
   EXPECT_EQ(results[0].new_runs + results[1].new_runs, one.new_runs);
@@ -456,8 +476,9 @@ TEST(Sis, OfflineEqualsOnline) {
   const Observations data = awkward_data();
   SisSettings s = small_settings(1);
   s.max_iterations = 1;
-  const SisResult online = run_sis(awkward_params, data, [](const Eigen::VectorXd& t) { return awkward_model(t, nullptr); },
-                                   s, scratch("online"));
+  const SisResult online = run_sis(
+      awkward_params, data, [](const Eigen::VectorXd& t) { return awkward_model(t, nullptr); }, s,
+      scratch("online"));
   // Export the runs as another code would: a parameter table and one observables file per run.
   const fs::path dir = scratch("offline_input");
   const IterationResult& it = online.iterations[0];
@@ -471,22 +492,23 @@ TEST(Sis, OfflineEqualsOnline) {
     }
   }
   for (std::size_t i = 0; i < it.runs.size(); ++i) {
-    if (!it.runs[i].ok) continue;  // failed runs leave no file: offline records them as failed
+    if (!it.runs[i].ok) continue; // failed runs leave no file: offline records them as failed
     std::ofstream f(dir / ("run_" + std::to_string(i) + ".dat"));
     f << "# step u v\n";
     for (Eigen::Index t = 0; t < 4; ++t) {
       char line[128];
-      std::snprintf(line, sizeof line, "%d %.17g %.17g\n", static_cast<int>(t), it.runs[i].observables(t, 0),
-                    it.runs[i].observables(t, 1));
+      std::snprintf(line, sizeof line, "%d %.17g %.17g\n", static_cast<int>(t),
+                    it.runs[i].observables(t, 0), it.runs[i].observables(t, 1));
       f << line;
     }
   }
-  {  // the record itself: offline mode checks each run's control column against it
+  { // the record itself: offline mode checks each run's control column against it
     std::ofstream f(dir / "data.txt");
     f << "# step u v\n";
     for (Eigen::Index t = 0; t < 4; ++t) {
       char line[128];
-      std::snprintf(line, sizeof line, "%d %.17g %.17g\n", static_cast<int>(t), data.values(t, 0), data.values(t, 1));
+      std::snprintf(line, sizeof line, "%d %.17g %.17g\n", static_cast<int>(t), data.values(t, 0),
+                    data.values(t, 1));
       f << line;
     }
   }
@@ -496,7 +518,8 @@ TEST(Sis, OfflineEqualsOnline) {
   spec.observables = {"u", "v"};
   spec.units = {"1", "1"};
   spec.covariance_factors = {1.0, 0.5};
-  const OfflineRuns runs = load_offline_runs(awkward_params, spec, dir / "parameters.txt", (dir / "run_{index}.dat").string());
+  const OfflineRuns runs = load_offline_runs(awkward_params, spec, dir / "parameters.txt",
+                                             (dir / "run_{index}.dat").string());
   const IterationResult off = run_offline(awkward_params, data, runs, s, scratch("offline"));
   EXPECT_EQ(off.sigma, it.sigma);
   EXPECT_TRUE(off.weights == it.weights);
@@ -507,7 +530,8 @@ TEST(Sis, OfflineEqualsOnline) {
 TEST(CalibrationCase, UnknownKeyFailsWithValidKeys) {
   const fs::path dir = scratch("case");
   std::ofstream(dir / "c.yaml") << "name: x\nparameters:\n  - {name: a, lower: 0, upper: 1}\n"
-                                   "filter: {samples: 10, sampels: 3}\nmodel: {type: offline, parameter_table: p, observables: o}\n";
+                                   "filter: {samples: 10, sampels: 3}\nmodel: {type: offline, "
+                                   "parameter_table: p, observables: o}\n";
   try {
     load_calibration_case(dir / "c.yaml");
     FAIL() << "no error";
@@ -525,10 +549,12 @@ TEST(CalibrationCase, BadFilterValueNamesItsKey) {
   std::ofstream(dir / "c.yaml") << "name: x\nparameters:\n  - {name: a, lower: 0, upper: 1}\n"
                                    "filter: {samples: 10, proposal_inflation: -2}\n"
                                    "model: {type: offline, parameter_table: p, observables: o}\n";
-  std::ofstream(dir / "d.yaml") << "name: x\nparameters:\n  - {name: a, lower: 0, upper: 1}\n"
-                                   "filter: {samples: ten}\nmodel: {type: offline, parameter_table: p, observables: o}\n";
-  for (const auto& [name, expected] : {std::pair{"c.yaml", "c.yaml: key 'filter.proposal_inflation': must be > 0, got '-2'"},
-                                       std::pair{"d.yaml", "d.yaml: key 'filter.samples': expected an integer, got 'ten'"}}) {
+  std::ofstream(dir / "d.yaml")
+      << "name: x\nparameters:\n  - {name: a, lower: 0, upper: 1}\n"
+         "filter: {samples: ten}\nmodel: {type: offline, parameter_table: p, observables: o}\n";
+  for (const auto& [name, expected] :
+       {std::pair{"c.yaml", "c.yaml: key 'filter.proposal_inflation': must be > 0, got '-2'"},
+        std::pair{"d.yaml", "d.yaml: key 'filter.samples': expected an integer, got 'ten'"}}) {
     try {
       load_calibration_case(dir / name);
       ADD_FAILURE() << "no error for " << name;
@@ -541,12 +567,15 @@ TEST(CalibrationCase, BadFilterValueNamesItsKey) {
 TEST(CalibrationCase, LinearModelAndItsShapeCheck) {
   const fs::path dir = scratch("linear_case");
   std::ofstream(dir / "d.txt") << "x y z\n0 1 2\n1 3 4\n";
-  const std::string head = "name: x\ndata: {file: " + (dir / "d.txt").string() +
-                           ", control: x, observables: [y, z], covariance_factors: {y: 1, z: 1}}\n"
-                           "parameters:\n  - {name: a, lower: 0, upper: 1}\n  - {name: b, lower: 0, upper: 1}\n";
-  std::ofstream(dir / "ok.yaml") << head << "model: {type: linear, matrix: [[1, 0], [0, 1], [1, 1], [2, -1]]}\n";
+  const std::string head =
+      "name: x\ndata: {file: " + (dir / "d.txt").string() +
+      ", control: x, observables: [y, z], covariance_factors: {y: 1, z: 1}}\n"
+      "parameters:\n  - {name: a, lower: 0, upper: 1}\n  - {name: b, lower: 0, upper: 1}\n";
+  std::ofstream(dir / "ok.yaml")
+      << head << "model: {type: linear, matrix: [[1, 0], [0, 1], [1, 1], [2, -1]]}\n";
   const CalibrationCase c = load_calibration_case(dir / "ok.yaml");
-  const Eigen::MatrixXd y = make_linear_model(c, load_observations(c.data))(Eigen::Vector2d(0.25, 0.5));
+  const Eigen::MatrixXd y =
+      make_linear_model(c, load_observations(c.data))(Eigen::Vector2d(0.25, 0.5));
   // Rows t·K + k of A: (t, k) = (0, y), (0, z), (1, y), (1, z); exact in binary.
   ASSERT_EQ(y.rows(), 2);
   ASSERT_EQ(y.cols(), 2);
@@ -554,7 +583,8 @@ TEST(CalibrationCase, LinearModelAndItsShapeCheck) {
   EXPECT_EQ(y(0, 1), 0.5);
   EXPECT_EQ(y(1, 0), 0.75);
   EXPECT_EQ(y(1, 1), 0.0);
-  std::ofstream(dir / "short.yaml") << head << "model: {type: linear, matrix: [[1, 0], [0, 1], [1, 1]]}\n";
+  std::ofstream(dir / "short.yaml")
+      << head << "model: {type: linear, matrix: [[1, 0], [0, 1], [1, 1]]}\n";
   const CalibrationCase bad = load_calibration_case(dir / "short.yaml");
   try {
     make_linear_model(bad, load_observations(bad.data));
@@ -577,12 +607,17 @@ TEST(CalibrationCase, ErrorsNameFileKeyAndValue) {
        "key 'model.matrix[1]': has 2 entries, expected one per parameter (1)"},
       {"parameters:\n  - {name: a, lower: 2, upper: 1}\n" + offline,
        "key 'parameters[0]': needs lower < upper, got lower '2', upper '1'"},
-      {one + "  - {name: a, lower: 0, upper: 3}\n" + offline, "key 'parameters[1].name': duplicate parameter 'a'"},
-      {"data: {units: {p: GPa}}\n" + one + offline, "key 'data.units.p': unknown value 'GPa' (valid: MPa, kPa, Pa, 1)"},
-      {"data: {covariance_factors: {x: 1}}\n" + one + offline, "key 'data.covariance_factors.x': unknown key"},
+      {one + "  - {name: a, lower: 0, upper: 3}\n" + offline,
+       "key 'parameters[1].name': duplicate parameter 'a'"},
+      {"data: {units: {p: GPa}}\n" + one + offline,
+       "key 'data.units.p': unknown value 'GPa' (valid: MPa, kPa, Pa, 1)"},
+      {"data: {covariance_factors: {x: 1}}\n" + one + offline,
+       "key 'data.covariance_factors.x': unknown key"},
       {"threads: -1\n" + one + offline, "key 'threads': must lie in [0, 4096]"},
-      {one + "filter: {target_ess: .nan}\n" + offline, "key 'filter.target_ess': must be finite, got '.nan'"},
-      {one + "filter: {samples: 10, max_runs: 5}\n" + offline, "key 'filter.max_runs': must be >= filter.samples"},
+      {one + "filter: {target_ess: .nan}\n" + offline,
+       "key 'filter.target_ess': must be finite, got '.nan'"},
+      {one + "filter: {samples: 10, max_runs: 5}\n" + offline,
+       "key 'filter.max_runs': must be >= filter.samples"},
       {one + "model: {type: offline, parameter_table: p, observables: o, strain: s}\n",
        "key 'model.strain': unknown key of model type 'offline'"},
       {one + "model: {type: surrogate}\n", "key 'model.type': unknown value 'surrogate'"},
@@ -603,8 +638,9 @@ TEST(CalibrationCase, ErrorsNameFileKeyAndValue) {
 }
 
 TEST(CalibrationCase, LoadsMeasuredRecordInPascal) {
-  DataSpec spec;  // default path, relative to the repo root (tests run there)
-  if (!fs::exists(spec.file)) GTEST_SKIP() << "no measured record at " << spec.file << " (../shared absent)";
+  DataSpec spec; // default path, relative to the repo root (tests run there)
+  if (!fs::exists(spec.file))
+    GTEST_SKIP() << "no measured record at " << spec.file << " (../shared absent)";
   const Observations o = load_observations(spec);
   ASSERT_EQ(o.values.rows(), 101);
   EXPECT_DOUBLE_EQ(o.values(0, 0), 5.5873e6);
@@ -613,5 +649,5 @@ TEST(CalibrationCase, LoadsMeasuredRecordInPascal) {
   EXPECT_EQ(o.units[0], "Pa");
 }
 
-}  // namespace
-}  // namespace granwave::calibration
+} // namespace
+} // namespace granwave::calibration

@@ -2,20 +2,19 @@
 // read back, the offline input checks, the converter of its pickles, and the chained offline
 // calibration against GrainLearning's own posterior of its linear test ensemble
 // (calibration/testdata/grainlearning/, BSD-3, commit fcbf493 of GrainLearning).
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-
-#include <gtest/gtest.h>
-
 #include "calibration/calibration_case.hpp"
 #include "calibration/grainlearning_format.hpp"
 #include "calibration/offline_calibration.hpp"
 #include "calibration/sha256.hpp"
 #include "src/input_error.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <sstream>
 
 namespace granwave::calibration {
 namespace {
@@ -41,11 +40,12 @@ TEST(GrainLearning, TablesWithTheirTextColumn) {
   // by GrainLearning (%.10e): 2.5000000000e-01, 6.6666666667e+00.
   EXPECT_EQ(t.values(1, t.column("a")), 0.25);
   EXPECT_EQ(t.values(1, t.column("b")), 6.6666666667);
-  const GrainLearningTable oedo = read_grainlearning_table("calibration/testdata/grainlearning/oedo/smcTable0.txt");
+  const GrainLearningTable oedo =
+      read_grainlearning_table("calibration/testdata/grainlearning/oedo/smcTable0.txt");
   ASSERT_EQ(oedo.values.rows(), 100);
   EXPECT_EQ(oedo.descriptions[42], "Iter0_Sample042");
   EXPECT_EQ(sample_number(oedo.descriptions[42]), 42);
-  EXPECT_EQ(oedo.values(0, oedo.column("k_r")), 8000.0);  // 8e-6 N·m/rad in units of 1e-9
+  EXPECT_EQ(oedo.values(0, oedo.column("k_r")), 8000.0); // 8e-6 N·m/rad in units of 1e-9
   EXPECT_EQ(sample_number("linear_Iter3_Sample19"), 19);
   EXPECT_EQ(sample_number("run_7"), -1);
   EXPECT_EQ(sample_digits(20), 2);
@@ -62,12 +62,14 @@ TEST(GrainLearning, PlainNpyNativePickledRefused) {
   const TextTable own = read_text_table(linear_dir / "iter0" / "linear_Iter0_params.txt");
   for (Eigen::Index i = 0; i < 20; ++i)
     for (std::size_t t = 0; t < 100; ++t)
-      EXPECT_NEAR(a.values[static_cast<std::size_t>(i) * 100 + t], own.values(i, 0) * static_cast<double>(t) + own.values(i, 1), 1e-12);
+      EXPECT_NEAR(a.values[static_cast<std::size_t>(i) * 100 + t],
+                  own.values(i, 0) * static_cast<double>(t) + own.values(i, 1), 1e-12);
   try {
     read_npy(linear_dir / "iter0" / "linear_Iter0_Sample00.npy");
     FAIL() << "pickled .npy accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("grainlearning_convert.py"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("grainlearning_convert.py"), std::string::npos)
+        << e.what();
   }
   const fs::path dir = scratch("npy");
   const std::vector<double> v{1.5, -2.0, 3.25e-300, 4.0, 5.0, 6.0};
@@ -81,47 +83,63 @@ TEST(GrainLearning, PlainNpyNativePickledRefused) {
 // back the committed plain files (which it made), and a gmm pickle gives a mixture whose weights
 // sum to 1 with positive-definite covariances. Skipped without python3-numpy.
 TEST(GrainLearning, ConverterOnItsPickles) {
-  if (std::system("/usr/bin/python3 -c 'import numpy' > /dev/null 2>&1") != 0) GTEST_SKIP() << "no python3-numpy";
+  if (std::system("/usr/bin/python3 -c 'import numpy' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no python3-numpy";
   const fs::path dir = scratch("convert");
   const std::string py = "/usr/bin/python3 calibration/grainlearning_convert.py ";
-  ASSERT_EQ(std::system((py + "runs " + (dir / "one.npy").string() + " f " + (dir / "one_params.txt").string() + " a,b " +
-                         (linear_dir / "iter0" / "linear_Iter0_Sample00.npy").string()).c_str()), 0);
+  ASSERT_EQ(std::system((py + "runs " + (dir / "one.npy").string() + " f " +
+                         (dir / "one_params.txt").string() + " a,b " +
+                         (linear_dir / "iter0" / "linear_Iter0_Sample00.npy").string())
+                            .c_str()),
+            0);
   const NpyArray one = read_npy(dir / "one.npy");
   const NpyArray all = read_npy(linear_dir / "iter0" / "linear_Iter0_sim.npy");
   ASSERT_EQ(one.shape, (std::vector<std::size_t>{1, 1, 100}));
-  for (std::size_t t = 0; t < 100; ++t) EXPECT_EQ(one.values[t], all.values[t]);
-  ASSERT_EQ(std::system((py + "posterior " + (linear_dir / "iter0" / "posterior.npy").string() + " " +
-                         (dir / "posterior.txt").string()).c_str()), 0);
+  for (std::size_t t = 0; t < 100; ++t)
+    EXPECT_EQ(one.values[t], all.values[t]);
+  ASSERT_EQ(std::system((py + "posterior " + (linear_dir / "iter0" / "posterior.npy").string() +
+                         " " + (dir / "posterior.txt").string())
+                            .c_str()),
+            0);
   std::ifstream a(dir / "posterior.txt"), b(linear_dir / "iter0" / "posterior0_reference.txt");
   std::stringstream sa, sb;
   sa << a.rdbuf();
   sb << b.rdbuf();
   EXPECT_EQ(sa.str(), sb.str());
-  ASSERT_EQ(std::system((py + "gmm calibration/testdata/grainlearning/oedo/gmm_iter0.pkl " + (dir / "gmm.txt").string() +
-                         " E,mu,k_r,mu_r").c_str()), 0);
+  ASSERT_EQ(std::system((py + "gmm calibration/testdata/grainlearning/oedo/gmm_iter0.pkl " +
+                         (dir / "gmm.txt").string() + " E,mu,k_r,mu_r")
+                            .c_str()),
+            0);
   const ScaledMixture m = read_mixture_text(dir / "gmm.txt");
   EXPECT_EQ(m.mixture.means.size(), 10u);
   EXPECT_NEAR(m.mixture.weights.sum(), 1.0, 1e-15);
-  EXPECT_EQ(m.scale(2), 9840.0);  // max_params of k_r in its table's units
+  EXPECT_EQ(m.scale(2), 9840.0); // max_params of k_r in its table's units
   // Its density at the first 5 rows of the oedometric table (k_r in nN·m/rad, so the case's SI
   // values are divided by 1e-9 first) against numpy on the pickle's own arrays (u = θ / max).
   const std::string numpy_density =
       "import numpy as np, pickle, sys\n"
       "class S:\n  def __init__(s, *a, **k): pass\n  def __setstate__(s, d): s.__dict__.update(d)\n"
-      "class U(pickle.Unpickler):\n  def find_class(s, m, n): return type(n, (S,), {}) if m.startswith('sklearn') else super().find_class(m, n)\n"
+      "class U(pickle.Unpickler):\n  def find_class(s, m, n): return type(n, (S,), {}) if "
+      "m.startswith('sklearn') else super().find_class(m, n)\n"
       "mx, g = U(open('calibration/testdata/grainlearning/oedo/gmm_iter0.pkl', 'rb')).load()\n"
-      "t = np.genfromtxt('calibration/testdata/grainlearning/oedo/smcTable0.txt', comments='!')[:5, -4:] / mx\n"
+      "t = np.genfromtxt('calibration/testdata/grainlearning/oedo/smcTable0.txt', "
+      "comments='!')[:5, -4:] / mx\n"
       "for u in t:\n"
-      "  terms = [np.log(w) - 0.5 * (np.linalg.solve(c, u - m) @ (u - m) + np.log(np.linalg.det(2 * np.pi * c)))"
+      "  terms = [np.log(w) - 0.5 * (np.linalg.solve(c, u - m) @ (u - m) + np.log(np.linalg.det(2 "
+      "* np.pi * c)))"
       " for w, m, c in zip(g.weights_, g.means_, g.covariances_)]\n"
       "  print(repr(np.logaddexp.reduce(terms)))\n";
   std::ofstream(dir / "density.py") << numpy_density;
-  ASSERT_EQ(std::system(("/usr/bin/python3 " + (dir / "density.py").string() + " > " + (dir / "density.txt").string()).c_str()), 0);
+  ASSERT_EQ(std::system(("/usr/bin/python3 " + (dir / "density.py").string() + " > " +
+                         (dir / "density.txt").string())
+                            .c_str()),
+            0);
   const std::vector<Parameter> oedo{{"young_modulus", 1e11, 2e11, "Pa", "E", 1.0},
                                     {"friction_angle", 0.3, 0.5, "rad", "mu", 1.0},
                                     {"rolling_stiffness", 0.0, 1e-5, "N·m/rad", "k_r", 1e-9},
                                     {"rolling_friction", 0.1, 0.5, "1", "mu_r", 1.0}};
-  const ParameterTable table = read_parameter_table(oedo, "calibration/testdata/grainlearning/oedo/smcTable0.txt");
+  const ParameterTable table =
+      read_parameter_table(oedo, "calibration/testdata/grainlearning/oedo/smcTable0.txt");
   EXPECT_EQ(table.samples(0, 2), 8000.0 * 1e-9);
   const Eigen::VectorXd log_q = mixture_log_density(m, oedo, table.samples.topRows(5));
   std::ifstream expected(dir / "density.txt");
@@ -132,8 +150,10 @@ TEST(GrainLearning, ConverterOnItsPickles) {
     EXPECT_NEAR(log_q(i), reference, 1e-9) << "row " << i;
   }
   // Bad input: one line, exit 2, nothing written.
-  EXPECT_NE(std::system((py + "posterior " + (linear_dir / "linear_obs.dat").string() + " " + (dir / "no.txt").string() +
-                         " 2> /dev/null").c_str()), 0);
+  EXPECT_NE(std::system((py + "posterior " + (linear_dir / "linear_obs.dat").string() + " " +
+                         (dir / "no.txt").string() + " 2> /dev/null")
+                            .c_str()),
+            0);
   EXPECT_FALSE(fs::exists(dir / "no.txt"));
 }
 
@@ -142,7 +162,8 @@ TEST(GrainLearning, ConverterOnItsPickles) {
 // per-run _sim.txt + _param.txt files and its ensemble .npy all give the same values.
 TEST(GrainLearning, WrittenLayoutReadsBack) {
   const fs::path dir = scratch("round_trip");
-  std::ofstream(dir / "data.txt") << "# e_a p n\n0.0 5.0 0.40\n0.001 6.0 0.39\n0.002 7.5 0.38\n0.003 8.25 0.37\n";
+  std::ofstream(dir / "data.txt")
+      << "# e_a p n\n0.0 5.0 0.40\n0.001 6.0 0.39\n0.002 7.5 0.38\n0.003 8.25 0.37\n";
   DataSpec data;
   data.file = dir / "data.txt";
   data.observables = {"p", "n"};
@@ -168,20 +189,25 @@ TEST(GrainLearning, WrittenLayoutReadsBack) {
     e.observables.push_back(y);
   }
   write_grainlearning_ensemble(dir / "iter0", e);
-  for (const std::string pattern : {"oedo_Iter0_Sample{sample}_sim.txt", "{description}_sim.txt", "oedo_Iter0_sim.npy"}) {
+  for (const std::string pattern :
+       {"oedo_Iter0_Sample{sample}_sim.txt", "{description}_sim.txt", "oedo_Iter0_sim.npy"}) {
     OfflineIteration spec;
     spec.parameter_table = dir / "iter0" / "oedo_Iter0_Samples.txt";
     spec.observables = (dir / "iter0" / pattern).string();
     const OfflineRuns r = load_offline_iteration(parameters, data, spec, 0, "error");
     ASSERT_EQ(r.runs.size(), 3u) << pattern;
     for (int i = 0; i < 3; ++i) {
-      ASSERT_TRUE(r.runs[static_cast<std::size_t>(i)].ok) << r.runs[static_cast<std::size_t>(i)].reason;
-      EXPECT_EQ(r.samples(i, 0), e.parameters(i, 0));  // factor 1: 17 digits read back exactly
+      ASSERT_TRUE(r.runs[static_cast<std::size_t>(i)].ok)
+          << r.runs[static_cast<std::size_t>(i)].reason;
+      EXPECT_EQ(r.samples(i, 0), e.parameters(i, 0)); // factor 1: 17 digits read back exactly
       // SI → ÷ 1e-9 → 17 digits → × 1e-9: two roundings, ≤ 2 ulp.
       EXPECT_NEAR(r.samples(i, 1) / e.parameters(i, 1) - 1.0, 0.0, 4.5e-16);
       const Eigen::MatrixXd& y = r.runs[static_cast<std::size_t>(i)].observables;
       EXPECT_LE(((y - e.observables[static_cast<std::size_t>(i)]).array().abs() /
-                 e.observables[static_cast<std::size_t>(i)].array().abs()).maxCoeff(), 4.5e-16) << pattern;
+                 e.observables[static_cast<std::size_t>(i)].array().abs())
+                    .maxCoeff(),
+                4.5e-16)
+          << pattern;
     }
   }
 }
@@ -200,7 +226,7 @@ TEST(GrainLearning, OfflineInputsChecked) {
   const std::vector<Parameter> parameters{{"a", 0.0, 1.0}};
   std::ofstream(dir / "table.txt") << "# a\n0.5\n1.5\n";
   std::ofstream(dir / "run_0.txt") << "# x y\n0 1.0\n1 2.1\n2 3.0\n";
-  std::ofstream(dir / "run_1.txt") << "# x y\n0 1.0\n2 2.0\n4 3.0\n";  // control doubled
+  std::ofstream(dir / "run_1.txt") << "# x y\n0 1.0\n2 2.0\n4 3.0\n"; // control doubled
   OfflineIteration spec;
   spec.parameter_table = dir / "table.txt";
   spec.observables = (dir / "run_{index}.txt").string();
@@ -213,23 +239,29 @@ TEST(GrainLearning, OfflineInputsChecked) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message("error").find("table.txt: row 1: a = 1.5 1 outside the box [0, 1]"), std::string::npos) << message("error");
+  EXPECT_NE(message("error").find("table.txt: row 1: a = 1.5 1 outside the box [0, 1]"),
+            std::string::npos)
+      << message("error");
   // With zero weight for run 1 (outside), run 1's bad control column is never read.
   const OfflineRuns r = load_offline_iteration(parameters, data, spec, 0, "zero_weight");
   EXPECT_TRUE(r.runs[0].ok);
   EXPECT_FALSE(r.runs[1].ok);
   EXPECT_NE(r.runs[1].reason.find("outside the box"), std::string::npos);
   std::ofstream(dir / "table.txt") << "# a\n0.5\n0.7\n";
-  EXPECT_NE(message("error").find("run_1.txt: row 2: x = 2, the data has 1"), std::string::npos) << message("error");
+  EXPECT_NE(message("error").find("run_1.txt: row 2: x = 2, the data has 1"), std::string::npos)
+      << message("error");
   std::ofstream(dir / "run_1.txt") << "# x y\n0 1.0\n1 2.0\n2 3.0\n";
   EXPECT_EQ(message("error"), "no error");
-  std::ofstream(dir / "own.txt") << "# a\n0.5\n0.70001\n";  // run 1 was made at another a
+  std::ofstream(dir / "own.txt") << "# a\n0.5\n0.70001\n"; // run 1 was made at another a
   spec.run_parameters = dir / "own.txt";
-  EXPECT_NE(message("error").find("own.txt: a = 0.70001 differs from row 1"), std::string::npos) << message("error");
+  EXPECT_NE(message("error").find("own.txt: a = 0.70001 differs from row 1"), std::string::npos)
+      << message("error");
   spec.run_parameters.clear();
-  std::ofstream(dir / "gl.txt") << "!OMP_NUM_THREADS description key a\n 1 Iter0_Sample0 0 0.5\n 1 Iter0_Sample2 1 0.7\n";
+  std::ofstream(dir / "gl.txt")
+      << "!OMP_NUM_THREADS description key a\n 1 Iter0_Sample0 0 0.5\n 1 Iter0_Sample2 1 0.7\n";
   spec.parameter_table = dir / "gl.txt";
-  EXPECT_NE(message("error").find("gl.txt: row 1 is described as 'Iter0_Sample2' (sample 2)"), std::string::npos)
+  EXPECT_NE(message("error").find("gl.txt: row 1 is described as 'Iter0_Sample2' (sample 2)"),
+            std::string::npos)
       << message("error");
 }
 
@@ -238,14 +270,16 @@ struct Reference {
   Eigen::VectorXd weights;
 };
 Reference read_reference(std::size_t k) {
-  std::ifstream in(linear_dir / ("iter" + std::to_string(k)) / ("posterior" + std::to_string(k) + "_reference.txt"));
+  std::ifstream in(linear_dir / ("iter" + std::to_string(k)) /
+                   ("posterior" + std::to_string(k) + "_reference.txt"));
   Reference r;
   std::string word, line;
   in >> word >> r.sigma;
   std::getline(in, line);
-  std::getline(in, line);  // "# weight"
+  std::getline(in, line); // "# weight"
   std::vector<double> w;
-  for (double v; in >> v;) w.push_back(v);
+  for (double v; in >> v;)
+    w.push_back(v);
   r.weights = Eigen::Map<Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()));
   return r;
 }
@@ -270,22 +304,24 @@ TEST(GrainLearning, ChainWithItsSigmaMatchesItsPosterior) {
     for (Eigen::Index j = 0; j < 2; ++j) {
       const Eigen::VectorXd theta = t.values.col(t.column(j == 0 ? "a" : "b"));
       const double mean = ref.weights.dot(theta);
-      const double cov = std::sqrt(ref.weights.dot((theta.array() - mean).square().matrix())) / mean;
-      std::printf("iteration %zu, %s: mean %.6g (GrainLearning %.6g), CoV %.6g (GrainLearning %.6g), ESS/N %.4f\n", k,
-                  j == 0 ? "a" : "b", it.mean(j), mean, it.cov(j), cov, it.ess_fraction);
+      const double cov =
+          std::sqrt(ref.weights.dot((theta.array() - mean).square().matrix())) / mean;
+      std::printf("iteration %zu, %s: mean %.6g (GrainLearning %.6g), CoV %.6g (GrainLearning "
+                  "%.6g), ESS/N %.4f\n",
+                  k, j == 0 ? "a" : "b", it.mean(j), mean, it.cov(j), cov, it.ess_fraction);
       EXPECT_NEAR(it.mean(j) / mean - 1.0, 0.0, 1e-3);
       EXPECT_NEAR(it.cov(j) / cov - 1.0, 0.0, 1e-3);
-      EXPECT_NEAR(it.mean(j) / mean - 1.0, 0.0, 1e-12);  // what is measured: round-off only
+      EXPECT_NEAR(it.mean(j) / mean - 1.0, 0.0, 1e-12); // what is measured: round-off only
     }
     char name[32];
     std::snprintf(name, sizeof name, "iter_%03zu", k);
     EXPECT_TRUE(fs::exists(out / name / "samples.csv"));
     EXPECT_TRUE(fs::exists(out / name / "next_proposal.txt"));
-    const GrainLearningTable next =
-        read_grainlearning_table(out / name / "next_samples" / ("linear_Iter" + std::to_string(k + 1) + "_Samples.txt"));
+    const GrainLearningTable next = read_grainlearning_table(
+        out / name / "next_samples" / ("linear_Iter" + std::to_string(k + 1) + "_Samples.txt"));
     EXPECT_EQ(next.values.rows(), 20);
   }
-  EXPECT_EQ(r.inputs.size(), 4u * 3u);  // per iteration: table, run parameters, ensemble array
+  EXPECT_EQ(r.inputs.size(), 4u * 3u); // per iteration: table, run parameters, ensemble array
 }
 
 // The same chain with granwave's own σ search (target ESS/N 0.3, σ capped by the previous one):
@@ -293,7 +329,8 @@ TEST(GrainLearning, ChainWithItsSigmaMatchesItsPosterior) {
 // the comparison with GrainLearning's (calibration/README.md).
 TEST(GrainLearning, ChainWithOwnSigmaSearch) {
   const CalibrationCase c = load_calibration_case("cases/grainlearning/linear_chain_search.yaml");
-  const OfflineChainResult r = run_offline_chain(c, load_observations(c.data), scratch("chain_search"));
+  const OfflineChainResult r =
+      run_offline_chain(c, load_observations(c.data), scratch("chain_search"));
   ASSERT_EQ(r.iterations.size(), 4u);
   for (std::size_t k = 0; k < 4; ++k) {
     const IterationResult& it = r.iterations[k];
@@ -304,9 +341,10 @@ TEST(GrainLearning, ChainWithOwnSigmaSearch) {
     if (!capped) {
       EXPECT_NEAR(it.ess_fraction, 0.3, 1e-9);
     }
-    std::printf("own search, iteration %zu: sigma %.6g (GrainLearning %.6g), ESS/N %.4f%s, a %.6g (CoV %.4g), b %.6g (CoV %.4g)\n",
-                k, it.sigma, read_reference(k).sigma, it.ess_fraction, capped ? " (capped)" : "", it.mean(0), it.cov(0),
-                it.mean(1), it.cov(1));
+    std::printf("own search, iteration %zu: sigma %.6g (GrainLearning %.6g), ESS/N %.4f%s, a %.6g "
+                "(CoV %.4g), b %.6g (CoV %.4g)\n",
+                k, it.sigma, read_reference(k).sigma, it.ess_fraction, capped ? " (capped)" : "",
+                it.mean(0), it.cov(0), it.mean(1), it.cov(1));
   }
 }
 
@@ -317,37 +355,41 @@ TEST(GrainLearning, ChainWithOwnSigmaSearch) {
 TEST(GrainLearning, ChainCarriesTheSigmaCapAndTheProposalColumn) {
   const fs::path dir = scratch("cap");
   std::ofstream(dir / "data.txt") << "# x y\n0 1.0\n1 2.0\n2 4.0\n";
-  const double offsets[4] = {0.01, 0.03, 0.05, 0.08};  // relative residual of run i
+  const double offsets[4] = {0.01, 0.03, 0.05, 0.08}; // relative residual of run i
   const double q[4] = {0.5, 1.0, 2.0, 4.0};
   for (int k = 0; k < 2; ++k) {
     std::ofstream table(dir / ("t" + std::to_string(k) + ".txt"));
     table << "# a q\n";
-    for (int i = 0; i < 4; ++i) table << 0.1 + 0.2 * i << ' ' << q[i] << '\n';
+    for (int i = 0; i < 4; ++i)
+      table << 0.1 + 0.2 * i << ' ' << q[i] << '\n';
     for (int i = 0; i < 4; ++i) {
       std::ofstream run(dir / ("r" + std::to_string(k) + "_" + std::to_string(i) + ".txt"));
       const double f = 1.0 + (k + 1) * offsets[i];
       run << "# x y\n0 " << 1.0 * f << "\n1 " << 2.0 * f << "\n2 " << 4.0 * f << '\n';
     }
   }
-  std::ofstream(dir / "case.yaml") << "name: cap\ndata: {file: " << (dir / "data.txt").string()
-                                   << ", control: x, observables: [y], units: {y: \"1\"}, covariance_factors: {y: 1}}\n"
-                                      "parameters:\n  - {name: a, lower: 0, upper: 1}\n"
-                                      "filter: {samples: 4, target_ess: 0.5, correction_guard: 0.0001}\n"
-                                      "model:\n  type: offline\n  iterations:\n"
-                                      "    - {parameter_table: " << (dir / "t0.txt").string() << ", observables: \""
-                                   << (dir / "r0_{index}.txt").string() << "\"}\n"
-                                      "    - {parameter_table: " << (dir / "t1.txt").string() << ", observables: \""
-                                   << (dir / "r1_{index}.txt").string() << "\", proposal: {column: q}}\n";
+  std::ofstream(dir / "case.yaml")
+      << "name: cap\ndata: {file: " << (dir / "data.txt").string()
+      << ", control: x, observables: [y], units: {y: \"1\"}, covariance_factors: {y: 1}}\n"
+         "parameters:\n  - {name: a, lower: 0, upper: 1}\n"
+         "filter: {samples: 4, target_ess: 0.5, correction_guard: 0.0001}\n"
+         "model:\n  type: offline\n  iterations:\n"
+         "    - {parameter_table: "
+      << (dir / "t0.txt").string() << ", observables: \"" << (dir / "r0_{index}.txt").string()
+      << "\"}\n"
+         "    - {parameter_table: "
+      << (dir / "t1.txt").string() << ", observables: \"" << (dir / "r1_{index}.txt").string()
+      << "\", proposal: {column: q}}\n";
   const CalibrationCase c = load_calibration_case(dir / "case.yaml");
   const OfflineChainResult r = run_offline_chain(c, load_observations(c.data), dir / "out");
   ASSERT_EQ(r.iterations.size(), 2u);
   EXPECT_NEAR(r.iterations[0].ess_fraction, 0.5, 1e-9);
-  EXPECT_EQ(r.iterations[1].sigma, r.iterations[0].sigma);  // capped
+  EXPECT_EQ(r.iterations[1].sigma, r.iterations[0].sigma); // capped
   EXPECT_TRUE(r.iterations[1].correction_used);
   const double sigma = r.iterations[1].sigma;
   Eigen::VectorXd w(4);
   for (int i = 0; i < 4; ++i) {
-    const double rel = 2.0 * offsets[i];  // (ŷ − y)/y at every point
+    const double rel = 2.0 * offsets[i]; // (ŷ − y)/y at every point
     w(i) = std::exp(-3.0 * rel * rel / (2.0 * sigma)) / q[i];
   }
   w /= w.sum();
@@ -357,19 +399,25 @@ TEST(GrainLearning, ChainCarriesTheSigmaCapAndTheProposalColumn) {
 
 TEST(GrainLearning, ChainCaseErrors) {
   const fs::path dir = scratch("case_errors");
-  const std::string head = "parameters:\n  - {name: a, lower: 0, upper: 1}\nmodel:\n  type: offline\n";
+  const std::string head =
+      "parameters:\n  - {name: a, lower: 0, upper: 1}\nmodel:\n  type: offline\n";
   const std::vector<std::pair<std::string, std::string>> cases{
       {head + "  iterations: [{parameter_table: t, observables: o, proposal: previous}]\n",
        "key 'model.iterations[0].proposal': iteration 0 has no previous iteration"},
-      {head + "  iterations: [{parameter_table: t, observables: o, sigma: -1}]\n", "key 'model.iterations[0].sigma': must be > 0"},
+      {head + "  iterations: [{parameter_table: t, observables: o, sigma: -1}]\n",
+       "key 'model.iterations[0].sigma': must be > 0"},
       {head + "  iterations: [{parameter_table: t, observables: o, proposal: {density: q}}]\n",
        "key 'model.iterations[0].proposal.density': unknown key"},
-      {head + "  parameter_table: t\n  observables: o\n  iterations: [{parameter_table: t, observables: o}]\n",
+      {head + "  parameter_table: t\n  observables: o\n  iterations: [{parameter_table: t, "
+              "observables: o}]\n",
        "key 'model.iterations': give either"},
-      {head + "  parameter_table: t\n  observables: o\n  outside_box: drop\n", "key 'model.outside_box': unknown value 'drop'"},
-      {"data: {relative_to: max}\n" + head + "  parameter_table: t\n  observables: o\n", "key 'data.relative_to': unknown value 'max'"},
+      {head + "  parameter_table: t\n  observables: o\n  outside_box: drop\n",
+       "key 'model.outside_box': unknown value 'drop'"},
+      {"data: {relative_to: max}\n" + head + "  parameter_table: t\n  observables: o\n",
+       "key 'data.relative_to': unknown value 'max'"},
       {"filter: {initial_design: random}\n" + head + "  parameter_table: t\n  observables: o\n",
-       "key 'filter.initial_design': unknown value 'random' (valid: halton, sobol, latin_hypercube)"}};
+       "key 'filter.initial_design': unknown value 'random' (valid: halton, sobol, "
+       "latin_hypercube)"}};
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const fs::path file = dir / ("c" + std::to_string(i) + ".yaml");
     std::ofstream(file) << cases[i].first;
@@ -377,7 +425,9 @@ TEST(GrainLearning, ChainCaseErrors) {
       load_calibration_case(file);
       ADD_FAILURE() << "no error for " << cases[i].first;
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(file.string() + ": " + cases[i].second), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(file.string() + ": " + cases[i].second),
+                std::string::npos)
+          << e.what();
     }
   }
 }
@@ -390,5 +440,5 @@ TEST(Sha256, KnownVectors) {
   EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
 }
 
-}  // namespace
-}  // namespace granwave::calibration
+} // namespace
+} // namespace granwave::calibration

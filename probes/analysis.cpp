@@ -1,11 +1,10 @@
 // Analyses of dynamic-probe records (SCIENCE §6, verification_formulas §4).
 #include "probes/analysis.hpp"
 
-#include <fftw3.h>
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <fftw3.h>
+#include <nlopt.hpp>
 #include <numbers>
 #include <stdexcept>
 
@@ -18,15 +17,17 @@ double first_peak_time(const std::vector<double>& signal, double interval, doubl
   const std::size_t n = signal.size();
   if (n < 3) return -1.0;
   double top = 0.0;
-  for (double v : signal) top = std::max(top, polarity * v);
+  for (double v : signal)
+    top = std::max(top, polarity * v);
   if (!(top > 0.0)) return -1.0;
   const double level = fraction * top;
   if (polarity * signal[0] >= level && polarity * signal[0] > polarity * signal[1]) return 0.0;
   for (std::size_t j = 1; j + 1 < n; ++j) {
-    const double a = polarity * signal[j - 1], b = polarity * signal[j], c = polarity * signal[j + 1];
+    const double a = polarity * signal[j - 1], b = polarity * signal[j],
+                 c = polarity * signal[j + 1];
     if (b >= level && b >= a && b > c) {
       const double curvature = a - 2.0 * b + c;
-      const double offset = curvature < 0.0 ? 0.5 * (a - c) / curvature : 0.0;  // in (−½, ½)
+      const double offset = curvature < 0.0 ? 0.5 * (a - c) / curvature : 0.0; // in (−½, ½)
       return (static_cast<double>(j) + offset) * interval;
     }
   }
@@ -40,7 +41,8 @@ std::vector<TravelPoint> travel_velocities(const std::vector<double>& source,
   if (receivers.size() != distances.size())
     throw std::invalid_argument("travel_velocities: one distance per receiver record is needed");
   double hi = 0.0, lo = 0.0;
-  for (double v : source) hi = std::max(hi, v), lo = std::min(lo, v);
+  for (double v : source)
+    hi = std::max(hi, v), lo = std::min(lo, v);
   const double polarity = hi >= -lo ? 1.0 : -1.0;
   const double t0 = first_peak_time(source, interval, polarity, fraction);
   std::vector<TravelPoint> out;
@@ -62,7 +64,7 @@ std::size_t padded(std::size_t length, std::size_t padded_length) {
   return std::max(length, padded_length);
 }
 
-}  // namespace
+} // namespace
 
 std::vector<double> spectrum_frequencies(std::size_t length, double interval,
                                          std::size_t padded_length) {
@@ -86,8 +88,8 @@ std::vector<double> power_spectrum(const std::vector<std::complex<double>>& reco
     if (j < len) {
       w = 1.0;
       if (window == Window::hann) {
-        const double s = std::sin(std::numbers::pi * static_cast<double>(j) /
-                                  static_cast<double>(len - 1));
+        const double s =
+            std::sin(std::numbers::pi * static_cast<double>(j) / static_cast<double>(len - 1));
         w = s * s;
       }
     }
@@ -131,7 +133,8 @@ Spectrum add_spectra(const Spectrum& a, const Spectrum& b) {
     throw std::invalid_argument("add_spectra: spectra on different grids");
   Spectrum s = a;
   for (std::size_t n = 0; n < s.power.size(); ++n)
-    for (std::size_t m = 0; m < s.power[n].size(); ++m) s.power[n][m] += b.power[n][m];
+    for (std::size_t m = 0; m < s.power[n].size(); ++m)
+      s.power[n][m] += b.power[n][m];
   return s;
 }
 
@@ -148,7 +151,7 @@ struct FitData {
   const double* w;
   const double* s;
   std::size_t n;
-  double scale_s;  // peak value: residuals are fitted in units of the peak
+  double scale_s; // peak value: residuals are fitted in units of the peak
 };
 
 // Parameters x = (ω0, γ, h) with h = S0/γ the peak height (better conditioned than S0).
@@ -164,14 +167,15 @@ double fit_objective(const std::vector<double>& x, std::vector<double>& /*grad*/
 
 // Half width at half maximum of the line at `peak` from the first bins below half the peak
 // within lo … hi, linearly interpolated (the distance to lo or hi where it stays above).
-double half_width(const std::vector<double>& frequency, const std::vector<double>& power, std::size_t peak,
-                  std::size_t lo, std::size_t hi) {
+double half_width(const std::vector<double>& frequency, const std::vector<double>& power,
+                  std::size_t peak, std::size_t lo, std::size_t hi) {
   const double dw = frequency[1] - frequency[0];
   const double half = 0.5 * power[peak];
   auto crossing = [&](int dir) {
     std::ptrdiff_t m = static_cast<std::ptrdiff_t>(peak);
     const auto first = static_cast<std::ptrdiff_t>(lo), last = static_cast<std::ptrdiff_t>(hi);
-    while (m + dir >= first && m + dir <= last && power[m + dir] > half) m += dir;
+    while (m + dir >= first && m + dir <= last && power[m + dir] > half)
+      m += dir;
     if (m + dir < first || m + dir > last) return std::abs(frequency[m] - frequency[peak]);
     const double a = power[m], b = power[m + dir];
     const double f = (a - half) / (a - b);
@@ -180,7 +184,7 @@ double half_width(const std::vector<double>& frequency, const std::vector<double
   return std::max(0.5 * (crossing(-1) + crossing(+1)), 0.5 * dw);
 }
 
-}  // namespace
+} // namespace
 
 LorentzianFit fit_lorentzian(const std::vector<double>& frequency, const std::vector<double>& power,
                              double min_frequency, double window_widths) {
@@ -192,14 +196,17 @@ LorentzianFit fit_lorentzian(const std::vector<double>& frequency, const std::ve
   if (peak == n || !(power[peak] > 0.0)) return {};
   const double dw = frequency[1] - frequency[0];
   const double hwhm = half_width(frequency, power, peak, 0, n - 1);
-  const auto reach = static_cast<std::ptrdiff_t>(std::max(3.0, std::ceil(window_widths * hwhm / dw)));
-  const std::size_t lo = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, static_cast<std::ptrdiff_t>(peak) - reach));
+  const auto reach =
+      static_cast<std::ptrdiff_t>(std::max(3.0, std::ceil(window_widths * hwhm / dw)));
+  const std::size_t lo = static_cast<std::size_t>(
+      std::max<std::ptrdiff_t>(0, static_cast<std::ptrdiff_t>(peak) - reach));
   const std::size_t hi = std::min(n - 1, peak + static_cast<std::size_t>(reach));
   return fit_lorentzian_at(frequency, power, peak, lo, hi);
 }
 
-LorentzianFit fit_lorentzian_at(const std::vector<double>& frequency, const std::vector<double>& power,
-                                std::size_t peak, std::size_t lo, std::size_t hi) {
+LorentzianFit fit_lorentzian_at(const std::vector<double>& frequency,
+                                const std::vector<double>& power, std::size_t peak, std::size_t lo,
+                                std::size_t hi) {
   LorentzianFit fit;
   const std::size_t n = std::min(frequency.size(), power.size());
   if (n < 5 || peak >= n || lo > peak || hi < peak || hi >= n || !(power[peak] > 0.0)) return fit;
@@ -230,10 +237,12 @@ LorentzianFit fit_lorentzian_at(const std::vector<double>& frequency, const std:
   fit.amplitude = x[2] * x[1];
   fit.bins = static_cast<int>(data.n);
   double mean = 0.0;
-  for (std::size_t i = 0; i < data.n; ++i) mean += data.s[i];
+  for (std::size_t i = 0; i < data.n; ++i)
+    mean += data.s[i];
   mean /= static_cast<double>(data.n);
   double total = 0.0;
-  for (std::size_t i = 0; i < data.n; ++i) total += (data.s[i] - mean) * (data.s[i] - mean);
+  for (std::size_t i = 0; i < data.n; ++i)
+    total += (data.s[i] - mean) * (data.s[i] - mean);
   const double residual = value * data.scale_s * data.scale_s;
   fit.r_squared = total > 0.0 ? 1.0 - residual / total : 0.0;
   fit.rms_residual = std::sqrt(value / static_cast<double>(data.n));
@@ -242,7 +251,8 @@ LorentzianFit fit_lorentzian_at(const std::vector<double>& frequency, const std:
 
 std::vector<double> phase_velocity(const std::vector<double>& k, const std::vector<double>& omega) {
   std::vector<double> c(k.size());
-  for (std::size_t n = 0; n < k.size(); ++n) c[n] = omega[n] / k[n];
+  for (std::size_t n = 0; n < k.size(); ++n)
+    c[n] = omega[n] / k[n];
   return c;
 }
 
@@ -263,7 +273,8 @@ std::vector<double> group_velocity(const std::vector<double>& k, const std::vect
     return la * omega[a] + lb * omega[b] + lc * omega[c];
   };
   g[0] = derivative(0, 1, 2, 0);
-  for (std::size_t i = 1; i + 1 < n; ++i) g[i] = derivative(i - 1, i, i + 1, i);
+  for (std::size_t i = 1; i + 1 < n; ++i)
+    g[i] = derivative(i - 1, i, i + 1, i);
   g[n - 1] = derivative(n - 3, n - 2, n - 1, n - 1);
   return g;
 }
@@ -304,18 +315,22 @@ std::vector<double> vibrational_density_of_states(const Spectrum& longitudinal,
   const Spectrum total = add_spectra(longitudinal, transverse);
   const std::size_t nw = total.frequency.size();
   std::vector<double> d(nw, 0.0);
-  const double dk = total.wavenumber.size() > 1 ? total.wavenumber[1] - total.wavenumber[0]
-                                                : (total.wavenumber.empty() ? 0.0 : total.wavenumber[0]);
+  const double dk = total.wavenumber.size() > 1
+                        ? total.wavenumber[1] - total.wavenumber[0]
+                        : (total.wavenumber.empty() ? 0.0 : total.wavenumber[0]);
   for (const auto& p : total.power)
-    for (std::size_t m = 0; m < nw; ++m) d[m] += p[m] * dk;
+    for (std::size_t m = 0; m < nw; ++m)
+      d[m] += p[m] * dk;
   if (normalise && nw > 1) {
     const double dw = total.frequency[1] - total.frequency[0];
     double area = 0.0;
-    for (double v : d) area += v * dw;
+    for (double v : d)
+      area += v * dw;
     if (area > 0.0)
-      for (double& v : d) v /= area;
+      for (double& v : d)
+        v /= area;
   }
   return d;
 }
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

@@ -20,9 +20,9 @@ double first_peak_time(const std::vector<double>& signal, double interval, doubl
                        double fraction = 0.5);
 
 struct TravelPoint {
-  double distance = 0.0;     // L [m], receiver − source
-  double travel_time = 0.0;  // t_a [s], peak to peak
-  double velocity = 0.0;     // v = L / t_a [m/s]
+  double distance = 0.0;    // L [m], receiver − source
+  double travel_time = 0.0; // t_a [s], peak to peak
+  double velocity = 0.0;    // v = L / t_a [m/s]
 };
 
 // Peak-to-peak travel times from the source record to each receiver record (same sampling),
@@ -40,9 +40,9 @@ enum class Window { none, hann };
 
 // A power spectrum S(k, ω) on a regular grid: power[n][m] at k = wavenumber[n], ω = frequency[m].
 struct Spectrum {
-  std::vector<double> wavenumber;  // k [1/m]
-  std::vector<double> frequency;   // ω [rad/s], 0 … π/Δt_sample
-  std::vector<std::vector<double>> power;  // S [(m/s)² s²], per k then per ω
+  std::vector<double> wavenumber;         // k [1/m]
+  std::vector<double> frequency;          // ω [rad/s], 0 … π/Δt_sample
+  std::vector<std::vector<double>> power; // S [(m/s)² s²], per k then per ω
 };
 
 // |ṽ(ω)|² of a complex record v(t) (sampled at `interval` [s], length T): the record is
@@ -67,12 +67,12 @@ Spectrum add_spectra(const Spectrum& a, const Spectrum& b);
 // ---- Lorentzian fit ----------------------------------------------------------------------
 
 struct LorentzianFit {
-  double amplitude = 0.0;   // S0 [S·rad/s]
-  double center = 0.0;      // ω0 [rad/s]
-  double width = 0.0;       // γ [rad/s] (half width at half maximum)
-  double r_squared = 0.0;   // 1 − SS_res/SS_tot over the fitted bins [-]
-  double rms_residual = 0.0;  // √(SS_res/n) / peak [-]
-  int bins = 0;             // bins used
+  double amplitude = 0.0;    // S0 [S·rad/s]
+  double center = 0.0;       // ω0 [rad/s]
+  double width = 0.0;        // γ [rad/s] (half width at half maximum)
+  double r_squared = 0.0;    // 1 − SS_res/SS_tot over the fitted bins [-]
+  double rms_residual = 0.0; // √(SS_res/n) / peak [-]
+  int bins = 0;              // bins used
   bool converged = false;
 };
 
@@ -89,17 +89,18 @@ LorentzianFit fit_lorentzian(const std::vector<double>& frequency, const std::ve
 
 // Fits a Lorentzian to the bins lo … hi (inclusive) of (ω, S) from the initial guess at bin
 // `peak`: its height and the half width from the half-maximum crossings within lo … hi.
-LorentzianFit fit_lorentzian_at(const std::vector<double>& frequency, const std::vector<double>& power,
-                                std::size_t peak, std::size_t lo, std::size_t hi);
+LorentzianFit fit_lorentzian_at(const std::vector<double>& frequency,
+                                const std::vector<double>& power, std::size_t peak, std::size_t lo,
+                                std::size_t hi);
 
 struct Dispersion {
-  std::vector<std::size_t> mode;        // index of k in the spectrum's wavenumbers [-]
-  std::vector<double> wavenumber;       // k [1/m]
-  std::vector<double> frequency;        // ω(k) [rad/s]
-  std::vector<double> attenuation;      // γ(k) [rad/s]
-  std::vector<double> phase_velocity;   // ω/k [m/s]
-  std::vector<double> group_velocity;   // dω/dk [m/s], finite differences on the k grid
-  std::vector<double> r_squared;        // fit quality per k
+  std::vector<std::size_t> mode;      // index of k in the spectrum's wavenumbers [-]
+  std::vector<double> wavenumber;     // k [1/m]
+  std::vector<double> frequency;      // ω(k) [rad/s]
+  std::vector<double> attenuation;    // γ(k) [rad/s]
+  std::vector<double> phase_velocity; // ω/k [m/s]
+  std::vector<double> group_velocity; // dω/dk [m/s], finite differences on the k grid
+  std::vector<double> r_squared;      // fit quality per k
 };
 
 // Lorentzian fit at every k of `s` → ω(k), γ(k), ω/k, dω/dk.
@@ -120,4 +121,4 @@ double long_wavelength_velocity(const std::vector<double>& k, const std::vector<
 std::vector<double> vibrational_density_of_states(const Spectrum& longitudinal,
                                                   const Spectrum& transverse, bool normalise);
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

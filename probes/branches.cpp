@@ -11,24 +11,27 @@ namespace {
 // A line of one k's spectrum: a local maximum, the bins of its own hump (down to the minima on
 // either side) and its half width at half maximum.
 struct Line {
-  std::size_t peak = 0, lo = 0, hi = 0;  // bins
-  double frequency = 0.0;                // ω at the peak bin [rad/s]
-  double half_width = 0.0;               // [rad/s]
-  double share = 1.0;                    // polarisation share at the peak [-]
-  double relative = 1.0;                 // peak / the k's highest peak [-]
-  double prominence = 1.0;               // peak / the higher of the hump's two minima [-]
+  std::size_t peak = 0, lo = 0, hi = 0; // bins
+  double frequency = 0.0;               // ω at the peak bin [rad/s]
+  double half_width = 0.0;              // [rad/s]
+  double share = 1.0;                   // polarisation share at the peak [-]
+  double relative = 1.0;                // peak / the k's highest peak [-]
+  double prominence = 1.0;              // peak / the higher of the hump's two minima [-]
   bool claimed = false;
 };
 
 std::vector<Line> lines_of(const std::vector<double>& w, const std::vector<double>& s,
-                           const std::vector<const std::vector<double>*>& others, const BranchSettings& set) {
+                           const std::vector<const std::vector<double>*>& others,
+                           const BranchSettings& set) {
   const std::size_t n = std::min(w.size(), s.size());
   std::vector<Line> lines;
   if (n < 5) return lines;
   std::size_t first = 1;
-  while (first < n - 1 && w[first] < set.min_frequency) ++first;
+  while (first < n - 1 && w[first] < set.min_frequency)
+    ++first;
   double top = 0.0;
-  for (std::size_t m = first; m < n; ++m) top = std::max(top, s[m]);
+  for (std::size_t m = first; m < n; ++m)
+    top = std::max(top, s[m]);
   if (!(top > 0.0)) return lines;
   const double dw = w[1] - w[0];
   for (std::size_t m = first; m + 1 < n; ++m) {
@@ -37,15 +40,18 @@ std::vector<Line> lines_of(const std::vector<double>& w, const std::vector<doubl
     l.peak = m;
     l.frequency = w[m];
     l.lo = m;
-    while (l.lo > 0 && s[l.lo - 1] < s[l.lo]) --l.lo;
+    while (l.lo > 0 && s[l.lo - 1] < s[l.lo])
+      --l.lo;
     l.hi = m;
-    while (l.hi + 1 < n && s[l.hi + 1] <= s[l.hi]) ++l.hi;
+    while (l.hi + 1 < n && s[l.hi + 1] <= s[l.hi])
+      ++l.hi;
     // Half width from the half-maximum crossings inside the hump (its edge where it ends first).
     const double half = 0.5 * s[m];
     const auto crossing = [&](int dir) {
       std::size_t j = m;
       const std::size_t end = dir < 0 ? l.lo : l.hi;
-      while (j != end && s[dir < 0 ? j - 1 : j + 1] > half) j = dir < 0 ? j - 1 : j + 1;
+      while (j != end && s[dir < 0 ? j - 1 : j + 1] > half)
+        j = dir < 0 ? j - 1 : j + 1;
       if (j == end) return std::abs(w[j] - w[m]);
       const std::size_t k = dir < 0 ? j - 1 : j + 1;
       const double f = (s[j] - half) / (s[j] - s[k]);
@@ -55,7 +61,8 @@ std::vector<Line> lines_of(const std::vector<double>& w, const std::vector<doubl
     l.relative = s[m] / top;
     l.prominence = s[m] / std::max({s[l.lo], s[l.hi], 1e-300 * top});
     double other = 0.0;
-    for (const std::vector<double>* o : others) other += (*o)[m];
+    for (const std::vector<double>* o : others)
+      other += (*o)[m];
     l.share = s[m] / (s[m] + other);
     lines.push_back(l);
   }
@@ -66,7 +73,8 @@ std::vector<Line> lines_of(const std::vector<double>& w, const std::vector<doubl
 LorentzianFit fit_line(const std::vector<double>& w, const std::vector<double>& s, const Line& l,
                        const BranchSettings& set) {
   const double dw = w[1] - w[0];
-  const auto reach = static_cast<std::size_t>(std::max(3.0, std::ceil(set.window_widths * l.half_width / dw)));
+  const auto reach =
+      static_cast<std::size_t>(std::max(3.0, std::ceil(set.window_widths * l.half_width / dw)));
   const std::size_t lo = std::max(l.lo, l.peak >= reach ? l.peak - reach : 0);
   const std::size_t hi = std::min(l.hi, l.peak + reach);
   return fit_lorentzian_at(w, s, l.peak, lo, hi);
@@ -99,8 +107,8 @@ std::size_t continuation(const Branch& b, std::vector<Line>& lines, double k, do
     const Line& l = lines[i];
     if (l.claimed) continue;
     if (b.acoustic && l.share < set.acoustic_share) continue;
-    const double tolerance = std::max({set.continuity_widths * std::max(last_width, l.half_width), 2.0 * bin,
-                                       set.slope_change * step});
+    const double tolerance = std::max({set.continuity_widths * std::max(last_width, l.half_width),
+                                       2.0 * bin, set.slope_change * step});
     const double distance = std::abs(l.frequency - target);
     if (distance <= tolerance && distance < best_distance) {
       best = i;
@@ -110,9 +118,10 @@ std::size_t continuation(const Branch& b, std::vector<Line>& lines, double k, do
   return best;
 }
 
-}  // namespace
+} // namespace
 
-std::vector<Branch> follow_branches(const Spectrum& polarised, const std::vector<const Spectrum*>& others,
+std::vector<Branch> follow_branches(const Spectrum& polarised,
+                                    const std::vector<const Spectrum*>& others,
                                     const std::vector<bool>& skipped, const BranchSettings& set) {
   const std::size_t modes = polarised.wavenumber.size();
   std::vector<std::vector<Line>> lines(modes);
@@ -156,7 +165,7 @@ std::vector<Branch> follow_branches(const Spectrum& polarised, const std::vector
     for (std::size_t m = n + 1; m < modes; ++m) {
       if (skip(m)) continue;
       const std::size_t next = continuation(b, lines[m], polarised.wavenumber[m], bin, set);
-      if (next == std::numeric_limits<std::size_t>::max()) break;  // lost: the branch ends here
+      if (next == std::numeric_limits<std::size_t>::max()) break; // lost: the branch ends here
       b.points.push_back(point(m, lines[m][next], true));
     }
     branches.push_back(std::move(b));
@@ -165,18 +174,20 @@ std::vector<Branch> follow_branches(const Spectrum& polarised, const std::vector
   // Optical branches: the remaining lines, linked in increasing k; each line continues the open
   // branch it fits best or starts a new one.
   std::vector<Branch> optical;
-  std::vector<std::size_t> open;  // indices into optical of branches that reached the previous k
+  std::vector<std::size_t> open; // indices into optical of branches that reached the previous k
   for (std::size_t n = 0; n < modes; ++n) {
     if (skip(n)) continue;
     std::vector<std::size_t> still_open;
     for (std::size_t i : open) {
-      const std::size_t next = continuation(optical[i], lines[n], polarised.wavenumber[n], bin, set);
+      const std::size_t next =
+          continuation(optical[i], lines[n], polarised.wavenumber[n], bin, set);
       if (next == std::numeric_limits<std::size_t>::max()) continue;
       optical[i].points.push_back(point(n, lines[n][next], false));
       still_open.push_back(i);
     }
     for (Line& l : lines[n])
-      if (!l.claimed && l.relative >= set.optical_fraction && l.prominence >= set.optical_prominence) {
+      if (!l.claimed && l.relative >= set.optical_fraction &&
+          l.prominence >= set.optical_prominence) {
         Branch b;
         b.points.push_back(point(n, l, false));
         optical.push_back(std::move(b));
@@ -188,7 +199,8 @@ std::vector<Branch> follow_branches(const Spectrum& polarised, const std::vector
     if (b.points.size() < set.min_optical_points) continue;
     for (BranchPoint& p : b.points) {
       const auto& ls = lines[p.mode];
-      const auto l = std::find_if(ls.begin(), ls.end(), [&](const Line& x) { return x.frequency == p.fit.center; });
+      const auto l = std::find_if(ls.begin(), ls.end(),
+                                  [&](const Line& x) { return x.frequency == p.fit.center; });
       p.fit = fit_line(w, polarised.power[p.mode], *l, set);
     }
     branches.push_back(std::move(b));
@@ -211,4 +223,4 @@ Dispersion acoustic_dispersion(const std::vector<Branch>& branches) {
   return d;
 }
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

@@ -1,6 +1,8 @@
 // Dynamic probes (SCIENCE §6): column building, signals, the driven run with recorders.
 #include "probes/dynamic_probe.hpp"
 
+#include "src/integrator.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,15 +11,15 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "src/integrator.hpp"
-
 namespace granwave::probes {
 
 namespace {
 
 constexpr double pi = std::numbers::pi;
 
-int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+int floor_div(int a, int b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
 
 // Same orientation rule as the neighbour list: i < j, or for a self-image the first non-zero
 // shift component positive.
@@ -28,7 +30,7 @@ bool canonical(std::int32_t i, std::int32_t j, const IVec3& s) {
   return false;
 }
 
-}  // namespace
+} // namespace
 
 State build_column(const State& rv, const Physics& physics, int copies) {
   if (copies < 1) throw std::invalid_argument("column: the number of RV copies must be ≥ 1");
@@ -61,24 +63,26 @@ State build_column(const State& rv, const Physics& physics, int copies) {
   ContactList& out = col.contacts;
   for (int c = 0; c < copies; ++c)
     for (std::size_t k = 0; k < in.size(); ++k) {
-      if (!in.touching(k)) continue;  // the rebuild below finds the untouched candidates
+      if (!in.touching(k)) continue; // the rebuild below finds the untouched candidates
       const int target = c + in.shift[k].z();
       const int copy_j = ((target % copies) + copies) % copies;
-      auto i = static_cast<std::int32_t>(static_cast<std::size_t>(c) * n + static_cast<std::size_t>(in.i[k]));
-      auto j = static_cast<std::int32_t>(static_cast<std::size_t>(copy_j) * n + static_cast<std::size_t>(in.j[k]));
+      auto i = static_cast<std::int32_t>(static_cast<std::size_t>(c) * n +
+                                         static_cast<std::size_t>(in.i[k]));
+      auto j = static_cast<std::int32_t>(static_cast<std::size_t>(copy_j) * n +
+                                         static_cast<std::size_t>(in.j[k]));
       IVec3 s(in.shift[k].x(), in.shift[k].y(), floor_div(target, copies));
       out.push_back_key(i, j, s);
       const std::size_t o = out.size() - 1;
       const bool flip = !canonical(i, j, s);
       const double sign = flip ? -1.0 : 1.0;
-      if (flip) {  // the same contact seen from j: vectors on j from i change sign
+      if (flip) { // the same contact seen from j: vectors on j from i change sign
         out.i[o] = j;
         out.j[o] = i;
         out.shift[o] = -s;
       }
       out.shear_force.set(o, sign * in.shear_force[k]);
       out.rolling_moment.set(o, sign * in.rolling_moment[k]);
-      out.twisting_moment[o] = in.twisting_moment[k];  // (−M_t n)·(−n): unchanged
+      out.twisting_moment[o] = in.twisting_moment[k]; // (−M_t n)·(−n): unchanged
       out.normal.set(o, sign * in.normal[k]);
       out.overlap[o] = in.overlap[k];
       out.branch.set(o, sign * in.branch[k]);
@@ -100,19 +104,22 @@ State build_column(const State& rv, const Physics& physics, int copies) {
 
 double signal_displacement(const Signal& signal, double t, double time_step) {
   const double a = signal.amplitude;
-  if (signal.shape == SignalShape::impulse) return (t > 0.0 && t <= time_step * (1.0 + 1e-9)) ? a : 0.0;
+  if (signal.shape == SignalShape::impulse)
+    return (t > 0.0 && t <= time_step * (1.0 + 1e-9)) ? a : 0.0;
   const double w = 2.0 * pi * signal.frequency;
   if (t < 0.0 || t > 1.0 / signal.frequency) return 0.0;
   return signal.shape == SignalShape::cosine ? a * (1.0 - std::cos(w * t)) : a * std::sin(w * t);
 }
 
 double peak_source_speed(const Signal& signal, double time_step) {
-  const double end = signal.shape == SignalShape::impulse ? 2.0 * time_step : 1.0 / signal.frequency;
+  const double end =
+      signal.shape == SignalShape::impulse ? 2.0 * time_step : 1.0 / signal.frequency;
   double peak = 0.0;
   for (std::int64_t n = 0; static_cast<double>(n) * time_step < end * (1.0 - 1e-12); ++n) {
     const double t = static_cast<double>(n) * time_step;
     peak = std::max(peak, std::abs(signal_displacement(signal, t + time_step, time_step) -
-                                   signal_displacement(signal, t, time_step)) / time_step);
+                                   signal_displacement(signal, t, time_step)) /
+                              time_step);
   }
   return peak;
 }
@@ -122,7 +129,8 @@ double amplitude_scale(const State& state) {
   if (!state.neighbors.fixed || state.particles.size() == 0) return overlap;
   // Touching bonds hold overlaps of rounding size (±1e-19 m) either way: not a scale.
   double radius = 0.0;
-  for (double r : state.particles.radius) radius += r;
+  for (double r : state.particles.radius)
+    radius += r;
   return std::max(overlap, 1e-4 * radius / static_cast<double>(state.particles.size()));
 }
 
@@ -151,14 +159,15 @@ std::map<Key, bool> touching_keys(const State& s, const std::vector<Vec3>& start
   const Mat3 h_inv = s.cell.h.inverse();
   for (std::size_t c = 0; c < s.contacts.size(); ++c) {
     if (!(s.contacts.overlap[c] > 0.0) && !s.neighbors.fixed) continue;
-    const Vec3 f = h_inv * (s.contacts.branch[c] - (start[s.contacts.j[c]] - start[s.contacts.i[c]]));
+    const Vec3 f =
+        h_inv * (s.contacts.branch[c] - (start[s.contacts.j[c]] - start[s.contacts.i[c]]));
     keys[{s.contacts.i[c], s.contacts.j[c], static_cast<int>(std::lround(f.x())),
           static_cast<int>(std::lround(f.y())), static_cast<int>(std::lround(f.z()))}] = true;
   }
   return keys;
 }
 
-}  // namespace
+} // namespace
 
 DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
                                  const DynamicProbeSettings& settings) {
@@ -181,14 +190,17 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
   std::vector<std::size_t> source, fixed;
   for (std::size_t k = 0; k < p.size(); ++k) {
     const double z = p.position[k].z();
-    if (z < w) source.push_back(k);
-    else if (z >= height - w) fixed.push_back(k);
+    if (z < w)
+      source.push_back(k);
+    else if (z >= height - w)
+      fixed.push_back(k);
   }
   const bool held = settings.boundary == ColumnBoundary::held;
   if (source.empty() || (held && fixed.empty()))
     throw std::invalid_argument("dynamic probe: empty source or fixed layer");
   const std::vector<Motion> motion = p.motion;
-  for (std::size_t k : source) p.motion[k] = Motion::kinematic;
+  for (std::size_t k : source)
+    p.motion[k] = Motion::kinematic;
   if (held)
     for (std::size_t k : fixed) {
       p.motion[k] = Motion::kinematic;
@@ -224,7 +236,8 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
     }
     if (driving) {
       // Velocity that moves the source from u(t) to u(t + Δt) exactly in this step's drift.
-      const double v = (signal_displacement(sig, t + dt, dt) - signal_displacement(sig, t, dt)) / dt;
+      const double v =
+          (signal_displacement(sig, t + dt, dt) - signal_displacement(sig, t, dt)) / dt;
       r.max_source_speed = std::max(r.max_source_speed, std::abs(v));
       for (std::size_t k : source) {
         p.velocity[k] = v * dir;
@@ -254,4 +267,4 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
   return r;
 }
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

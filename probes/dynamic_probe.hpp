@@ -15,12 +15,12 @@
 //   exactly the plane waves of k = 2πn/L: one line per k in S(k, ω).
 #pragma once
 
-#include <cstdint>
-#include <optional>
-
 #include "probes/recorders.hpp"
 #include "src/physics.hpp"
 #include "src/state.hpp"
+
+#include <cstdint>
+#include <optional>
 
 namespace granwave::probes {
 
@@ -51,26 +51,26 @@ enum class ColumnBoundary { held, periodic };
 struct DynamicProbeSettings {
   Signal signal;
   ColumnBoundary boundary = ColumnBoundary::held;
-  std::int64_t steps = 0;          // run length
-  double max_frequency = 0.0;      // highest frequency of interest [Hz] → sampling interval
-  double layer_width = 0.0;        // receiver layer width, also source/fixed layer width (d̄) [m]
-  int max_mode = 0;                // n_max of the spatial modes (0: no mode recorder)
-  bool record_layers = true;       // per-layer velocities (time-domain analyses)
-  bool track_max_speed = false;    // max |v_i| of the free particles at the samples (controls)
+  std::int64_t steps = 0;       // run length
+  double max_frequency = 0.0;   // highest frequency of interest [Hz] → sampling interval
+  double layer_width = 0.0;     // receiver layer width, also source/fixed layer width (d̄) [m]
+  int max_mode = 0;             // n_max of the spatial modes (0: no mode recorder)
+  bool record_layers = true;    // per-layer velocities (time-domain analyses)
+  bool track_max_speed = false; // max |v_i| of the free particles at the samples (controls)
 };
 
 struct DynamicProbeResult {
-  LayerVelocityRecorder layers;                 // layer 0 is the source
+  LayerVelocityRecorder layers; // layer 0 is the source
   std::optional<SpatialModeRecorder> modes;
-  std::int64_t sample_every = 1;                // M [steps]
-  double sample_interval = 0.0;                 // M Δt [s]
-  double max_source_speed = 0.0;                // [m/s]
-  double max_particle_speed = 0.0;  // max |v_i| of the free particles over the samples [m/s]
-  long contacts_opened = 0, contacts_closed = 0;  // touching status changed, start vs end
-  std::size_t contacts_touching = 0;               // touching at the start
+  std::int64_t sample_every = 1;   // M [steps]
+  double sample_interval = 0.0;    // M Δt [s]
+  double max_source_speed = 0.0;   // [m/s]
+  double max_particle_speed = 0.0; // max |v_i| of the free particles over the samples [m/s]
+  long contacts_opened = 0, contacts_closed = 0; // touching status changed, start vs end
+  std::size_t contacts_touching = 0;             // touching at the start
   std::size_t particles = 0;
-  double run_seconds = 0.0;        // wall time of the whole run [s]
-  double recording_seconds = 0.0;  // of which in the recorders [s]
+  double run_seconds = 0.0;       // wall time of the whole run [s]
+  double recording_seconds = 0.0; // of which in the recorders [s]
 };
 
 // Runs the probe on a copy of `column` (undamped: physics.damping is ignored). Throws
@@ -78,7 +78,7 @@ struct DynamicProbeResult {
 DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
                                  const DynamicProbeSettings& settings);
 
-double mean_overlap(const State& state);  // ⟨δ⟩ over touching contacts [m]
+double mean_overlap(const State& state); // ⟨δ⟩ over touching contacts [m]
 // The unit of signal amplitudes [m]: mean_overlap; on a bonded list at least 1e-4 ⟨R⟩ (a
 // lattice at zero pre-force has no overlap to scale with, and its linear springs make any
 // amplitude linear). 1e-6 ⟨R⟩ was too small: the rest state's rounding noise (free speeds of
@@ -86,4 +86,4 @@ double mean_overlap(const State& state);  // ⟨δ⟩ over touching contacts [m]
 // by 1.2e-3; 100 × the amplitude moved it back to 6e-6 of the Bloch line.
 double amplitude_scale(const State& state);
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

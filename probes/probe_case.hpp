@@ -3,47 +3,47 @@
 // one line `<file>: key '<a.b>': <what>` (InputError). Keys and units: cases/README.md.
 #pragma once
 
+#include "probes/dynamic_probe.hpp"
+#include "probes/static_probe.hpp"
+#include "src/scene.hpp"
+
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "probes/dynamic_probe.hpp"
-#include "probes/static_probe.hpp"
-#include "src/scene.hpp"
-
 namespace granwave::probes {
 
 struct StaticProbeCase {
-  std::vector<StrainMode> modes;   // axial_zz, shear_xz, shear_yz
-  std::vector<double> magnitudes;  // ξ > 0, ascending (both signs are applied) [-]
-  RelaxSettings relax;             // after each increment
+  std::vector<StrainMode> modes;  // axial_zz, shear_xz, shear_yz
+  std::vector<double> magnitudes; // ξ > 0, ascending (both signs are applied) [-]
+  RelaxSettings relax;            // after each increment
   PlateauSettings plateau;
 };
 
-enum class Polarisation { P, S };  // source displacement along z (P) or x (S)
+enum class Polarisation { P, S }; // source displacement along z (P) or x (S)
 std::string to_string(Polarisation polarisation);
 
 // What a dynamic probe computes; each selects the run and the recorders it needs.
 enum class Analysis {
-  time_domain,  // layer velocities, held column (SCIENCE §6) → v(L)
-  dispersion,   // spatial modes, periodic column → S(k, ω), ω(k), γ(k), v⁰
-  vdos,         // spatial modes, periodic column → D(ω)
+  time_domain, // layer velocities, held column (SCIENCE §6) → v(L)
+  dispersion,  // spatial modes, periodic column → S(k, ω), ω(k), γ(k), v⁰
+  vdos,        // spatial modes, periodic column → D(ω)
 };
 std::string to_string(Analysis analysis);
 
 struct DynamicProbeCase {
-  std::string name;              // output file prefix (plain name)
-  int copies = 11;               // N_RV [-]
+  std::string name; // output file prefix (plain name)
+  int copies = 11;  // N_RV [-]
   SignalShape shape = SignalShape::cosine;
-  double frequency = 0.0;        // f [Hz] (not for the impulse)
+  double frequency = 0.0; // f [Hz] (not for the impulse)
   Polarisation polarisation = Polarisation::P;
-  double amplitude = 1.0e-2;     // A / mean equilibrium overlap [-]
+  double amplitude = 1.0e-2; // A / mean equilibrium overlap [-]
   std::vector<Analysis> analyses;
-  std::optional<double> duration;       // run length [s]; default from the column (probe.cpp)
-  std::optional<double> max_frequency;  // highest frequency of interest [Hz] → sampling
-  std::optional<int> max_mode;          // n_max of k_n = 2πn/L [-]
-  std::optional<double> layer_width;    // d̄ of source, fixed and receiver layers [m]
+  std::optional<double> duration;      // run length [s]; default from the column (probe.cpp)
+  std::optional<double> max_frequency; // highest frequency of interest [Hz] → sampling
+  std::optional<int> max_mode;         // n_max of k_n = 2πn/L [-]
+  std::optional<double> layer_width;   // d̄ of source, fixed and receiver layers [m]
   // Column of the frequency-domain run (dispersion, vdos): periodic (default: its normal modes
   // are the recorded plane waves, probes/README.md) or held (SCIENCE §6's source and far layer
   // held). The time-domain run is always held.
@@ -54,11 +54,11 @@ struct DynamicProbeCase {
 
 struct ProbeCase {
   std::filesystem::path file;
-  std::string name;                            // output folder out/<name> by default
-  std::filesystem::path scene;                 // the case that wrote the checkpoints
+  std::string name;            // output folder out/<name> by default
+  std::filesystem::path scene; // the case that wrote the checkpoints
   std::vector<std::filesystem::path> checkpoints;
-  int threads = 1;                             // states probed at once [-]
-  RelaxSettings base_relax;                    // the state before any probe (SCIENCE §5, §6)
+  int threads = 1;          // states probed at once [-]
+  RelaxSettings base_relax; // the state before any probe (SCIENCE §5, §6)
   std::optional<StaticProbeCase> static_probes;
   std::vector<DynamicProbeCase> dynamic_probes;
 };
@@ -72,4 +72,4 @@ ProbeCase load_probe_case(const std::filesystem::path& file);
 void check_frequencies(const ProbeCase& probe_case, double time_step,
                        const std::filesystem::path& checkpoint);
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

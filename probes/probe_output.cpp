@@ -83,8 +83,9 @@ SummaryRow summary_row(const StateProbeResult& r, const StateLabel& label) {
   for (const DynamicProbeOutcome& o : r.dynamics) {
     const std::string& p = o.name;
     sum.add(p + "_particles", "1", static_cast<double>(o.particles));
-    sum.add(p + "_shear", "1", o.axis == 0 ? 1.0 : 0.0);  // 1: S wave (x), 0: P wave (z)
-    sum.add(p + "_v0", "m/s", o.frequency_domain ? o.frequency_domain->long_wavelength_velocity : nan);
+    sum.add(p + "_shear", "1", o.axis == 0 ? 1.0 : 0.0); // 1: S wave (x), 0: P wave (z)
+    sum.add(p + "_v0", "m/s",
+            o.frequency_domain ? o.frequency_domain->long_wavelength_velocity : nan);
     sum.add(p + "_v_far", "m/s", o.time_domain ? o.time_domain->far_velocity : nan);
     sum.add(p + "_v_slope", "m/s", o.time_domain ? o.time_domain->slope_velocity : nan);
     sum.add(p + "_contacts", "1", static_cast<double>(o.contacts));
@@ -103,11 +104,14 @@ SummaryRow summary_row(const StateProbeResult& r, const StateLabel& label) {
 }
 
 bool is_physical_quantity(const std::string& name) {
-  static const std::vector<std::string> names{"p", "q", "sigma_zz", "porosity", "bulk_density", "mean_overlap"};
-  static const std::vector<std::string> suffixes{"_modulus", "_velocity", "_v0", "_v_far", "_v_slope"};
+  static const std::vector<std::string> names{
+      "p", "q", "sigma_zz", "porosity", "bulk_density", "mean_overlap"};
+  static const std::vector<std::string> suffixes{"_modulus", "_velocity", "_v0", "_v_far",
+                                                 "_v_slope"};
   if (std::find(names.begin(), names.end(), name) != names.end()) return true;
   for (const std::string& s : suffixes)
-    if (name.size() > s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0) return true;
+    if (name.size() > s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0)
+      return true;
   return false;
 }
 
@@ -119,12 +123,18 @@ void write_state_tables(const std::filesystem::path& dir, const ProbeCase& pc,
   for (const StaticModeOutcome& s : r.statics) {
     const DegradationCurve& d = s.curve;
     ResultsTable t(dir, "static_" + to_string(d.mode),
-                   {{"xi", "1"}, {"modulus", "Pa"}, {"affine_modulus", "Pa"}, {"modulus_plus", "Pa"},
-                    {"modulus_minus", "Pa"}, {"degradation", "1"}, {"skew_modulus", "Pa"},
+                   {{"xi", "1"},
+                    {"modulus", "Pa"},
+                    {"affine_modulus", "Pa"},
+                    {"modulus_plus", "Pa"},
+                    {"modulus_minus", "Pa"},
+                    {"degradation", "1"},
+                    {"skew_modulus", "Pa"},
                     {"affine_skew_modulus", "Pa"}},
                    static_attributes);
     for (std::size_t i = 0; i < d.magnitude.size(); ++i)
-      t.append({d.magnitude[i], d.modulus[i], d.affine_modulus[i], d.modulus_plus[i], d.modulus_minus[i],
+      t.append({d.magnitude[i], d.modulus[i], d.affine_modulus[i], d.modulus_plus[i],
+                d.modulus_minus[i],
                 d.degradation.empty() ? std::numeric_limits<double>::quiet_NaN() : d.degradation[i],
                 d.skew_modulus[i], d.affine_skew_modulus[i]});
     t.close();
@@ -133,9 +143,10 @@ void write_state_tables(const std::filesystem::path& dir, const ProbeCase& pc,
     const DynamicProbeOutcome& o = r.dynamics[i];
     const DynamicProbeCase& dp = pc.dynamic_probes[i];
     if (o.time_domain) {
-      ResultsTable t(dir, o.name + "_travel", {{"distance", "m"}, {"travel_time", "s"}, {"velocity", "m/s"}},
-                     attributes);
-      for (const TravelPoint& p : o.time_domain->points) t.append({p.distance, p.travel_time, p.velocity});
+      ResultsTable t(dir, o.name + "_travel",
+                     {{"distance", "m"}, {"travel_time", "s"}, {"velocity", "m/s"}}, attributes);
+      for (const TravelPoint& p : o.time_domain->points)
+        t.append({p.distance, p.travel_time, p.velocity});
       t.close();
     }
     if (!o.frequency_domain) continue;
@@ -146,11 +157,18 @@ void write_state_tables(const std::filesystem::path& dir, const ProbeCase& pc,
       // Branch 0 is the acoustic branch (when found), 1, 2, … the optical ones; `mode` is n of
       // k_n = 2πn/L. Phase and group velocity are those of each branch's own points.
       std::map<std::string, std::string> a = attributes;
-      a["branch"] = "0: acoustic branch, followed from the long-wavelength limit; 1, 2, ...: optical "
-                    "branches (probes/branches.hpp)";
+      a["branch"] =
+          "0: acoustic branch, followed from the long-wavelength limit; 1, 2, ...: optical "
+          "branches (probes/branches.hpp)";
       ResultsTable t(dir, o.name + "_dispersion",
-                     {{"mode", "1"}, {"branch", "1"}, {"k", "1/m"}, {"omega", "rad/s"}, {"gamma", "rad/s"},
-                      {"phase_velocity", "m/s"}, {"group_velocity", "m/s"}, {"r_squared", "1"},
+                     {{"mode", "1"},
+                      {"branch", "1"},
+                      {"k", "1/m"},
+                      {"omega", "rad/s"},
+                      {"gamma", "rad/s"},
+                      {"phase_velocity", "m/s"},
+                      {"group_velocity", "m/s"},
+                      {"r_squared", "1"},
                       {"polarisation_share", "1"}},
                      a);
       double top_frequency = 0.0;
@@ -158,12 +176,13 @@ void write_state_tables(const std::filesystem::path& dir, const ProbeCase& pc,
         const Branch& br = f.branches[b];
         const double id = static_cast<double>(b) + (f.branches.front().acoustic ? 0.0 : 1.0);
         std::vector<double> k, w;
-        for (const BranchPoint& p : br.points) k.push_back(p.wavenumber), w.push_back(p.fit.center);
+        for (const BranchPoint& p : br.points)
+          k.push_back(p.wavenumber), w.push_back(p.fit.center);
         const std::vector<double> phase = phase_velocity(k, w), group = group_velocity(k, w);
         for (std::size_t i = 0; i < br.points.size(); ++i) {
           const BranchPoint& p = br.points[i];
-          t.append({static_cast<double>(p.mode + 1), id, p.wavenumber, p.fit.center, p.fit.width, phase[i],
-                    group[i], p.fit.r_squared, p.share});
+          t.append({static_cast<double>(p.mode + 1), id, p.wavenumber, p.fit.center, p.fit.width,
+                    phase[i], group[i], p.fit.r_squared, p.share});
           top_frequency = std::max(top_frequency, p.fit.center);
         }
       }
@@ -171,10 +190,12 @@ void write_state_tables(const std::filesystem::path& dir, const ProbeCase& pc,
       // S(k, ω) up to 1.5 × the highest fitted ω, at most ~400 ω bins: enough for the heat map.
       const double top = 1.5 * top_frequency;
       std::size_t bins = 0;
-      while (bins < sl.frequency.size() && sl.frequency[bins] <= top) ++bins;
+      while (bins < sl.frequency.size() && sl.frequency[bins] <= top)
+        ++bins;
       const std::size_t stride = std::max<std::size_t>(1, bins / 400);
       ResultsTable s(dir, o.name + "_spectrum",
-                     {{"k", "1/m"}, {"omega", "rad/s"}, {"S_l", "m2/s"}, {"S_t", "m2/s"}}, attributes);
+                     {{"k", "1/m"}, {"omega", "rad/s"}, {"S_l", "m2/s"}, {"S_t", "m2/s"}},
+                     attributes);
       for (std::size_t n = 0; n < sl.wavenumber.size(); ++n)
         for (std::size_t m = 0; m < bins; m += stride)
           s.append({sl.wavenumber[n], sl.frequency[m], sl.power[n][m], st.power[n][m]});
@@ -184,7 +205,8 @@ void write_state_tables(const std::filesystem::path& dir, const ProbeCase& pc,
       const std::vector<double>& dos = f.density_of_states;
       const std::size_t stride = std::max<std::size_t>(1, dos.size() / 2000);
       ResultsTable t(dir, o.name + "_vdos", {{"omega", "rad/s"}, {"D", "s/rad"}}, attributes);
-      for (std::size_t m = 0; m < dos.size(); m += stride) t.append({sl.frequency[m], dos[m]});
+      for (std::size_t m = 0; m < dos.size(); m += stride)
+        t.append({sl.frequency[m], dos[m]});
       t.close();
     }
   }
@@ -193,4 +215,4 @@ void write_state_tables(const std::filesystem::path& dir, const ProbeCase& pc,
   t.close();
 }
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

@@ -3,13 +3,13 @@
 // every column's name).
 #pragma once
 
+#include "probes/probe_state.hpp"
+#include "src/results_writer.hpp"
+
 #include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
-
-#include "probes/probe_state.hpp"
-#include "src/results_writer.hpp"
 
 namespace granwave::probes {
 
@@ -27,8 +27,8 @@ struct SummaryRow {
 struct StateLabel {
   std::size_t index = 0;
   int branch = 0;
-  double axial_strain = 0.0;  // [-]
-  std::string name;           // the checkpoint's stem
+  double axial_strain = 0.0; // [-]
+  std::string name;          // the checkpoint's stem
 };
 
 // The label of a checkpoint named state_b<branch>_e<e_a> (as `granwave run` names strain-path
@@ -49,4 +49,4 @@ void write_state_tables(const std::filesystem::path& dir, const ProbeCase& probe
                         const StateProbeResult& result, const SummaryRow& summary,
                         const std::map<std::string, std::string>& attributes);
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

@@ -1,6 +1,8 @@
 // The probe pipeline of one state (SCIENCE §5, §6).
 #include "probes/probe_state.hpp"
 
+#include "src/integrator.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,8 +10,6 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
-
-#include "src/integrator.hpp"
 
 namespace granwave::probes {
 namespace {
@@ -42,7 +42,9 @@ double slope_speed(const std::vector<TravelPoint>& points) {
 
 // Highest frequency present by default: 0.05/Δt lies above the crystal-like ω_max ≈ 2/Δt_crit
 // of these packings (Δt ≈ 0.3 × the P-wave estimate, Δt_crit ≈ 3–4 × that estimate).
-double all_frequencies(double time_step) { return 0.05 / time_step; }
+double all_frequencies(double time_step) {
+  return 0.05 / time_step;
+}
 
 ControlKey control_key(const DynamicProbeCase& dp, const PlannedRun& run, double dbar) {
   return {dp.copies, run.boundary, dp.layer_width.value_or(dbar)};
@@ -55,17 +57,19 @@ double static_speed(const State& base, const Physics& physics, StrainMode mode,
                     const RelaxSettings& relax) {
   const DegradationCurve d = degradation_curve(base, physics, mode, {1e-6}, relax);
   if (!(d.modulus.front() > 0.0))
-    throw std::runtime_error("the relaxed " + to_string(mode) + " modulus at ξ = 1e-6 is not positive (" +
-                             std::to_string(d.modulus.front()) +
-                             " Pa): no wave-speed estimate for the run length; set dynamic[].duration");
+    throw std::runtime_error(
+        "the relaxed " + to_string(mode) + " modulus at ξ = 1e-6 is not positive (" +
+        std::to_string(d.modulus.front()) +
+        " Pa): no wave-speed estimate for the run length; set dynamic[].duration");
   return std::sqrt(d.modulus.front() / d.bulk_density);
 }
 
-}  // namespace
+} // namespace
 
 double mean_diameter(const State& s) {
   double sum = 0.0;
-  for (double r : s.particles.radius) sum += 2.0 * r;
+  for (double r : s.particles.radius)
+    sum += 2.0 * r;
   return sum / static_cast<double>(s.particles.size());
 }
 
@@ -84,26 +88,31 @@ ModeRecords mode_records(const SpatialModeRecorder& modes, double sample_interva
 std::vector<bool> reciprocal_modes(std::size_t modes, int copies) {
   std::vector<bool> skip(modes, false);
   if (copies > 1)
-    for (std::size_t n = 0; n < modes; ++n) skip[n] = (n + 1) % static_cast<std::size_t>(copies) == 0;
+    for (std::size_t n = 0; n < modes; ++n)
+      skip[n] = (n + 1) % static_cast<std::size_t>(copies) == 0;
   return skip;
 }
 
-FrequencyDomainResult analyse_spatial_modes(const ModeRecords& records, int axis, double mean_diameter,
-                                            const std::vector<bool>& skipped,
+FrequencyDomainResult analyse_spatial_modes(const ModeRecords& records, int axis,
+                                            double mean_diameter, const std::vector<bool>& skipped,
                                             const SpectralAnalysisSettings& settings) {
   FrequencyDomainResult f;
   const double dt = records.sample_interval;
   const std::vector<double>& k = records.wavenumber;
   f.samples = k.empty() ? 0 : records.velocity[2].front().size();
   const std::size_t padded = settings.padding * f.samples;
-  const auto spectrum_of = [&](const auto& recs) { return spectrum(k, recs, dt, settings.window, padded); };
+  const auto spectrum_of = [&](const auto& recs) {
+    return spectrum(k, recs, dt, settings.window, padded);
+  };
   f.longitudinal = spectrum_of(records.velocity[2]);
   f.transverse = add_spectra(spectrum_of(records.velocity[0]), spectrum_of(records.velocity[1]));
   if (!records.spin[0].empty()) {
-    f.rotational = add_spectra(add_spectra(spectrum_of(records.spin[0]), spectrum_of(records.spin[1])),
-                               spectrum_of(records.spin[2]));
+    f.rotational =
+        add_spectra(add_spectra(spectrum_of(records.spin[0]), spectrum_of(records.spin[1])),
+                    spectrum_of(records.spin[2]));
     for (auto& p : f.rotational.power)
-      for (double& v : p) v *= records.rotational_weight;
+      for (double& v : p)
+        v *= records.rotational_weight;
   }
   f.record_bin = 2.0 * std::numbers::pi / (dt * static_cast<double>(f.samples));
   f.sample_interval = dt;
@@ -119,11 +128,14 @@ FrequencyDomainResult analyse_spatial_modes(const ModeRecords& records, int axis
   // branch): the same k range for every column length.
   const Dispersion& d = f.dispersion;
   std::size_t low = 0;
-  while (low < d.wavenumber.size() && d.wavenumber[low] * mean_diameter <= settings.long_wavelength_kd) ++low;
-  f.long_wavelength_velocity = d.wavenumber.size() < settings.long_wavelength_points
-                                   ? std::numeric_limits<double>::quiet_NaN()
-                                   : long_wavelength_velocity(d.wavenumber, d.frequency,
-                                                              std::max(settings.long_wavelength_points, low));
+  while (low < d.wavenumber.size() &&
+         d.wavenumber[low] * mean_diameter <= settings.long_wavelength_kd)
+    ++low;
+  f.long_wavelength_velocity =
+      d.wavenumber.size() < settings.long_wavelength_points
+          ? std::numeric_limits<double>::quiet_NaN()
+          : long_wavelength_velocity(d.wavenumber, d.frequency,
+                                     std::max(settings.long_wavelength_points, low));
   f.density_of_states = vibrational_density_of_states(f.longitudinal, f.transverse, true);
   return f;
 }
@@ -140,8 +152,10 @@ TimeDomainResult analyse_layers(const LayerVelocityRecorder& layers, double samp
     receivers.push_back(layers.series(l, axis));
     distances.push_back(distance);
   }
-  t.points = travel_velocities(layers.series(0, axis), receivers, distances, sample_interval, rv_length);
-  t.far_velocity = t.points.empty() ? std::numeric_limits<double>::quiet_NaN() : t.points.back().velocity;
+  t.points =
+      travel_velocities(layers.series(0, axis), receivers, distances, sample_interval, rv_length);
+  t.far_velocity =
+      t.points.empty() ? std::numeric_limits<double>::quiet_NaN() : t.points.back().velocity;
   t.slope_velocity = slope_speed(t.points);
   return t;
 }
@@ -149,17 +163,19 @@ TimeDomainResult analyse_layers(const LayerVelocityRecorder& layers, double samp
 std::vector<PlannedRun> planned_runs(const DynamicProbeCase& dp, double rv_height, double speed_p,
                                      double speed_s, double time_step) {
   const double length = rv_height * static_cast<double>(dp.copies);
-  const double speed = dp.polarisation == Polarisation::P ? speed_p : speed_s;  // a lower bound
+  const double speed = dp.polarisation == Polarisation::P ? speed_p : speed_s; // a lower bound
   const double period = dp.shape == SignalShape::impulse ? 0.0 : 1.0 / dp.frequency;
   std::vector<PlannedRun> runs;
   // Until the wave, faster than the static estimate, has reached the far end.
   if (dp.wants(Analysis::time_domain))
     runs.push_back({true, ColumnBoundary::held,
-                    static_cast<std::int64_t>(dp.duration.value_or(1.2 * length / speed + period) / time_step)});
+                    static_cast<std::int64_t>(dp.duration.value_or(1.2 * length / speed + period) /
+                                              time_step)});
   // The lowest mode (ω₁ ≈ 2π v/L) completes ≈ 8 periods.
   if (dp.wants(Analysis::dispersion) || dp.wants(Analysis::vdos))
     runs.push_back({false, dp.spectral_boundary,
-                    static_cast<std::int64_t>(dp.duration.value_or(8.0 * length / speed + period) / time_step)});
+                    static_cast<std::int64_t>(dp.duration.value_or(8.0 * length / speed + period) /
+                                              time_step)});
   return runs;
 }
 
@@ -179,7 +195,8 @@ Controls no_signal_controls(const ProbeCase& pc, const State& base, const Physic
     const auto& [copies, boundary, width] = key;
     const State column = build_column(base, physics, copies);
     DynamicProbeSettings set;
-    set.signal = {SignalShape::impulse, 0.0, 0.0, Vec3::UnitZ()};  // source at rest, held as the boundary requires
+    set.signal = {SignalShape::impulse, 0.0, 0.0,
+                  Vec3::UnitZ()}; // source at rest, held as the boundary requires
     set.boundary = boundary;
     set.steps = c.steps;
     set.max_frequency = all_frequencies(physics.time_step);
@@ -219,7 +236,8 @@ DynamicProbeOutcome run_dynamic_probe(const State& base, const Physics& physics,
   out.axis = axis;
   Signal signal{dp.shape, dp.amplitude * amplitude_scale(column), dp.frequency, Vec3::Unit(axis)};
   const double f_all = all_frequencies(dt);
-  const std::vector<PlannedRun> runs = planned_runs(dp, rv_length, context.speed_p, context.speed_s, dt);
+  const std::vector<PlannedRun> runs =
+      planned_runs(dp, rv_length, context.speed_p, context.speed_s, dt);
   // The column must stay at rest without the signal: below 1e-2 × the source's peak speed
   // (SCIENCE §6), checked before the probe runs.
   const double source_speed = peak_source_speed(signal, dt);
@@ -231,10 +249,12 @@ DynamicProbeOutcome run_dynamic_probe(const State& base, const Physics& physics,
     }
     out.rest_ratio = out.rest_speed / source_speed;
     if (!(out.rest_ratio <= 1e-2))
-      throw std::runtime_error(tag + ": " + dp.name + ": the column without signal is not at rest: its particles reach " +
-                               fmt(out.rest_speed, 3) + " m/s, " + fmt(out.rest_ratio, 3) +
-                               " × the source's peak speed " + fmt(source_speed, 3) +
-                               " m/s (SCIENCE §6 allows 1e-2); relax the state further (key 'relax')");
+      throw std::runtime_error(
+          tag + ": " + dp.name +
+          ": the column without signal is not at rest: its particles reach " +
+          fmt(out.rest_speed, 3) + " m/s, " + fmt(out.rest_ratio, 3) +
+          " × the source's peak speed " + fmt(source_speed, 3) +
+          " m/s (SCIENCE §6 allows 1e-2); relax the state further (key 'relax')");
   }
 
   if (dp.wants(Analysis::time_domain)) {
@@ -255,8 +275,9 @@ DynamicProbeOutcome run_dynamic_probe(const State& base, const Physics& physics,
     out.time_domain = analyse_layers(r.layers, r.sample_interval, axis, width, length, rv_length);
     out.analysis_s += seconds_since(t0);
     log.say(tag + ": " + dp.name + " time domain: " + std::to_string(r.particles) + " particles, " +
-            std::to_string(set.steps) + " steps, " + std::to_string(out.time_domain->points.size()) +
-            " receivers, v(L_max) " + fmt(out.time_domain->far_velocity) + " m/s, slope of t_a(L) " +
+            std::to_string(set.steps) + " steps, " +
+            std::to_string(out.time_domain->points.size()) + " receivers, v(L_max) " +
+            fmt(out.time_domain->far_velocity) + " m/s, slope of t_a(L) " +
             fmt(out.time_domain->slope_velocity) + " m/s, " + fmt(r.run_seconds, 3) + " s");
   }
   if (dp.wants(Analysis::dispersion) || dp.wants(Analysis::vdos)) {
@@ -266,7 +287,8 @@ DynamicProbeOutcome run_dynamic_probe(const State& base, const Physics& physics,
     set.layer_width = width;
     set.record_layers = false;
     set.max_frequency = dp.max_frequency.value_or(f_all);
-    set.max_mode = dp.max_mode.value_or(std::max(1, static_cast<int>(length / (2.0 * dbar))));  // k d̄ ≤ π
+    set.max_mode =
+        dp.max_mode.value_or(std::max(1, static_cast<int>(length / (2.0 * dbar)))); // k d̄ ≤ π
     set.steps = runs.back().steps;
     out.frequency_domain_steps = set.steps;
     const DynamicProbeResult r = dynamic_probe(column, physics, set);
@@ -275,19 +297,19 @@ DynamicProbeOutcome run_dynamic_probe(const State& base, const Physics& physics,
     out.dem_s += r.run_seconds - r.recording_seconds;
     out.recording_s += r.recording_seconds;
     const auto t0 = clock_type::now();
-    out.frequency_domain = analyse_spatial_modes(mode_records(*r.modes, r.sample_interval), axis, dbar,
-                                                 reciprocal_modes(r.modes->wavenumber.size(), dp.copies),
-                                                 context.spectral);
+    out.frequency_domain = analyse_spatial_modes(
+        mode_records(*r.modes, r.sample_interval), axis, dbar,
+        reciprocal_modes(r.modes->wavenumber.size(), dp.copies), context.spectral);
     out.analysis_s += seconds_since(t0);
-    log.say(tag + ": " + dp.name + " frequency domain: " + std::to_string(r.particles) + " particles, " +
-            std::to_string(set.steps) + " steps, " +
+    log.say(tag + ": " + dp.name + " frequency domain: " + std::to_string(r.particles) +
+            " particles, " + std::to_string(set.steps) + " steps, " +
             std::to_string(r.modes->wavenumber.size()) + " modes, acoustic branch over " +
             std::to_string(out.frequency_domain->dispersion.wavenumber.size()) + ", " +
             std::to_string(out.frequency_domain->branches.size() -
                            (out.frequency_domain->dispersion.wavenumber.empty() ? 0 : 1)) +
-            " optical branches, " +
-            std::to_string(out.frequency_domain->samples) + " samples, v⁰ " +
-            fmt(out.frequency_domain->long_wavelength_velocity) + " m/s, " + fmt(r.run_seconds, 3) + " s");
+            " optical branches, " + std::to_string(out.frequency_domain->samples) +
+            " samples, v⁰ " + fmt(out.frequency_domain->long_wavelength_velocity) + " m/s, " +
+            fmt(r.run_seconds, 3) + " s");
   }
   if (out.contacts_changed > out.rest_contacts_changed)
     log.warn(tag + ": " + dp.name + ": " + std::to_string(out.contacts_changed) + " of " +
@@ -306,14 +328,16 @@ StateProbeResult probe_state(State base, const Physics& physics, const ProbeCase
   res.base_relax = relax(base, physics, pc.base_relax);
   const RelaxOutcome& relaxed = res.base_relax;
   if (!relaxed.converged)
-    log.warn(tag + ": base relaxation stopped at unbalanced force ratio " + fmt(relaxed.unbalanced_force_ratio, 3) +
-             ", torque ratio " + fmt(relaxed.unbalanced_torque_ratio, 3) + " after " +
-             std::to_string(relaxed.steps) + " steps (target " + fmt(pc.base_relax.unbalanced_force, 3) + ")");
+    log.warn(tag + ": base relaxation stopped at unbalanced force ratio " +
+             fmt(relaxed.unbalanced_force_ratio, 3) + ", torque ratio " +
+             fmt(relaxed.unbalanced_torque_ratio, 3) + " after " + std::to_string(relaxed.steps) +
+             " steps (target " + fmt(pc.base_relax.unbalanced_force, 3) + ")");
   // Relaxation stops on the force and torque balance, not on the velocities: rattlers (no
   // contact, so no damping force) keep coasting, which the no-signal control would report.
   // Probes start at rest.
   std::fill(base.particles.velocity.begin(), base.particles.velocity.end(), Vec3::Zero());
-  std::fill(base.particles.angular_velocity.begin(), base.particles.angular_velocity.end(), Vec3::Zero());
+  std::fill(base.particles.angular_velocity.begin(), base.particles.angular_velocity.end(),
+            Vec3::Zero());
   prepare(base, physics);
   res.base = measure(base);
   res.bulk_density = bulk_density(base);
@@ -322,9 +346,11 @@ StateProbeResult probe_state(State base, const Physics& physics, const ProbeCase
   res.particles = base.particles.size();
   res.time_step = physics.time_step;
   res.base_relax_s = seconds_since(t0);
-  log.say(tag + ": " + std::to_string(base.particles.size()) + " particles, p' " + fmt(res.base.mean_stress) +
-          " Pa, relaxed to force ratio " + fmt(relaxed.unbalanced_force_ratio, 3) + ", torque ratio " +
-          fmt(relaxed.unbalanced_torque_ratio, 3) + " in " + std::to_string(relaxed.steps) + " steps");
+  log.say(tag + ": " + std::to_string(base.particles.size()) + " particles, p' " +
+          fmt(res.base.mean_stress) + " Pa, relaxed to force ratio " +
+          fmt(relaxed.unbalanced_force_ratio, 3) + ", torque ratio " +
+          fmt(relaxed.unbalanced_torque_ratio, 3) + " in " + std::to_string(relaxed.steps) +
+          " steps");
   for (const DynamicProbeCase& dp : pc.dynamic_probes) {
     if (dp.duration) continue;
     if (dp.polarisation == Polarisation::P && res.speed_p == 0.0)
@@ -337,13 +363,15 @@ StateProbeResult probe_state(State base, const Physics& physics, const ProbeCase
     for (StrainMode mode : {StrainMode::axial_zz, StrainMode::shear_xz, StrainMode::shear_yz}) {
       if (std::find(sp.modes.begin(), sp.modes.end(), mode) == sp.modes.end()) continue;
       const auto ts = clock_type::now();
-      StaticModeOutcome s{degradation_curve(base, physics, mode, sp.magnitudes, sp.relax, sp.plateau), 0.0};
+      StaticModeOutcome s{
+          degradation_curve(base, physics, mode, sp.magnitudes, sp.relax, sp.plateau), 0.0};
       s.wall_s = seconds_since(ts);
       const DegradationCurve& d = s.curve;
       log.say(tag + ": static " + to_string(mode) + ": " +
-              (d.plateau.found ? "M^e " + fmt(d.plateau.modulus) + " Pa on ξ " + fmt(d.plateau.from, 2) + "–" +
-                                     fmt(d.plateau.to, 2) + ", v " + fmt(d.velocity) + " m/s"
-                               : std::string("no plateau")) +
+              (d.plateau.found
+                   ? "M^e " + fmt(d.plateau.modulus) + " Pa on ξ " + fmt(d.plateau.from, 2) + "–" +
+                         fmt(d.plateau.to, 2) + ", v " + fmt(d.velocity) + " m/s"
+                   : std::string("no plateau")) +
               ", affine " + fmt(d.affine_modulus.front()) + " Pa, " + fmt(s.wall_s, 3) + " s");
       res.statics.push_back(std::move(s));
     }
@@ -359,4 +387,4 @@ StateProbeResult probe_state(State base, const Physics& physics, const ProbeCase
   return res;
 }
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

@@ -1,9 +1,8 @@
 // Recorders for dynamic probes (SCIENCE §6): layer velocities and spatial modes.
 #include "probes/recorders.hpp"
 
-#include <fftw3.h>
-
 #include <cmath>
+#include <fftw3.h>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -20,7 +19,8 @@ std::int64_t sampling_interval_steps(double max_frequency, double time_step,
     throw std::invalid_argument("sampling interval: frequency " + std::to_string(max_frequency) +
                                 " Hz is above the Nyquist frequency " +
                                 std::to_string(0.5 / time_step) + " Hz of the time step");
-  const double m = std::floor(1.0 / (std::max(samples_per_period, 2.0) * max_frequency * time_step));
+  const double m =
+      std::floor(1.0 / (std::max(samples_per_period, 2.0) * max_frequency * time_step));
   return std::max<std::int64_t>(1, static_cast<std::int64_t>(m));
 }
 
@@ -42,7 +42,8 @@ void LayerVelocityRecorder::record(const State& state) {
   const Particles& p = state.particles;
   std::vector<Vec3> momentum(layer_mass.size(), Vec3::Zero());
   for (std::size_t i = 0; i < layer_of.size(); ++i)
-    if (layer_of[i] >= 0) momentum[static_cast<std::size_t>(layer_of[i])] += p.mass[i] * p.velocity[i];
+    if (layer_of[i] >= 0)
+      momentum[static_cast<std::size_t>(layer_of[i])] += p.mass[i] * p.velocity[i];
   for (std::size_t l = 0; l < momentum.size(); ++l)
     if (layer_mass[l] > 0.0) momentum[l] /= layer_mass[l];
   samples.push_back(std::move(momentum));
@@ -51,7 +52,8 @@ void LayerVelocityRecorder::record(const State& state) {
 
 std::vector<double> LayerVelocityRecorder::series(std::size_t layer, int axis) const {
   std::vector<double> s(samples.size());
-  for (std::size_t t = 0; t < samples.size(); ++t) s[t] = samples[t][layer][axis];
+  for (std::size_t t = 0; t < samples.size(); ++t)
+    s[t] = samples[t][layer][axis];
   return s;
 }
 
@@ -65,7 +67,8 @@ std::vector<ModeVector> spatial_modes_direct(const std::vector<double>& z,
     const std::complex<double> base = std::polar(1.0, -2.0 * pi * z[i] / length);
     std::complex<double> phase = base;
     for (int n = 0; n < max_mode; ++n) {
-      for (int a = 0; a < 3; ++a) modes[static_cast<std::size_t>(n)][a] += velocity[i][a] * phase;
+      for (int a = 0; a < 3; ++a)
+        modes[static_cast<std::size_t>(n)][a] += velocity[i][a] * phase;
       phase *= base;
     }
   }
@@ -76,17 +79,18 @@ std::vector<ModeVector> spatial_modes_direct(const std::vector<double>& z,
 
 namespace {
 
-int nice_size(int n) {  // smallest 2^a 3^b 5^c ≥ n, even: fast FFTW sizes
+int nice_size(int n) { // smallest 2^a 3^b 5^c ≥ n, even: fast FFTW sizes
   for (int m = std::max(n, 2);; ++m) {
     if (m % 2) continue;
     int r = m;
     for (int f : {2, 3, 5})
-      while (r % f == 0) r /= f;
+      while (r % f == 0)
+        r /= f;
     if (r == 1) return m;
   }
 }
 
-}  // namespace
+} // namespace
 
 SpatialModeTransform::SpatialModeTransform(const std::vector<double>& z, double length,
                                            int max_mode, int spread)
@@ -103,13 +107,14 @@ SpatialModeTransform::SpatialModeTransform(const std::vector<double>& z, double 
   weight_.resize(z.size() * static_cast<std::size_t>(width));
   for (std::size_t i = 0; i < z.size(); ++i) {
     double x = 2.0 * pi * z[i] / length;
-    x -= 2.0 * pi * std::floor(x / (2.0 * pi));  // in [0, 2π)
+    x -= 2.0 * pi * std::floor(x / (2.0 * pi)); // in [0, 2π)
     const int m = std::min(static_cast<int>(std::floor(x / h)), grid_ - 1);
-    const int start = m - spread + 1;  // ≥ −spread + 1: stored shifted by one period if < 0
+    const int start = m - spread + 1; // ≥ −spread + 1: stored shifted by one period if < 0
     first_[i] = start < 0 ? start + grid_ : start;
     for (int q = 0; q < width; ++q) {
       const double d = x - h * (start + q);
-      weight_[i * static_cast<std::size_t>(width) + static_cast<std::size_t>(q)] = std::exp(-d * d / (4.0 * tau_));
+      weight_[i * static_cast<std::size_t>(width) + static_cast<std::size_t>(q)] =
+          std::exp(-d * d / (4.0 * tau_));
     }
   }
   deconvolution_.resize(static_cast<std::size_t>(max_mode) + 1);
@@ -120,8 +125,9 @@ SpatialModeTransform::SpatialModeTransform(const std::vector<double>& z, double 
   real_ = fftw_alloc_real(3 * static_cast<std::size_t>(grid_ + width));
   complex_ = fftw_alloc_complex(3 * static_cast<std::size_t>(grid_ / 2 + 1));
   const int n[] = {grid_};
-  plan_ = fftw_plan_many_dft_r2c(1, n, 3, real_, nullptr, 3, 1, static_cast<fftw_complex*>(complex_),
-                                 nullptr, 3, 1, FFTW_ESTIMATE);
+  plan_ =
+      fftw_plan_many_dft_r2c(1, n, 3, real_, nullptr, 3, 1, static_cast<fftw_complex*>(complex_),
+                             nullptr, 3, 1, FFTW_ESTIMATE);
 }
 
 SpatialModeTransform::~SpatialModeTransform() {
@@ -146,12 +152,14 @@ std::vector<ModeVector> SpatialModeTransform::operator()(const std::vector<Vec3>
       g[2] += cz * w[q];
     }
   }
-  for (std::size_t j = 0; j < 3 * width; ++j) real_[j] += real_[3 * static_cast<std::size_t>(grid_) + j];
-  fftw_execute(static_cast<fftw_plan>(plan_));  // per component: Σ_j f_j e^{−2πi jn/M_r}
+  for (std::size_t j = 0; j < 3 * width; ++j)
+    real_[j] += real_[3 * static_cast<std::size_t>(grid_) + j];
+  fftw_execute(static_cast<fftw_plan>(plan_)); // per component: Σ_j f_j e^{−2πi jn/M_r}
   for (int n = 1; n <= max_mode_; ++n)
     for (int a = 0; a < 3; ++a) {
       const fftw_complex& c = out[3 * n + a];
-      modes[static_cast<std::size_t>(n - 1)][a] = deconvolution_[n] * std::complex<double>(c[0], c[1]);
+      modes[static_cast<std::size_t>(n - 1)][a] =
+          deconvolution_[n] * std::complex<double>(c[0], c[1]);
     }
   return modes;
 }
@@ -159,30 +167,36 @@ std::vector<ModeVector> SpatialModeTransform::operator()(const std::vector<Vec3>
 SpatialModeRecorder::SpatialModeRecorder(const Particles& particles, double length, int max_mode)
     : length_(length) {
   z_.reserve(particles.size());
-  for (const Vec3& x : particles.position) z_.push_back(x.z());
+  for (const Vec3& x : particles.position)
+    z_.push_back(x.z());
   radius_ = particles.radius;
   surface_speed_.resize(particles.size());
-  for (int n = 1; n <= max_mode; ++n) wavenumber.push_back(2.0 * pi * n / length);
+  for (int n = 1; n <= max_mode; ++n)
+    wavenumber.push_back(2.0 * pi * n / length);
   transform_ = std::make_shared<SpatialModeTransform>(z_, length, max_mode);
 }
 
 void SpatialModeRecorder::record(const State& state) {
   samples.push_back((*transform_)(state.particles.velocity));
   const std::vector<Vec3>& spin = state.particles.angular_velocity;
-  for (std::size_t i = 0; i < spin.size(); ++i) surface_speed_[i] = radius_[i] * spin[i];
+  for (std::size_t i = 0; i < spin.size(); ++i)
+    surface_speed_[i] = radius_[i] * spin[i];
   spin_samples.push_back((*transform_)(surface_speed_));
   time.push_back(state.time);
 }
 
 std::vector<std::complex<double>> SpatialModeRecorder::series(std::size_t mode, int axis) const {
   std::vector<std::complex<double>> s(samples.size());
-  for (std::size_t t = 0; t < samples.size(); ++t) s[t] = samples[t][mode][axis];
+  for (std::size_t t = 0; t < samples.size(); ++t)
+    s[t] = samples[t][mode][axis];
   return s;
 }
 
-std::vector<std::vector<std::complex<double>>> SpatialModeRecorder::component_records(int axis) const {
+std::vector<std::vector<std::complex<double>>>
+SpatialModeRecorder::component_records(int axis) const {
   std::vector<std::vector<std::complex<double>>> r;
-  for (std::size_t n = 0; n < wavenumber.size(); ++n) r.push_back(series(n, axis));
+  for (std::size_t n = 0; n < wavenumber.size(); ++n)
+    r.push_back(series(n, axis));
   return r;
 }
 
@@ -190,9 +204,10 @@ std::vector<std::vector<std::complex<double>>> SpatialModeRecorder::spin_records
   std::vector<std::vector<std::complex<double>>> r(wavenumber.size());
   for (std::size_t n = 0; n < wavenumber.size(); ++n) {
     r[n].resize(spin_samples.size());
-    for (std::size_t t = 0; t < spin_samples.size(); ++t) r[n][t] = spin_samples[t][n][axis];
+    for (std::size_t t = 0; t < spin_samples.size(); ++t)
+      r[n][t] = spin_samples[t][n][axis];
   }
   return r;
 }
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

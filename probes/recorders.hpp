@@ -3,6 +3,8 @@
 // v_k(t) = Σ_i v_i(t) e^{−i k z_i⁰}, k = 2πn/L, n = 1…n_max (frequency domain).
 #pragma once
 
+#include "src/state.hpp"
+
 #include <array>
 #include <complex>
 #include <cstddef>
@@ -10,11 +12,9 @@
 #include <memory>
 #include <vector>
 
-#include "src/state.hpp"
-
 namespace granwave::probes {
 
-using ModeVector = std::array<std::complex<double>, 3>;  // (v_k,x, v_k,y, v_k,z) [m/s]
+using ModeVector = std::array<std::complex<double>, 3>; // (v_k,x, v_k,y, v_k,z) [m/s]
 
 // Steps between samples for a highest frequency of interest f_max [Hz] at time step Δt [s]:
 // M = max(1, ⌊1/(r f_max Δt)⌋), r = `samples_per_period` ≥ 2 (Nyquist). Throws
@@ -25,10 +25,10 @@ std::int64_t sampling_interval_steps(double max_frequency, double time_step,
 // Per-layer mass-weighted velocity Σ m_i v_i / Σ m_i; layer ℓ holds the particles with
 // z_i⁰ in [origin + ℓ w, origin + (ℓ+1) w); particles outside every layer are ignored.
 struct LayerVelocityRecorder {
-  std::vector<std::int32_t> layer_of;  // per particle, −1 outside
-  std::vector<double> layer_mass;      // Σ m_i per layer [kg]
-  std::vector<double> time;            // sample times [s]
-  std::vector<std::vector<Vec3>> samples;  // per sample, per layer [m/s]
+  std::vector<std::int32_t> layer_of;     // per particle, −1 outside
+  std::vector<double> layer_mass;         // Σ m_i per layer [kg]
+  std::vector<double> time;               // sample times [s]
+  std::vector<std::vector<Vec3>> samples; // per sample, per layer [m/s]
 
   LayerVelocityRecorder() = default;
   LayerVelocityRecorder(const Particles& particles, double origin, double layer_width,
@@ -55,7 +55,7 @@ std::vector<ModeVector> spatial_modes_direct(const std::vector<double>& z,
 // √N|v| (and less of a coherent one), far below any feature of S(k, ω), at 0.6 of the cost of 12.
 // The kernel weights depend only on z⁰ (SCIENCE §6) and are computed once.
 class SpatialModeTransform {
- public:
+public:
   SpatialModeTransform(const std::vector<double>& z, double length, int max_mode, int spread = 8);
   ~SpatialModeTransform();
   SpatialModeTransform(const SpatialModeTransform&) = delete;
@@ -63,12 +63,12 @@ class SpatialModeTransform {
   std::vector<ModeVector> operator()(const std::vector<Vec3>& velocity);
   int grid_size() const { return grid_; }
 
- private:
+private:
   int max_mode_, spread_, grid_;
   double tau_;
-  std::vector<std::int32_t> first_;  // per particle: first grid index of its kernel
-  std::vector<double> weight_;       // per particle, 2·spread kernel values
-  std::vector<double> deconvolution_;  // per mode n
+  std::vector<std::int32_t> first_;   // per particle: first grid index of its kernel
+  std::vector<double> weight_;        // per particle, 2·spread kernel values
+  std::vector<double> deconvolution_; // per mode n
   double* real_ = nullptr;
   void* complex_ = nullptr;
   void* plan_ = nullptr;
@@ -76,9 +76,9 @@ class SpatialModeTransform {
 
 // Records v_k(t) on the fly with the fast transform; the phases use z_i⁰ at construction.
 struct SpatialModeRecorder {
-  std::vector<double> wavenumber;  // k_n [1/m]
-  std::vector<double> time;        // [s]
-  std::vector<std::vector<ModeVector>> samples;  // per sample, per mode
+  std::vector<double> wavenumber;               // k_n [1/m]
+  std::vector<double> time;                     // [s]
+  std::vector<std::vector<ModeVector>> samples; // per sample, per mode
   // The same sums of the particles' surface speeds R_i ω_i (rotational kinetic energy
   // ½ I ω² = ½ β m |R ω|², β = I/(m R²)): the polarisation of a line in S(k, ω) [m/s].
   std::vector<std::vector<ModeVector>> spin_samples;
@@ -90,12 +90,12 @@ struct SpatialModeRecorder {
   std::vector<std::vector<std::complex<double>>> component_records(int axis) const;
   std::vector<std::vector<std::complex<double>>> spin_records(int axis) const;
 
- private:
+private:
   std::vector<double> radius_;
-  std::vector<Vec3> surface_speed_;  // R_i ω_i of the current sample [m/s]
+  std::vector<Vec3> surface_speed_; // R_i ω_i of the current sample [m/s]
   std::vector<double> z_;
   double length_;
   std::shared_ptr<SpatialModeTransform> transform_;
 };
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

@@ -1,20 +1,23 @@
 // Static probes (SCIENCE §5): strain increment, relaxation, moduli, degradation, plateau.
 #include "probes/static_probe.hpp"
 
+#include "src/integrator.hpp"
+#include "src/stress.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include "src/integrator.hpp"
-#include "src/stress.hpp"
 
 namespace granwave::probes {
 
 std::string to_string(StrainMode mode) {
   switch (mode) {
-    case StrainMode::axial_zz: return "axial_zz";
-    case StrainMode::shear_xz: return "shear_xz";
-    case StrainMode::shear_yz: return "shear_yz";
+  case StrainMode::axial_zz:
+    return "axial_zz";
+  case StrainMode::shear_xz:
+    return "shear_xz";
+  case StrainMode::shear_yz:
+    return "shear_yz";
   }
   return "?";
 }
@@ -22,9 +25,15 @@ std::string to_string(StrainMode mode) {
 Mat3 probe_displacement_gradient(StrainMode mode, double magnitude) {
   Mat3 g = Mat3::Zero();
   switch (mode) {
-    case StrainMode::axial_zz: g(2, 2) = -magnitude; break;
-    case StrainMode::shear_xz: g(0, 2) = -2.0 * magnitude; break;
-    case StrainMode::shear_yz: g(1, 2) = -2.0 * magnitude; break;
+  case StrainMode::axial_zz:
+    g(2, 2) = -magnitude;
+    break;
+  case StrainMode::shear_xz:
+    g(0, 2) = -2.0 * magnitude;
+    break;
+  case StrainMode::shear_yz:
+    g(1, 2) = -2.0 * magnitude;
+    break;
   }
   return g;
 }
@@ -38,30 +47,40 @@ struct Component {
 };
 Component component(StrainMode mode) {
   switch (mode) {
-    case StrainMode::axial_zz: return {2, 2, 1.0};
-    case StrainMode::shear_xz: return {0, 2, 0.5};
-    case StrainMode::shear_yz: return {1, 2, 0.5};
+  case StrainMode::axial_zz:
+    return {2, 2, 1.0};
+  case StrainMode::shear_xz:
+    return {0, 2, 0.5};
+  case StrainMode::shear_yz:
+    return {1, 2, 0.5};
   }
   return {2, 2, 1.0};
 }
 
 // Symmetric and skew parts of the probe's component: ½(σ_ab ± σ_ba).
-double symmetric(const Mat3& s, const Component& c) { return 0.5 * (s(c.a, c.b) + s(c.b, c.a)); }
-double skew(const Mat3& s, const Component& c) { return 0.5 * (s(c.a, c.b) - s(c.b, c.a)); }
+double symmetric(const Mat3& s, const Component& c) {
+  return 0.5 * (s(c.a, c.b) + s(c.b, c.a));
+}
+double skew(const Mat3& s, const Component& c) {
+  return 0.5 * (s(c.a, c.b) - s(c.b, c.a));
+}
 
 // Δε of the probe's component from the applied gradient (compression positive).
 double strain_of(StrainMode mode, const Mat3& applied) {
   switch (mode) {
-    case StrainMode::axial_zz: return -applied(2, 2);
-    case StrainMode::shear_xz: return -0.5 * applied(0, 2);
-    case StrainMode::shear_yz: return -0.5 * applied(1, 2);
+  case StrainMode::axial_zz:
+    return -applied(2, 2);
+  case StrainMode::shear_xz:
+    return -0.5 * applied(0, 2);
+  case StrainMode::shear_yz:
+    return -0.5 * applied(1, 2);
   }
   return 0.0;
 }
 
 struct Run {
   Mat3 base_stress, affine_stress, relaxed_stress;
-  Mat3 applied;  // h' h⁻¹ − I actually applied
+  Mat3 applied; // h' h⁻¹ − I actually applied
   RelaxOutcome relaxation;
 };
 
@@ -100,7 +119,8 @@ Run probe_run(const State& base, const Physics& physics, const Mat3& gradient,
     const Mat3 w = 0.5 * (s.cell.velocity_gradient - s.cell.velocity_gradient.transpose());
     const Vec3 spin(w(2, 1), w(0, 2), w(1, 0));
     std::fill(p.angular_velocity.begin(), p.angular_velocity.end(), spin);
-    for (std::int64_t k = 0; k < n; ++k) advance(s, held);
+    for (std::int64_t k = 0; k < n; ++k)
+      advance(s, held);
     s.cell.velocity_gradient.setZero();
     std::fill(p.angular_velocity.begin(), p.angular_velocity.end(), Vec3::Zero());
   }
@@ -114,7 +134,7 @@ Run probe_run(const State& base, const Physics& physics, const Mat3& gradient,
 
 // ⟨|τ_net|⟩ over free particles / (⟨|f_c|⟩ over closed contacts × ⟨R⟩ over free particles): the
 // contacts counted as in measure()'s force ratio.
-}  // namespace
+} // namespace
 
 RelaxOutcome relax(State& state, const Physics& physics, const RelaxSettings& settings) {
   Physics damped = physics;
@@ -131,7 +151,8 @@ RelaxOutcome relax(State& state, const Physics& physics, const RelaxSettings& se
       break;
     }
     if (out.steps >= settings.max_steps) break;
-    for (std::int64_t k = 0; k < every; ++k) advance(state, damped);
+    for (std::int64_t k = 0; k < every; ++k)
+      advance(state, damped);
     out.steps += every;
   }
   return out;
@@ -176,18 +197,21 @@ Plateau detect_plateau(const std::vector<double>& magnitude, const std::vector<d
     const auto [lo, hi] = std::minmax_element(modulus.begin() + static_cast<std::ptrdiff_t>(i),
                                               modulus.begin() + static_cast<std::ptrdiff_t>(j) + 1);
     double mean = 0.0;
-    for (std::size_t k = i; k <= j; ++k) mean += modulus[k];
+    for (std::size_t k = i; k <= j; ++k)
+      mean += modulus[k];
     mean /= static_cast<double>(j - i + 1);
     return mean > 0.0 && (*hi - *lo) <= settings.tolerance * mean;
   };
   for (std::size_t i = 0; i + need <= n; ++i) {
     if (!flat(i, i + need - 1)) continue;
     std::size_t j = i + need - 1;
-    while (j + 1 < n && flat(i, j + 1)) ++j;
+    while (j + 1 < n && flat(i, j + 1))
+      ++j;
     p.found = true;
     p.first = i;
     p.last = j;
-    for (std::size_t k = i; k <= j; ++k) p.modulus += modulus[k];
+    for (std::size_t k = i; k <= j; ++k)
+      p.modulus += modulus[k];
     p.modulus /= static_cast<double>(j - i + 1);
     p.from = magnitude[i];
     p.to = magnitude[j];
@@ -198,7 +222,8 @@ Plateau detect_plateau(const std::vector<double>& magnitude, const std::vector<d
 
 double bulk_density(const State& state) {
   double m = 0.0;
-  for (double v : state.particles.mass) m += v;
+  for (double v : state.particles.mass)
+    m += v;
   return m / state.cell.volume();
 }
 
@@ -211,8 +236,10 @@ DegradationCurve degradation_curve(const State& base, const Physics& physics, St
   d.mode = mode;
   d.noise_floor = std::abs(symmetric(control.relaxed_stress - control.base_stress, c));
   for (double xi : magnitudes) {
-    const StaticProbeResult plus = static_probe(base, physics, mode, xi, settings, control.relaxed_stress);
-    const StaticProbeResult minus = static_probe(base, physics, mode, -xi, settings, control.relaxed_stress);
+    const StaticProbeResult plus =
+        static_probe(base, physics, mode, xi, settings, control.relaxed_stress);
+    const StaticProbeResult minus =
+        static_probe(base, physics, mode, -xi, settings, control.relaxed_stress);
     const double de = plus.strain - minus.strain;
     d.magnitude.push_back(xi);
     d.modulus_plus.push_back(plus.relaxed_modulus);
@@ -227,10 +254,11 @@ DegradationCurve degradation_curve(const State& base, const Physics& physics, St
   d.plateau = detect_plateau(d.magnitude, d.modulus, plateau);
   d.bulk_density = bulk_density(base);
   if (d.plateau.found) {
-    for (double m : d.modulus) d.degradation.push_back(m / d.plateau.modulus - 1.0);
+    for (double m : d.modulus)
+      d.degradation.push_back(m / d.plateau.modulus - 1.0);
     d.velocity = std::sqrt(d.plateau.modulus / d.bulk_density);
   }
   return d;
 }
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

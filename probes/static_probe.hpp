@@ -12,12 +12,12 @@
 // relaxation σ is symmetric to within the torque density.
 #pragma once
 
+#include "src/physics.hpp"
+#include "src/state.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include "src/physics.hpp"
-#include "src/state.hpp"
 
 namespace granwave::probes {
 
@@ -28,17 +28,17 @@ std::string to_string(StrainMode mode);
 Mat3 probe_displacement_gradient(StrainMode mode, double magnitude);
 
 struct RelaxSettings {
-  double damping = 0.7;              // Cundall λ during relaxation [-]
+  double damping = 0.7; // Cundall λ during relaxation [-]
   // Stop when ⟨|F_net|⟩/⟨|f_c|⟩ and ⟨|τ_net|⟩/(⟨|f_c|⟩⟨R⟩) both fall below [-].
   double unbalanced_force = 1.0e-5;
   std::int64_t max_steps = 200000;
   std::int64_t check_every = 50;
-  std::int64_t strain_steps = 10;    // steps over which the affine increment is applied
+  std::int64_t strain_steps = 10; // steps over which the affine increment is applied
 };
 
 struct RelaxOutcome {
-  double unbalanced_force_ratio = 0.0;   // ⟨|F_net|⟩/⟨|f_c|⟩ over free particles [-]
-  double unbalanced_torque_ratio = 0.0;  // ⟨|τ_net|⟩/(⟨|f_c|⟩⟨R⟩) over free particles [-]
+  double unbalanced_force_ratio = 0.0; // ⟨|F_net|⟩/⟨|f_c|⟩ over free particles [-]
+  double unbalanced_torque_ratio = 0.0; // ⟨|τ_net|⟩/(⟨|f_c|⟩⟨R⟩) over free particles [-]
   std::int64_t steps = 0;
   bool converged = false;
 };
@@ -53,12 +53,12 @@ RelaxOutcome relax(State& state, const Physics& physics, const RelaxSettings& se
 
 struct StaticProbeResult {
   StrainMode mode = StrainMode::axial_zz;
-  double magnitude = 0.0;      // ξ requested (signed) [-]
-  double strain = 0.0;         // Δε_zz or Δε_xz measured from h (signed) [-]
-  Mat3 affine_stress_change = Mat3::Zero();   // Δσ before relaxation, particles held [Pa]
-  Mat3 relaxed_stress_change = Mat3::Zero();  // Δσ after relaxation, minus the control [Pa]
-  double affine_modulus = 0.0;   // M or G from the symmetric part of the affine Δσ [Pa]
-  double relaxed_modulus = 0.0;  // M or G from the symmetric part of the relaxed Δσ [Pa]
+  double magnitude = 0.0;                    // ξ requested (signed) [-]
+  double strain = 0.0;                       // Δε_zz or Δε_xz measured from h (signed) [-]
+  Mat3 affine_stress_change = Mat3::Zero();  // Δσ before relaxation, particles held [Pa]
+  Mat3 relaxed_stress_change = Mat3::Zero(); // Δσ after relaxation, minus the control [Pa]
+  double affine_modulus = 0.0;  // M or G from the symmetric part of the affine Δσ [Pa]
+  double relaxed_modulus = 0.0; // M or G from the symmetric part of the relaxed Δσ [Pa]
   RelaxOutcome relaxation;
 };
 
@@ -75,15 +75,15 @@ StaticProbeResult static_probe(const State& base, const Physics& physics, Strain
 std::vector<double> log_spaced(double from, double to, int per_decade);
 
 struct PlateauSettings {
-  double tolerance = 0.01;  // relative spread allowed on the plateau [-]
+  double tolerance = 0.01; // relative spread allowed on the plateau [-]
   int min_points = 3;
 };
 
 struct Plateau {
   bool found = false;
-  std::size_t first = 0, last = 0;  // indices into the curve
-  double modulus = 0.0;             // mean over the plateau: M^e [Pa]
-  double from = 0.0, to = 0.0;      // ξ range [-]
+  std::size_t first = 0, last = 0; // indices into the curve
+  double modulus = 0.0;            // mean over the plateau: M^e [Pa]
+  double from = 0.0, to = 0.0;     // ξ range [-]
 };
 
 // The first (smallest-ξ) run of ≥ min_points consecutive moduli whose spread
@@ -93,13 +93,14 @@ Plateau detect_plateau(const std::vector<double>& magnitude, const std::vector<d
 
 struct DegradationCurve {
   StrainMode mode = StrainMode::axial_zz;
-  std::vector<double> magnitude;        // ξ > 0 [-]
-  std::vector<double> modulus;          // relaxed, from ±ξ: (Δσ(+ξ) − Δσ(−ξ))/(Δε(+ξ) − Δε(−ξ)) (×½ for shear) [Pa]
-  std::vector<double> affine_modulus;   // the same for the affine Δσ [Pa]
-  std::vector<double> modulus_plus, modulus_minus;  // one-sided [Pa]
+  std::vector<double> magnitude; // ξ > 0 [-]
+  std::vector<double>
+      modulus; // relaxed, from ±ξ: (Δσ(+ξ) − Δσ(−ξ))/(Δε(+ξ) − Δε(−ξ)) (×½ for shear) [Pa]
+  std::vector<double> affine_modulus;              // the same for the affine Δσ [Pa]
+  std::vector<double> modulus_plus, modulus_minus; // one-sided [Pa]
   // The same ±ξ differences of the skew part ½(Δσ_ab − Δσ_ba) (shear; 0 for axial) [Pa]
   std::vector<double> skew_modulus, affine_skew_modulus;
-  std::vector<double> degradation;      // ΔM/M^e = M/M^e − 1 [-] (empty without a plateau)
+  std::vector<double> degradation; // ΔM/M^e = M/M^e − 1 [-] (empty without a plateau)
   Plateau plateau;
   double noise_floor = 0.0;  // |σ_control − σ_base| component used, Pa: the zero-strain drift
   double bulk_density = 0.0; // ρ_b = Σ m / V [kg/m³]
@@ -112,6 +113,6 @@ DegradationCurve degradation_curve(const State& base, const Physics& physics, St
                                    const RelaxSettings& settings,
                                    const PlateauSettings& plateau = {});
 
-double bulk_density(const State& state);  // Σ m / V [kg/m³]
+double bulk_density(const State& state); // Σ m / V [kg/m³]
 
-}  // namespace granwave::probes
+} // namespace granwave::probes

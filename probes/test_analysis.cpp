@@ -37,8 +37,9 @@ TEST(TravelTime, FirstMajorPeakNotTheLargest) {
   const double dt = 1e-8, width = 1e-7;
   auto v = gaussian_pulse(3000, dt, 5e-6, width, 0.6);
   const auto late = gaussian_pulse(3000, dt, 2e-5, width, 1.0);
-  const auto tiny = gaussian_pulse(3000, dt, 1e-6, width, 0.1);  // below half the maximum
-  for (std::size_t j = 0; j < v.size(); ++j) v[j] += late[j] + tiny[j];
+  const auto tiny = gaussian_pulse(3000, dt, 1e-6, width, 0.1); // below half the maximum
+  for (std::size_t j = 0; j < v.size(); ++j)
+    v[j] += late[j] + tiny[j];
   EXPECT_NEAR(first_peak_time(v, dt), 5e-6, 1e-2 * dt);
 }
 
@@ -54,9 +55,9 @@ TEST(TravelTime, RecordStartingAtItsPeak) {
 }
 
 TEST(TravelTime, VelocitiesOfDelayedPulsesSkipTheFirstRV) {
-  const double dt = 2e-9, c = 1500.0, width = 5e-8;  // 1500 m/s, a 20 MHz-ish pulse
+  const double dt = 2e-9, c = 1500.0, width = 5e-8; // 1500 m/s, a 20 MHz-ish pulse
   const std::size_t n = 6000;
-  const auto source = gaussian_pulse(n, dt, 1e-7, width, -2.0);  // negative polarity
+  const auto source = gaussian_pulse(n, dt, 1e-7, width, -2.0); // negative polarity
   std::vector<std::vector<double>> receivers;
   std::vector<double> distances;
   for (int r = 1; r <= 10; ++r) {
@@ -66,7 +67,7 @@ TEST(TravelTime, VelocitiesOfDelayedPulsesSkipTheFirstRV) {
     receivers.push_back(gaussian_pulse(n, dt, 1e-7 + L / c, width * (1 + 0.05 * r), -2.0 / r));
   }
   const auto points = travel_velocities(source, receivers, distances, dt, 2.5e-3);
-  ASSERT_EQ(points.size(), 8u);  // 1 mm and 2 mm skipped
+  ASSERT_EQ(points.size(), 8u); // 1 mm and 2 mm skipped
   EXPECT_DOUBLE_EQ(points.front().distance, 3e-3);
   for (const auto& p : points) {
     EXPECT_NEAR(p.travel_time, p.distance / c, 1e-3 * dt);
@@ -87,8 +88,8 @@ std::vector<std::complex<double>> damped(double omega0, double gamma, double dt,
 }
 
 TEST(Spectrum, DampedOscillationIsALorentzian) {
-  const double omega0 = 2 * pi * 3.1e5, gamma = 2.0e4, dt = 5e-8;  // γΔt = 1e-3
-  const std::size_t n = static_cast<std::size_t>(40.0 / (gamma * dt));  // e^{−40} truncation
+  const double omega0 = 2 * pi * 3.1e5, gamma = 2.0e4, dt = 5e-8;      // γΔt = 1e-3
+  const std::size_t n = static_cast<std::size_t>(40.0 / (gamma * dt)); // e^{−40} truncation
   const auto record = damped(omega0, gamma, dt, n);
   const auto s = power_spectrum(record, dt, Window::none);
   const auto w = spectrum_frequencies(n, dt);
@@ -111,11 +112,11 @@ TEST(Spectrum, RealRecordFoldsOntoPositiveFrequency) {
     const double t = static_cast<double>(j) * dt;
     record[j] = std::cos(omega0 * t) * std::exp(-gamma * t);
   }
-  const auto fit = fit_lorentzian(spectrum_frequencies(n, dt),
-                                  power_spectrum(record, dt, Window::none));
+  const auto fit =
+      fit_lorentzian(spectrum_frequencies(n, dt), power_spectrum(record, dt, Window::none));
   EXPECT_NEAR(fit.center / omega0, 1.0, 1e-4);
   EXPECT_NEAR(fit.width / gamma, 1.0, 1e-2);
-  EXPECT_NEAR(fit.amplitude * gamma, 0.5, 1e-2);  // ¼ + ¼ of |½|² each side
+  EXPECT_NEAR(fit.amplitude * gamma, 0.5, 1e-2); // ¼ + ¼ of |½|² each side
 }
 
 TEST(Spectrum, HannWindowedToneAtBinCentre) {
@@ -127,14 +128,14 @@ TEST(Spectrum, HannWindowedToneAtBinCentre) {
   std::size_t best = 0;
   for (std::size_t m = 0; m < s.size(); ++m)
     if (s[m] > s[best]) best = m;
-  EXPECT_NEAR(static_cast<double>(best), 4.0 * bin, 1.0);  // zero padding ×4
+  EXPECT_NEAR(static_cast<double>(best), 4.0 * bin, 1.0); // zero padding ×4
   // Leakage two main-lobe widths away is small with Hann (side lobes −31 dB and falling).
   EXPECT_LT(s[4 * bin + 16], 1e-3 * s[best]);
 }
 
 TEST(Velocities, MonatomicChainDispersion) {
   // Chain of spacing a, K/m; modes k_n = 2πn/(N a); exact ω(k), c(k) = ω/k, v_g = a√(K/m)cos(ka/2).
-  const double a = 1e-4, K_over_m = 1e14;  // c0 = a√(K/m) = 1000 m/s
+  const double a = 1e-4, K_over_m = 1e14; // c0 = a√(K/m) = 1000 m/s
   const int N = 64;
   std::vector<double> k, w;
   for (int n = 1; n <= N / 2; ++n) {
@@ -158,7 +159,7 @@ TEST(Velocities, DispersionFromSyntheticSpectra) {
   // Damped modes at the chain frequencies → Lorentzian fits recover ω(k) and γ(k).
   const double a = 1e-4, K_over_m = 1e14;
   const int N = 32;
-  const double dt = 0.5 / (2 * std::sqrt(K_over_m));  // ω_max Δt = 0.5, ω Δt ≤ 0.28 here
+  const double dt = 0.5 / (2 * std::sqrt(K_over_m)); // ω_max Δt = 0.5, ω Δt ≤ 0.28 here
   std::vector<double> k;
   std::vector<std::vector<std::complex<double>>> records;
   std::vector<double> exact;
@@ -166,8 +167,9 @@ TEST(Velocities, DispersionFromSyntheticSpectra) {
     k.push_back(2 * pi * n / (N * a));
     exact.push_back(2 * std::sqrt(K_over_m) * std::sin(k.back() * a / 2));
     const double gamma = 0.02 * exact.back();
-    records.push_back(damped(exact.back(), gamma, dt, static_cast<std::size_t>(30.0 / (gamma * dt)) + 1));
-    records.back().resize(records.front().size());  // common length (the first, longest)
+    records.push_back(
+        damped(exact.back(), gamma, dt, static_cast<std::size_t>(30.0 / (gamma * dt)) + 1));
+    records.back().resize(records.front().size()); // common length (the first, longest)
   }
   const Spectrum s = spectrum(k, records, dt, Window::none);
   const Dispersion d = dispersion(s, 0.0);
@@ -192,23 +194,24 @@ TEST(Branches, AcousticBranchIsFollowedPastAStrongerOpticalLine) {
   const int N = 32, modes = 12;
   const double omega_max = 2 * std::sqrt(K_over_m);
   const double dt = 0.5 / omega_max;
-  const double optical = 1.3 * omega_max;  // above the acoustic ω(k) ≤ ω_max
+  const double optical = 1.3 * omega_max; // above the acoustic ω(k) ≤ ω_max
   std::vector<double> k, exact;
   std::vector<std::vector<std::complex<double>>> translation, rotation;
   // Widths γ = 2e-3 ω: the Lorentzian tail of one line moves the other's fitted centre by
   // O((γ/Δω)²) ≲ 1e-5 here (at γ = 2e-2 ω it was 2e-3 at the highest k).
   const double width = 2e-3;
-  const std::size_t length = static_cast<std::size_t>(30.0 / (width * omega_max * std::sin(pi / N) * dt)) + 1;
+  const std::size_t length =
+      static_cast<std::size_t>(30.0 / (width * omega_max * std::sin(pi / N) * dt)) + 1;
   for (int n = 1; n <= modes; ++n) {
     k.push_back(2 * pi * n / (N * a));
     exact.push_back(omega_max * std::sin(k.back() * a / 2));
     const auto acoustic = damped(exact.back(), width * exact.back(), dt, length);
     const auto line = damped(optical, width * optical, dt, length);
-    const double weight = 0.25 * n;  // the optical line's amplitude grows with k
+    const double weight = 0.25 * n; // the optical line's amplitude grows with k
     std::vector<std::complex<double>> t(length), r(length);
     for (std::size_t j = 0; j < length; ++j) {
       t[j] = acoustic[j] + weight * line[j];
-      r[j] = 3.0 * weight * line[j];  // the optical mode is mostly rotation
+      r[j] = 3.0 * weight * line[j]; // the optical mode is mostly rotation
     }
     translation.push_back(t);
     rotation.push_back(r);
@@ -219,7 +222,8 @@ TEST(Branches, AcousticBranchIsFollowedPastAStrongerOpticalLine) {
   // The strongest peak leaves the acoustic branch (so this test can fail).
   const Dispersion peaks = dispersion(s, 0.0);
   int jumps = 0;
-  for (std::size_t i = 0; i < k.size(); ++i) jumps += std::abs(peaks.frequency[i] / exact[i] - 1.0) > 0.1;
+  for (std::size_t i = 0; i < k.size(); ++i)
+    jumps += std::abs(peaks.frequency[i] / exact[i] - 1.0) > 0.1;
   EXPECT_GT(jumps, 3);
 
   BranchSettings settings;
@@ -237,7 +241,7 @@ TEST(Branches, AcousticBranchIsFollowedPastAStrongerOpticalLine) {
   EXPECT_FALSE(o.acoustic);
   for (const BranchPoint& p : o.points) {
     EXPECT_NEAR(p.fit.center / optical, 1.0, 1e-3);
-    EXPECT_NEAR(p.share, 0.1, 0.01);  // 1/(1 + 3²): translation over translation + rotation
+    EXPECT_NEAR(p.share, 0.1, 0.01); // 1/(1 + 3²): translation over translation + rotation
   }
   // A mode marked as skipped (a reciprocal vector of a stacked RV) is passed over, not a loss.
   std::vector<bool> skipped(k.size(), false);
@@ -261,9 +265,10 @@ TEST(Vdos, SumOverWavenumbersTimesSpacing) {
   EXPECT_DOUBLE_EQ(d[3], 3.0);
   const auto dn = vibrational_density_of_states(l, t, true);
   double area = 0.0;
-  for (double v : dn) area += 0.5 * v;
+  for (double v : dn)
+    area += 0.5 * v;
   EXPECT_NEAR(area, 1.0, 1e-15);
 }
 
-}  // namespace
-}  // namespace granwave::probes
+} // namespace
+} // namespace granwave::probes

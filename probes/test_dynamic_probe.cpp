@@ -5,13 +5,8 @@
 // at 45°; f0/r the pre-force term of the tilting bonds; equal to the Bloch long-wavelength
 // limit of verification_formulas §1c), and the impulse spectra S_l, S_t of the periodic column
 // follow the Bloch branches over the first half of the zone.
-#include "probes/dynamic_probe.hpp"
-
-#include <cmath>
-#include <gtest/gtest.h>
-#include <omp.h>
-
 #include "probes/analysis.hpp"
+#include "probes/dynamic_probe.hpp"
 #include "src/contact_law.hpp"
 #include "src/integrator.hpp"
 #include "src/stress.hpp"
@@ -19,6 +14,10 @@
 #include "verification/collision_checks.hpp"
 #include "verification/lattice.hpp"
 #include "verification/references.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <omp.h>
 
 namespace granwave::probes {
 namespace {
@@ -28,7 +27,7 @@ namespace ref = verification;
 // Forces are bit-identical for any thread count; one thread avoids OpenMP barriers, which cost
 // more than these small columns' work on a shared, loaded machine.
 class Threads : public ::testing::Environment {
- public:
+public:
   void SetUp() override { omp_set_num_threads(1); }
 };
 const auto* const threads = ::testing::AddGlobalTestEnvironment(new Threads);
@@ -51,8 +50,8 @@ Crystal crystal(double jitter, double spread, double speed, int cells = 2) {
   const double g = ref::shear_modulus(e, nu);
   c.physics.law = compose_contact_law(
       HertzNormal{ref::effective_young_modulus(e, nu, e, nu)},
-      MindlinTangential{ref::effective_shear_modulus(g, nu, g, nu), std::tan(0.36)},
-      NoRolling{}, NoTwisting{});
+      MindlinTangential{ref::effective_shear_modulus(g, nu, g, nu), std::tan(0.36)}, NoRolling{},
+      NoTwisting{});
   prepare(c.state, c.physics);
   c.physics.time_step = 0.2 * stiffness_time_step(c.state, c.physics.law);
   prepare(c.state, c.physics);
@@ -62,7 +61,7 @@ Crystal crystal(double jitter, double spread, double speed, int cells = 2) {
 TEST(Column, KeepsEveryContactAndItsHistory) {
   Crystal c = crystal(5e-4, 0.5, 0.2);
   StabilityGuard guard;
-  run_steps(c.state, c.physics, 50, guard);  // shear histories build up
+  run_steps(c.state, c.physics, 50, guard); // shear histories build up
   const int copies = 3;
   const State col = build_column(c.state, c.physics, copies);
   const std::size_t n = c.state.particles.size();
@@ -71,13 +70,15 @@ TEST(Column, KeepsEveryContactAndItsHistory) {
   const Mat3 s_rv = love_weber_stress(c.state), s_col = love_weber_stress(col);
   EXPECT_LT((s_col - s_rv).norm(), 1e-10 * s_rv.norm());
   double fmax = 0.0;
-  for (const Vec3& f : c.state.particles.force) fmax = std::max(fmax, f.norm());
+  for (const Vec3& f : c.state.particles.force)
+    fmax = std::max(fmax, f.norm());
   for (int k = 0; k < copies; ++k)
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t q = k * n + i;
       EXPECT_LT((col.particles.force[q] - c.state.particles.force[i]).norm(), 1e-9 * fmax) << q;
       EXPECT_LT((col.particles.torque[q] - c.state.particles.torque[i]).norm(),
-                1e-9 * fmax * c.state.particles.radius[i]) << q;
+                1e-9 * fmax * c.state.particles.radius[i])
+          << q;
     }
   EXPECT_THROW(build_column(c.state, c.physics, 0), std::invalid_argument);
 }
@@ -85,14 +86,14 @@ TEST(Column, KeepsEveryContactAndItsHistory) {
 struct ColumnSetup {
   Crystal rv;
   State column;
-  double a = 0.0;  // conventional cube edge [m]
+  double a = 0.0; // conventional cube edge [m]
 };
 
 // 3³ conventional cells per RV (108 spheres, 6 planes along z): wide enough in x, y for the
 // cell-list neighbour search (2 cells would fall back to the all-images search).
 ColumnSetup fcc_column(int copies) {
   ColumnSetup s;
-  s.rv = crystal(0.0, 0.0, 0.0, 3);  // perfect crystal: forces balance by symmetry
+  s.rv = crystal(0.0, 0.0, 0.0, 3); // perfect crystal: forces balance by symmetry
   s.a = s.rv.state.cell.h(0, 0) / 3.0;
   s.column = build_column(s.rv.state, s.rv.physics, copies);
   return s;
@@ -110,18 +111,19 @@ TEST(DynamicProbe, UndrivenColumnStaysAtRest) {
   const DynamicProbeResult control = dynamic_probe(s.column, s.rv.physics, set);
   double vmax = 0.0;
   for (const auto& sample : control.layers.samples)
-    for (const Vec3& v : sample) vmax = std::max(vmax, v.norm());
+    for (const Vec3& v : sample)
+      vmax = std::max(vmax, v.norm());
   EXPECT_GT(driven.max_source_speed, 0.0);
-  EXPECT_LT(vmax, 1e-2 * driven.max_source_speed);  // SCIENCE §6
-  EXPECT_LT(vmax, 1e-9 * driven.max_source_speed);  // a perfect crystal: round-off only
+  EXPECT_LT(vmax, 1e-2 * driven.max_source_speed); // SCIENCE §6
+  EXPECT_LT(vmax, 1e-9 * driven.max_source_speed); // a perfect crystal: round-off only
   EXPECT_EQ(driven.contacts_opened + driven.contacts_closed, 0);
   set.signal.frequency = 0.6 / s.rv.physics.time_step;
   set.signal.amplitude = 1.0;
-  EXPECT_THROW(dynamic_probe(s.column, s.rv.physics, set), std::invalid_argument);  // > Nyquist
+  EXPECT_THROW(dynamic_probe(s.column, s.rv.physics, set), std::invalid_argument); // > Nyquist
 }
 
 TEST(DynamicProbe, CosineTimeOfFlightMatchesPlaneChainSpeed) {
-  const int copies = 27;  // 162 planes along z
+  const int copies = 27; // 162 planes along z
   ColumnSetup s = fcc_column(copies);
   const State& col = s.column;
   // Plane-chain stiffness from the contacts as evaluated (all equal in the perfect crystal).
@@ -140,16 +142,16 @@ TEST(DynamicProbe, CosineTimeOfFlightMatchesPlaneChainSpeed) {
   const double spacing = 0.5 * s.a;
   const double K = 2.0 * (kn + kt - f0 / r);
   const double c_l = spacing * std::sqrt(K / m);
-  const double omega_max = 2.0 * std::sqrt(K / m);  // chain zone-boundary frequency
+  const double omega_max = 2.0 * std::sqrt(K / m); // chain zone-boundary frequency
   const double dt = s.rv.physics.time_step;
 
   DynamicProbeSettings set;
-  const double omega = 0.04 * omega_max;  // λ ≈ 2π/(0.02) … ≈ 78 planes
+  const double omega = 0.04 * omega_max; // λ ≈ 2π/(0.02) … ≈ 78 planes
   set.signal = {SignalShape::cosine, 1e-2 * mean_overlap(col), omega / (2 * std::numbers::pi),
                 Vec3::UnitZ()};
   set.layer_width = spacing;
   set.max_frequency = 4.0 * set.signal.frequency;
-  const double travel = 110 * spacing;  // receivers up to 110 planes, before the far-end echo
+  const double travel = 110 * spacing; // receivers up to 110 planes, before the far-end echo
   set.steps = static_cast<std::int64_t>((travel / c_l + 1.5 / set.signal.frequency) / dt);
   const DynamicProbeResult res = dynamic_probe(col, s.rv.physics, set);
   std::vector<std::vector<double>> receivers;
@@ -167,24 +169,26 @@ TEST(DynamicProbe, CosineTimeOfFlightMatchesPlaneChainSpeed) {
   const std::size_t half = points.size() / 2;
   for (std::size_t i = half; i < points.size(); ++i) {
     sx += points[i].distance, sy += points[i].travel_time;
-    sxx += points[i].distance * points[i].distance, sxy += points[i].distance * points[i].travel_time;
+    sxx += points[i].distance * points[i].distance,
+        sxy += points[i].distance * points[i].travel_time;
   }
   const double nn = static_cast<double>(points.size() - half);
   const double slope = (nn * sxy - sx * sy) / (nn * sxx - sx * sx);
   const double v_fit = 1.0 / slope;
   const double v_far = points.back().velocity;
-  std::printf("c_L %.2f m/s, time of flight: slope %.2f (%.3f %%), L/t_a at %.0f planes %.2f (%.3f %%), "
-              "%zu particles, %lld steps, sample every %lld\n",
-              c_l, v_fit, 100 * (v_fit / c_l - 1), points.back().distance / spacing, v_far,
-              100 * (v_far / c_l - 1), res.particles, static_cast<long long>(set.steps),
-              static_cast<long long>(res.sample_every));
+  std::printf(
+      "c_L %.2f m/s, time of flight: slope %.2f (%.3f %%), L/t_a at %.0f planes %.2f (%.3f %%), "
+      "%zu particles, %lld steps, sample every %lld\n",
+      c_l, v_fit, 100 * (v_fit / c_l - 1), points.back().distance / spacing, v_far,
+      100 * (v_far / c_l - 1), res.particles, static_cast<long long>(set.steps),
+      static_cast<long long>(res.sample_every));
   EXPECT_NEAR(v_fit / c_l, 1.0, 1e-2);
   EXPECT_NEAR(v_far / c_l, 1.0, 2e-2);
   EXPECT_EQ(res.contacts_opened + res.contacts_closed, 0);
 }
 
-}  // namespace
-}  // namespace granwave::probes
+} // namespace
+} // namespace granwave::probes
 
 namespace granwave::probes {
 namespace {
@@ -217,7 +221,8 @@ double acoustic_branch(const ref::SphereLattice& lattice, double q, int axis) {
   const ref::BlochModes m = ref::bloch_modes(lattice, q * Vec3::UnitZ());
   for (int b = 0; b < 6; ++b) {
     const auto u = m.amplitude.col(b);
-    if (std::abs(u(axis)) * std::abs(u(axis)) > 0.5 * u.head(3).squaredNorm()) return m.frequency[b];
+    if (std::abs(u(axis)) * std::abs(u(axis)) > 0.5 * u.head(3).squaredNorm())
+      return m.frequency[b];
   }
   return -1.0;
 }
@@ -227,15 +232,15 @@ double acoustic_branch(const ref::SphereLattice& lattice, double q, int axis) {
 // (k ≤ π/(2s), s = A/2 the plane spacing: n ≤ planes/4), corrected for the velocity-Verlet
 // dispersion ω̃ = (2/Δt) arcsin(ωΔt/2) of §1a.
 struct ImpulseFit {
-  double worst = 0.0;  // max_n |ω_n/ω_Bloch − 1| [-]
-  double v0 = 0.0, c0 = 0.0;  // fitted long-wavelength limit and the lattice's [m/s]
+  double worst = 0.0;        // max_n |ω_n/ω_Bloch − 1| [-]
+  double v0 = 0.0, c0 = 0.0; // fitted long-wavelength limit and the lattice's [m/s]
   std::size_t modes = 0, samples = 0;
   std::int64_t steps = 0;
   long contacts_changed = 0;
 };
 
 ImpulseFit impulse_fit(int axis, ColumnBoundary boundary) {
-  const int copies = 27;  // 162 planes
+  const int copies = 27; // 162 planes
   ColumnSetup s = fcc_column(copies);
   const State& col = s.column;
   const ref::SphereLattice lattice = column_lattice(s);
@@ -272,7 +277,8 @@ ImpulseFit impulse_fit(int axis, ColumnBoundary boundary) {
   const Dispersion d = dispersion(sp, 2.0 * dw);
   fit.modes = d.wavenumber.size();
   for (std::size_t n = 0; n < d.wavenumber.size(); ++n) {
-    const double exact = ref::verlet_observed_frequency(acoustic_branch(lattice, d.wavenumber[n], axis), dt);
+    const double exact =
+        ref::verlet_observed_frequency(acoustic_branch(lattice, d.wavenumber[n], axis), dt);
     fit.worst = std::max(fit.worst, std::abs(d.frequency[n] / exact - 1.0));
   }
   fit.c0 = ref::long_wavelength_speeds(lattice, Vec3::UnitZ())[axis == 2 ? 2 : 0];
@@ -282,7 +288,7 @@ ImpulseFit impulse_fit(int axis, ColumnBoundary boundary) {
 }
 
 struct SpectrumCase {
-  int axis;  // source direction and recorded component: z (S_l) or x (S_t)
+  int axis; // source direction and recorded component: z (S_l) or x (S_t)
   const char* name;
 };
 
@@ -319,9 +325,10 @@ INSTANTIATE_TEST_SUITE_P(Fcc001, ImpulseSpectrum,
 // lines and the fitted ω(k) is biased. The same impulse, record and fit as above, held.
 TEST(ImpulseSpectrumHeld, StandingModesBiasTheFittedBranch) {
   const ImpulseFit fit = impulse_fit(2, ColumnBoundary::held);
-  std::printf("longitudinal impulse, held column: %zu modes, worst |ω/ω_Bloch − 1| %.3f %%, v0 %.2f vs "
-              "c %.2f m/s (%.3f %%)\n",
-              fit.modes, 100 * fit.worst, fit.v0, fit.c0, 100 * (fit.v0 / fit.c0 - 1));
+  std::printf(
+      "longitudinal impulse, held column: %zu modes, worst |ω/ω_Bloch − 1| %.3f %%, v0 %.2f vs "
+      "c %.2f m/s (%.3f %%)\n",
+      fit.modes, 100 * fit.worst, fit.v0, fit.c0, 100 * (fit.v0 / fit.c0 - 1));
   ASSERT_GT(fit.modes, 30u);
   // Standing modes j and j ± 1 lie ≈ π/L' on either side of k_n = 2πn/L: the fitted centre is
   // pulled by a fraction of their spacing δω ≈ c π/L, i.e. δω/ω ≈ 1/(2n) at the lowest k —
@@ -329,5 +336,5 @@ TEST(ImpulseSpectrumHeld, StandingModesBiasTheFittedBranch) {
   EXPECT_GT(fit.worst, 2e-3);
 }
 
-}  // namespace
-}  // namespace granwave::probes
+} // namespace
+} // namespace granwave::probes

@@ -8,12 +8,6 @@
 // not relax under axial strain, so the relaxed M equals the affine one. Plus plateau detection
 // on synthetic curves.
 #include "probes/static_probe.hpp"
-
-#include <algorithm>
-#include <cmath>
-#include <gtest/gtest.h>
-#include <limits>
-
 #include "src/contact_law.hpp"
 #include "src/integrator.hpp"
 #include "src/stress.hpp"
@@ -21,6 +15,11 @@
 #include "verification/collision_checks.hpp"
 #include "verification/emt_checks.hpp"
 #include "verification/references.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <gtest/gtest.h>
+#include <limits>
 
 namespace granwave::probes {
 namespace {
@@ -37,7 +36,7 @@ Lattice simple_cubic(int n, double kt_over_kn) {
   l.a = 1e-4;
   l.kn = 1e5;
   l.kt = kt_over_kn * l.kn;
-  const double overlap = 1e-4 * l.a;  // above every probe extension ξ a (contacts stay closed)
+  const double overlap = 1e-4 * l.a; // above every probe extension ξ a (contacts stay closed)
   l.f0 = l.kn * overlap;
   l.state.cell.h = (n * l.a) * Mat3::Identity();
   for (int i = 0; i < n; ++i)
@@ -46,9 +45,9 @@ Lattice simple_cubic(int n, double kt_over_kn) {
         l.state.particles.add_sphere(l.a * Vec3(i + 0.5, j + 0.5, k + 0.5), 0.5 * (l.a + overlap),
                                      2500.0);
   l.state.neighbors.skin = 0.05 * l.a;
-  l.physics.law = compose_contact_law(LinearNormal{l.kn},
-                                      LinearTangential{l.kt, std::numeric_limits<double>::infinity()},
-                                      NoRolling{}, NoTwisting{});
+  l.physics.law = compose_contact_law(
+      LinearNormal{l.kn}, LinearTangential{l.kt, std::numeric_limits<double>::infinity()},
+      NoRolling{}, NoTwisting{});
   prepare(l.state, l.physics);
   l.physics.time_step = 0.2 * stiffness_time_step(l.state, l.physics.law);
   prepare(l.state, l.physics);
@@ -58,9 +57,10 @@ Lattice simple_cubic(int n, double kt_over_kn) {
 TEST(StaticProbe, AffineModuliOfSimpleCubicSprings) {
   Lattice l = simple_cubic(3, 0.6);
   RelaxSettings settings;
-  settings.max_steps = 0;  // affine part only here
+  settings.max_steps = 0; // affine part only here
   const Mat3 sigma0 = love_weber_stress(l.state);
-  EXPECT_NEAR(sigma0(2, 2), l.f0 / (l.a * l.a), 1e-9 * l.f0 / (l.a * l.a));  // δ0 = 2R − a: ε a/δ0 ≈ 1e-12
+  EXPECT_NEAR(sigma0(2, 2), l.f0 / (l.a * l.a),
+              1e-9 * l.f0 / (l.a * l.a)); // δ0 = 2R − a: ε a/δ0 ≈ 1e-12
   const double xi = 1e-6;
   for (StrainMode mode : {StrainMode::axial_zz, StrainMode::shear_xz, StrainMode::shear_yz}) {
     const auto plus = static_probe(l.state, l.physics, mode, xi, settings, sigma0);
@@ -70,8 +70,10 @@ TEST(StaticProbe, AffineModuliOfSimpleCubicSprings) {
     EXPECT_NEAR(plus.strain, xi, 1e-15);
     // Central difference: O(ξ²) terms cancel; round-off of positions ~ε|x|/(ξ a) ≈ 1e-9.
     const double modulus = factor *
-        (plus.affine_stress_change(a, 2) - minus.affine_stress_change(a, 2)) / (plus.strain - minus.strain);
-    const double expected = mode == StrainMode::axial_zz ? l.kn / l.a : 0.5 * l.kt / l.a - l.f0 / (l.a * l.a);
+                           (plus.affine_stress_change(a, 2) - minus.affine_stress_change(a, 2)) /
+                           (plus.strain - minus.strain);
+    const double expected =
+        mode == StrainMode::axial_zz ? l.kn / l.a : 0.5 * l.kt / l.a - l.f0 / (l.a * l.a);
     EXPECT_NEAR(modulus / expected, 1.0, 1e-7) << to_string(mode);
     // One-sided moduli differ only at O(ξ).
     EXPECT_NEAR(plus.affine_modulus / expected, 1.0, 1e-5) << to_string(mode);
@@ -92,7 +94,8 @@ TEST(StaticProbe, AffineModuliAreTheVerificationOnesPlusThePreStressTurn) {
   const double e = 70.0e9, nu = 0.2;
   physics.law = compose_contact_law(
       HertzNormal{ref::effective_young_modulus(e, nu, e, nu)},
-      MindlinTangential{ref::effective_shear_modulus(ref::shear_modulus(e, nu), nu, ref::shear_modulus(e, nu), nu),
+      MindlinTangential{ref::effective_shear_modulus(ref::shear_modulus(e, nu), nu,
+                                                     ref::shear_modulus(e, nu), nu),
                         std::tan(0.36)},
       NoRolling{}, NoTwisting{});
   prepare(state, physics);
@@ -104,20 +107,26 @@ TEST(StaticProbe, AffineModuliAreTheVerificationOnesPlusThePreStressTurn) {
   const ref::ModuliMatrix c = ref::affine_moduli_from_core(state, physics, xi);
   RelaxSettings settings;
   settings.max_steps = 0;
-  struct Row { StrainMode mode; int a; int column; double turn; };
+  struct Row {
+    StrainMode mode;
+    int a;
+    int column;
+    double turn;
+  };
   for (const Row& r : {Row{StrainMode::axial_zz, 2, 2, 0.0},
                        Row{StrainMode::shear_xz, 0, 4, -0.5 * (sigma0(2, 2) - sigma0(0, 0))},
                        Row{StrainMode::shear_yz, 1, 3, -0.5 * (sigma0(2, 2) - sigma0(1, 1))}}) {
     const auto plus = static_probe(state, physics, r.mode, xi, settings, sigma0);
     const auto minus = static_probe(state, physics, r.mode, -xi, settings, sigma0);
     const double factor = r.mode == StrainMode::axial_zz ? 1.0 : 0.5;
-    const double probe = factor * (plus.affine_stress_change(r.a, 2) - minus.affine_stress_change(r.a, 2)) /
+    const double probe = factor *
+                         (plus.affine_stress_change(r.a, 2) - minus.affine_stress_change(r.a, 2)) /
                          (plus.strain - minus.strain);
     // Row 3a + 2 (σ_az) of the response to the symmetric unit strain (ε̂_az = ε̂_za = ½ for
     // shear): C_azaz for shear, C_zzzz for the axial mode.
     const double expected = c(3 * r.a + 2, r.column) + r.turn;
-    std::printf("%s: probe %.6e Pa, verification %.6e Pa + turn %.3e Pa\n", to_string(r.mode).c_str(), probe,
-                c(3 * r.a + 2, r.column), r.turn);
+    std::printf("%s: probe %.6e Pa, verification %.6e Pa + turn %.3e Pa\n",
+                to_string(r.mode).c_str(), probe, c(3 * r.a + 2, r.column), r.turn);
     // Both are central differences of the same kernel at the same ξ: they differ by the
     // rounding of positions, ~ε|x|/(ξ ℓ) ≈ 1e-7 relative (measured ≤ 5e-7). The turn is only
     // ≈ 3e-6 of G in this nearly isotropic crystal; the check is on the spins: held spins
@@ -135,7 +144,8 @@ TEST(StaticProbe, RelaxedAxialModulusOfALatticeEqualsAffine) {
       degradation_curve(l.state, l.physics, StrainMode::axial_zz, {1e-7, 1e-6, 1e-5}, settings);
   ASSERT_EQ(d.modulus.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_NEAR(d.affine_modulus[i] / (l.kn / l.a), 1.0, 1e-6) << i << " relaxed " << d.modulus[i] << " steps " << d.modulus_plus[i];
+    EXPECT_NEAR(d.affine_modulus[i] / (l.kn / l.a), 1.0, 1e-6)
+        << i << " relaxed " << d.modulus[i] << " steps " << d.modulus_plus[i];
     EXPECT_NEAR(d.modulus[i] / d.affine_modulus[i], 1.0, 1e-5);
   }
   EXPECT_TRUE(d.plateau.found);
@@ -150,20 +160,21 @@ TEST(StaticProbe, RelaxedAxialModulusOfALatticeEqualsAffine) {
 TEST(StaticProbe, RelaxWaitsForTheTorques) {
   Lattice l = simple_cubic(3, 0.6);
   State& s = l.state;
-  const double lever = 0.5 * l.a;                   // ℓ = |d|/2 for equal spheres
-  const double theta = 0.5 * l.f0 / (l.kt * 2.0 * lever);  // f_t = f0/2
+  const double lever = 0.5 * l.a;                         // ℓ = |d|/2 for equal spheres
+  const double theta = 0.5 * l.f0 / (l.kt * 2.0 * lever); // f_t = f0/2
   const int steps = 10;
   std::fill(s.particles.motion.begin(), s.particles.motion.end(), Motion::kinematic);
   std::fill(s.particles.angular_velocity.begin(), s.particles.angular_velocity.end(),
             Vec3(0.0, theta / (steps * l.physics.time_step), 0.0));
-  for (int k = 0; k < steps; ++k) advance(s, l.physics);
+  for (int k = 0; k < steps; ++k)
+    advance(s, l.physics);
   std::fill(s.particles.motion.begin(), s.particles.motion.end(), Motion::free);
   std::fill(s.particles.angular_velocity.begin(), s.particles.angular_velocity.end(), Vec3::Zero());
   prepare(s, l.physics);
 
   RelaxSettings settings;
   settings.unbalanced_force = 1e-9;
-  settings.max_steps = 0;  // the ratios of the turned lattice, no step
+  settings.max_steps = 0; // the ratios of the turned lattice, no step
   const RelaxOutcome start = relax(s, l.physics, settings);
   // Forces: the rounding of the overlaps from the positions, ε|x|/δ0 ≈ 7e-12 (measured 3e-12):
   // below 1e-10, ten times under the tolerance, so a force criterion alone would stop here.
@@ -174,7 +185,8 @@ TEST(StaticProbe, RelaxWaitsForTheTorques) {
   const double ft = 0.5 * l.f0;
   const double mean_force = (2.0 * std::hypot(l.f0, ft) + l.f0) / 3.0;
   const double radius = s.particles.radius[0];
-  EXPECT_NEAR(start.unbalanced_torque_ratio / (4.0 * lever * ft / (mean_force * radius)), 1.0, 1e-9);
+  EXPECT_NEAR(start.unbalanced_torque_ratio / (4.0 * lever * ft / (mean_force * radius)), 1.0,
+              1e-9);
   EXPECT_FALSE(start.converged);
 
   settings.max_steps = 20000;
@@ -211,5 +223,5 @@ TEST(Plateau, FirstFlatRunAfterNoise) {
   EXPECT_FALSE(detect_plateau(xi, {1, 2, 3, 4, 5, 6, 7, 8}).found);
 }
 
-}  // namespace
-}  // namespace granwave::probes
+} // namespace
+} // namespace granwave::probes

@@ -1,14 +1,14 @@
 // Scene → State + Physics.
 #include "build_state.hpp"
 
+#include "integrator.hpp"
+#include "packing.hpp"
+#include "timestep.hpp"
+
 #include <cmath>
 #include <limits>
 #include <ostream>
 #include <sstream>
-
-#include "integrator.hpp"
-#include "packing.hpp"
-#include "timestep.hpp"
 
 namespace granwave {
 
@@ -43,7 +43,9 @@ TimeStepReport choose_time_step(const Scene& scene, const State& state, Physics&
     r.fraction = t.fraction;
   } else {
     r.used = t.fraction * r.p_wave;
-    r.basis = t.estimate == TimeStepEstimate::stiffness ? "p_wave (no contacts yet for the stiffness estimate)" : "p_wave";
+    r.basis = t.estimate == TimeStepEstimate::stiffness
+                  ? "p_wave (no contacts yet for the stiffness estimate)"
+                  : "p_wave";
     r.fraction = t.fraction;
   }
   physics.time_step = r.used;
@@ -57,7 +59,8 @@ void check_bonded_lattice(const Scene& scene, const LatticePacking& lattice, dou
   const std::string where = scene.file.string() + ": key ";
   if (!std::holds_alternative<LinearNormal>(scene.normal) ||
       std::holds_alternative<MindlinTangential>(scene.tangential))
-    throw InputError(where + "'packing.lattice.bonded': 'true' needs linear normal and tangential "
+    throw InputError(where +
+                     "'packing.lattice.bonded': 'true' needs linear normal and tangential "
                      "springs (contact.normal linear, contact.tangential linear or none): Hertz "
                      "and Mindlin contacts cannot carry tension");
   const double second = lattice_cell(lattice.type, lattice.orientation).second * lattice.constant;
@@ -65,8 +68,8 @@ void check_bonded_lattice(const Scene& scene, const LatticePacking& lattice, dou
   if (reach >= second) {
     std::ostringstream msg;
     msg << where << "'neighbors.skin': " << skin << " m reaches the second neighbours of the "
-        << "bonded lattice (2R + skin = " << reach << " m >= " << second
-        << " m); use a skin below " << second - 2.0 * lattice_radius(lattice) << " m";
+        << "bonded lattice (2R + skin = " << reach << " m >= " << second << " m); use a skin below "
+        << second - 2.0 * lattice_radius(lattice) << " m";
     throw InputError(msg.str());
   }
 }
@@ -74,11 +77,13 @@ void check_bonded_lattice(const Scene& scene, const LatticePacking& lattice, dou
 void print_time_step(const TimeStepReport& t, std::ostream& log) {
   log << "time step: p_wave estimate " << t.p_wave << " s, stiffness estimate ";
   // std::to_string would print the nanosecond estimate as 0.000000.
-  if (std::isfinite(t.stiffness)) log << t.stiffness << " s";
-  else log << "n/a (no contacts)";
+  if (std::isfinite(t.stiffness))
+    log << t.stiffness << " s";
+  else
+    log << "n/a (no contacts)";
   log << "; using " << t.used << " s = " << t.fraction << " x " << t.basis << "\n";
 }
-}  // namespace
+} // namespace
 
 Simulation build_simulation(const Scene& scene, std::ostream& log) {
   Simulation sim;
@@ -88,15 +93,16 @@ Simulation build_simulation(const Scene& scene, std::ostream& log) {
         if constexpr (std::is_same_v<T, GeneratePacking>) {
           try {
             return generate_loose_packing(spec, scene.seed);
-          } catch (const InputError& e) {  // the generator does not know the case file
+          } catch (const InputError& e) { // the generator does not know the case file
             throw InputError(scene.file.string() + ": key 'packing.generate': " + e.what());
           }
-        }
-        else if constexpr (std::is_same_v<T, ImportPacking>) return read_packing_text(spec.file, spec.cell, spec.max_overlap);
-        else if constexpr (std::is_same_v<T, LatticePacking>) return lattice_packing(spec);
+        } else if constexpr (std::is_same_v<T, ImportPacking>)
+          return read_packing_text(spec.file, spec.cell, spec.max_overlap);
+        else if constexpr (std::is_same_v<T, LatticePacking>)
+          return lattice_packing(spec);
         else
           throw InputError(scene.file.string() + ": key 'packing.checkpoint': a checkpoint is read "
-                           "by the I/O layer; use simulation_from_state");
+                                                 "by the I/O layer; use simulation_from_state");
       },
       scene.packing);
   State& s = sim.state;
@@ -104,7 +110,8 @@ Simulation build_simulation(const Scene& scene, std::ostream& log) {
   for (std::size_t k = 0; k < packing.radius.size(); ++k)
     s.particles.add_sphere(packing.position[k], packing.radius[k], scene.material.density);
   double min_radius = std::numeric_limits<double>::infinity();
-  for (double r : packing.radius) min_radius = std::min(min_radius, r);
+  for (double r : packing.radius)
+    min_radius = std::min(min_radius, r);
   s.neighbors.skin = scene.skin > 0.0 ? scene.skin : 0.2 * min_radius;
 
   sim.physics = physics_of(scene);
@@ -134,4 +141,4 @@ Simulation simulation_from_state(const Scene& scene, State state, std::ostream& 
   return sim;
 }
 
-}  // namespace granwave
+} // namespace granwave

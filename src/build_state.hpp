@@ -1,20 +1,20 @@
 // From a validated Scene to a runnable State + Physics: packing, contact law, time step.
 #pragma once
 
-#include <iosfwd>
-
 #include "physics.hpp"
 #include "scene.hpp"
 #include "state.hpp"
 
+#include <iosfwd>
+
 namespace granwave {
 
 struct TimeStepReport {
-  double p_wave = 0.0;     // min R √(ρ/E) [s]
-  double stiffness = 0.0;  // 2/ω_max from the contacts present (infinity when none) [s]
-  double used = 0.0;       // Δt [s]
-  std::string basis;       // which estimate Δt is a fraction of
-  double fraction = 0.0;   // Δt / estimate [-]
+  double p_wave = 0.0;    // min R √(ρ/E) [s]
+  double stiffness = 0.0; // 2/ω_max from the contacts present (infinity when none) [s]
+  double used = 0.0;      // Δt [s]
+  std::string basis;      // which estimate Δt is a fraction of
+  double fraction = 0.0;  // Δt / estimate [-]
 };
 
 struct Simulation {
@@ -38,4 +38,4 @@ Simulation simulation_from_state(const Scene& scene, State state, std::ostream& 
 // Evaluates the estimates on the current state and sets physics.time_step.
 TimeStepReport choose_time_step(const Scene& scene, const State& state, Physics& physics);
 
-}  // namespace granwave
+} // namespace granwave

@@ -3,18 +3,18 @@
 // restart is bit-identical, subnormals, signed zeros and NaN payloads included.
 #include "checkpoint.hpp"
 
+#include "checkpoint_validation.hpp"
+#include "hdf5_support.hpp"
+#include "results_writer.hpp" // write_text_atomic
+#include "scene.hpp"          // InputError
+
 #include <charconv>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
-
-#include "checkpoint_validation.hpp"
-#include "hdf5_support.hpp"
-#include "results_writer.hpp"  // write_text_atomic
-#include "scene.hpp"           // InputError
 
 namespace granwave {
 namespace {
@@ -32,28 +32,23 @@ using hdf5::Handle;
 using hdf5::write_string_attribute;
 
 // Element types: the in-memory type and the type stored in the file.
-template <class T>
-struct H5Type;
-template <>
-struct H5Type<double> {
+template <class T> struct H5Type;
+template <> struct H5Type<double> {
   static hid_t memory() { return H5T_NATIVE_DOUBLE; }
   static hid_t file() { return H5T_IEEE_F64LE; }
   static constexpr H5T_class_t type_class = H5T_FLOAT;
 };
-template <>
-struct H5Type<std::int32_t> {
+template <> struct H5Type<std::int32_t> {
   static hid_t memory() { return H5T_NATIVE_INT32; }
   static hid_t file() { return H5T_STD_I32LE; }
   static constexpr H5T_class_t type_class = H5T_INTEGER;
 };
-template <>
-struct H5Type<std::int64_t> {
+template <> struct H5Type<std::int64_t> {
   static hid_t memory() { return H5T_NATIVE_INT64; }
   static hid_t file() { return H5T_STD_I64LE; }
   static constexpr H5T_class_t type_class = H5T_INTEGER;
 };
-template <>
-struct H5Type<std::uint8_t> {
+template <> struct H5Type<std::uint8_t> {
   static hid_t memory() { return H5T_NATIVE_UINT8; }
   static hid_t file() { return H5T_STD_U8LE; }
   static constexpr H5T_class_t type_class = H5T_INTEGER;
@@ -74,7 +69,8 @@ template <class T>
 void write_dataset(hid_t file, const std::string& path, const T* data,
                    const std::vector<hsize_t>& dims, const char* unit) {
   hsize_t count = 1;
-  for (const hsize_t d : dims) count *= d;
+  for (const hsize_t d : dims)
+    count *= d;
   Handle space(dims.empty() ? H5Screate(H5S_SCALAR)
                             : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
                H5Sclose, "create dataspace for " + path);
@@ -106,7 +102,8 @@ void write_vectors(hid_t file, const std::string& path, const std::vector<Vector
   using Scalar = typename Vector::Scalar;
   std::vector<Scalar> flat;
   flat.reserve(3 * values.size());
-  for (const Vector& v : values) flat.insert(flat.end(), {v[0], v[1], v[2]});
+  for (const Vector& v : values)
+    flat.insert(flat.end(), {v[0], v[1], v[2]});
   write_dataset(file, path, flat.data(), {values.size(), 3}, unit);
 }
 
@@ -114,7 +111,8 @@ void write_vectors(hid_t file, const std::string& path, const std::vector<Vector
 void write_matrix(hid_t file, const std::string& path, const Mat3& m, const char* unit) {
   double flat[9];
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) flat[3 * r + c] = m(r, c);
+    for (int c = 0; c < 3; ++c)
+      flat[3 * r + c] = m(r, c);
   }
   write_dataset(file, path, flat, {3, 3}, unit);
 }
@@ -211,7 +209,7 @@ std::string read_string_attribute(hid_t object, const char* name) {
   }
   const std::size_t size = H5Tget_size(stored);
   std::vector<char> buffer(size + 1, '\0');
-  check(H5Tset_size(type, size + 1), "set string size");  // room for the terminator
+  check(H5Tset_size(type, size + 1), "set string size"); // room for the terminator
   check(H5Aread(attribute, type, buffer.data()), "read " + what);
   return std::string(buffer.data());
 }
@@ -267,18 +265,15 @@ std::vector<T> read_dataset(hid_t file, const std::string& path, std::vector<hsi
   return values;
 }
 
-template <class T>
-T read_scalar(hid_t file, const std::string& path) {
+template <class T> T read_scalar(hid_t file, const std::string& path) {
   return read_dataset<T>(file, path, {}).front();
 }
 
-template <class T>
-std::vector<T> read_array(hid_t file, const std::string& path) {
+template <class T> std::vector<T> read_array(hid_t file, const std::string& path) {
   return read_dataset<T>(file, path, {0});
 }
 
-template <class Vector>
-std::vector<Vector> read_vectors(hid_t file, const std::string& path) {
+template <class Vector> std::vector<Vector> read_vectors(hid_t file, const std::string& path) {
   using Scalar = typename Vector::Scalar;
   std::size_t n = 0;
   const std::vector<Scalar> flat = read_dataset<Scalar>(file, path, {0, 3}, &n);
@@ -293,7 +288,8 @@ Mat3 read_matrix(hid_t file, const std::string& path) {
   const std::vector<double> flat = read_dataset<double>(file, path, {3, 3});
   Mat3 m;
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) m(r, c) = flat[3 * r + c];
+    for (int c = 0; c < 3; ++c)
+      m(r, c) = flat[3 * r + c];
   }
   return m;
 }
@@ -361,9 +357,9 @@ State read_state(hid_t file) {
 void check_consistent(const State& state) {
   const Particles& p = state.particles;
   const std::size_t n = p.size();
-  for (const std::size_t size : {p.position.size(), p.velocity.size(), p.angular_velocity.size(),
-                                 p.force.size(), p.torque.size(), p.mass.size(),
-                                 p.inertia.size(), p.motion.size()}) {
+  for (const std::size_t size :
+       {p.position.size(), p.velocity.size(), p.angular_velocity.size(), p.force.size(),
+        p.torque.size(), p.mass.size(), p.inertia.size(), p.motion.size()}) {
     if (size != n) throw Hdf5Error("particle arrays have different lengths");
   }
   const ContactList& c = state.contacts;
@@ -379,10 +375,12 @@ void check_consistent(const State& state) {
     return index >= 0 && static_cast<std::size_t>(index) < n;
   };
   for (std::size_t k = 0; k < m; ++k) {
-    for (const auto& [dataset, index] : {std::pair{"/contacts/i", c.i[k]}, std::pair{"/contacts/j", c.j[k]}}) {
+    for (const auto& [dataset, index] :
+         {std::pair{"/contacts/i", c.i[k]}, std::pair{"/contacts/j", c.j[k]}}) {
       if (!valid(index)) {
-        throw Hdf5Error(std::string("dataset '") + dataset + "' index " + std::to_string(k) + ": value " +
-                        std::to_string(index) + ": not a particle index 0 <= i < " + std::to_string(n));
+        throw Hdf5Error(std::string("dataset '") + dataset + "' index " + std::to_string(k) +
+                        ": value " + std::to_string(index) + ": not a particle index 0 <= i < " +
+                        std::to_string(n));
       }
     }
   }
@@ -394,12 +392,23 @@ std::string xml_escape(const std::string& text) {
   std::string out;
   for (const char ch : text) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += ch;
+    case '&':
+      out += "&amp;";
+      break;
+    case '<':
+      out += "&lt;";
+      break;
+    case '>':
+      out += "&gt;";
+      break;
+    case '"':
+      out += "&quot;";
+      break;
+    case '\'':
+      out += "&apos;";
+      break;
+    default:
+      out += ch;
     }
   }
   return out;
@@ -411,7 +420,7 @@ std::string exact(double value) {
   return std::string(buffer, result.ptr);
 }
 
-}  // namespace
+} // namespace
 
 void write_checkpoint(const std::filesystem::path& file, const State& state,
                       const CheckpointMeta& meta) {
@@ -454,8 +463,9 @@ State read_checkpoint(const std::filesystem::path& file, CheckpointMeta* meta) {
       meta->scene_text = read_string_attribute(h5, "scene_text");
       meta->git_hash = read_string_attribute(h5, "git_hash");
       meta->created_by = read_string_attribute(h5, "created_by");
-      meta->scene_fingerprint =
-          H5Aexists(h5, "scene_fingerprint") > 0 ? read_string_attribute(h5, "scene_fingerprint") : "";
+      meta->scene_fingerprint = H5Aexists(h5, "scene_fingerprint") > 0
+                                    ? read_string_attribute(h5, "scene_fingerprint")
+                                    : "";
     }
     return state;
   } catch (const InputError&) {
@@ -472,17 +482,19 @@ State read_valid_checkpoint(const std::filesystem::path& file, CheckpointMeta* m
 }
 
 std::string scene_fingerprint(const std::string& scene_text) {
-  std::uint64_t hash = 14695981039346656037ull;  // FNV-1a 64 offset basis
+  std::uint64_t hash = 14695981039346656037ull; // FNV-1a 64 offset basis
   const auto feed = [&](char ch) {
     hash ^= static_cast<unsigned char>(ch);
-    hash *= 1099511628211ull;  // FNV prime
+    hash *= 1099511628211ull; // FNV prime
   };
   std::istringstream lines(scene_text);
   for (std::string line; std::getline(lines, line);) {
-    while (!line.empty() && (line.back() == ' ' || line.back() == '\t' || line.back() == '\r')) line.pop_back();
+    while (!line.empty() && (line.back() == ' ' || line.back() == '\t' || line.back() == '\r'))
+      line.pop_back();
     const auto first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
-    for (const char ch : line) feed(ch);
+    for (const char ch : line)
+      feed(ch);
     feed('\n');
   }
   char hex[17];
@@ -527,4 +539,4 @@ void write_xdmf_snapshot(const std::filesystem::path& h5file, const State& state
   write_text_atomic(xmf, xml.str());
 }
 
-}  // namespace granwave
+} // namespace granwave

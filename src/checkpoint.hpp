@@ -2,19 +2,19 @@
 // ParaView opens a checkpoint as points with radii (Glyph filter).
 #pragma once
 
+#include "state.hpp"
+
 #include <filesystem>
 #include <string>
-
-#include "state.hpp"
 
 namespace granwave {
 
 // Provenance stored as string attributes on the root group of the checkpoint.
 struct CheckpointMeta {
   std::string scene_name;
-  std::string scene_text;  // the case file, verbatim
+  std::string scene_text; // the case file, verbatim
   std::string git_hash;
-  std::string created_by;  // program and version, e.g. "granwave 0.1.0"
+  std::string created_by; // program and version, e.g. "granwave 0.1.0"
   // scene_fingerprint(scene_text): `--resume` refuses a state whose fingerprint differs from the
   // scene's. Empty when read from a checkpoint written before fingerprints existed.
   std::string scene_fingerprint;
@@ -63,4 +63,4 @@ State read_valid_checkpoint(const std::filesystem::path& file, CheckpointMeta* m
 // /particles/position, and attributes radius, velocity, angular_velocity, force, motion.
 void write_xdmf_snapshot(const std::filesystem::path& h5file, const State& state);
 
-}  // namespace granwave
+} // namespace granwave

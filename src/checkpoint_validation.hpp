@@ -4,9 +4,9 @@
 // sees only the decoded arrays, so it is fuzzed without HDF5 (tests/fuzz/).
 #pragma once
 
-#include <string>
-
 #include "state.hpp"
+
+#include <string>
 
 namespace granwave {
 
@@ -35,4 +35,4 @@ struct StateLimits {
 // every entry 2c + side names a contact c < C whose side is the particle listing it.
 void validate_state(const State& state, const std::string& source, const StateLimits& limits = {});
 
-}  // namespace granwave
+} // namespace granwave

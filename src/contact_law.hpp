@@ -17,6 +17,8 @@
 //   evaluate(...)    the formula, branch-free (the kernel vectorises across contacts).
 #pragma once
 
+#include "vec.hpp"
+
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -24,15 +26,13 @@
 #include <type_traits>
 #include <variant>
 
-#include "vec.hpp"
-
 namespace granwave {
 
 // The sphere material (both spheres of a contact are of it).
 struct Material {
-  double density = 0.0;        // ρ_s [kg/m³]
-  double young_modulus = 0.0;  // E_c [Pa]
-  double poisson_ratio = 0.0;  // ν_c [-]
+  double density = 0.0;       // ρ_s [kg/m³]
+  double young_modulus = 0.0; // E_c [Pa]
+  double poisson_ratio = 0.0; // ν_c [-]
 };
 
 // E* = E / (2 (1 − ν²)) of two identical spheres [Pa] (Hertz, SCIENCE §1).
@@ -51,10 +51,18 @@ inline double effective_shear_modulus(const Material& m) {
 struct Triple {
   double x, y, z;
 };
-inline Triple operator+(Triple a, Triple b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline Triple operator-(Triple a, Triple b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline Triple operator*(double s, Triple a) { return {s * a.x, s * a.y, s * a.z}; }
-inline double dot(Triple a, Triple b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Triple operator+(Triple a, Triple b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline Triple operator-(Triple a, Triple b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+inline Triple operator*(double s, Triple a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+inline double dot(Triple a, Triple b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 inline Triple cross(Triple a, Triple b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
@@ -74,17 +82,17 @@ struct ContactGeometry {
 
 // Stored incremental quantities of a contact, rotated into the current contact plane.
 struct ContactHistory {
-  Triple shear_force;      // F_s [N] on j
-  Triple rolling_moment;   // M_r [N·m] on j
-  double twisting_moment;  // M_t [N·m] on j about n
+  Triple shear_force;     // F_s [N] on j
+  Triple rolling_moment;  // M_r [N·m] on j
+  double twisting_moment; // M_t [N·m] on j about n
 };
 
 struct ContactResponse {
-  double normal_force;          // F_n [N], repulsive positive
-  double normal_stiffness;      // k_n = dF_n/dδ [N/m]
-  double tangential_stiffness;  // k_t [N/m]
-  double potential_energy;      // U [J], elastic energy stored in the contact
-  ContactHistory history;       // updated stored force and moments
+  double normal_force;         // F_n [N], repulsive positive
+  double normal_stiffness;     // k_n = dF_n/dδ [N/m]
+  double tangential_stiffness; // k_t [N/m]
+  double potential_energy;     // U [J], elastic energy stored in the contact
+  ContactHistory history;      // updated stored force and moments
 };
 
 // Scales v back onto the sphere |v| ≤ limit. Branch-free: the quotient is computed for every
@@ -99,7 +107,9 @@ inline Triple cap_magnitude(Triple v, double limit) {
 
 // max(x, 0) on values (std::max takes references, which keeps the response in memory and the
 // contact loop from vectorising).
-inline double positive_part(double x) { return x > 0.0 ? x : 0.0; }
+inline double positive_part(double x) {
+  return x > 0.0 ? x : 0.0;
+}
 
 // ½ m² / k, or 0 for a zero stiffness (a part switched off by its parameter), branch-free.
 // Written m² · (½/k): for a law constant k the quotient is loop-invariant, one division per
@@ -114,12 +124,9 @@ inline double spring_energy(double m2, double stiffness) {
 // Hertz: F_n = (4/3) E* √R* δ^{3/2}, k_n = 2 E* √(R* δ), U = (8/15) E* √R* δ^{5/2}.
 struct HertzNormal {
   static constexpr std::string_view name = "hertz";
-  static constexpr bool carries_tension = false;  // √δ of a negative overlap
-  double effective_modulus = 0.0;  // E* [Pa], derived from the material
-  template <class Reader>
-  static HertzNormal parse(const Reader&) {
-    return {};
-  }
+  static constexpr bool carries_tension = false; // √δ of a negative overlap
+  double effective_modulus = 0.0;                // E* [Pa], derived from the material
+  template <class Reader> static HertzNormal parse(const Reader&) { return {}; }
   void derive(const Material& m) { effective_modulus = granwave::effective_modulus(m); }
   void evaluate(const ContactGeometry& g, ContactResponse& r) const {
     r.normal_stiffness = 2.0 * effective_modulus * g.contact_radius;
@@ -132,9 +139,8 @@ struct HertzNormal {
 struct LinearNormal {
   static constexpr std::string_view name = "linear";
   static constexpr bool carries_tension = true;
-  double normal_stiffness = 0.0;  // k_n [N/m]
-  template <class Reader>
-  static LinearNormal parse(const Reader& r) {
+  double normal_stiffness = 0.0; // k_n [N/m]
+  template <class Reader> static LinearNormal parse(const Reader& r) {
     return {r.positive("normal_stiffness")};
   }
   void evaluate(const ContactGeometry& g, ContactResponse& r) const {
@@ -150,12 +156,11 @@ struct LinearNormal {
 // ΔF_s = −8 G* a Δu_s.
 struct MindlinTangential {
   static constexpr std::string_view name = "mindlin";
-  static constexpr bool carries_tension = false;  // a = √(R* δ)
-  double effective_shear_modulus = 0.0;  // G* [Pa], derived from the material
-  double friction_coefficient = 0.0;     // tan μ [-], derived from friction_angle
-  double friction_angle = 0.0;           // μ [rad]
-  template <class Reader>
-  static MindlinTangential parse(const Reader& r) {
+  static constexpr bool carries_tension = false; // a = √(R* δ)
+  double effective_shear_modulus = 0.0;          // G* [Pa], derived from the material
+  double friction_coefficient = 0.0;             // tan μ [-], derived from friction_angle
+  double friction_angle = 0.0;                   // μ [rad]
+  template <class Reader> static MindlinTangential parse(const Reader& r) {
     return {.friction_angle = r.angle("friction_angle")};
   }
   void derive(const Material& m) {
@@ -176,11 +181,10 @@ struct MindlinTangential {
 struct LinearTangential {
   static constexpr std::string_view name = "linear";
   static constexpr bool carries_tension = true;
-  double tangential_stiffness = 0.0;  // k_t [N/m]
-  double friction_coefficient = std::numeric_limits<double>::infinity();  // tan μ [-], derived
-  std::optional<double> friction_angle = std::nullopt;  // μ [rad]; none: no cap
-  template <class Reader>
-  static LinearTangential parse(const Reader& r) {
+  double tangential_stiffness = 0.0;                                     // k_t [N/m]
+  double friction_coefficient = std::numeric_limits<double>::infinity(); // tan μ [-], derived
+  std::optional<double> friction_angle = std::nullopt;                   // μ [rad]; none: no cap
+  template <class Reader> static LinearTangential parse(const Reader& r) {
     return {.tangential_stiffness = r.positive("tangential_stiffness"),
             .friction_angle = r.optional_angle("friction_angle")};
   }
@@ -201,10 +205,7 @@ struct LinearTangential {
 struct NoTangential {
   static constexpr std::string_view name = "none";
   static constexpr bool carries_tension = true;
-  template <class Reader>
-  static NoTangential parse(const Reader&) {
-    return {};
-  }
+  template <class Reader> static NoTangential parse(const Reader&) { return {}; }
   void evaluate(const ContactGeometry&, const ContactHistory&, ContactResponse& r) const {
     r.tangential_stiffness = 0.0;
     r.history.shear_force = {0.0, 0.0, 0.0};
@@ -217,10 +218,9 @@ struct NoTangential {
 struct ElasticPlasticRolling {
   static constexpr std::string_view name = "elastic_plastic";
   static constexpr bool carries_tension = true;
-  double rolling_stiffness = 0.0;  // k_m [N·m/rad]
-  double rolling_friction = 0.0;   // η_m [-]
-  template <class Reader>
-  static ElasticPlasticRolling parse(const Reader& r) {
+  double rolling_stiffness = 0.0; // k_m [N·m/rad]
+  double rolling_friction = 0.0;  // η_m [-]
+  template <class Reader> static ElasticPlasticRolling parse(const Reader& r) {
     return {r.non_negative("rolling_stiffness"), r.non_negative("rolling_friction")};
   }
   void evaluate(const ContactGeometry& g, const ContactHistory& h, ContactResponse& r) const {
@@ -235,10 +235,7 @@ struct ElasticPlasticRolling {
 struct NoRolling {
   static constexpr std::string_view name = "none";
   static constexpr bool carries_tension = true;
-  template <class Reader>
-  static NoRolling parse(const Reader&) {
-    return {};
-  }
+  template <class Reader> static NoRolling parse(const Reader&) { return {}; }
   void evaluate(const ContactGeometry&, const ContactHistory&, ContactResponse& r) const {
     r.history.rolling_moment = {0.0, 0.0, 0.0};
   }
@@ -250,9 +247,8 @@ struct NoRolling {
 struct ElasticTwisting {
   static constexpr std::string_view name = "elastic";
   static constexpr bool carries_tension = true;
-  double twisting_stiffness = 0.0;  // k_tw [N·m/rad]
-  template <class Reader>
-  static ElasticTwisting parse(const Reader& r) {
+  double twisting_stiffness = 0.0; // k_tw [N·m/rad]
+  template <class Reader> static ElasticTwisting parse(const Reader& r) {
     return {r.non_negative("twisting_stiffness")};
   }
   void evaluate(const ContactGeometry& g, const ContactHistory& h, ContactResponse& r) const {
@@ -265,10 +261,7 @@ struct ElasticTwisting {
 struct NoTwisting {
   static constexpr std::string_view name = "none";
   static constexpr bool carries_tension = true;
-  template <class Reader>
-  static NoTwisting parse(const Reader&) {
-    return {};
-  }
+  template <class Reader> static NoTwisting parse(const Reader&) { return {}; }
   void evaluate(const ContactGeometry&, const ContactHistory&, ContactResponse& r) const {
     r.history.twisting_moment = 0.0;
   }
@@ -276,8 +269,7 @@ struct NoTwisting {
 
 // ---- the slots: the parts of each, in the order the case-file errors list them ------------
 
-template <class... Parts>
-struct PartList {};
+template <class... Parts> struct PartList {};
 
 using NormalParts = PartList<HertzNormal, LinearNormal>;
 using TangentialParts = PartList<MindlinTangential, LinearTangential, NoTangential>;
@@ -286,8 +278,7 @@ using TwistingParts = PartList<ElasticTwisting, NoTwisting>;
 
 // ---- composition ---------------------------------------------------------------------------
 
-template <class Normal, class Tangential, class Rolling, class Twisting>
-struct ContactLaw {
+template <class Normal, class Tangential, class Rolling, class Twisting> struct ContactLaw {
   Normal normal;
   Tangential tangential;
   Rolling rolling;
@@ -297,8 +288,7 @@ struct ContactLaw {
   static constexpr bool has_rolling = !std::is_same_v<Rolling, NoRolling>;
   static constexpr bool has_twisting = !std::is_same_v<Twisting, NoTwisting>;
   // Bonded contacts (δ < 0, tension) need every part to have a law there.
-  static constexpr bool carries_tension = Normal::carries_tension &&
-                                          Tangential::carries_tension &&
+  static constexpr bool carries_tension = Normal::carries_tension && Tangential::carries_tension &&
                                           Rolling::carries_tension && Twisting::carries_tension;
 
   ContactResponse respond(const ContactGeometry& g, const ContactHistory& h) const {
@@ -312,36 +302,27 @@ struct ContactLaw {
 };
 
 namespace detail {
-template <class List>
-struct VariantOf;
-template <class... Ts>
-struct VariantOf<PartList<Ts...>> {
-  using type = std::variant<Ts...>;
-};
-template <class A, class B>
-struct Concat;
-template <class... As, class... Bs>
-struct Concat<PartList<As...>, PartList<Bs...>> {
+template <class List> struct VariantOf;
+template <class... Ts> struct VariantOf<PartList<Ts...>> { using type = std::variant<Ts...>; };
+template <class A, class B> struct Concat;
+template <class... As, class... Bs> struct Concat<PartList<As...>, PartList<Bs...>> {
   using type = PartList<As..., Bs...>;
 };
 // Laws<PartList<Chosen...>, Slots...>: every ContactLaw<Chosen..., one part of each slot>.
-template <class Chosen, class... Slots>
-struct Laws;
-template <class... Chosen>
-struct Laws<PartList<Chosen...>> {
+template <class Chosen, class... Slots> struct Laws;
+template <class... Chosen> struct Laws<PartList<Chosen...>> {
   using type = PartList<ContactLaw<Chosen...>>;
 };
-template <class... Chosen, class... Rest>
-struct Laws<PartList<Chosen...>, PartList<>, Rest...> {
+template <class... Chosen, class... Rest> struct Laws<PartList<Chosen...>, PartList<>, Rest...> {
   using type = PartList<>;
 };
 template <class... Chosen, class First, class... Others, class... Rest>
 struct Laws<PartList<Chosen...>, PartList<First, Others...>, Rest...> {
-  using type = typename Concat<typename Laws<PartList<Chosen..., First>, Rest...>::type,
-                               typename Laws<PartList<Chosen...>, PartList<Others...>,
-                                             Rest...>::type>::type;
+  using type =
+      typename Concat<typename Laws<PartList<Chosen..., First>, Rest...>::type,
+                      typename Laws<PartList<Chosen...>, PartList<Others...>, Rest...>::type>::type;
 };
-}  // namespace detail
+} // namespace detail
 
 using NormalPart = detail::VariantOf<NormalParts>::type;
 using TangentialPart = detail::VariantOf<TangentialParts>::type;
@@ -350,12 +331,12 @@ using TwistingPart = detail::VariantOf<TwistingParts>::type;
 
 // Every composition of the parts above (the product of the slot lists); visited once per force
 // evaluation.
-using ContactLawVariant = detail::VariantOf<typename detail::Laws<
-    PartList<>, NormalParts, TangentialParts, RollingParts, TwistingParts>::type>::type;
+using ContactLawVariant =
+    detail::VariantOf<typename detail::Laws<PartList<>, NormalParts, TangentialParts, RollingParts,
+                                            TwistingParts>::type>::type;
 
 // The part with its derived constants filled from the material (a no-op for parts without).
-template <class Part>
-Part derived(Part part, const Material& material) {
+template <class Part> Part derived(Part part, const Material& material) {
   if constexpr (requires { part.derive(material); }) part.derive(material);
   return part;
 }
@@ -386,4 +367,4 @@ inline ContactLawVariant compose_contact_law(const NormalPart& n, const Tangenti
       n, t, r, w);
 }
 
-}  // namespace granwave
+} // namespace granwave

@@ -3,7 +3,9 @@
 
 namespace granwave {
 
-void ContactList::clear() { resize(0); }
+void ContactList::clear() {
+  resize(0);
+}
 
 void ContactList::resize(std::size_t n) {
   i.resize(n, 0);
@@ -47,4 +49,4 @@ void ContactList::copy_state(std::size_t to, const ContactList& source, std::siz
   potential_energy[to] = source.potential_energy[from];
 }
 
-}  // namespace granwave
+} // namespace granwave

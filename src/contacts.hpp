@@ -4,10 +4,10 @@
 // one pair through several images.
 #pragma once
 
+#include "vec.hpp"
+
 #include <cstdint>
 #include <vector>
-
-#include "vec.hpp"
 
 namespace granwave {
 
@@ -17,10 +17,10 @@ struct ContactList {
   std::vector<std::int32_t> j;
   std::vector<IVec3> shift;
   // history: survives neighbour-list rebuilds, reset when the pair separates
-  Vec3Array shear_force;                    // F_s [N], on j from i, in the contact plane
-  Vec3Array rolling_moment;                 // M_r [N·m], on j from i, in the contact plane
-  std::vector<double> twisting_moment;      // M_t [N·m], on j about the normal n
-  Vec3Array normal;                         // n of the last evaluation (i → j), 0 if apart
+  Vec3Array shear_force;               // F_s [N], on j from i, in the contact plane
+  Vec3Array rolling_moment;            // M_r [N·m], on j from i, in the contact plane
+  std::vector<double> twisting_moment; // M_t [N·m], on j about the normal n
+  Vec3Array normal;                    // n of the last evaluation (i → j), 0 if apart
   // last evaluation (outputs)
   std::vector<double> overlap;              // δ [m], ≤ 0 when apart
   Vec3Array branch;                         // d [m], x_j + h·shift − x_i
@@ -43,4 +43,4 @@ struct ContactList {
   void resize(std::size_t n);
 };
 
-}  // namespace granwave
+} // namespace granwave

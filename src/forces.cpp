@@ -4,18 +4,20 @@
 // The pair kernel works on blocks of contacts in two passes: gather the pair's particle data
 // into plain arrays (one per component), then evaluate the law on all contacts of the block in
 // one branch-free loop the compiler vectorises (one contact per SIMD lane), reading the history
-// from and writing the results into the contact list's component arrays. A contact's result does not depend on its block or lane: the vector and
-// the scalar remainder code perform the same IEEE operations in the same order (the build
-// turns FMA contraction off), and a contact's block and lane do not depend on the thread count.
+// from and writing the results into the contact list's component arrays. A contact's result does
+// not depend on its block or lane: the vector and the scalar remainder code perform the same IEEE
+// operations in the same order (the build turns FMA contraction off), and a contact's block and
+// lane do not depend on the thread count.
+#include "forces.hpp"
+
+#include "neighbor_list.hpp"
+#include "parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
 #include <type_traits>
-
-#include "forces.hpp"
-#include "neighbor_list.hpp"
-#include "parallel.hpp"
 
 namespace granwave {
 namespace {
@@ -25,39 +27,43 @@ constexpr std::ptrdiff_t block_size = 64;
 // The pair's particle data of one block of contacts, gathered from the particle arrays (random
 // access), one array per component.
 struct alignas(64) ParticleBlock {
-  double dx[block_size], dy[block_size], dz[block_size];  // branch d = x_j + h s − x_i [m]
-  double ri[block_size], rj[block_size];                  // radii [m]
-  double vx[block_size], vy[block_size], vz[block_size];  // v_j − v_i + L d [m/s]
-  double wix[block_size], wiy[block_size], wiz[block_size];  // ω_i [rad/s]
-  double wjx[block_size], wjy[block_size], wjz[block_size];  // ω_j [rad/s]
+  double dx[block_size], dy[block_size], dz[block_size];    // branch d = x_j + h s − x_i [m]
+  double ri[block_size], rj[block_size];                    // radii [m]
+  double vx[block_size], vy[block_size], vz[block_size];    // v_j − v_i + L d [m/s]
+  double wix[block_size], wiy[block_size], wiz[block_size]; // ω_i [rad/s]
+  double wjx[block_size], wjy[block_size], wjz[block_size]; // ω_j [rad/s]
 };
 
 // The contact arrays of one block as restrict-qualified plain doubles: the contact loop reads
 // the history from them and writes every result into them with whole SIMD vectors.
 struct ContactColumns {
-  double *__restrict nx, *__restrict ny, *__restrict nz;     // n: last step's in, this one's out
-  double *__restrict fsx, *__restrict fsy, *__restrict fsz;  // F_s [N], history in and out
-  double *__restrict mrx, *__restrict mry, *__restrict mrz;  // M_r [N·m], history in and out
-  double* __restrict mt;                                     // M_t [N·m], history in and out
-  double* __restrict overlap;                                // δ [m], ≤ 0 apart
-  double *__restrict bx, *__restrict by, *__restrict bz;     // branch d [m]
-  double *__restrict fx, *__restrict fy, *__restrict fz;     // total force on j [N]
-  double *__restrict tix, *__restrict tiy, *__restrict tiz;  // torque on i [N·m]
-  double *__restrict tjx, *__restrict tjy, *__restrict tjz;  // torque on j [N·m]
-  double *__restrict fn, *__restrict kn, *__restrict kt, *__restrict u;
+  double* __restrict nx, * __restrict ny, * __restrict nz;    // n: last step's in, this one's out
+  double* __restrict fsx, * __restrict fsy, * __restrict fsz; // F_s [N], history in and out
+  double* __restrict mrx, * __restrict mry, * __restrict mrz; // M_r [N·m], history in and out
+  double* __restrict mt;                                      // M_t [N·m], history in and out
+  double* __restrict overlap;                                 // δ [m], ≤ 0 apart
+  double* __restrict bx, * __restrict by, * __restrict bz;    // branch d [m]
+  double* __restrict fx, * __restrict fy, * __restrict fz;    // total force on j [N]
+  double* __restrict tix, * __restrict tiy, * __restrict tiz; // torque on i [N·m]
+  double* __restrict tjx, * __restrict tjy, * __restrict tjz; // torque on j [N·m]
+  double* __restrict fn, * __restrict kn, * __restrict kt, * __restrict u;
 };
 
 ContactColumns columns_at(ContactList& c, std::ptrdiff_t k) {
   const auto at = [k](std::vector<double>& v) { return v.data() + k; };
-  return {at(c.normal.x),         at(c.normal.y),         at(c.normal.z),
-          at(c.shear_force.x),    at(c.shear_force.y),    at(c.shear_force.z),
-          at(c.rolling_moment.x), at(c.rolling_moment.y), at(c.rolling_moment.z),
-          at(c.twisting_moment),  at(c.overlap),
-          at(c.branch.x),         at(c.branch.y),         at(c.branch.z),
-          at(c.force.x),          at(c.force.y),          at(c.force.z),
-          at(c.torque_i.x),       at(c.torque_i.y),       at(c.torque_i.z),
-          at(c.torque_j.x),       at(c.torque_j.y),       at(c.torque_j.z),
-          at(c.normal_force),     at(c.normal_stiffness), at(c.tangential_stiffness),
+  return {at(c.normal.x),         at(c.normal.y),
+          at(c.normal.z),         at(c.shear_force.x),
+          at(c.shear_force.y),    at(c.shear_force.z),
+          at(c.rolling_moment.x), at(c.rolling_moment.y),
+          at(c.rolling_moment.z), at(c.twisting_moment),
+          at(c.overlap),          at(c.branch.x),
+          at(c.branch.y),         at(c.branch.z),
+          at(c.force.x),          at(c.force.y),
+          at(c.force.z),          at(c.torque_i.x),
+          at(c.torque_i.y),       at(c.torque_i.z),
+          at(c.torque_j.x),       at(c.torque_j.y),
+          at(c.torque_j.z),       at(c.normal_force),
+          at(c.normal_stiffness), at(c.tangential_stiffness),
           at(c.potential_energy)};
 }
 
@@ -79,7 +85,7 @@ void load_block(std::ptrdiff_t begin, std::ptrdiff_t count, const Particles& p,
     b.rj[l] = p.radius[j];
     if constexpr (Law::has_tangential) {
       Vec3 v = p.velocity[j] - p.velocity[i];
-      if constexpr (Deforming) v += L * d;  // the affine velocity difference
+      if constexpr (Deforming) v += L * d; // the affine velocity difference
       b.vx[l] = v.x();
       b.vy[l] = v.y();
       b.vz[l] = v.z();
@@ -164,8 +170,10 @@ void evaluate_block(std::ptrdiff_t count, const Law& law_parameters, double dt, 
     }
     const Triple relative_spin = wj - wi;
     const double spin_normal = dot(relative_spin, n);
-    if constexpr (Law::has_rolling) g.rolling_increment = dt * (relative_spin - spin_normal * n);
-    else g.rolling_increment = {0.0, 0.0, 0.0};
+    if constexpr (Law::has_rolling)
+      g.rolling_increment = dt * (relative_spin - spin_normal * n);
+    else
+      g.rolling_increment = {0.0, 0.0, 0.0};
     g.twisting_increment = dt * spin_normal;
 
     const ContactResponse r = law.respond(g, history);
@@ -229,7 +237,7 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
   const std::ptrdiff_t blocks = (count + block_size - 1) / block_size;
 #pragma omp parallel if (count >= parallel_threshold)
   {
-    ParticleBlock b;  // per thread, on its stack: stays in L1
+    ParticleBlock b; // per thread, on its stack: stays in L1
 #pragma omp for schedule(static)
     for (std::ptrdiff_t block = 0; block < blocks; ++block) {
       const std::ptrdiff_t begin = block * block_size;
@@ -269,14 +277,16 @@ void evaluate(State& state, const Physics& physics, double dt) {
   std::visit(
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
-        if (deforming) evaluate_contacts<Law, true>(state, law, dt);
-        else evaluate_contacts<Law, false>(state, law, dt);
+        if (deforming)
+          evaluate_contacts<Law, true>(state, law, dt);
+        else
+          evaluate_contacts<Law, false>(state, law, dt);
       },
       physics.law);
   gather(state);
 }
 
-}  // namespace
+} // namespace
 
 void compute_forces(State& state, const Physics& physics) {
   evaluate(state, physics, physics.time_step);
@@ -288,4 +298,4 @@ void prepare(State& state, const Physics& physics) {
   evaluate(state, physics, 0.0);
 }
 
-}  // namespace granwave
+} // namespace granwave

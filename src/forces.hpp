@@ -18,4 +18,4 @@ void compute_forces(State& state, const Physics& physics);
 // (a zero-length increment), so that a velocity Verlet run can start.
 void prepare(State& state, const Physics& physics);
 
-}  // namespace granwave
+} // namespace granwave

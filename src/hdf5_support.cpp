@@ -1,15 +1,14 @@
 // HDF5 error handling, string attributes and atomic file replacement shared by checkpoint.cpp
 // and results_writer.cpp.
 #include "hdf5_support.hpp"
+
 #include "input_error.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <string>
-
 #include <cerrno>
+#include <fcntl.h>
+#include <string>
 #include <system_error>
+#include <unistd.h>
 
 namespace granwave::hdf5 {
 namespace {
@@ -21,8 +20,8 @@ herr_t collect_error(unsigned /*n*/, const H5E_error2_t* error, void* data) {
   return 0;
 }
 
-void write_attribute(hid_t object, const std::string& name,
-                     const std::vector<std::string>& values, bool scalar) {
+void write_attribute(hid_t object, const std::string& name, const std::vector<std::string>& values,
+                     bool scalar) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "copy string type");
   check(H5Tset_size(type, H5T_VARIABLE), "set string size");
   check(H5Tset_cset(type, H5T_CSET_UTF8), "set string character set");
@@ -33,11 +32,12 @@ void write_attribute(hid_t object, const std::string& name,
   Handle attribute(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
                    H5Aclose, "create " + what);
   std::vector<const char*> texts;
-  for (const std::string& value : values) texts.push_back(value.c_str());
+  for (const std::string& value : values)
+    texts.push_back(value.c_str());
   if (!texts.empty()) check(H5Awrite(attribute, type, texts.data()), "write " + what);
 }
 
-}  // namespace
+} // namespace
 
 std::string error_text() {
   std::vector<std::string> parts;
@@ -48,9 +48,13 @@ std::string error_text() {
   return parts.front() + ": " + parts.back();
 }
 
-void fail(const std::string& what) { throw Error(what + " (" + error_text() + ")"); }
+void fail(const std::string& what) {
+  throw Error(what + " (" + error_text() + ")");
+}
 
-void silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+void silence() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 void write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
   write_attribute(object, name, {value}, true);
@@ -98,4 +102,4 @@ void replace_atomically(const std::filesystem::path& file, const std::string& de
   }
 }
 
-}  // namespace granwave::hdf5
+} // namespace granwave::hdf5

@@ -3,10 +3,9 @@
 // that must never be seen half written.
 #pragma once
 
-#include <hdf5.h>
-
 #include <filesystem>
 #include <functional>
+#include <hdf5.h>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,7 +33,7 @@ void silence();
 
 // Owns an HDF5 identifier and closes it with the matching H5?close.
 class Handle {
- public:
+public:
   using Closer = herr_t (*)(hid_t);
   Handle(hid_t id, Closer closer, const std::string& what) : id_(id), closer_(closer) {
     if (id_ < 0) fail(what);
@@ -44,7 +43,7 @@ class Handle {
   ~Handle() {
     if (id_ >= 0) closer_(id_);
   }
-  operator hid_t() const { return id_; }  // NOLINT(google-explicit-constructor): used as hid_t
+  operator hid_t() const { return id_; } // NOLINT(google-explicit-constructor): used as hid_t
   // Closes now and reports failure (closing a file flushes it).
   void close(const std::string& what) {
     const hid_t id = id_;
@@ -52,7 +51,7 @@ class Handle {
     check(closer_(id), what);
   }
 
- private:
+private:
   hid_t id_;
   Closer closer_;
 };
@@ -75,4 +74,4 @@ std::filesystem::path temporary_for(const std::filesystem::path& file);
 void replace_atomically(const std::filesystem::path& file, const std::string& description,
                         const std::function<void(const std::filesystem::path&)>& write);
 
-}  // namespace granwave::hdf5
+} // namespace granwave::hdf5

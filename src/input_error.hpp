@@ -18,4 +18,4 @@ struct FileSystemError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-}  // namespace granwave
+} // namespace granwave

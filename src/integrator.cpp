@@ -1,26 +1,28 @@
 // Time stepping, energy bookkeeping and the stability guard.
 #include "integrator.hpp"
 
-#include <omp.h>
+#include "timestep.hpp"
 
 #include <cmath>
 #include <cstddef>
+#include <omp.h>
 #include <sstream>
-
-#include "timestep.hpp"
 
 namespace granwave {
 namespace {
 
 constexpr std::int64_t cell_work_interval = 16;
 
-inline double sign(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
+inline double sign(double v) {
+  return static_cast<double>((v > 0.0) - (v < 0.0));
+}
 
 // The force component F_a after Cundall damping on velocity component v_a.
-template <bool Damped>
-inline double damped(double force, double velocity, double lambda) {
-  if constexpr (Damped) return force - lambda * sign(velocity) * std::abs(force);
-  else return force;
+template <bool Damped> inline double damped(double force, double velocity, double lambda) {
+  if constexpr (Damped)
+    return force - lambda * sign(velocity) * std::abs(force);
+  else
+    return force;
 }
 
 // v += dt·a for free particles k in [begin, end), with Cundall local damping
@@ -30,10 +32,11 @@ inline double damped(double force, double velocity, double lambda) {
 // compiler vectorises the loop across particles. Not inlined: inlined into the OpenMP region,
 // the parameters lose their restrict qualification.
 template <bool Damped>
-[[gnu::noinline]] void kick_range(std::ptrdiff_t begin, std::ptrdiff_t end, double dt, double lambda,
-                double* __restrict v, double* __restrict w, const double* __restrict f,
-                const double* __restrict t, const double* __restrict mass,
-                const double* __restrict inertia, const Motion* __restrict motion) {
+[[gnu::noinline]] void kick_range(std::ptrdiff_t begin, std::ptrdiff_t end, double dt,
+                                  double lambda, double* __restrict v, double* __restrict w,
+                                  const double* __restrict f, const double* __restrict t,
+                                  const double* __restrict mass, const double* __restrict inertia,
+                                  const Motion* __restrict motion) {
   for (std::ptrdiff_t k = begin; k < end; ++k) {
     // Kinematic particles get a zero increment (their velocities stay as prescribed).
     const bool free = motion[k] == Motion::free;
@@ -51,8 +54,7 @@ template <bool Damped>
   }
 }
 
-template <bool Damped>
-void kick(Particles& p, double dt, double lambda) {
+template <bool Damped> void kick(Particles& p, double dt, double lambda) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   double* v = p.velocity.data()->data();
   double* w = p.angular_velocity.data()->data();
@@ -69,8 +71,10 @@ void kick(Particles& p, double dt, double lambda) {
 }
 
 void kick(Particles& p, double dt, double lambda) {
-  if (lambda > 0.0) kick<true>(p, dt, lambda);
-  else kick<false>(p, dt, lambda);
+  if (lambda > 0.0)
+    kick<true>(p, dt, lambda);
+  else
+    kick<false>(p, dt, lambda);
 }
 
 // x += dt (v + L x), h += dt L h; returns the work done on the particles by the cell
@@ -86,17 +90,19 @@ double drift(State& s, double dt) {
   const bool deforming = !L.isZero(0.0);
   if (deforming) {
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-    for (std::ptrdiff_t k = 0; k < n; ++k) p.position[k] += dt * (p.velocity[k] + L * p.position[k]);
+    for (std::ptrdiff_t k = 0; k < n; ++k)
+      p.position[k] += dt * (p.velocity[k] + L * p.position[k]);
   } else {
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-    for (std::ptrdiff_t k = 0; k < n; ++k) p.position[k] += dt * p.velocity[k];
+    for (std::ptrdiff_t k = 0; k < n; ++k)
+      p.position[k] += dt * p.velocity[k];
   }
   double cell_work = 0.0;
   if (deforming) {
     // The cell's work −V σ:L Δt enters only the guard's energy budget, so it is sampled every
     // cell_work_interval steps (rectangle rule) instead of paying a serial contact sum per step.
     if (s.step % cell_work_interval == 0) {
-      Mat3 moment = Mat3::Zero();  // Σ_c f_c ⊗ d_c = V σ
+      Mat3 moment = Mat3::Zero(); // Σ_c f_c ⊗ d_c = V σ
       for (std::size_t c = 0; c < s.contacts.size(); ++c)
         if (s.contacts.overlap[c] > 0.0) moment += outer(s.contacts.force[c], s.contacts.branch[c]);
       cell_work = -(moment.cwiseProduct(L)).sum() * dt * static_cast<double>(cell_work_interval);
@@ -106,7 +112,7 @@ double drift(State& s, double dt) {
   return kinematic_work + cell_work;
 }
 
-}  // namespace
+} // namespace
 
 void advance(State& state, const Physics& physics) {
   const double dt = physics.time_step;
@@ -156,8 +162,9 @@ void StabilityGuard::check(const State& state, const Physics& physics) {
   // growth test below cannot see that (inf > k · inf is false), so it is caught here.
   if (!std::isfinite(e.kinetic) || !std::isfinite(e.potential)) {
     std::ostringstream msg;
-    msg << "stability guard: non-finite energy (kinetic " << e.kinetic << " J, potential " << e.potential
-        << " J) at step " << state.step << " (t = " << state.time << " s): the run diverged or started from "
+    msg << "stability guard: non-finite energy (kinetic " << e.kinetic << " J, potential "
+        << e.potential << " J) at step " << state.step << " (t = " << state.time
+        << " s): the run diverged or started from "
         << "a state with unbounded velocities";
     throw StabilityError(msg.str());
   }
@@ -187,4 +194,4 @@ void run_steps(State& state, const Physics& physics, std::int64_t n, StabilityGu
   }
 }
 
-}  // namespace granwave
+} // namespace granwave

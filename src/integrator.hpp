@@ -6,15 +6,15 @@
 // that moved the positions, so both schemes give the same trajectory for the same forces.
 #pragma once
 
-#include <cstddef>
-#include <cstdint>
-#include <stdexcept>
-#include <string>
-
 #include "forces.hpp"
 #include "parallel.hpp"
 #include "physics.hpp"
 #include "state.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
 
 namespace granwave {
 
@@ -27,8 +27,8 @@ struct StabilityError : std::runtime_error {
 };
 
 struct EnergyBudget {
-  double kinetic = 0.0;    // translational + rotational, fluctuation velocities [J]
-  double potential = 0.0;  // elastic energy stored in contacts [J]
+  double kinetic = 0.0;   // translational + rotational, fluctuation velocities [J]
+  double potential = 0.0; // elastic energy stored in contacts [J]
   double total() const { return kinetic + potential; }
 };
 EnergyBudget energy(const State& state);
@@ -39,11 +39,11 @@ EnergyBudget energy(const State& state);
 struct StabilityGuard {
   std::int64_t check_every = 100;
   double energy_growth = 1.0e3;
-  double reference_energy = -1.0;  // set at the first check [J]
+  double reference_energy = -1.0; // set at the first check [J]
   void check(const State& state, const Physics& physics);
 };
 
 // Advances n steps with the guard checked every guard.check_every steps.
 void run_steps(State& state, const Physics& physics, std::int64_t n, StabilityGuard& guard);
 
-}  // namespace granwave
+} // namespace granwave

@@ -1,6 +1,8 @@
 // Reader of measured records (measured_record.hpp).
 #include "measured_record.hpp"
 
+#include "input_error.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -8,8 +10,6 @@
 #include <string>
 #include <string_view>
 #include <system_error>
-
-#include "input_error.hpp"
 
 namespace granwave {
 
@@ -24,11 +24,13 @@ std::vector<MeasuredPoint> read_measured_record(const std::filesystem::path& fil
     if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
     std::istringstream ss(line);
     std::vector<std::string> tokens;
-    for (std::string t; ss >> t;) tokens.push_back(t);
+    for (std::string t; ss >> t;)
+      tokens.push_back(t);
     if (tokens.empty()) continue;
     if (tokens.size() != 4) {
       std::string row;
-      for (const std::string& t : tokens) row += (row.empty() ? "" : " ") + t;
+      for (const std::string& t : tokens)
+        row += (row.empty() ? "" : " ") + t;
       throw InputError(where + "expected 4 columns (e_a p q n), got " +
                        std::to_string(tokens.size()) + ": '" + row + "'");
     }
@@ -43,10 +45,10 @@ std::vector<MeasuredPoint> read_measured_record(const std::filesystem::path& fil
     }
     if (!(std::abs(v[0]) <= 0.5))
       throw InputError(where + "axial strain |e_a| above 50 %: '" + tokens[0] + "'");
-    out.push_back({v[0], v[1] * 1e6, v[2] * 1e6, v[3]});  // MPa → Pa
+    out.push_back({v[0], v[1] * 1e6, v[2] * 1e6, v[3]}); // MPa → Pa
   }
   if (out.empty()) throw InputError(name + ": no data rows");
   return out;
 }
 
-}  // namespace granwave
+} // namespace granwave

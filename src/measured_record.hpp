@@ -10,10 +10,10 @@ namespace granwave {
 
 // One row of a measured record, converted to SI.
 struct MeasuredPoint {
-  double axial_strain;       // e_a [-]
-  double mean_stress;        // p [Pa]
-  double deviatoric_stress;  // q = σ_a − σ_r [Pa]
-  double porosity;           // n [-]
+  double axial_strain;      // e_a [-]
+  double mean_stress;       // p [Pa]
+  double deviatoric_stress; // q = σ_a − σ_r [Pa]
+  double porosity;          // n [-]
 };
 
 // Reads whitespace-separated rows `e_a p q n` (p, q in MPa), `#` comments. Throws InputError
@@ -21,4 +21,4 @@ struct MeasuredPoint {
 // text in a number field, a non-finite value or |e_a| > 0.5.
 std::vector<MeasuredPoint> read_measured_record(const std::filesystem::path& file);
 
-}  // namespace granwave
+} // namespace granwave

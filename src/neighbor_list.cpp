@@ -1,20 +1,22 @@
 // Verlet list from a cell list in fractional coordinates, with history carried across builds.
 #include "neighbor_list.hpp"
 
+#include "parallel.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numeric>
 #include <tuple>
 
-#include "parallel.hpp"
-
 namespace granwave {
 namespace {
 
 using Key = std::tuple<std::int32_t, std::int32_t, int, int, int>;
 
-Key key_of(std::int32_t i, std::int32_t j, const IVec3& s) { return {i, j, s[0], s[1], s[2]}; }
+Key key_of(std::int32_t i, std::int32_t j, const IVec3& s) {
+  return {i, j, s[0], s[1], s[2]};
+}
 
 // Canonical orientation of a pair: i < j, or for a self-image i == j the shift with the first
 // non-zero component positive.
@@ -73,7 +75,8 @@ void cell_list_pairs(const Particles& p, const PeriodicCell& cell, const std::ve
   std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<int> members(n);
   std::vector<int> fill(start.begin(), start.end() - 1);
-  for (std::size_t k = 0; k < n; ++k) members[fill[bin_of[k]]++] = static_cast<int>(k);
+  for (std::size_t k = 0; k < n; ++k)
+    members[fill[bin_of[k]]++] = static_cast<int>(k);
 
   for (std::size_t i = 0; i < n; ++i) {
     const int bi = bin_of[i];
@@ -86,8 +89,13 @@ void cell_list_pairs(const Particles& p, const PeriodicCell& cell, const std::ve
           int c[3] = {b0 + o0, b1 + o1, b2 + o2};
           IVec3 s = IVec3::Zero();
           for (int a = 0; a < 3; ++a) {
-            if (c[a] < 0) { c[a] += bins[a]; s[a] = -1; }
-            else if (c[a] >= bins[a]) { c[a] -= bins[a]; s[a] = 1; }
+            if (c[a] < 0) {
+              c[a] += bins[a];
+              s[a] = -1;
+            } else if (c[a] >= bins[a]) {
+              c[a] -= bins[a];
+              s[a] = 1;
+            }
           }
           const int cb = (c[0] * bins[1] + c[1]) * bins[2] + c[2];
           for (int m = start[cb]; m < start[cb + 1]; ++m) {
@@ -101,24 +109,26 @@ void cell_list_pairs(const Particles& p, const PeriodicCell& cell, const std::ve
   }
 }
 
-}  // namespace
+} // namespace
 
 bool needs_rebuild(const NeighborList& list, const Particles& particles, const PeriodicCell& cell) {
   if (list.fixed) return false;
   const std::size_t n = particles.size();
   if (list.reference_position.size() != n) return true;
   const Mat3 affine = cell.h * list.reference_h.inverse();
-  const double distortion = (affine - Mat3::Identity()).norm();  // Frobenius ≥ spectral norm
-  double max_u2 = 0.0;  // a maximum is exact in any order: the same for any thread count
+  const double distortion = (affine - Mat3::Identity()).norm(); // Frobenius ≥ spectral norm
+  double max_u2 = 0.0; // a maximum is exact in any order: the same for any thread count
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static) reduction(max : max_u2) if (count >= parallel_threshold)
   for (std::ptrdiff_t k = 0; k < count; ++k)
-    max_u2 = std::max(max_u2, (particles.position[k] - affine * list.reference_position[k]).squaredNorm());
+    max_u2 = std::max(max_u2,
+                      (particles.position[k] - affine * list.reference_position[k]).squaredNorm());
   const double reach = 2.0 * std::sqrt(max_u2) + distortion * (2.0 * list.max_radius + list.skin);
   return reach >= list.skin;
 }
 
-void rebuild_gather_index(NeighborList& list, std::size_t particle_count, const ContactList& contacts) {
+void rebuild_gather_index(NeighborList& list, std::size_t particle_count,
+                          const ContactList& contacts) {
   list.offset.assign(particle_count + 1, 0);
   for (std::size_t c = 0; c < contacts.size(); ++c) {
     ++list.offset[contacts.i[c] + 1];
@@ -133,7 +143,8 @@ void rebuild_gather_index(NeighborList& list, std::size_t particle_count, const 
   }
 }
 
-void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell, ContactList& contacts) {
+void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
+             ContactList& contacts) {
   const std::size_t n = particles.size();
   // Wrap into the primary cell; remember each particle's lattice jump to remap old keys.
   const Mat3 h_inv = cell.h.inverse();
@@ -142,9 +153,11 @@ void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
   for (std::size_t k = 0; k < n; ++k) {
     Vec3 s = h_inv * particles.position[k];
     IVec3 w;
-    for (int a = 0; a < 3; ++a) w[a] = static_cast<int>(std::floor(s[a]));
+    for (int a = 0; a < 3; ++a)
+      w[a] = static_cast<int>(std::floor(s[a]));
     s -= w.cast<double>();
-    for (int a = 0; a < 3; ++a) s[a] = std::clamp(s[a], 0.0, std::nextafter(1.0, 0.0));
+    for (int a = 0; a < 3; ++a)
+      s[a] = std::clamp(s[a], 0.0, std::nextafter(1.0, 0.0));
     particles.position[k] -= cell.image_offset(w);
     frac[k] = s;
     jump[k] = w;
@@ -161,8 +174,10 @@ void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
   std::vector<Candidate> pairs;
   pairs.reserve(8 * n);
   if (n > 0) {
-    if (small) brute_force_pairs(particles, cell, list.skin, pairs);
-    else cell_list_pairs(particles, cell, frac, bins, list.skin, pairs);
+    if (small)
+      brute_force_pairs(particles, cell, list.skin, pairs);
+    else
+      cell_list_pairs(particles, cell, frac, bins, list.skin, pairs);
   }
   std::sort(pairs.begin(), pairs.end(), less_candidate);
 
@@ -198,4 +213,4 @@ void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
   rebuild_gather_index(list, n, contacts);
 }
 
-}  // namespace granwave
+} // namespace granwave

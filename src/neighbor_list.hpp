@@ -5,27 +5,27 @@
 // (so a deforming cell does not force rebuilds by itself).
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
 #include "contacts.hpp"
 #include "particles.hpp"
 #include "periodic_cell.hpp"
 
+#include <cstdint>
+#include <vector>
+
 namespace granwave {
 
 struct NeighborList {
-  double skin = 0.0;                      // extra search distance beyond R_i + R_j [m]
-  std::vector<Vec3> reference_position;   // x at the last build [m]
-  Mat3 reference_h = Mat3::Identity();    // h at the last build [m]
-  double max_radius = 0.0;                // R_max at the last build [m]
+  double skin = 0.0;                    // extra search distance beyond R_i + R_j [m]
+  std::vector<Vec3> reference_position; // x at the last build [m]
+  Mat3 reference_h = Mat3::Identity();  // h at the last build [m]
+  double max_radius = 0.0;              // R_max at the last build [m]
   // Per-particle gather index (CSR): entries of particle p are contact_of[offset[p] .. offset[p+1])
   // encoded as 2·c + side (side 0: p is i of contact c; side 1: p is j). Fixed order, so force
   // sums are identical for any thread count.
   std::vector<std::int32_t> offset;
   std::vector<std::int32_t> contact_of;
   std::int64_t builds = 0;
-  bool fixed = false;  // a fixed contact list (bonded verification lattices): never rebuilt
+  bool fixed = false; // a fixed contact list (bonded verification lattices): never rebuilt
 };
 
 // True when the list may miss a contact at the current configuration.
@@ -41,4 +41,4 @@ void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
 void rebuild_gather_index(NeighborList& list, std::size_t particle_count,
                           const ContactList& contacts);
 
-}  // namespace granwave
+} // namespace granwave

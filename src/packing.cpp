@@ -216,8 +216,8 @@ Packing read_packing_text(const std::filesystem::path& file, std::optional<Mat3>
     const double far = s[i].cwiseAbs().maxCoeff();
     if (!(far <= max_fractional_coordinate))
       throw InputError(name + ":" + std::to_string(line_of[i]) + ": sphere at " + fmt(far) +
-                       " cell lengths from the cell, beyond the bound " + fmt(max_fractional_coordinate) +
-                       " (wrapping it would lose precision)");
+                       " cell lengths from the cell, beyond the bound " +
+                       fmt(max_fractional_coordinate) + " (wrapping it would lose precision)");
   }
   CellGrid grid(p.cell, 2.0 * r_max, p.radius.size());
   for (int i = 0; i < n; ++i) {
@@ -374,12 +374,14 @@ LatticeCell lattice_cell(const std::string& type, const std::string& orientation
   } else {
     throw InputError("type: unknown lattice '" + type + "' (valid: sc, bcc, fcc)");
   }
-  Mat3 vectors;  // columns: cell vectors in crystal coordinates [a]
+  Mat3 vectors; // columns: cell vectors in crystal coordinates [a]
   if (orientation == "[001]") {
-    if (type == "fcc") vectors << 0.5, -0.5, 0, 0.5, 0.5, 0, 0, 0, 1;
-    else vectors = Mat3::Identity();
+    if (type == "fcc")
+      vectors << 0.5, -0.5, 0, 0.5, 0.5, 0, 0, 0, 1;
+    else
+      vectors = Mat3::Identity();
   } else if (orientation == "[110]") {
-    const double z = type == "fcc" ? 0.5 : 1.0;  // (½,½,0) is an FCC vector, (1,1,0) the others'
+    const double z = type == "fcc" ? 0.5 : 1.0; // (½,½,0) is an FCC vector, (1,1,0) the others'
     vectors << z, 0, z, -z, 0, z, 0, 1, 0;
   } else if (orientation == "[111]") {
     // x = [1-10], y = [11-2], z = [111]: BCC has (½,½,½), FCC (½,½,−1) and (½,−½,0).
@@ -397,7 +399,7 @@ LatticeCell lattice_cell(const std::string& type, const std::string& orientation
   }
   // Every lattice point p = m + b with fractional cell coordinates in [0, 1).
   const Mat3 inverse = vectors.inverse();
-  const int reach = 3;  // |cell vector components| ≤ 2: points of the cell have |m_i| ≤ 3
+  const int reach = 3; // |cell vector components| ≤ 2: points of the cell have |m_i| ≤ 3
   const double eps = 1e-9;
   for (int i = -reach; i <= reach; ++i)
     for (int j = -reach; j <= reach; ++j)

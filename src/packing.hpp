@@ -58,11 +58,11 @@ Packing generate_loose_packing(const GeneratePacking& g, std::uint64_t seed);
 // The orthogonal periodic cell of a cubic Bravais lattice with a given crystal direction along
 // z (LatticePacking), in units of the cubic edge a.
 struct LatticeCell {
-  Mat3 axes;                 // rows: the cell's x, y, z as unit vectors in crystal coordinates
-  Vec3 edges;                // cell edge lengths / a [-]
-  std::vector<Vec3> sites;   // lattice sites in the cell, fractional coordinates in [0, 1) [-]
-  double nearest = 0.0;      // nearest-neighbour distance / a [-]: 1 (SC), √3/2 (BCC), 1/√2 (FCC)
-  double second = 0.0;       // second-neighbour distance / a [-]: √2 (SC), 1 (BCC, FCC)
+  Mat3 axes;               // rows: the cell's x, y, z as unit vectors in crystal coordinates
+  Vec3 edges;              // cell edge lengths / a [-]
+  std::vector<Vec3> sites; // lattice sites in the cell, fractional coordinates in [0, 1) [-]
+  double nearest = 0.0;    // nearest-neighbour distance / a [-]: 1 (SC), √3/2 (BCC), 1/√2 (FCC)
+  double second = 0.0;     // second-neighbour distance / a [-]: √2 (SC), 1 (BCC, FCC)
 };
 // Throws InputError naming the value for a type other than sc | bcc | fcc or an orientation
 // other than [001] | [110] | [111].

@@ -9,4 +9,4 @@ namespace granwave {
 // than the work (and much more when the machine's other core is busy).
 inline constexpr std::ptrdiff_t parallel_threshold = 1024;
 
-}  // namespace granwave
+} // namespace granwave

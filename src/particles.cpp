@@ -30,4 +30,4 @@ void Particles::resize(std::size_t n) {
   motion.resize(n, Motion::free);
 }
 
-}  // namespace granwave
+} // namespace granwave

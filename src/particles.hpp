@@ -1,29 +1,29 @@
 // Particle state as a structure of arrays: one contiguous array per field (SCIENCE §3).
 #pragma once
 
+#include "vec.hpp"
+
 #include <cstdint>
 #include <vector>
-
-#include "vec.hpp"
 
 namespace granwave {
 
 // How a particle moves: integrated from its forces, or held on a prescribed velocity.
 enum class Motion : std::uint8_t {
-  free = 0,       // Newton's equations
-  kinematic = 1,  // velocity and angular velocity prescribed (held when both are zero)
+  free = 0,      // Newton's equations
+  kinematic = 1, // velocity and angular velocity prescribed (held when both are zero)
 };
 
 struct Particles {
-  std::vector<Vec3> position;          // x [m], Cartesian, not necessarily wrapped into the cell
-  std::vector<Vec3> velocity;          // v [m/s], fluctuation about the affine field L x
-  std::vector<Vec3> angular_velocity;  // ω [rad/s]
-  std::vector<Vec3> force;             // F [N], contact force sum of the last force evaluation
-  std::vector<Vec3> torque;            // τ [N·m]
-  std::vector<double> radius;          // R [m]
-  std::vector<double> mass;            // m [kg]
-  std::vector<double> inertia;         // I [kg·m²], solid sphere (2/5) m R²
-  std::vector<Motion> motion;          // free or kinematic
+  std::vector<Vec3> position;         // x [m], Cartesian, not necessarily wrapped into the cell
+  std::vector<Vec3> velocity;         // v [m/s], fluctuation about the affine field L x
+  std::vector<Vec3> angular_velocity; // ω [rad/s]
+  std::vector<Vec3> force;            // F [N], contact force sum of the last force evaluation
+  std::vector<Vec3> torque;           // τ [N·m]
+  std::vector<double> radius;         // R [m]
+  std::vector<double> mass;           // m [kg]
+  std::vector<double> inertia;        // I [kg·m²], solid sphere (2/5) m R²
+  std::vector<Motion> motion;         // free or kinematic
 
   std::size_t size() const { return radius.size(); }
 
@@ -32,4 +32,4 @@ struct Particles {
   void resize(std::size_t n);
 };
 
-}  // namespace granwave
+} // namespace granwave

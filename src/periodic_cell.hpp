@@ -2,15 +2,15 @@
 // ḣ = L h (SCIENCE §3). Shear and any affine deformation are allowed.
 #pragma once
 
-#include <cmath>
-
 #include "vec.hpp"
+
+#include <cmath>
 
 namespace granwave {
 
 struct PeriodicCell {
-  Mat3 h = Mat3::Identity();                  // cell vectors as columns [m]
-  Mat3 velocity_gradient = Mat3::Zero();      // L [1/s]; the affine velocity field is L x
+  Mat3 h = Mat3::Identity();             // cell vectors as columns [m]
+  Mat3 velocity_gradient = Mat3::Zero(); // L [1/s]; the affine velocity field is L x
 
   double volume() const { return std::abs(h.determinant()); }
   Vec3 to_fractional(const Vec3& x) const { return h.lu().solve(x); }
@@ -26,4 +26,4 @@ struct PeriodicCell {
   void advance(double dt) { h += dt * velocity_gradient * h; }
 };
 
-}  // namespace granwave
+} // namespace granwave

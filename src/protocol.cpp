@@ -2,6 +2,8 @@
 // fixed-rate runs, oedometric strain paths, checkpoints (SCIENCE §2, §4).
 #include "protocol.hpp"
 
+#include "integrator.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,15 +15,13 @@
 #include <string>
 #include <tuple>
 
-#include "integrator.hpp"
-
 namespace granwave {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
 class Progress {
- public:
+public:
   Progress(std::ostream& log, std::string stage) : log_(log), stage_(std::move(stage)) {}
   // `detail` (e.g. the strain on a path) is printed after the stage name.
   void maybe_print(const State& s, std::int64_t stage_steps, const Measures& m, bool force = false,
@@ -31,16 +31,17 @@ class Progress {
     if (!force && since < 2.0) return;
     const double rate = static_cast<double>(stage_steps - last_steps_) / std::max(since, 1e-9);
     char line[320];
-    std::snprintf(line, sizeof line,
-                  "[%s]%s step %lld  p %.4g Pa  q %.4g Pa  n %.4f  Z %.2f  unbalanced %.2e  %.3g steps/s\n",
-                  stage_.c_str(), detail.c_str(), static_cast<long long>(s.step), m.mean_stress,
-                  m.deviatoric_stress, m.porosity, m.coordination, m.unbalanced_force_ratio, rate);
+    std::snprintf(
+        line, sizeof line,
+        "[%s]%s step %lld  p %.4g Pa  q %.4g Pa  n %.4f  Z %.2f  unbalanced %.2e  %.3g steps/s\n",
+        stage_.c_str(), detail.c_str(), static_cast<long long>(s.step), m.mean_stress,
+        m.deviatoric_stress, m.porosity, m.coordination, m.unbalanced_force_ratio, rate);
     log_ << line << std::flush;
     last_ = now;
     last_steps_ = stage_steps;
   }
 
- private:
+private:
   std::ostream& log_;
   std::string stage_;
   Clock::time_point last_ = Clock::now();
@@ -79,7 +80,7 @@ struct StageRunner {
   std::ostream& log;
   StabilityGuard guard;
   std::size_t stage_index = 0;
-  bool periodic_rows = true;  // rows every output.every steps (off inside a strain path)
+  bool periodic_rows = true; // rows every output.every steps (off inside a strain path)
   // Where the current stage continues from after an interruption (only the first stage run).
   std::optional<StageProgress> resume_from;
 
@@ -95,7 +96,8 @@ struct StageRunner {
 
   void step_block(std::int64_t n, const std::string& name, std::int64_t& stage_steps) {
     for (std::int64_t k = 0; k < n; ++k) {
-      if (guard.check_every > 0 && sim.state.step % guard.check_every == 0) guard.check(sim.state, sim.physics);
+      if (guard.check_every > 0 && sim.state.step % guard.check_every == 0)
+        guard.check(sim.state, sim.physics);
       advance(sim.state, sim.physics);
       ++stage_steps;
       if (periodic_rows && scene.output.every > 0 && sim.state.step % scene.output.every == 0)
@@ -119,7 +121,8 @@ struct StageRunner {
     bool converged = false;
     const std::int64_t start = pass_start >= 0 ? pass_start : r.steps;
     while (r.steps - start < st.max_steps) {
-      stop_point(pass >= 0 ? std::optional<StageProgress>(StageProgress{r.steps, pass, start, converged_before})
+      stop_point(pass >= 0 ? std::optional<StageProgress>(
+                                 StageProgress{r.steps, pass, start, converged_before})
                            : std::nullopt);
       const Measures m = measure(sim.state);
       bool done = m.unbalanced_force_ratio < st.unbalanced_force;
@@ -207,7 +210,8 @@ struct StageRunner {
   // to tell an unreachable target.
   void tune_friction(const CompressStage& st, StageResult& r, Progress& progress) {
     const double real = friction_coefficient(sim.physics.law);
-    if (!std::isfinite(real)) fail("target_porosity", "needs a contact law with friction (tangential part)");
+    if (!std::isfinite(real))
+      fail("target_porosity", "needs a contact law with friction (tangential part)");
     const double target = *st.target_porosity;
     const double mu_real = std::atan(real);
     const State start = sim.state;
@@ -226,7 +230,8 @@ struct StageRunner {
       const std::int64_t steps_before = r.steps;
       const std::clock_t cpu_before = std::clock();
       bool ok = true;
-      for (const Vec3& t : st.pre_stress) ok = servo(st, t, r, progress) && ok;
+      for (const Vec3& t : st.pre_stress)
+        ok = servo(st, t, r, progress) && ok;
       if (st.pre_stress.empty()) ok = servo(st, st.target_stress, r, progress) && ok;
       set_friction_coefficient(sim.physics.law, real);
       ok = servo(st, st.target_stress, r, progress) && ok;
@@ -259,8 +264,10 @@ struct StageRunner {
     if (hit(n0)) return finish(true);
     double lo = mu0, hi = mu0, n_lo = n0, n_hi = n0;
     const auto unreachable_below = [&](double n) {
-      fail("target_porosity", fmt(target) + " is not reachable: the densest packing of this "
-                              "size distribution and stress (friction 0) has n = " + fmt(n));
+      fail("target_porosity", fmt(target) +
+                                  " is not reachable: the densest packing of this "
+                                  "size distribution and stress (friction 0) has n = " +
+                                  fmt(n));
     };
     if (n0 > target) {
       if (mu0 == 0.0) unreachable_below(n0);
@@ -290,14 +297,17 @@ struct StageRunner {
       n_hi = mu0 == mu_real ? n0 : trial(mu_real);
       if (hit(n_hi)) return finish(true);
       if (n_hi < target)
-        fail("target_porosity", fmt(target) + " is not reachable: the loosest packing of this "
-                                "workflow (the scene's friction " + fmt(mu_real) + " rad) has n = " + fmt(n_hi));
+        fail("target_porosity", fmt(target) +
+                                    " is not reachable: the loosest packing of this "
+                                    "workflow (the scene's friction " +
+                                    fmt(mu_real) + " rad) has n = " + fmt(n_hi));
     }
-    int side = 0;  // Illinois: halve the weight of an end kept twice
+    int side = 0; // Illinois: halve the weight of an end kept twice
     double w_lo = 1.0, w_hi = 1.0;
     while (trials < st.max_trials) {
-      double mu = lo + (target - n_lo) * w_lo * (hi - lo) / ((n_hi - target) * w_hi + (target - n_lo) * w_lo);
-      if (!std::isfinite(mu) || n_hi <= n_lo) mu = 0.5 * (lo + hi);  // non-monotone noise
+      double mu = lo + (target - n_lo) * w_lo * (hi - lo) /
+                           ((n_hi - target) * w_hi + (target - n_lo) * w_lo);
+      if (!std::isfinite(mu) || n_hi <= n_lo) mu = 0.5 * (lo + hi); // non-monotone noise
       mu = std::clamp(mu, lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo));
       const double n = trial(mu);
       if (hit(n)) return finish(true);
@@ -328,17 +338,20 @@ struct StageRunner {
       r.steps = resume_from->steps;
       resume_from.reset();
     }
-    r.converged = relax(st.unbalanced_force, st.max_steps, st.check_every, "relax", r, progress, "", true);
+    r.converged =
+        relax(st.unbalanced_force, st.max_steps, st.check_every, "relax", r, progress, "", true);
     return r;
   }
 
   // `resumable`: a relax stage (its start is step 0 of the stage); inside a strain path the
   // stage restarts instead.
-  bool relax(double ratio, std::int64_t max_steps, std::int64_t check_every, const std::string& name,
-             StageResult& r, Progress& progress, const std::string& detail = "", bool resumable = false) {
+  bool relax(double ratio, std::int64_t max_steps, std::int64_t check_every,
+             const std::string& name, StageResult& r, Progress& progress,
+             const std::string& detail = "", bool resumable = false) {
     const std::int64_t start = resumable ? 0 : r.steps;
     while (true) {
-      stop_point(resumable ? std::optional<StageProgress>(StageProgress{r.steps, 0, 0, true}) : std::nullopt);
+      stop_point(resumable ? std::optional<StageProgress>(StageProgress{r.steps, 0, 0, true})
+                           : std::nullopt);
       const Measures m = measure(sim.state);
       progress.maybe_print(sim.state, r.steps, m, false, detail);
       if (m.contacts > 0 && is_balanced(m, ratio)) return true;
@@ -390,7 +403,7 @@ struct StageRunner {
     const double h0 = sim.state.cell.h(2, 2);
     const std::vector<int> branch = strain_path_branches(st.points);
     std::vector<bool> written(st.checkpoints.size(), false);
-    const double base = st.points.front();  // e_a of the state at the stage start
+    const double base = st.points.front(); // e_a of the state at the stage start
     const auto detail = [&](std::size_t q) {
       return " e_a " + fmt(st.points[q], "%.5f") + " (" + std::to_string(q) + "/" +
              std::to_string(st.points.size() - 1) + ", branch " + std::to_string(branch[q]) + ")";
@@ -398,15 +411,16 @@ struct StageRunner {
     const auto record = [&](std::size_t q) {
       sim.physics.damping = st.relaxing_damping;
       sim.state.cell.velocity_gradient.setZero();
-      if (!relax(st.unbalanced_force, st.max_relax_steps, st.check_every, "strain_path", r, progress, detail(q))) {
+      if (!relax(st.unbalanced_force, st.max_relax_steps, st.check_every, "strain_path", r,
+                 progress, detail(q))) {
         r.converged = false;
         log << "[strain_path] warning: increment " << q << " not relaxed below "
             << st.unbalanced_force << " after " << st.max_relax_steps << " steps\n";
       }
       const PathPoint at{base + 1.0 - sim.state.cell.h(2, 2) / h0, branch[q]};
       emit_row("strain_path", at);
-      if (st.checkpoint_every > 0 && q > 0 && q % static_cast<std::size_t>(st.checkpoint_every) == 0 &&
-          observer.on_checkpoint) {
+      if (st.checkpoint_every > 0 && q > 0 &&
+          q % static_cast<std::size_t>(st.checkpoint_every) == 0 && observer.on_checkpoint) {
         char name[64];
         std::snprintf(name, sizeof name, "path_%04zu_b%d_e%.5f", q, branch[q], st.points[q]);
         observer.on_checkpoint(name, sim.state);
@@ -416,8 +430,7 @@ struct StageRunner {
         // A turning point ends one branch and starts the next: it belongs to both.
         const bool on_branch =
             cp.branch == branch[q] || (q + 1 < branch.size() && cp.branch == branch[q + 1]);
-        if (written[c] || !on_branch || std::abs(cp.axial_strain - st.points[q]) > 1e-12)
-          continue;
+        if (written[c] || !on_branch || std::abs(cp.axial_strain - st.points[q]) > 1e-12) continue;
         written[c] = true;
         if (observer.on_checkpoint) observer.on_checkpoint(cp.name, sim.state);
       }
@@ -431,8 +444,9 @@ struct StageRunner {
       const std::clock_t straining_start = std::clock();
       sim.physics.damping = st.straining_damping;
       const double target = height(st.points[q]);
-      const double total = std::log(target / sim.state.cell.h(2, 2));  // logarithmic strain
-      const auto steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(std::abs(total) / (rate * dt))));
+      const double total = std::log(target / sim.state.cell.h(2, 2)); // logarithmic strain
+      const auto steps = std::max<std::int64_t>(
+          1, static_cast<std::int64_t>(std::ceil(std::abs(total) / (rate * dt))));
       const double per_step = (std::exp(total / static_cast<double>(steps)) - 1.0) / dt;
       straining_steps += steps;
       for (std::int64_t k = 0; k < steps; ++k) {
@@ -459,14 +473,16 @@ struct StageRunner {
   }
 };
 
-}  // namespace
+} // namespace
 
 double friction_coefficient(const ContactLawVariant& law) {
   return std::visit(
       [](const auto& l) {
         using L = std::decay_t<decltype(l)>;
-        if constexpr (L::has_tangential) return l.tangential.friction_coefficient;
-        else return std::numeric_limits<double>::quiet_NaN();
+        if constexpr (L::has_tangential)
+          return l.tangential.friction_coefficient;
+        else
+          return std::numeric_limits<double>::quiet_NaN();
       },
       law);
 }
@@ -492,7 +508,7 @@ std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::
     runner.stage_index = k;
     const std::clock_t cpu_start = std::clock();
     StageResult r = std::visit(runner, scene.stages[k]);
-    runner.resume_from.reset();  // only ever for the first stage run
+    runner.resume_from.reset(); // only ever for the first stage run
     r.cpu_seconds = cpu_seconds_since(cpu_start);
     r.final = measure(sim.state);
     // A strain path has recorded its rows already; a checkpoint stage records none.
@@ -509,4 +525,4 @@ std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::
   return results;
 }
 
-}  // namespace granwave
+} // namespace granwave

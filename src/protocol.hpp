@@ -2,30 +2,30 @@
 // through the observer, so the core stays free of file formats.
 #pragma once
 
+#include "build_state.hpp"
+#include "stress.hpp"
+
 #include <functional>
 #include <iosfwd>
 #include <stdexcept>
 #include <string>
 
-#include "build_state.hpp"
-#include "stress.hpp"
-
 namespace granwave {
 
 // Where a row sits on a strain path: branch 0 outside strain_path stages.
 struct PathPoint {
-  double axial_strain = 0.0;  // e_a = 1 − h_zz/h0 [-], h0 at the start of the strain_path stage
-  int branch = 0;             // load/unload segment, from 1 [-]
+  double axial_strain = 0.0; // e_a = 1 − h_zz/h0 [-], h0 at the start of the strain_path stage
+  int branch = 0;            // load/unload segment, from 1 [-]
 };
 
 // Where a stage stood when a run was stopped between two blocks of steps (SIGINT/SIGTERM).
 // With the State saved at that moment (the Verlet reference positions and the step counter are
 // part of it), run_protocol continues the stage as if it had never stopped: bit-identical.
 struct StageProgress {
-  std::int64_t steps = 0;       // steps the stage had taken
-  std::int64_t pass = 0;        // compress: servo pass (pre_stress targets in order, then target_stress)
-  std::int64_t pass_start = 0;  // compress: stage steps at the start of that pass
-  bool converged = true;        // compress: every earlier pass met its criterion
+  std::int64_t steps = 0; // steps the stage had taken
+  std::int64_t pass = 0;  // compress: servo pass (pre_stress targets in order, then target_stress)
+  std::int64_t pass_start = 0; // compress: stage steps at the start of that pass
+  bool converged = true;       // compress: every earlier pass met its criterion
 };
 
 // Thrown by run_protocol when observer.stop_requested returned true. `resumable`: the stage can
@@ -57,8 +57,8 @@ struct ProtocolObserver {
 struct StageResult {
   std::string stage;
   std::int64_t steps = 0;
-  bool converged = false;  // the stop criterion was met (not max_steps)
-  double cpu_seconds = 0.0;  // CPU time of the stage, all threads [s]
+  bool converged = false;   // the stop criterion was met (not max_steps)
+  double cpu_seconds = 0.0; // CPU time of the stage, all threads [s]
   Measures final;
 };
 
@@ -74,4 +74,4 @@ double friction_coefficient(const ContactLawVariant& law);
 // Sets tan μ of the tangential part (no effect on a law without one).
 void set_friction_coefficient(ContactLawVariant& law, double coefficient);
 
-}  // namespace granwave
+} // namespace granwave

@@ -2,6 +2,9 @@
 // files. Values are written with 17 significant digits, so every double reads back exactly.
 #include "results_writer.hpp"
 
+#include "hdf5_support.hpp"
+#include "input_error.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <iostream>
@@ -11,9 +14,6 @@
 #include <stdexcept>
 #include <system_error>
 #include <utility>
-
-#include "hdf5_support.hpp"
-#include "input_error.hpp"
 
 namespace granwave {
 namespace {
@@ -39,7 +39,7 @@ std::string csv_line(const std::vector<std::vector<double>>& values, std::size_t
   return line;
 }
 
-}  // namespace
+} // namespace
 
 std::ptrdiff_t ResultsData::index(const std::string& name) const {
   for (std::size_t i = 0; i < columns.size(); ++i)
@@ -75,8 +75,8 @@ ResultsData read_results_csv(const std::filesystem::path& file) {
         throw std::runtime_error(file.string() + ": '" + cell + "' is not a number");
     }
     if (row.size() != d.columns.size())
-      throw std::runtime_error(file.string() + ": a row has " + std::to_string(row.size()) + " of " +
-                               std::to_string(d.columns.size()) + " values");
+      throw std::runtime_error(file.string() + ": a row has " + std::to_string(row.size()) +
+                               " of " + std::to_string(d.columns.size()) + " values");
     d.rows.push_back(std::move(row));
   }
   return d;
@@ -96,12 +96,8 @@ ResultsTable::ResultsTable(std::filesystem::path directory, std::string name,
                            std::vector<Column> columns,
                            std::map<std::string, std::string> attributes, TableMode mode,
                            std::chrono::steady_clock::duration hdf5_interval)
-    : directory_(std::move(directory)),
-      name_(std::move(name)),
-      columns_(std::move(columns)),
-      attributes_(std::move(attributes)),
-      values_(columns_.size()),
-      hdf5_interval_(hdf5_interval),
+    : directory_(std::move(directory)), name_(std::move(name)), columns_(std::move(columns)),
+      attributes_(std::move(attributes)), values_(columns_.size()), hdf5_interval_(hdf5_interval),
       last_hdf5_write_(std::chrono::steady_clock::now()) {
   const std::string table = "results table '" + name_ + "': ";
   if (name_.empty() || has_any(name_, "/\n\r")) {
@@ -134,7 +130,7 @@ ResultsTable::ResultsTable(std::filesystem::path directory, std::string name,
   std::filesystem::create_directories(directory_, error);
   if (error) {
     throw FileSystemError(table + "cannot create directory '" + directory_.string() +
-                             "': " + error.message());
+                          "': " + error.message());
   }
   const std::string head = header();
   if (mode == TableMode::append && continue_csv(head)) {
@@ -169,10 +165,10 @@ bool ResultsTable::continue_csv(const std::string& header) {
     if (in.bad()) throw FileSystemError(where + " cannot be read");
   }
   std::size_t end = text.find('\n');
-  if (end == std::string::npos) return false;  // not even the header line was finished
+  if (end == std::string::npos) return false; // not even the header line was finished
   if (text.compare(0, end, header) != 0) {
-    throw FileSystemError(where + " has the header '" + text.substr(0, end) +
-                             "', not '" + header + "': cannot append to it");
+    throw FileSystemError(where + " has the header '" + text.substr(0, end) + "', not '" + header +
+                          "': cannot append to it");
   }
   std::vector<std::vector<double>> values(columns_.size());
   std::size_t line = 1;
@@ -180,7 +176,7 @@ bool ResultsTable::continue_csv(const std::string& header) {
   for (; begin < text.size(); begin = end + 1) {
     ++line;
     end = text.find('\n', begin);
-    if (end == std::string::npos) break;  // a row cut off by the kill
+    if (end == std::string::npos) break; // a row cut off by the kill
     const char* cell = text.data() + begin;
     const char* const last = text.data() + end;
     for (std::size_t c = 0; c < columns_.size(); ++c) {
@@ -190,7 +186,7 @@ bool ResultsTable::continue_csv(const std::string& header) {
       const bool complete = c + 1 < columns_.size() ? cell_end != last : cell_end == last;
       if (result.ec != std::errc() || result.ptr != cell_end || !complete) {
         throw FileSystemError(where + " line " + std::to_string(line) + " is not a row of " +
-                                 std::to_string(columns_.size()) + " numbers: cannot append to it");
+                              std::to_string(columns_.size()) + " numbers: cannot append to it");
       }
       values[c].push_back(value);
       cell = cell_end + 1;
@@ -199,8 +195,7 @@ bool ResultsTable::continue_csv(const std::string& header) {
   if (begin < text.size()) {
     std::filesystem::resize_file(file, begin, error);
     if (error) {
-      throw FileSystemError(where + ": cannot cut its incomplete last line: " +
-                               error.message());
+      throw FileSystemError(where + ": cannot cut its incomplete last line: " + error.message());
     }
   }
   values_ = std::move(values);
@@ -223,13 +218,15 @@ void ResultsTable::append(const std::vector<double>& row) {
                                 std::to_string(row.size()) + " values, the table has " +
                                 std::to_string(columns_.size()) + " columns");
   }
-  for (std::size_t c = 0; c < row.size(); ++c) values_[c].push_back(row[c]);
+  for (std::size_t c = 0; c < row.size(); ++c)
+    values_[c].push_back(row[c]);
   csv_ << csv_line(values_, rows_);
   csv_.flush();
   if (!csv_) {
-    for (std::vector<double>& column : values_) column.pop_back();
-    throw FileSystemError("results table '" + name_ + "': cannot write '" +
-                             csv_path().string() + "'");
+    for (std::vector<double>& column : values_)
+      column.pop_back();
+    throw FileSystemError("results table '" + name_ + "': cannot write '" + csv_path().string() +
+                          "'");
   }
   ++rows_;
 
@@ -250,14 +247,16 @@ std::size_t ResultsTable::drop_rows_from(const std::string& column, double first
   std::vector<std::vector<double>> kept(columns_.size());
   for (std::size_t r = 0; r < rows_; ++r) {
     if (key[r] >= first_dropped) continue;
-    for (std::size_t c = 0; c < columns_.size(); ++c) kept[c].push_back(values_[c][r]);
+    for (std::size_t c = 0; c < columns_.size(); ++c)
+      kept[c].push_back(values_[c][r]);
   }
   const std::size_t kept_rows = kept.front().size();
   const std::size_t dropped = rows_ - kept_rows;
   if (dropped == 0) return 0;
 
   std::string text = header() + '\n';
-  for (std::size_t r = 0; r < kept_rows; ++r) text += csv_line(kept, r);
+  for (std::size_t r = 0; r < kept_rows; ++r)
+    text += csv_line(kept, r);
   csv_.close();
   // The CSV is the record a later resume reads back: replace it first; a kill before the HDF5
   // file follows leaves a CSV that a resume reads and drops from again.
@@ -278,8 +277,8 @@ void ResultsTable::close() {
   const bool csv_failed = csv_.fail();
   write_hdf5();
   if (csv_failed) {
-    throw FileSystemError("results table '" + name_ + "': cannot close '" +
-                             csv_path().string() + "'");
+    throw FileSystemError("results table '" + name_ + "': cannot close '" + csv_path().string() +
+                          "'");
   }
 }
 
@@ -288,10 +287,12 @@ void ResultsTable::write_hdf5() const {
   const auto write = [&](const std::filesystem::path& temporary) {
     Handle h5(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
               "create " + temporary.string());
-    for (const auto& [key, value] : attributes_) hdf5::write_string_attribute(h5, key, value);
+    for (const auto& [key, value] : attributes_)
+      hdf5::write_string_attribute(h5, key, value);
     std::vector<std::string> names;
-    for (const Column& column : columns_) names.push_back(column.name);
-    hdf5::write_strings_attribute(h5, "columns", names);  // the column order
+    for (const Column& column : columns_)
+      names.push_back(column.name);
+    hdf5::write_strings_attribute(h5, "columns", names); // the column order
 
     const hsize_t rows = rows_;
     for (std::size_t c = 0; c < columns_.size(); ++c) {
@@ -311,4 +312,4 @@ void ResultsTable::write_hdf5() const {
   hdf5::replace_atomically(hdf5_path(), "results table '" + name_ + "': cannot write", write);
 }
 
-}  // namespace granwave
+} // namespace granwave

@@ -16,17 +16,17 @@
 namespace granwave {
 
 struct Column {
-  std::string name;  // no '/', ',', '"' or line breaks; unique within a table
-  std::string unit;  // SI, e.g. "Pa", "s", "1" for dimensionless
+  std::string name; // no '/', ',', '"' or line breaks; unique within a table
+  std::string unit; // SI, e.g. "Pa", "s", "1" for dimensionless
 };
 
 enum class TableMode {
-  create,  // start <name>.csv afresh (an existing one is replaced)
-  append,  // continue an existing <name>.csv with the same header, keeping its rows
+  create, // start <name>.csv afresh (an existing one is replaced)
+  append, // continue an existing <name>.csv with the same header, keeping its rows
 };
 
 class ResultsTable {
- public:
+public:
   // Creates `directory` if needed and starts <name>.csv with the header `name [unit],...`.
   // With TableMode::append and an existing non-empty <name>.csv, the file is kept and its rows
   // are read back exactly (they count in rows() and go into the HDF5 file); new rows are appended
@@ -39,12 +39,11 @@ class ResultsTable {
   // or, in append mode, if the existing CSV has a different header or an unreadable row (the
   // message names the file; the file is left as it was).
   ResultsTable(std::filesystem::path directory, std::string name, std::vector<Column> columns,
-               std::map<std::string, std::string> attributes,
-               TableMode mode = TableMode::create,
+               std::map<std::string, std::string> attributes, TableMode mode = TableMode::create,
                std::chrono::steady_clock::duration hdf5_interval = std::chrono::seconds(10));
   ResultsTable(const ResultsTable&) = delete;
   ResultsTable& operator=(const ResultsTable&) = delete;
-  ~ResultsTable();  // close(), errors swallowed
+  ~ResultsTable(); // close(), errors swallowed
 
   // Appends one row (one value per column, in column order) to the CSV and flushes it; rewrites
   // the HDF5 file when more than hdf5_interval has passed since its last write.
@@ -68,7 +67,7 @@ class ResultsTable {
   std::filesystem::path csv_path() const { return directory_ / (name_ + ".csv"); }
   std::filesystem::path hdf5_path() const { return directory_ / (name_ + ".h5"); }
 
- private:
+private:
   std::string header() const;
   // Append mode: reads the rows of an existing CSV with `header`; false if there is none.
   bool continue_csv(const std::string& header);
@@ -78,7 +77,7 @@ class ResultsTable {
   std::string name_;
   std::vector<Column> columns_;
   std::map<std::string, std::string> attributes_;
-  std::vector<std::vector<double>> values_;  // values_[column][row]
+  std::vector<std::vector<double>> values_; // values_[column][row]
   std::size_t rows_ = 0;
   std::ofstream csv_;
   std::chrono::steady_clock::duration hdf5_interval_;
@@ -93,7 +92,7 @@ class ResultsTable {
 struct ResultsData {
   std::vector<Column> columns;
   std::vector<std::vector<double>> rows;
-  std::ptrdiff_t index(const std::string& name) const;  // -1: no such column
+  std::ptrdiff_t index(const std::string& name) const; // -1: no such column
 };
 ResultsData read_results_csv(const std::filesystem::path& file);
 
@@ -101,4 +100,4 @@ ResultsData read_results_csv(const std::filesystem::path& file);
 // Throws std::runtime_error naming the file on failure; the temporary file is removed.
 void write_text_atomic(const std::filesystem::path& file, const std::string& text);
 
-}  // namespace granwave
+} // namespace granwave

@@ -34,4 +34,4 @@ std::vector<int> strain_path_branches(const std::vector<double>& points) {
   return branch;
 }
 
-}  // namespace granwave
+} // namespace granwave

@@ -2,6 +2,10 @@
 // of cases/*.yaml; all values SI. Nothing downstream reads YAML.
 #pragma once
 
+#include "contact_law.hpp"
+#include "input_error.hpp"
+#include "physics.hpp"
+
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -10,32 +14,28 @@
 #include <variant>
 #include <vector>
 
-#include "contact_law.hpp"
-#include "input_error.hpp"
-#include "physics.hpp"
-
 namespace granwave {
 
 struct DiameterDistribution {
   // `uniform`: uniform in [min, max]; `lognormal`: log-normal truncated to [min, max] whose
   // truncated number mean equals number_mean; `list`: values with weights (number fractions).
   std::string distribution = "uniform";
-  double min = 0.0;           // [m]
-  double max = 0.0;           // [m]
-  double number_mean = 0.0;   // [m], lognormal only
-  std::vector<double> values;   // [m], list only
-  std::vector<double> weights;  // [-], list only
+  double min = 0.0;            // [m]
+  double max = 0.0;            // [m]
+  double number_mean = 0.0;    // [m], lognormal only
+  std::vector<double> values;  // [m], list only
+  std::vector<double> weights; // [-], list only
 };
 
 struct GeneratePacking {
-  std::int64_t count = 0;               // number of spheres
+  std::int64_t count = 0; // number of spheres
   DiameterDistribution diameter;
-  double solid_fraction = 0.3;          // initial (loose) solid fraction [-]
+  double solid_fraction = 0.3; // initial (loose) solid fraction [-]
 };
 
 struct ImportPacking {
-  std::filesystem::path file;  // text rows `x y z r` [m], optional 3 rows of cell vectors first
-  std::optional<Mat3> cell;    // cell vectors (columns) [m] when not in the file
+  std::filesystem::path file; // text rows `x y z r` [m], optional 3 rows of cell vectors first
+  std::optional<Mat3> cell;   // cell vectors (columns) [m] when not in the file
   // Largest overlap R_i + R_j − |d| allowed between two imported spheres, as a fraction of the
   // smaller radius [-] (key max_overlap). A DEM packing under stress overlaps by δ/R ~ 1e-3;
   // 5 % is well above any pressure the code models and far below the 40 % of a broken file.
@@ -45,7 +45,7 @@ struct ImportPacking {
 // Start from a checkpoint written by `granwave run` (HDF5, read by the I/O layer): positions,
 // velocities, contacts with their history and the cell are kept.
 struct CheckpointPacking {
-  std::filesystem::path file;  // checkpoint .h5
+  std::filesystem::path file; // checkpoint .h5
 };
 
 // A perfect crystal of identical spheres on exact lattice sites (the Bloch references of
@@ -55,10 +55,10 @@ struct CheckpointPacking {
 // [001]: x = [100], y = [010] (SC, BCC) or x = [110], y = [-110] (FCC); [110]: x = [1-10],
 // y = [001]; [111]: x = [1-10], y = [11-2].
 struct LatticePacking {
-  std::string type = "fcc";            // sc | bcc | fcc
-  double constant = 0.0;               // a: edge of the conventional cubic cell [m]
-  IVec3 copies = IVec3::Ones();        // repeats of the orthogonal cell along x, y, z [-]
-  std::string orientation = "[001]";   // crystal direction along z: [001] | [110] | [111]
+  std::string type = "fcc";          // sc | bcc | fcc
+  double constant = 0.0;             // a: edge of the conventional cubic cell [m]
+  IVec3 copies = IVec3::Ones();      // repeats of the orthogonal cell along x, y, z [-]
+  std::string orientation = "[001]"; // crystal direction along z: [001] | [110] | [111]
   // R [m]; default half the nearest-neighbour distance (touching, zero pre-force). A larger
   // radius closes every nearest pair by the pre-overlap δ₀ = 2R − r_nn.
   std::optional<double> radius;
@@ -71,25 +71,25 @@ struct LatticePacking {
 enum class TimeStepEstimate { p_wave, stiffness, fixed };
 
 struct TimeStepSettings {
-  TimeStepEstimate estimate = TimeStepEstimate::p_wave;  // p_wave | stiffness | fixed
-  double fraction = 0.1;  // Δt = fraction × estimate [-]
-  double value = 0.0;     // Δt [s] when estimate = fixed
+  TimeStepEstimate estimate = TimeStepEstimate::p_wave; // p_wave | stiffness | fixed
+  double fraction = 0.1;                                // Δt = fraction × estimate [-]
+  double value = 0.0;                                   // Δt [s] when estimate = fixed
 };
 
 struct GuardSettings {
-  std::int64_t check_every = 100;  // steps between checks
-  double energy_growth = 1.0e3;    // stop when E_kin exceeds this × (energy budget) [-]
+  std::int64_t check_every = 100; // steps between checks
+  double energy_growth = 1.0e3;   // stop when E_kin exceeds this × (energy budget) [-]
 };
 
 struct CompressStage {
-  Vec3 target_stress = Vec3::Zero();  // σ_xx, σ_yy, σ_zz targets [Pa], compression positive
-  double strain_rate = 0.0;           // max |ε̇| of the servo [1/s]; 0 picks one from Δt
-  double tolerance = 0.01;            // relative stress error to stop [-]
-  double unbalanced_force = 1.0e-3;   // ratio to stop [-]
-  std::optional<double> damping;      // λ during the stage [-]
-  std::int64_t max_steps = 1000000;   // per servo pass [-]
+  Vec3 target_stress = Vec3::Zero(); // σ_xx, σ_yy, σ_zz targets [Pa], compression positive
+  double strain_rate = 0.0;          // max |ε̇| of the servo [1/s]; 0 picks one from Δt
+  double tolerance = 0.01;           // relative stress error to stop [-]
+  double unbalanced_force = 1.0e-3;  // ratio to stop [-]
+  std::optional<double> damping;     // λ during the stage [-]
+  std::int64_t max_steps = 1000000;  // per servo pass [-]
   // Servo targets reached first, in order (e.g. isotropic 5 MPa before the anisotropic state).
-  std::vector<Vec3> pre_stress;       // [Pa]
+  std::vector<Vec3> pre_stress; // [Pa]
   // When set, every servo pass of the stage also drives the shear stresses σ_yz, σ_xz, σ_xy (in
   // that order) to these values by the symmetric shear rates of the cell, stopping when each is
   // within tolerance × the mean of the diagonal target; unset, the shear stresses are free [Pa].
@@ -98,54 +98,54 @@ struct CompressStage {
   // start is repeated with a lowered friction angle, chosen by bisection/secant so that the final
   // porosity (after restoring the scene's friction and re-servoing to target_stress) is within
   // porosity_tolerance of target_porosity.
-  std::optional<double> target_porosity;    // n [-]
-  double porosity_tolerance = 0.002;        // |n − target| to stop [-]
-  std::optional<double> friction_angle;     // first trial μ_c [rad]; default half the scene's
-  std::int64_t max_trials = 10;             // compressions before giving up [-]
+  std::optional<double> target_porosity; // n [-]
+  double porosity_tolerance = 0.002;     // |n − target| to stop [-]
+  std::optional<double> friction_angle;  // first trial μ_c [rad]; default half the scene's
+  std::int64_t max_trials = 10;          // compressions before giving up [-]
 };
 
 struct RelaxStage {
-  double unbalanced_force = 1.0e-5;  // stop when the ratio falls below [-]
-  std::optional<double> damping;     // λ during the stage [-]
+  double unbalanced_force = 1.0e-5; // stop when the ratio falls below [-]
+  std::optional<double> damping;    // λ during the stage [-]
   std::int64_t max_steps = 1000000;
-  std::int64_t check_every = 100;    // steps between checks of the criterion [-]
+  std::int64_t check_every = 100; // steps between checks of the criterion [-]
 };
 
 struct RunStage {
   std::int64_t steps = 0;
-  Mat3 velocity_gradient = Mat3::Zero();  // L of the cell during the stage [1/s]
+  Mat3 velocity_gradient = Mat3::Zero(); // L of the cell during the stage [1/s]
   std::optional<double> damping;
 };
 
 struct CheckpointStage {
-  std::string name;  // file name (in the output folder) without extension
+  std::string name; // file name (in the output folder) without extension
 };
 
 // A checkpoint on a strain path, keyed by (branch, e_a): branch counts the load/unload
 // segments from 1; e_a is inserted into the path as an exact strain point.
 struct StrainCheckpoint {
-  int branch = 1;             // [-]
-  double axial_strain = 0.0;  // e_a [-]
-  std::string name;           // file name; default state_b<branch>_e<e_a>
+  int branch = 1;            // [-]
+  double axial_strain = 0.0; // e_a [-]
+  std::string name;          // file name; default state_b<branch>_e<e_a>
 };
 
 // Oedometric strain path (SCIENCE §4): ε_xx = ε_yy = 0 (L_xx = L_yy = 0), h_zz = h0 (1 − e_a)
 // reached exactly at the end of each increment, each increment followed by relaxation.
 struct StrainPathStage {
-  std::vector<double> points;          // e_a after each increment, first = start [-] (resolved)
-  std::vector<double> turning_points;  // as written in the case (empty when from a file) [-]
-  double increment = 0.0;              // max |Δe_a| per increment for turning points [-]
-  std::filesystem::path strain_file;   // record with columns e_a p q n (empty: none)
-  std::filesystem::path compare_file;  // record overlaid on the plot (strain_file by default);
-                                       // may be absent (the plot then says so and skips it)
-  double strain_rate = 0.0;            // |ε̇_zz| while straining [1/s]; 0: 1e-6 per step
-  double straining_damping = 0.2;      // λ while straining [-]
-  double relaxing_damping = 0.9;       // λ while relaxing [-]
-  double unbalanced_force = 1.0e-5;    // relax each increment below this ratio [-]
-  std::int64_t max_relax_steps = 1000000;  // per increment [-]
-  std::int64_t check_every = 100;          // steps between relaxation checks [-]
+  std::vector<double> points;             // e_a after each increment, first = start [-] (resolved)
+  std::vector<double> turning_points;     // as written in the case (empty when from a file) [-]
+  double increment = 0.0;                 // max |Δe_a| per increment for turning points [-]
+  std::filesystem::path strain_file;      // record with columns e_a p q n (empty: none)
+  std::filesystem::path compare_file;     // record overlaid on the plot (strain_file by default);
+                                          // may be absent (the plot then says so and skips it)
+  double strain_rate = 0.0;               // |ε̇_zz| while straining [1/s]; 0: 1e-6 per step
+  double straining_damping = 0.2;         // λ while straining [-]
+  double relaxing_damping = 0.9;          // λ while relaxing [-]
+  double unbalanced_force = 1.0e-5;       // relax each increment below this ratio [-]
+  std::int64_t max_relax_steps = 1000000; // per increment [-]
+  std::int64_t check_every = 100;         // steps between relaxation checks [-]
   std::vector<StrainCheckpoint> checkpoints;
-  std::int64_t checkpoint_every = 0;   // also a checkpoint every N increments (0: none) [-]
+  std::int64_t checkpoint_every = 0; // also a checkpoint every N increments (0: none) [-]
 };
 
 // Branch of each point of a strain path: 1 for the start, +1 at every reversal of direction.
@@ -161,7 +161,7 @@ using Stage = std::variant<CompressStage, RelaxStage, RunStage, CheckpointStage,
 enum class SnapshotFormat { none, xdmf };
 
 struct OutputSettings {
-  std::int64_t every = 0;  // steps between rows of the time series; 0: end of stages
+  std::int64_t every = 0; // steps between rows of the time series; 0: end of stages
   // TODO(issue 18, paper scale): write the snapshot series (an XDMF/HDF5 snapshot at the end of
   // every stage). Parsed and checked, but no writer reads it yet: `granwave run` writes only
   // the checkpoints (with their XDMF sidecars) and the results table.
@@ -169,7 +169,7 @@ struct OutputSettings {
 };
 
 struct Scene {
-  std::filesystem::path file;  // the case file it came from
+  std::filesystem::path file; // the case file it came from
   std::string name;
   std::uint64_t seed = 0;
   std::variant<GeneratePacking, ImportPacking, CheckpointPacking, LatticePacking> packing;
@@ -179,10 +179,10 @@ struct Scene {
   TangentialPart tangential = NoTangential{};
   RollingPart rolling = NoRolling{};
   TwistingPart twisting = NoTwisting{};
-  double damping = 0.0;  // Cundall λ of the scene [-]; stages may override
+  double damping = 0.0; // Cundall λ of the scene [-]; stages may override
   IntegratorScheme scheme = IntegratorScheme::velocity_verlet;
   TimeStepSettings time_step;
-  double skin = 0.0;     // Verlet skin [m]; 0: 0.1 × smallest diameter... set by loader
+  double skin = 0.0; // Verlet skin [m]; 0: 0.1 × smallest diameter... set by loader
   GuardSettings guard;
   std::vector<Stage> stages;
   OutputSettings output;
@@ -191,4 +191,4 @@ struct Scene {
 // Parses and validates a case file. Throws InputError naming file, key and value.
 Scene load_scene(const std::filesystem::path& file);
 
-}  // namespace granwave
+} // namespace granwave

@@ -7,20 +7,19 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
-#include <cmath>
 #include <limits>
 #include <numbers>
 #include <set>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <unistd.h> // sysconf: physical memory for the particle-count check
 #include <vector>
 #include <yaml-cpp/yaml.h>
-
-#include <unistd.h>  // sysconf: physical memory for the particle-count check
 
 namespace granwave {
 namespace {
@@ -75,7 +74,6 @@ public:
       fail(child_key(s.key, name), "missing required key (model '" + s.model + "')");
     return n;
   }
-
 };
 
 constexpr double half_pi = 0.5 * std::numbers::pi;
@@ -163,12 +161,17 @@ void check_particle_count(const Parser& p, std::int64_t count, const std::string
   const double estimate = bytes_per_particle * static_cast<double>(count);
   const long pages = ::sysconf(_SC_PHYS_PAGES);
   const long page_size = ::sysconf(_SC_PAGESIZE);
-  const double memory = pages > 0 && page_size > 0 ? static_cast<double>(pages) * static_cast<double>(page_size) : 0.0;
+  const double memory = pages > 0 && page_size > 0
+                            ? static_cast<double>(pages) * static_cast<double>(page_size)
+                            : 0.0;
   char text[160];
   std::snprintf(text, sizeof text, "%lld particles need about %.3g GB (%.0f bytes each)",
                 static_cast<long long>(count), estimate / 1e9, bytes_per_particle);
   if (count > std::numeric_limits<std::int32_t>::max())
-    p.fail(key, std::string(text) + ", and the contact list indexes particles with 32-bit integers (at most 2147483647)");
+    p.fail(
+        key,
+        std::string(text) +
+            ", and the contact list indexes particles with 32-bit integers (at most 2147483647)");
   if (memory > 0.0 && estimate > memory) {
     char more[96];
     std::snprintf(more, sizeof more, "; this machine has %.3g GB", memory / 1e9);
@@ -190,8 +193,8 @@ LatticePacking parse_lattice(const Parser& p, const YAML::Node& n) {
       if (!c.IsSequence() || c.size() != 3)
         p.fail(k + ".copies", "expected one integer or a list [n1, n2, n3], got " + describe(c));
       for (int a = 0; a < 3; ++a)
-        l.copies[a] = static_cast<int>(
-            p.positive_integer(c[a], k + ".copies[" + std::to_string(a) + "]"));
+        l.copies[a] =
+            static_cast<int>(p.positive_integer(c[a], k + ".copies[" + std::to_string(a) + "]"));
     }
     for (int a = 0; a < 3; ++a)
       if (l.copies[a] > 4096) p.fail(k + ".copies", "at most 4096 per direction");
@@ -202,7 +205,7 @@ LatticePacking parse_lattice(const Parser& p, const YAML::Node& n) {
   if (const YAML::Node b = n["bonded"]; b.IsDefined())
     l.bonded = p.choice(b, k + ".bonded", {"true", "false"}) == "true";
   try {
-    lattice_radius(l);  // against the nearest and second neighbours
+    lattice_radius(l); // against the nearest and second neighbours
   } catch (const InputError& e) {
     const std::string what = e.what();
     p.fail(k + ".radius", what.substr(what.find(": ") + 2));
@@ -218,8 +221,8 @@ parse_packing(const Parser& p, const YAML::Node& n) {
   const YAML::Node imp = n["import"];
   const YAML::Node chk = n["checkpoint"];
   const YAML::Node lat = n["lattice"];
-  if (int(gen.IsDefined()) + int(imp.IsDefined()) + int(chk.IsDefined()) +
-          int(lat.IsDefined()) != 1)
+  if (int(gen.IsDefined()) + int(imp.IsDefined()) + int(chk.IsDefined()) + int(lat.IsDefined()) !=
+      1)
     p.fail(key, "exactly one of generate, import, checkpoint, lattice is required");
   if (lat.IsDefined()) return parse_lattice(p, lat);
   if (chk.IsDefined()) {
@@ -374,7 +377,8 @@ std::vector<double> path_from_turning_points(const std::vector<double>& turning,
     const double a = turning[s - 1], b = turning[s];
     const auto count = static_cast<long>(std::ceil(std::abs(b - a) / increment - 1e-9));
     for (long k = 1; k <= count; ++k)
-      out.push_back(k == count ? b : a + (b - a) * static_cast<double>(k) / static_cast<double>(count));
+      out.push_back(k == count ? b
+                               : a + (b - a) * static_cast<double>(k) / static_cast<double>(count));
   }
   return out;
 }
@@ -399,7 +403,8 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
   if (tp.IsDefined() == sf.IsDefined())
     p.fail(k, "exactly one of turning_points, strain_file is required for stage 'strain_path'");
   const auto check_strain = [&](double e, const std::string& key, const std::string& text) {
-    if (!(std::abs(e) <= 0.5)) p.fail(key, "axial strain must lie in [-0.5, 0.5], got '" + text + "'");
+    if (!(std::abs(e) <= 0.5))
+      p.fail(key, "axial strain must lie in [-0.5, 0.5], got '" + text + "'");
   };
   if (tp.IsDefined()) {
     st.turning_points = p.numbers(tp, k + ".turning_points");
@@ -407,8 +412,8 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
     for (std::size_t i = 0; i < st.turning_points.size(); ++i)
       check_strain(st.turning_points[i], k + ".turning_points[" + std::to_string(i) + "]",
                    tp[i].Scalar());
-    st.increment = p.positive(p.required(n, k, "increment", " with turning_points"),
-                              k + ".increment");
+    st.increment =
+        p.positive(p.required(n, k, "increment", " with turning_points"), k + ".increment");
     st.points = path_from_turning_points(st.turning_points, st.increment);
   } else {
     if (n["increment"].IsDefined()) p.fail(k + ".increment", "only valid with turning_points");
@@ -423,7 +428,8 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
     }
     if (record.size() < 2) p.fail(k + ".strain_file", "needs at least 2 rows");
     // e_a is counted from the stage start: the first row is the starting state.
-    for (const MeasuredPoint& m : record) st.points.push_back(m.axial_strain - record.front().axial_strain);
+    for (const MeasuredPoint& m : record)
+      st.points.push_back(m.axial_strain - record.front().axial_strain);
     st.points.front() = 0.0;
     st.compare_file = st.strain_file;
   }
@@ -463,7 +469,8 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
       const std::string ck = k + ".checkpoints[" + std::to_string(i) + "]";
       p.check_keys(c[i], ck, {"branch", "axial_strain", "name"});
       StrainCheckpoint cp;
-      cp.branch = static_cast<int>(p.positive_integer(p.required(c[i], ck, "branch"), ck + ".branch"));
+      cp.branch =
+          static_cast<int>(p.positive_integer(p.required(c[i], ck, "branch"), ck + ".branch"));
       const YAML::Node e = p.required(c[i], ck, "axial_strain");
       cp.axial_strain = p.number(e, ck + ".axial_strain");
       check_strain(cp.axial_strain, ck + ".axial_strain", e.Scalar());
@@ -476,7 +483,8 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
       if (!insert_strain_checkpoint(st, cp))
         p.fail(ck + ".axial_strain", "'" + e.Scalar() + "' is not on branch " +
                                          std::to_string(cp.branch) + " of the path (branches 1.." +
-                                         std::to_string(strain_path_branches(st.points).back()) + ")");
+                                         std::to_string(strain_path_branches(st.points).back()) +
+                                         ")");
     }
   }
   return st;
@@ -485,9 +493,8 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
 Stage parse_stage(const Parser& p, const YAML::Node& n, const std::string& k,
                   std::set<std::string>& checkpoint_names) {
   p.expect_map(n, k);
-  const std::string type =
-      p.choice(p.required(n, k, "stage"), k + ".stage",
-               {"compress", "relax", "run", "checkpoint", "strain_path"});
+  const std::string type = p.choice(p.required(n, k, "stage"), k + ".stage",
+                                    {"compress", "relax", "run", "checkpoint", "strain_path"});
   const std::string context = " for stage '" + type + "'";
   if (type == "compress") {
     p.check_keys(n, k,
@@ -506,7 +513,8 @@ Stage parse_stage(const Parser& p, const YAML::Node& n, const std::string& k,
     };
     c.target_stress = stress(p.required(n, k, "target_stress", context), k + ".target_stress");
     if (const YAML::Node v = n["pre_stress"]; v.IsDefined()) {
-      if (!v.IsSequence()) p.fail(k + ".pre_stress", "expected a list of targets, got " + describe(v));
+      if (!v.IsSequence())
+        p.fail(k + ".pre_stress", "expected a list of targets, got " + describe(v));
       for (std::size_t i = 0; i < v.size(); ++i)
         c.pre_stress.push_back(stress(v[i], k + ".pre_stress[" + std::to_string(i) + "]"));
     }
@@ -538,7 +546,8 @@ Stage parse_stage(const Parser& p, const YAML::Node& n, const std::string& k,
     return c;
   }
   if (type == "relax") {
-    p.check_keys(n, k, {"stage", "unbalanced_force", "damping", "max_steps", "check_every"}, context);
+    p.check_keys(n, k, {"stage", "unbalanced_force", "damping", "max_steps", "check_every"},
+                 context);
     RelaxStage r;
     if (const YAML::Node v = n["check_every"]; v.IsDefined())
       r.check_every = p.positive_integer(v, k + ".check_every");
@@ -583,7 +592,8 @@ Scene parse_scene(const Parser& p, const YAML::Node& root, const std::filesystem
   // outside the output folder.
   if (s.name.find_first_of("/\\") != std::string::npos || s.name == "." || s.name == ".." ||
       s.name.find('\0') != std::string::npos || s.name.find('\n') != std::string::npos)
-    p.fail("name", "must be a plain file name (no '/', '\\', line break, '.' or '..'), got '" + s.name + "'");
+    p.fail("name", "must be a plain file name (no '/', '\\', line break, '.' or '..'), got '" +
+                       s.name + "'");
   if (const YAML::Node v = root["seed"]; v.IsDefined()) s.seed = p.unsigned_integer(v, "seed");
   s.packing = parse_packing(p, p.required(root, "", "packing"));
   s.material = parse_material(p, p.required(root, "", "material"));

@@ -2,24 +2,24 @@
 // bit-identical restart.
 #pragma once
 
-#include <cstdint>
-
 #include "contacts.hpp"
 #include "neighbor_list.hpp"
 #include "particles.hpp"
 #include "periodic_cell.hpp"
 
+#include <cstdint>
+
 namespace granwave {
 
 struct State {
   Particles particles;
-  ContactList contacts;  // Verlet pairs with history; a subset touches
+  ContactList contacts; // Verlet pairs with history; a subset touches
   PeriodicCell cell;
   NeighborList neighbors;
-  double time = 0.0;            // t [s]
-  std::int64_t step = 0;        // steps taken since the scene started
-  double boundary_work = 0.0;   // W [J], work done on the particles by the cell and by
-                                // kinematic particles (stability guard's energy balance)
+  double time = 0.0;          // t [s]
+  std::int64_t step = 0;      // steps taken since the scene started
+  double boundary_work = 0.0; // W [J], work done on the particles by the cell and by
+                              // kinematic particles (stability guard's energy balance)
 };
 
-}  // namespace granwave
+} // namespace granwave

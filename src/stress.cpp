@@ -18,7 +18,8 @@ Mat3 love_weber_stress(const State& s) {
 Mat3 kinetic_stress(const State& s) {
   Mat3 sum = Mat3::Zero();
   const Particles& p = s.particles;
-  for (std::size_t k = 0; k < p.size(); ++k) sum += p.mass[k] * outer(p.velocity[k], p.velocity[k]);
+  for (std::size_t k = 0; k < p.size(); ++k)
+    sum += p.mass[k] * outer(p.velocity[k], p.velocity[k]);
   return sum / s.cell.volume();
 }
 
@@ -28,7 +29,8 @@ Vec3 skew_axial(const Mat3& m) {
 
 Vec3 torque_density(const State& s) {
   Vec3 sum = Vec3::Zero();
-  for (const Vec3& t : s.particles.torque) sum += t;
+  for (const Vec3& t : s.particles.torque)
+    sum += t;
   return sum / s.cell.volume();
 }
 
@@ -41,10 +43,12 @@ Measures measure(const State& s) {
   const Mat3 dev = m.stress - m.mean_stress * Mat3::Identity();
   m.deviatoric_stress = std::sqrt(1.5 * dev.cwiseProduct(dev).sum());
   m.signed_deviatoric_stress = m.stress(2, 2) - 0.5 * (m.stress(0, 0) + m.stress(1, 1));
-  m.lateral_to_axial = m.stress(2, 2) != 0.0 ? 0.5 * (m.stress(0, 0) + m.stress(1, 1)) / m.stress(2, 2) : 0.0;
+  m.lateral_to_axial =
+      m.stress(2, 2) != 0.0 ? 0.5 * (m.stress(0, 0) + m.stress(1, 1)) / m.stress(2, 2) : 0.0;
 
   double solid = 0.0;
-  for (double r : p.radius) solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  for (double r : p.radius)
+    solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   m.porosity = 1.0 - solid / s.cell.volume();
 
   std::vector<int> degree(p.size(), 0);
@@ -63,7 +67,8 @@ Measures measure(const State& s) {
     m.mean_overlap = overlap_sum / static_cast<double>(m.contacts);
     m.fabric /= static_cast<double>(m.contacts);
   }
-  m.coordination = p.size() ? 2.0 * static_cast<double>(m.contacts) / static_cast<double>(p.size()) : 0.0;
+  m.coordination =
+      p.size() ? 2.0 * static_cast<double>(m.contacts) / static_cast<double>(p.size()) : 0.0;
   // Rattlers: particles with fewer than 2 contacts carry no load; drop them and their contacts
   // (one pass, as is common practice).
   long active = 0;
@@ -72,8 +77,10 @@ Measures measure(const State& s) {
     if (c.overlap[k] <= 0.0) continue;
     active_ends += (degree[c.i[k]] >= 2) + (degree[c.j[k]] >= 2);
   }
-  for (int d : degree) active += d >= 2;
-  m.coordination_without_rattlers = active ? static_cast<double>(active_ends) / static_cast<double>(active) : 0.0;
+  for (int d : degree)
+    active += d >= 2;
+  m.coordination_without_rattlers =
+      active ? static_cast<double>(active_ends) / static_cast<double>(active) : 0.0;
 
   double net = 0.0, net_torque = 0.0, radius = 0.0;
   long free_count = 0;
@@ -98,4 +105,4 @@ bool is_balanced(const Measures& m, double tolerance) {
   return m.unbalanced_force_ratio < tolerance && m.unbalanced_torque_ratio < tolerance;
 }
 
-}  // namespace granwave
+} // namespace granwave

@@ -10,8 +10,8 @@ namespace granwave {
 namespace {
 
 struct MomentStiffness {
-  double rolling = 0.0;   // k_m [N·m/rad]
-  double twisting = 0.0;  // k_tw [N·m/rad]
+  double rolling = 0.0;  // k_m [N·m/rad]
+  double twisting = 0.0; // k_tw [N·m/rad]
 };
 
 MomentStiffness moment_stiffness(const ContactLawVariant& law) {
@@ -47,11 +47,16 @@ struct ContactStiffness {
 ContactStiffness stiffness_of(const State& s, std::size_t c, const MomentStiffness& m) {
   const ContactList& cl = s.contacts;
   const double delta = cl.overlap[c];
-  return {cl.normal[c], cl.normal_stiffness[c], cl.tangential_stiffness[c], m.rolling, m.twisting,
-          s.particles.radius[cl.i[c]] - 0.5 * delta, s.particles.radius[cl.j[c]] - 0.5 * delta};
+  return {cl.normal[c],
+          cl.normal_stiffness[c],
+          cl.tangential_stiffness[c],
+          m.rolling,
+          m.twisting,
+          s.particles.radius[cl.i[c]] - 0.5 * delta,
+          s.particles.radius[cl.j[c]] - 0.5 * delta};
 }
 
-}  // namespace
+} // namespace
 
 double p_wave_time_step(const Particles& p, double young_modulus) {
   double dt = std::numeric_limits<double>::infinity();
@@ -68,7 +73,8 @@ double gershgorin_time_step(const State& s, const ContactLawVariant& law) {
   const MomentStiffness m = moment_stiffness(law);
   std::vector<double> row(6 * p.size(), 0.0);
   for (std::size_t c = 0; c < s.contacts.size(); ++c) {
-    if (s.contacts.overlap[c] <= 0.0 && !s.neighbors.fixed) continue;  // bonded: a spring at δ ≤ 0 too
+    if (s.contacts.overlap[c] <= 0.0 && !s.neighbors.fixed)
+      continue; // bonded: a spring at δ ≤ 0 too
     const ContactStiffness k = stiffness_of(s, c, m);
     const int i = s.contacts.i[c];
     const int j = s.contacts.j[c];
@@ -95,7 +101,8 @@ double gershgorin_time_step(const State& s, const ContactLawVariant& law) {
     }
   }
   double omega2 = 0.0;
-  for (double v : row) omega2 = std::max(omega2, v);
+  for (double v : row)
+    omega2 = std::max(omega2, v);
   return omega2 > 0.0 ? 2.0 / std::sqrt(omega2) : std::numeric_limits<double>::infinity();
 }
 
@@ -106,7 +113,8 @@ double stiffness_time_step(const State& s, const ContactLawVariant& law, int ite
   std::vector<ContactStiffness> springs;
   std::vector<std::pair<int, int>> ends;
   for (std::size_t c = 0; c < s.contacts.size(); ++c) {
-    if (s.contacts.overlap[c] <= 0.0 && !s.neighbors.fixed) continue;  // bonded: a spring at δ ≤ 0 too
+    if (s.contacts.overlap[c] <= 0.0 && !s.neighbors.fixed)
+      continue; // bonded: a spring at δ ≤ 0 too
     springs.push_back(stiffness_of(s, c, m));
     ends.emplace_back(s.contacts.i[c], s.contacts.j[c]);
   }
@@ -125,7 +133,8 @@ double stiffness_time_step(const State& s, const ContactLawVariant& law, int ite
   }
   auto normalise = [&](std::vector<Vec3>& u, std::vector<Vec3>& t) {
     double norm2 = 0.0;
-    for (std::size_t k = 0; k < n; ++k) norm2 += u[k].squaredNorm() + t[k].squaredNorm();
+    for (std::size_t k = 0; k < n; ++k)
+      norm2 += u[k].squaredNorm() + t[k].squaredNorm();
     const double inv = norm2 > 0.0 ? 1.0 / std::sqrt(norm2) : 0.0;
     for (std::size_t k = 0; k < n; ++k) {
       u[k] *= inv;
@@ -149,7 +158,8 @@ double stiffness_time_step(const State& s, const ContactLawVariant& law, int ite
       yt[j] += st[j] * gj;
     }
     double rayleigh = 0.0;
-    for (std::size_t k = 0; k < n; ++k) rayleigh += xu[k].dot(yu[k]) + xt[k].dot(yt[k]);
+    for (std::size_t k = 0; k < n; ++k)
+      rayleigh += xu[k].dot(yu[k]) + xt[k].dot(yt[k]);
     const bool converged = it > 10 && std::abs(rayleigh - lambda) <= 1e-10 * std::abs(rayleigh);
     lambda = rayleigh;
     xu.swap(yu);
@@ -166,4 +176,4 @@ double critical_time_step(const State& state, const ContactLawVariant& law, doub
   return stiffness_time_step(state, law);
 }
 
-}  // namespace granwave
+} // namespace granwave

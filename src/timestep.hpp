@@ -25,4 +25,4 @@ double stiffness_time_step(const State& state, const ContactLawVariant& law, int
 // exceeds `time_step`, else the power-iteration value.
 double critical_time_step(const State& state, const ContactLawVariant& law, double time_step);
 
-}  // namespace granwave
+} // namespace granwave

@@ -8,17 +8,19 @@
 
 namespace granwave {
 
-using Vec3 = Eigen::Vector3d;   // a 3-vector in SI units of its field
-using Mat3 = Eigen::Matrix3d;   // a 3x3 tensor
-using IVec3 = Eigen::Vector3i;  // an integer lattice shift (periodic image)
+using Vec3 = Eigen::Vector3d;  // a 3-vector in SI units of its field
+using Mat3 = Eigen::Matrix3d;  // a 3x3 tensor
+using IVec3 = Eigen::Vector3i; // an integer lattice shift (periodic image)
 
-inline Mat3 outer(const Vec3& a, const Vec3& b) { return a * b.transpose(); }
+inline Mat3 outer(const Vec3& a, const Vec3& b) {
+  return a * b.transpose();
+}
 
 // An array of 3-vectors stored as three component arrays, so that a loop over the entries
 // loads and stores whole SIMD vectors of one component. Entries are read by value (a const
 // Vec3, so that assigning to one does not compile) and written with set().
 class Vec3Array {
- public:
+public:
   std::vector<double> x, y, z;
 
   std::size_t size() const { return x.size(); }
@@ -41,14 +43,16 @@ class Vec3Array {
   }
   void assign(const std::vector<Vec3>& values) {
     resize(values.size());
-    for (std::size_t k = 0; k < values.size(); ++k) set(k, values[k]);
+    for (std::size_t k = 0; k < values.size(); ++k)
+      set(k, values[k]);
   }
-  bool operator==(const Vec3Array&) const = default;  // exact, component by component
+  bool operator==(const Vec3Array&) const = default; // exact, component by component
   std::vector<Vec3> to_vectors() const {
     std::vector<Vec3> values(size());
-    for (std::size_t k = 0; k < size(); ++k) values[k] = (*this)[k];
+    for (std::size_t k = 0; k < size(); ++k)
+      values[k] = (*this)[k];
     return values;
   }
 };
 
-}  // namespace granwave
+} // namespace granwave

@@ -171,17 +171,19 @@ Mat3 YamlReader::mat3_rows(const YAML::Node& n, const std::string& key) const {
 
 YAML::Node load_yaml_map(const std::string& file, const std::string& what) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(file + ": cannot open " + what + " (no such file)");
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw InputError(file + ": cannot open " + what + " (no such file)");
   YAML::Node root;
   try {
     root = YAML::LoadFile(file);
   } catch (const YAML::BadFile&) {
     throw InputError(file + ": cannot open " + what);
   } catch (const YAML::Exception& e) {
-    throw InputError(file + ": YAML error at line " + std::to_string(e.mark.line + 1) + ", column " +
-                     std::to_string(e.mark.column + 1) + ": " + e.msg);
+    throw InputError(file + ": YAML error at line " + std::to_string(e.mark.line + 1) +
+                     ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
-  if (!root.IsMap()) throw InputError(file + ": expected a map of keys at the top level, got " + describe(root));
+  if (!root.IsMap())
+    throw InputError(file + ": expected a map of keys at the top level, got " + describe(root));
   return root;
 }
 

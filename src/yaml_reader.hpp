@@ -3,29 +3,28 @@
 // own library granwave_yaml (yaml-cpp and Eigen only, no DEM core).
 #pragma once
 
+#include "input_error.hpp"
+#include "vec.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
-
 #include <yaml-cpp/yaml.h>
-
-#include "input_error.hpp"
-#include "vec.hpp"
 
 namespace granwave {
 
 using Names = std::vector<std::string>;
 
-std::string join(const Names& names);                                  // "a, b, c"
-std::string child_key(const std::string& parent, const std::string& name);  // "parent.name"
-std::string describe(const YAML::Node& n);  // 'value', a list, a map, null, nothing
+std::string join(const Names& names);                                      // "a, b, c"
+std::string child_key(const std::string& parent, const std::string& name); // "parent.name"
+std::string describe(const YAML::Node& n); // 'value', a list, a map, null, nothing
 
 // The top-level map of a case file; a missing file, a YAML syntax error or another top level is
 // an InputError `<file>: ...` naming `what` (e.g. "case file") or the line and column.
 YAML::Node load_yaml_map(const std::string& file, const std::string& what);
 
 class YamlReader {
- public:
+public:
   explicit YamlReader(std::string file) : file_(std::move(file)) {}
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
@@ -54,8 +53,8 @@ class YamlReader {
   Mat3 mat3_rows(const YAML::Node& n, const std::string& key) const;
   const std::string& file() const { return file_; }
 
- private:
+private:
   std::string file_;
 };
 
-}  // namespace granwave
+} // namespace granwave

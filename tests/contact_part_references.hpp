@@ -5,6 +5,10 @@
 // src/contact_law.hpp: a new part needs its overloads here and nothing else in the tests.
 #pragma once
 
+#include "src/contact_law.hpp"
+#include "src/state.hpp"
+#include "verification/references.hpp"
+
 #include <cmath>
 #include <limits>
 #include <map>
@@ -15,30 +19,26 @@
 #include <variant>
 #include <vector>
 
-#include "src/contact_law.hpp"
-#include "src/state.hpp"
-#include "verification/references.hpp"
-
 namespace granwave::test {
 
 // Glass-like spheres: the material every test part is derived with.
-inline const Material test_material{2500.0, 70.0e9, 0.2};  // ρ [kg/m³], E [Pa], ν [-]
+inline const Material test_material{2500.0, 70.0e9, 0.2}; // ρ [kg/m³], E [Pa], ν [-]
 
 // One value per case key, of the size of the Hertz–Mindlin springs of millimetre spheres at
 // δ/R* = 1e-3 (k_n ≈ 1e6 N/m), so that linear and Hertz laws see comparable forces.
 inline const std::map<std::string, double, std::less<>> test_part_values = {
-    {"normal_stiffness", 1.0e6},      // k_n [N/m]
-    {"tangential_stiffness", 8.0e5},  // k_t [N/m]
-    {"friction_angle", 0.5},          // μ [rad]
-    {"rolling_stiffness", 8.0e-3},    // k_m [N·m/rad], ~1 % of k_t R² at R = 1 mm
-    {"rolling_friction", 0.4},        // η_m [-]
-    {"twisting_stiffness", 5.0e-3},   // k_tw [N·m/rad]
+    {"normal_stiffness", 1.0e6},     // k_n [N/m]
+    {"tangential_stiffness", 8.0e5}, // k_t [N/m]
+    {"friction_angle", 0.5},         // μ [rad]
+    {"rolling_stiffness", 8.0e-3},   // k_m [N·m/rad], ~1 % of k_t R² at R = 1 mm
+    {"rolling_friction", 0.4},       // η_m [-]
+    {"twisting_stiffness", 5.0e-3},  // k_tw [N·m/rad]
 };
 
 // The reader interface of Part::parse over test_part_values; optional keys are given or not.
 struct TestPartReader {
   bool give_optional = true;
-  mutable bool has_optional = false;  // set when the part asked for an optional key
+  mutable bool has_optional = false; // set when the part asked for an optional key
   double value(std::string_view key) const {
     const auto it = test_part_values.find(key);
     if (it == test_part_values.end())
@@ -56,16 +56,14 @@ struct TestPartReader {
 };
 
 // The test instances of a part: with every optional key, and without them when it has any.
-template <class Part>
-std::vector<Part> part_instances() {
+template <class Part> std::vector<Part> part_instances() {
   const TestPartReader all{true};
   std::vector<Part> out{derived(Part::parse(all), test_material)};
   if (all.has_optional) out.push_back(derived(Part::parse(TestPartReader{false}), test_material));
   return out;
 }
 
-template <class Law>
-Law make_law() {
+template <class Law> Law make_law() {
   return Law{part_instances<decltype(Law::normal)>().front(),
              part_instances<decltype(Law::tangential)>().front(),
              part_instances<decltype(Law::rolling)>().front(),
@@ -73,24 +71,23 @@ Law make_law() {
 }
 
 // Every instance of every part of a slot, as the slot's variant.
-template <class Variant, class... Parts>
-std::vector<Variant> slot_instances(PartList<Parts...>) {
+template <class Variant, class... Parts> std::vector<Variant> slot_instances(PartList<Parts...>) {
   std::vector<Variant> out;
   (
       [&out] {
-        for (const Parts& p : part_instances<Parts>()) out.emplace_back(p);
+        for (const Parts& p : part_instances<Parts>())
+          out.emplace_back(p);
       }(),
       ...);
   return out;
 }
 
 // "hertz_mindlin_elastic_plastic_elastic": the case-file names of a law's parts.
-template <class Law>
-std::string law_name() {
+template <class Law> std::string law_name() {
   std::string name;
   for (const std::string_view part :
-       {decltype(Law::normal)::name, decltype(Law::tangential)::name,
-        decltype(Law::rolling)::name, decltype(Law::twisting)::name}) {
+       {decltype(Law::normal)::name, decltype(Law::tangential)::name, decltype(Law::rolling)::name,
+        decltype(Law::twisting)::name}) {
     // push_back/append, not operator+: GCC 12 -Wrestrict false positive (PR 105651).
     if (!name.empty()) name.push_back('_');
     name.append(part);
@@ -105,27 +102,26 @@ inline Vec3 capped(const Vec3& v, double limit) {
 // ---- reference formulas, one overload per part ----------------------------------------------
 
 struct NormalReference {
-  double force = 0.0, stiffness = 0.0, energy = 0.0;  // F_n [N], k_n [N/m], U [J]
+  double force = 0.0, stiffness = 0.0, energy = 0.0; // F_n [N], k_n [N/m], U [J]
 };
 // Hertz from the independent verification references (E* from the material, not the part).
 inline NormalReference reference_normal(const HertzNormal&, double r_star, double delta) {
   namespace ref = verification;
-  const double e_star = ref::effective_young_modulus(
-      test_material.young_modulus, test_material.poisson_ratio, test_material.young_modulus,
-      test_material.poisson_ratio);
+  const double e_star =
+      ref::effective_young_modulus(test_material.young_modulus, test_material.poisson_ratio,
+                                   test_material.young_modulus, test_material.poisson_ratio);
   return {ref::hertz_normal_force(e_star, r_star, delta),
           ref::hertz_normal_stiffness(e_star, r_star, delta),
           ref::hertz_potential_energy(e_star, r_star, delta)};
 }
 inline NormalReference reference_normal(const LinearNormal& l, double, double delta) {
-  return {l.normal_stiffness * delta, l.normal_stiffness,
-          0.5 * l.normal_stiffness * delta * delta};
+  return {l.normal_stiffness * delta, l.normal_stiffness, 0.5 * l.normal_stiffness * delta * delta};
 }
 
 struct ShearReference {
-  Vec3 force = Vec3::Zero();  // F_s [N]
-  double stiffness = 0.0;     // k_t [N/m]
-  double energy = 0.0;        // U [J]
+  Vec3 force = Vec3::Zero(); // F_s [N]
+  double stiffness = 0.0;    // k_t [N/m]
+  double energy = 0.0;       // U [J]
 };
 // history: the stored force rotated into the new tangent plane; slip Δu_s; a the contact radius.
 inline ShearReference shear_with_cap(double kt, double coefficient, const Vec3& history,
@@ -139,15 +135,15 @@ inline ShearReference reference_tangential(const MindlinTangential& m, const Vec
                                            double normal_force) {
   namespace ref = verification;
   const double g = ref::shear_modulus(test_material.young_modulus, test_material.poisson_ratio);
-  const double g_star = ref::effective_shear_modulus(g, test_material.poisson_ratio, g,
-                                                     test_material.poisson_ratio);
+  const double g_star =
+      ref::effective_shear_modulus(g, test_material.poisson_ratio, g, test_material.poisson_ratio);
   return shear_with_cap(ref::mindlin_tangential_stiffness(g_star, r_star, delta),
                         std::tan(m.friction_angle), history, slip, normal_force);
 }
 inline ShearReference reference_tangential(const LinearTangential& l, const Vec3& history,
                                            const Vec3& slip, double, double, double normal_force) {
-  const double coefficient = l.friction_angle ? std::tan(*l.friction_angle)
-                                              : std::numeric_limits<double>::infinity();
+  const double coefficient =
+      l.friction_angle ? std::tan(*l.friction_angle) : std::numeric_limits<double>::infinity();
   return shear_with_cap(l.tangential_stiffness, coefficient, history, slip, normal_force);
 }
 inline ShearReference reference_tangential(const NoTangential&, const Vec3&, const Vec3&, double,
@@ -156,8 +152,8 @@ inline ShearReference reference_tangential(const NoTangential&, const Vec3&, con
 }
 
 struct MomentReference {
-  Vec3 moment = Vec3::Zero();  // M_r [N·m]
-  double energy = 0.0;         // U [J]
+  Vec3 moment = Vec3::Zero(); // M_r [N·m]
+  double energy = 0.0;        // U [J]
 };
 // increment: Δθ_r, the tangent-plane part of (ω_j − ω_i) Δt.
 inline MomentReference reference_rolling(const ElasticPlasticRolling& r, const Vec3& history,
@@ -167,20 +163,22 @@ inline MomentReference reference_rolling(const ElasticPlasticRolling& r, const V
                         r.rolling_friction * normal_force * 0.5 * (radius_i + radius_j));
   return {m, 0.5 * m.squaredNorm() / r.rolling_stiffness};
 }
-inline MomentReference reference_rolling(const NoRolling&, const Vec3&, const Vec3&, double,
-                                         double, double) {
+inline MomentReference reference_rolling(const NoRolling&, const Vec3&, const Vec3&, double, double,
+                                         double) {
   return {};
 }
 
 struct TwistReference {
-  double moment = 0.0, energy = 0.0;  // M_t [N·m], U [J]
+  double moment = 0.0, energy = 0.0; // M_t [N·m], U [J]
 };
 inline TwistReference reference_twisting(const ElasticTwisting& t, double history,
                                          double increment) {
   const double m = history - t.twisting_stiffness * increment;
   return {m, 0.5 * m * m / t.twisting_stiffness};
 }
-inline TwistReference reference_twisting(const NoTwisting&, double, double) { return {}; }
+inline TwistReference reference_twisting(const NoTwisting&, double, double) {
+  return {};
+}
 
 // ---- one contact, the straightforward way ------------------------------------------------------
 
@@ -219,13 +217,12 @@ inline ContactReference reference_contact(const State& s, std::size_t k, const N
   r.normal_force = nr.force;
   r.normal_stiffness = nr.stiffness;
   const double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
-  const Vec3 v = p.velocity[j] - p.velocity[i] + s.cell.velocity_gradient * d -
-                 (li * wi + lj * wj).cross(n);
+  const Vec3 v =
+      p.velocity[j] - p.velocity[i] + s.cell.velocity_gradient * d - (li * wi + lj * wj).cross(n);
   const Vec3 slip = dt * (v - v.dot(n) * n);
   const ShearReference sr = std::visit(
       [&](const auto& part) {
-        return reference_tangential(part, rotate(c.shear_force[k]), slip, r_star, delta,
-                                    nr.force);
+        return reference_tangential(part, rotate(c.shear_force[k]), slip, r_star, delta, nr.force);
       },
       tangential);
   r.shear_force = sr.force;
@@ -258,4 +255,4 @@ ContactReference reference_contact(const State& s, std::size_t k, const Law& law
   return reference_contact(s, k, law.normal, law.tangential, law.rolling, law.twisting, dt);
 }
 
-}  // namespace granwave::test
+} // namespace granwave::test

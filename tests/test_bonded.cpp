@@ -12,9 +12,9 @@
 namespace granwave {
 namespace {
 
-constexpr double radius = 1.0e-3;     // R [m]
-constexpr double density = 2500.0;    // ρ [kg/m³]
-constexpr double stiffness = 1.0e6;   // k_n [N/m]
+constexpr double radius = 1.0e-3;   // R [m]
+constexpr double density = 2500.0;  // ρ [kg/m³]
+constexpr double stiffness = 1.0e6; // k_n [N/m]
 
 // Two equal spheres exactly touching along x (zero pre-force), bonded by one fixed contact,
 // moving apart with relative speed v0.
@@ -35,10 +35,10 @@ State bonded_pair(double relative_speed) {
 // The pair's oscillation: ω² = 2k/m for the stretch, Δt = 0.05/ω, relative speed v0 for an
 // amplitude of about 1 % of R.
 struct PairMotion {
-  double mass = density * 4.0 / 3.0 * M_PI * radius * radius * radius;  // [kg]
-  double omega = std::sqrt(2.0 * stiffness / mass);                     // [rad/s]
-  double dt = 0.05 / omega;                                             // [s]
-  double v0 = 1.0e-2 * radius * omega;                                  // [m/s]
+  double mass = density * 4.0 / 3.0 * M_PI * radius * radius * radius; // [kg]
+  double omega = std::sqrt(2.0 * stiffness / mass);                    // [rad/s]
+  double dt = 0.05 / omega;                                            // [s]
+  double v0 = 1.0e-2 * radius * omega;                                 // [m/s]
 };
 
 Physics linear_physics(double dt) {
@@ -62,10 +62,11 @@ TEST(BondedContacts, PairOscillatesThroughTensionAsTheVerletRecurrence) {
   const double amplitude = dt * v0 / std::sin(theta);
   double worst = 0.0;
   double most_tension = 0.0;
-  const int steps = 1000;  // about 8 periods
+  const int steps = 1000; // about 8 periods
   for (int n = 1; n <= steps; ++n) {
     advance(s, physics);
-    const double stretch = (s.particles.position[1] - s.particles.position[0]).norm() - 2.0 * radius;
+    const double stretch =
+        (s.particles.position[1] - s.particles.position[0]).norm() - 2.0 * radius;
     worst = std::max(worst, std::abs(stretch - amplitude * std::sin(n * theta)));
     most_tension = std::min(most_tension, s.contacts.normal_force[0]);
   }
@@ -86,7 +87,8 @@ TEST(BondedContacts, UnbondedPairSeparatesFreely) {
   s.neighbors.skin = 0.5 * radius;
   const Physics physics = linear_physics(dt);
   prepare(s, physics);
-  for (int n = 0; n < 100; ++n) advance(s, physics);
+  for (int n = 0; n < 100; ++n)
+    advance(s, physics);
   const double stretch = (s.particles.position[1] - s.particles.position[0]).norm() - 2.0 * radius;
   EXPECT_NEAR(stretch, 100 * dt * v0, 1e-9 * 100 * dt * v0);
 }
@@ -99,5 +101,5 @@ TEST(BondedContacts, HertzOnAFixedListIsRejected) {
   EXPECT_THROW(prepare(s, physics), std::invalid_argument);
 }
 
-}  // namespace
-}  // namespace granwave
+} // namespace
+} // namespace granwave

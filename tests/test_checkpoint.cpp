@@ -1,23 +1,21 @@
 // Checkpoint round trip: every State field must come back bit for bit (subnormals, signed zeros,
 // infinities and NaN payloads included); bad files are InputError; no temporary file survives.
 #include "src/checkpoint.hpp"
-
-#include <gtest/gtest.h>
-#include <hdf5.h>
-#include <unistd.h>
+#include "src/results_writer.hpp"
+#include "src/scene.hpp"
 
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <gtest/gtest.h>
+#include <hdf5.h>
 #include <limits>
 #include <random>
 #include <sstream>
 #include <string>
-
-#include "src/results_writer.hpp"
-#include "src/scene.hpp"
+#include <unistd.h>
 
 namespace granwave {
 namespace {
@@ -27,7 +25,9 @@ namespace {
 bool has_temporary(const std::filesystem::path& directory, const std::string& stem) {
   for (const auto& entry : std::filesystem::directory_iterator(directory)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind(stem, 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) return true;
+    if (name.rfind(stem, 0) == 0 && name.size() > 4 &&
+        name.compare(name.size() - 4, 4, ".tmp") == 0)
+      return true;
   }
   return false;
 }
@@ -41,21 +41,21 @@ std::vector<double> special_values() {
           -0.0,
           L::denorm_min(),
           -L::denorm_min(),
-          L::min() / 3.0,  // subnormal
+          L::min() / 3.0, // subnormal
           -L::min(),
           L::max(),
           -L::max(),
           L::infinity(),
           -L::infinity(),
-          std::bit_cast<double>(std::uint64_t{0x7ff8000000000123}),  // quiet NaN with payload
-          std::bit_cast<double>(std::uint64_t{0xfff4000000000001}),  // negative signalling NaN
+          std::bit_cast<double>(std::uint64_t{0x7ff8000000000123}), // quiet NaN with payload
+          std::bit_cast<double>(std::uint64_t{0xfff4000000000001}), // negative signalling NaN
           0.1,
           -1.0 / 3.0};
 }
 
 // Random doubles over many magnitudes and signs, interleaved with the special values.
 class Doubles {
- public:
+public:
   explicit Doubles(std::uint64_t seed) : engine_(seed) {}
   double operator()() {
     const std::vector<double> special = special_values();
@@ -72,7 +72,7 @@ class Doubles {
     return std::uniform_int_distribution<std::int32_t>(0, n - 1)(engine_);
   }
 
- private:
+private:
   std::mt19937_64 engine_;
   std::size_t count_ = 0;
 };
@@ -114,13 +114,14 @@ State make_state(std::size_t particles, std::size_t contacts, std::uint64_t seed
   }
   for (int r = 0; r < 3; ++r) {
     for (int col = 0; col < 3; ++col) {
-      s.cell.h(r, col) = 1.0 + r + 0.1 * col + 1e-17 * (3 * r + col);  // not symmetric
+      s.cell.h(r, col) = 1.0 + r + 0.1 * col + 1e-17 * (3 * r + col); // not symmetric
       s.cell.velocity_gradient(r, col) = random();
       s.neighbors.reference_h(r, col) = random();
     }
   }
   s.neighbors.skin = random();
-  for (std::size_t k = 0; k < particles; ++k) s.neighbors.reference_position.push_back(random.vec());
+  for (std::size_t k = 0; k < particles; ++k)
+    s.neighbors.reference_position.push_back(random.vec());
   s.neighbors.max_radius = random();
   for (std::size_t k = 0; k <= particles; ++k) {
     s.neighbors.offset.push_back(static_cast<std::int32_t>(2 * k));
@@ -136,8 +137,7 @@ State make_state(std::size_t particles, std::size_t contacts, std::uint64_t seed
   return s;
 }
 
-template <class T>
-bool same_bits(const T& a, const T& b) {
+template <class T> bool same_bits(const T& a, const T& b) {
   return std::memcmp(&a, &b, sizeof(T)) == 0;
 }
 bool same_bits(const Mat3& a, const Mat3& b) {
@@ -157,8 +157,7 @@ bool same_vectors(const std::vector<Vector>& a, const std::vector<Vector>& b) {
 bool same_vectors(const Vec3Array& a, const Vec3Array& b) {
   return same_vectors(a.to_vectors(), b.to_vectors());
 }
-template <class T>
-bool same_array(const std::vector<T>& a, const std::vector<T>& b) {
+template <class T> bool same_array(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() &&
          (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
@@ -219,7 +218,7 @@ std::string read_text(const fs::path& file) {
 }
 
 class CheckpointTest : public ::testing::Test {
- protected:
+protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() /
@@ -288,7 +287,7 @@ TEST_F(CheckpointTest, NoContactsRoundTrip) {
 }
 
 TEST_F(CheckpointTest, EmptyStateRoundTrip) {
-  const State state;  // defaults: no particles, identity cell, empty neighbour list
+  const State state; // defaults: no particles, identity cell, empty neighbour list
   const fs::path file = dir_ / "empty.h5";
   write_checkpoint(file, state, {});
   expect_bit_identical(state, read_checkpoint(file));
@@ -296,7 +295,7 @@ TEST_F(CheckpointTest, EmptyStateRoundTrip) {
 
 TEST_F(CheckpointTest, LongSceneTextIsKept) {
   CheckpointMeta meta;
-  meta.scene_text = std::string(200000, 'x') + "\nend";  // beyond the 64 KiB header limit
+  meta.scene_text = std::string(200000, 'x') + "\nend"; // beyond the 64 KiB header limit
   const fs::path file = dir_ / "long.h5";
   write_checkpoint(file, make_state(2, 1, 1), meta);
   CheckpointMeta back;
@@ -318,7 +317,7 @@ TEST_F(CheckpointTest, GarbageFileIsInputError) {
   const fs::path file = dir_ / "garbage.h5";
   std::ofstream(file) << "this is not an HDF5 file\n";
   EXPECT_THROW(read_checkpoint(file), InputError);
-  EXPECT_THROW(read_checkpoint(dir_), InputError);  // a directory
+  EXPECT_THROW(read_checkpoint(dir_), InputError); // a directory
 }
 
 TEST_F(CheckpointTest, TruncatedCheckpointIsInputError) {
@@ -368,7 +367,7 @@ TEST_F(CheckpointTest, OtherHdf5FileIsInputError) {
 
 TEST_F(CheckpointTest, InconsistentContactsAreInputError) {
   State state = make_state(1, 0, 1);
-  state.contacts.push_back_key(0, 5, IVec3::Zero());  // particle 5 of 1
+  state.contacts.push_back_key(0, 5, IVec3::Zero()); // particle 5 of 1
   const fs::path file = dir_ / "inconsistent.h5";
   write_checkpoint(file, state, {});
   try {
@@ -395,8 +394,7 @@ TEST_F(CheckpointTest, FailedWriteThrowsRuntimeErrorAndLeavesNoTemporary) {
     write_checkpoint(missing, state, {});
     FAIL() << "no exception";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find(missing.string()), std::string::npos)
-        << error.what();
+    EXPECT_NE(std::string(error.what()).find(missing.string()), std::string::npos) << error.what();
   }
   EXPECT_FALSE(fs::exists(dir_ / "no"));
   // Onto a non-empty directory: the temporary is written, the rename fails, the temporary goes.
@@ -422,9 +420,9 @@ TEST_F(CheckpointTest, XdmfSidecarDescribesTheParticles) {
   EXPECT_NE(text.find("NumberOfElements=\"7\""), std::string::npos);
   EXPECT_NE(text.find("GeometryType=\"XYZ\""), std::string::npos);
   EXPECT_NE(text.find("Dimensions=\"7 3\""), std::string::npos);
-  for (const char* path : {"snap_0001.h5:/particles/position", "snap_0001.h5:/particles/radius",
-                           "snap_0001.h5:/particles/velocity",
-                           "snap_0001.h5:/particles/angular_velocity"}) {
+  for (const char* path :
+       {"snap_0001.h5:/particles/position", "snap_0001.h5:/particles/radius",
+        "snap_0001.h5:/particles/velocity", "snap_0001.h5:/particles/angular_velocity"}) {
     EXPECT_NE(text.find(path), std::string::npos) << path;
   }
   EXPECT_NE(text.find("Name=\"radius\" AttributeType=\"Scalar\""), std::string::npos);
@@ -432,7 +430,8 @@ TEST_F(CheckpointTest, XdmfSidecarDescribesTheParticles) {
   // Balanced elements: every opened tag is closed (DataItem: one per dataset).
   const auto count = [&text](const std::string& needle) {
     std::size_t n = 0;
-    for (std::size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) {
+    for (std::size_t at = text.find(needle); at != std::string::npos;
+         at = text.find(needle, at + 1)) {
       ++n;
     }
     return n;
@@ -445,5 +444,5 @@ TEST_F(CheckpointTest, XdmfSidecarDescribesTheParticles) {
   EXPECT_EQ(count("<DataItem "), 6u);
 }
 
-}  // namespace
-}  // namespace granwave
+} // namespace
+} // namespace granwave

@@ -2,10 +2,9 @@
 // byte for byte and are never interpreted (no shell in between).
 #include "app/child_process.hpp"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 #include <string>
 #include <unistd.h>
@@ -16,7 +15,8 @@ using granwave::app::run_child;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("granwave_child_" + std::to_string(::getpid())) / name;
+  const fs::path dir =
+      fs::temp_directory_path() / ("granwave_child_" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -31,12 +31,21 @@ std::string read(const fs::path& file) {
 
 // Each of these would run a command, split a word or end a quote if it passed through sh -c.
 const std::vector<std::string> hostile_names = {
-    "it's",           "a \"b\" c",         "$(touch injected)", "`touch injected`",
-    "x; touch injected", "new\nline",      "tab\there",         "ünïcødé-粒子",
-    "' ; touch injected ; '", "-dash-first", "&& touch injected", "$HOME",
+    "it's",
+    "a \"b\" c",
+    "$(touch injected)",
+    "`touch injected`",
+    "x; touch injected",
+    "new\nline",
+    "tab\there",
+    "ünïcødé-粒子",
+    "' ; touch injected ; '",
+    "-dash-first",
+    "&& touch injected",
+    "$HOME",
 };
 
-}  // namespace
+} // namespace
 
 TEST(ChildProcess, HostileNamesReachTheChildUnchanged) {
   const fs::path base = scratch("names");
@@ -65,7 +74,8 @@ TEST(ChildProcess, ArgumentsArriveAsOneWordEach) {
   argv.insert(argv.end(), hostile_names.begin(), hostile_names.end());
   ASSERT_EQ(run_child(argv, {log}), 0);
   std::string expected;
-  for (const std::string& name : hostile_names) expected += name + '\0';
+  for (const std::string& name : hostile_names)
+    expected += name + '\0';
   EXPECT_EQ(read(log), expected);
   fs::remove_all(base.parent_path());
 }
@@ -76,6 +86,6 @@ TEST(ChildProcess, ExitStatusSignalAndMissingProgram) {
   EXPECT_EQ(run_child({"/bin/false"}), 1);
   EXPECT_EQ(run_child({"/bin/sh", "-c", "kill -TERM $$"}), 128 + 15);
   const int missing = run_child({"/no/such/program"});
-  EXPECT_TRUE(missing == 127 || missing == -1) << missing;  // glibc: 127 from the child
+  EXPECT_TRUE(missing == 127 || missing == -1) << missing; // glibc: 127 from the child
   EXPECT_EQ(run_child({}), -1);
 }

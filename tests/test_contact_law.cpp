@@ -25,14 +25,14 @@ using test::test_part_values;
 
 // Glass-like spheres of different radii (R* ≠ R/2 exercises the mixing rule), of the material
 // and with the part parameters of tests/contact_part_references.hpp.
-constexpr double radius_i = 1.0e-3;    // R_i [m]
-constexpr double radius_j = 0.7e-3;    // R_j [m]
-const double density = test::test_material.density;       // ρ [kg/m³]
-const double friction_angle = test_part_values.at("friction_angle");          // μ [rad]
-const double rolling_stiffness = test_part_values.at("rolling_stiffness");    // k_m [N·m/rad]
-const double rolling_friction = test_part_values.at("rolling_friction");      // η_m [-]
-const double twisting_stiffness = test_part_values.at("twisting_stiffness");  // k_tw [N·m/rad]
-constexpr double time_step = 1.0e-7;   // Δt [s]; ω_n Δt ≈ 0.06 for this pair
+constexpr double radius_i = 1.0e-3;                                          // R_i [m]
+constexpr double radius_j = 0.7e-3;                                          // R_j [m]
+const double density = test::test_material.density;                          // ρ [kg/m³]
+const double friction_angle = test_part_values.at("friction_angle");         // μ [rad]
+const double rolling_stiffness = test_part_values.at("rolling_stiffness");   // k_m [N·m/rad]
+const double rolling_friction = test_part_values.at("rolling_friction");     // η_m [-]
+const double twisting_stiffness = test_part_values.at("twisting_stiffness"); // k_tw [N·m/rad]
+constexpr double time_step = 1.0e-7; // Δt [s]; ω_n Δt ≈ 0.06 for this pair
 const double r_star = ref::effective_radius(radius_i, radius_j);
 const double base_overlap = 1.0e-3 * r_star; // δ₀ [m]
 // The contact normal: a generic unit vector (exactly unit: 0.48² + 0.6² + 0.64² = 1).

@@ -10,12 +10,12 @@
 namespace granwave {
 namespace {
 
-constexpr double radius = 1.0e-3;      // R [m]
-constexpr double density = 2500.0;     // ρ [kg/m³]
-constexpr double stiffness = 1.0e5;    // k_n [N/m]
-constexpr double overlap = 1.0e-6;     // δ₀ [m]
-constexpr double time_step = 1.0e-6;   // Δt [s]; ω Δt = √(2k/m) Δt ≈ 4.4e-3
-const double mass = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius * density;  // m [kg]
+constexpr double radius = 1.0e-3;    // R [m]
+constexpr double density = 2500.0;   // ρ [kg/m³]
+constexpr double stiffness = 1.0e5;  // k_n [N/m]
+constexpr double overlap = 1.0e-6;   // δ₀ [m]
+constexpr double time_step = 1.0e-6; // Δt [s]; ω Δt = √(2k/m) Δt ≈ 4.4e-3
+const double mass = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius * density; // m [kg]
 
 // Spheres i (left) and j (right) at rest along x, overlapping by δ₀: the spring pushes j by
 // +F = k δ₀ and i by −F.
@@ -31,8 +31,7 @@ State pair() {
 
 Physics physics(IntegratorScheme scheme, double damping) {
   Physics ph;
-  ph.law = compose_contact_law(LinearNormal{stiffness}, NoTangential{}, NoRolling{},
-                               NoTwisting{});
+  ph.law = compose_contact_law(LinearNormal{stiffness}, NoTangential{}, NoRolling{}, NoTwisting{});
   ph.time_step = time_step;
   ph.damping = damping;
   ph.scheme = scheme;
@@ -48,7 +47,9 @@ void expect_close(double value, double expected, double scale) {
 
 // The overlap after the step comes from positions rounded at their 5 cm scale: an error of a
 // few ulp(|x|) in δ, i.e. k · 4 ε |x| in the force (≈ 4e-12 of it at δ = 1 µm).
-double force_tolerance(double x) { return stiffness * 4.0 * 2.2e-16 * x; }
+double force_tolerance(double x) {
+  return stiffness * 4.0 * 2.2e-16 * x;
+}
 
 TEST(Integrator, VelocityVerletStepMatchesTheHandUpdate) {
   for (const double lambda : {0.0, 0.3}) {
@@ -57,7 +58,7 @@ TEST(Integrator, VelocityVerletStepMatchesTheHandUpdate) {
     prepare(s, ph);
     const double x0 = s.particles.position[1].x();
     const double xi0 = s.particles.position[0].x();
-    const double delta0 = s.contacts.overlap[0];  // the realised δ₀
+    const double delta0 = s.contacts.overlap[0]; // the realised δ₀
     const double f0 = stiffness * delta0;
     // Half kick at v = 0: sign(0) = 0, no damping. Drift: each sphere moves Δt v_half, so the
     // overlap shrinks by 2 Δt v_half. Second half kick with the new force, damped against v > 0
@@ -87,7 +88,7 @@ TEST(Integrator, LeapfrogStepMatchesTheHandUpdate) {
     const Physics ph = physics(IntegratorScheme::leapfrog, lambda);
     prepare(s, ph);
     const double x0 = s.particles.position[1].x();
-    const double f0 = stiffness * s.contacts.overlap[0];  // at the realised δ₀
+    const double f0 = stiffness * s.contacts.overlap[0]; // at the realised δ₀
     // Whole kick at v = 0 (sign 0: undamped), drift with the new velocity, forces at the end.
     const double v1 = time_step * f0 / mass;
     const double x1 = x0 + time_step * v1;
@@ -106,7 +107,7 @@ TEST(Integrator, LeapfrogStepMatchesTheHandUpdate) {
 TEST(Integrator, KinematicParticlesKeepTheirPrescribedVelocity) {
   State s = pair();
   s.particles.motion[0] = Motion::kinematic;
-  s.particles.velocity[0] = Vec3(-0.01, 0.0, 0.0);  // pulled away at 1 cm/s
+  s.particles.velocity[0] = Vec3(-0.01, 0.0, 0.0); // pulled away at 1 cm/s
   const Physics ph = physics(IntegratorScheme::velocity_verlet, 0.0);
   prepare(s, ph);
   const double x0 = s.particles.position[0].x();
@@ -115,5 +116,5 @@ TEST(Integrator, KinematicParticlesKeepTheirPrescribedVelocity) {
   expect_close(s.particles.position[0].x(), x0 - 0.01 * time_step, x0);
 }
 
-}  // namespace
-}  // namespace granwave
+} // namespace
+} // namespace granwave

@@ -4,22 +4,21 @@
 // a dense random packing with random velocities, spins and history, for every composition of
 // every test instance of the parts (tests/contact_part_references.hpp, which holds the
 // reference formula of each part).
-#include <gtest/gtest.h>
-
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <random>
-
 #include "src/integrator.hpp"
 #include "src/packing.hpp"
 #include "tests/contact_part_references.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <gtest/gtest.h>
+#include <limits>
+#include <random>
 
 namespace granwave {
 namespace {
 
 class KernelReference : public ::testing::Test {
- protected:
+protected:
   static void SetUpTestSuite() {
     GeneratePacking g;
     g.count = 400;
@@ -38,7 +37,9 @@ class KernelReference : public ::testing::Test {
     rebuild(state_->neighbors, state_->particles, state_->cell, state_->contacts);
     std::mt19937_64 random(3);
     std::normal_distribution<double> gauss;
-    const auto vec = [&](double scale) { return Vec3(scale * Vec3(gauss(random), gauss(random), gauss(random))); };
+    const auto vec = [&](double scale) {
+      return Vec3(scale * Vec3(gauss(random), gauss(random), gauss(random)));
+    };
     Particles& p = state_->particles;
     for (std::size_t k = 0; k < p.size(); ++k) {
       p.velocity[k] = vec(0.05);
@@ -49,7 +50,8 @@ class KernelReference : public ::testing::Test {
     // tangent plane, of magnitudes that put some contacts beyond their caps.
     ContactList& c = state_->contacts;
     for (std::size_t k = 0; k < c.size(); ++k) {
-      const Vec3 d = p.position[c.j[k]] + state_->cell.h * c.shift[k].cast<double>() - p.position[c.i[k]];
+      const Vec3 d =
+          p.position[c.j[k]] + state_->cell.h * c.shift[k].cast<double>() - p.position[c.i[k]];
       const Vec3 n_old = (d.normalized() + vec(0.02)).normalized();
       const auto tangent = [&](const Vec3& v) { return Vec3(v - v.dot(n_old) * n_old); };
       c.normal.set(k, n_old);
@@ -82,14 +84,16 @@ TEST_F(KernelReference, AllLawsMatchTheScalarReferenceToRoundOff) {
           ph.time_step = dt;
           compute_forces(s, ph);
           for (std::size_t k = 0; k < s.contacts.size(); ++k) {
-            const test::ContactReference r = test::reference_contact(*state_, k, normal, tangential, rolling, twisting, dt);
+            const test::ContactReference r =
+                test::reference_contact(*state_, k, normal, tangential, rolling, twisting, dt);
             const ContactList& c = s.contacts;
             // Round-off bound: both paths evaluate the same formulas in a different order
             // (pow vs products, Eigen vs scalar reductions) over ~100 operations, each with
             // relative error ≤ ε/2; 1e-12 of each quantity's own scale is far above that
             // accumulation (~1e-14) and far below any modelling difference (≥ 1e-6).
             const double f_scale = std::max(r.normal_force, 1e-30);
-            const double m_scale = f_scale * (s.particles.radius[c.i[k]] + s.particles.radius[c.j[k]]);
+            const double m_scale =
+                f_scale * (s.particles.radius[c.i[k]] + s.particles.radius[c.j[k]]);
             const auto close = [&](const Vec3& a, const Vec3& b, double scale) {
               const double err = (a - b).lpNorm<Eigen::Infinity>() / scale;
               worst = std::max(worst, err);
@@ -121,7 +125,8 @@ TEST_F(KernelReference, AllLawsMatchTheScalarReferenceToRoundOff) {
             EXPECT_NEAR(c.normal_force[k], r.normal_force, 1e-12 * f_scale) << k;
             EXPECT_NEAR(c.normal_stiffness[k], r.normal_stiffness, 1e-12 * r.normal_stiffness) << k;
             EXPECT_NEAR(c.tangential_stiffness[k], r.tangential_stiffness,
-                        1e-12 * r.tangential_stiffness + 1e-300) << k;
+                        1e-12 * r.tangential_stiffness + 1e-300)
+                << k;
             EXPECT_NEAR(c.potential_energy[k], r.energy, 1e-12 * r.energy) << k;
           }
         }
@@ -131,5 +136,5 @@ TEST_F(KernelReference, AllLawsMatchTheScalarReferenceToRoundOff) {
   std::printf("largest relative difference to the scalar reference: %.3g\n", worst);
 }
 
-}  // namespace
-}  // namespace granwave
+} // namespace
+} // namespace granwave

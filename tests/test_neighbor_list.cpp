@@ -1,13 +1,12 @@
 // Verlet list: finds every touching pair that an all-images search finds, through shear and
 // compression of the cell, with rebuilds only when the skin criterion asks for them.
-#include <gtest/gtest.h>
+#include "src/integrator.hpp"
+#include "src/neighbor_list.hpp"
 
+#include <gtest/gtest.h>
 #include <random>
 #include <set>
 #include <tuple>
-
-#include "src/integrator.hpp"
-#include "src/neighbor_list.hpp"
 
 namespace granwave {
 namespace {
@@ -24,7 +23,8 @@ std::set<PairKey> touching_pairs_brute_force(const State& s) {
         for (int b = -2; b <= 2; ++b)
           for (int c = -2; c <= 2; ++c) {
             const IVec3 sh(a, b, c);
-            if (i == j && (sh.isZero() || std::make_tuple(a, b, c) < std::make_tuple(0, 0, 0))) continue;
+            if (i == j && (sh.isZero() || std::make_tuple(a, b, c) < std::make_tuple(0, 0, 0)))
+              continue;
             const Vec3 d = p.position[j] + s.cell.image_offset(sh) - p.position[i];
             if (d.norm() < p.radius[i] + p.radius[j]) out.insert({int(i), int(j), a, b, c});
           }
@@ -74,7 +74,8 @@ TEST(NeighborList, AffineMotionAloneRebuildsOnlyWhenTheCellHasDeformedBeyondTheS
   Physics ph;
   ph.law = compose_contact_law(LinearNormal{1.0}, NoTangential{}, NoRolling{}, NoTwisting{});
   ph.time_step = 1e-3;
-  for (auto& v : s.particles.velocity) v.setZero();
+  for (auto& v : s.particles.velocity)
+    v.setZero();
   prepare(s, ph);
   const auto builds = s.neighbors.builds;
   // Affine strain of 1e-3 (far below skin / (2 R_max + skin) ≈ 0.09): no rebuild expected.
@@ -82,7 +83,8 @@ TEST(NeighborList, AffineMotionAloneRebuildsOnlyWhenTheCellHasDeformedBeyondTheS
   Mat3 f = Mat3::Identity();
   f(0, 2) = 1e-3;
   s.cell.h = f * s.cell.h;
-  for (auto& x : s.particles.position) x = f * x;
+  for (auto& x : s.particles.position)
+    x = f * x;
   EXPECT_FALSE(needs_rebuild(s.neighbors, s.particles, s.cell));
   // A fluctuation displacement of more than skin/2 of one particle must trigger one.
   s.particles.position[0].x() += 0.11;
@@ -90,5 +92,5 @@ TEST(NeighborList, AffineMotionAloneRebuildsOnlyWhenTheCellHasDeformedBeyondTheS
   EXPECT_EQ(s.neighbors.builds, builds);
 }
 
-}  // namespace
-}  // namespace granwave
+} // namespace
+} // namespace granwave

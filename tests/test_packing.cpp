@@ -20,7 +20,9 @@ namespace {
 bool has_temporary(const std::filesystem::path& directory, const std::string& stem) {
   for (const auto& entry : std::filesystem::directory_iterator(directory)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind(stem, 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) return true;
+    if (name.rfind(stem, 0) == 0 && name.size() > 4 &&
+        name.compare(name.size() - 4, 4, ".tmp") == 0)
+      return true;
   }
   return false;
 }
@@ -338,8 +340,10 @@ TEST(PackingText, BadInputsNameFileAndValue) {
   expect_read_error(cell + "0.25 0 0 1\n2 2 2 0.1\n9.75 0 0 1\n", {":6:", "line 4", "by 1.5 m"});
   expect_read_error(cell + "0 0 0 3\n", {"cell width 10 m", "2 x 6 m"});
   // 40 % of the radius (the broken file of the issue), and a sphere 1e9 cells away.
-  expect_read_error(cell + "0 0 0 1\n1.6 0 0 1\n", {":5:", "line 4", "by 0.4 m", "max_overlap 0.05"});
-  expect_read_error(cell + "0 0 0 1\n1e10 0 0 1\n", {":5:", "1e+09 cell lengths", "beyond the bound 1000"});
+  expect_read_error(cell + "0 0 0 1\n1.6 0 0 1\n",
+                    {":5:", "line 4", "by 0.4 m", "max_overlap 0.05"});
+  expect_read_error(cell + "0 0 0 1\n1e10 0 0 1\n",
+                    {":5:", "1e+09 cell lengths", "beyond the bound 1000"});
   expect_read_error("0 0 0 1\n", {"no cell vectors"});
   expect_read_error("# only comments\n", {"no cell vectors"});
   expect_read_error(cell, {"no spheres"});

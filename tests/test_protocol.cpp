@@ -3,7 +3,9 @@
 // (branch, e_a) checkpoints; the compress servo drives the shear stresses to their targets;
 // lowering the friction during compression densifies the packing and the friction tuning moves
 // the porosity to its target. Small packings (≤ 200 spheres).
+#include "src/build_state.hpp"
 #include "src/protocol.hpp"
+#include "src/scene.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -13,9 +15,6 @@
 #include <tuple>
 #include <unistd.h>
 #include <vector>
-
-#include "src/build_state.hpp"
-#include "src/scene.hpp"
 
 namespace granwave {
 namespace {
@@ -54,8 +53,9 @@ const std::string compress_stage =
 const Simulation& compressed() {
   static const Simulation sim = [] {
     const Scene s = load_scene(write_case(
-        "compress.yaml", head + "stages:\n" + compress_stage +
-                             "  - {stage: relax, unbalanced_force: 1e-4, damping: 0.9, max_steps: 100000}\n"));
+        "compress.yaml",
+        head + "stages:\n" + compress_stage +
+            "  - {stage: relax, unbalanced_force: 1e-4, damping: 0.9, max_steps: 100000}\n"));
     std::ostringstream log;
     Simulation out = build_simulation(s, log);
     run_protocol(s, out, 0, ProtocolObserver{}, log);
@@ -71,8 +71,7 @@ struct Row {
 };
 
 TEST(StrainPath, LateralStrainZeroHeightExactRowsRelaxedCheckpoints) {
-  const Scene s = load_scene(write_case(
-      "path.yaml", head + R"(stages:
+  const Scene s = load_scene(write_case("path.yaml", head + R"(stages:
   - stage: strain_path
     turning_points: [0.0, 0.002, 0.001, 0.0015]
     increment: 5.0e-4
@@ -124,9 +123,8 @@ TEST(StrainPath, LateralStrainZeroHeightExactRowsRelaxedCheckpoints) {
 // 1e-4), which leaves shear stresses above 5 % of p (checked); 0.01 is the stage's tolerance
 // relative to the mean target, the servo's own stop criterion.
 TEST(CompressServo, ShearStressesDrivenToTheTarget) {
-  const std::string shear_run =
-      "  - {stage: run, steps: 2000, damping: 0.2, velocity_gradient: "
-      "[[0, 1.0e2, 2.0e2], [1.0e2, 0, -1.5e2], [2.0e2, -1.5e2, 0]]}\n";
+  const std::string shear_run = "  - {stage: run, steps: 2000, damping: 0.2, velocity_gradient: "
+                                "[[0, 1.0e2, 2.0e2], [1.0e2, 0, -1.5e2], [2.0e2, -1.5e2, 0]]}\n";
   const std::string servo =
       "  - {stage: compress, target_stress: [4.0e6, 4.0e6, 5.0e6], tolerance: 0.01, "
       "unbalanced_force: 1e-3, strain_rate: 1e4, damping: 0.2, max_steps: 100000";
@@ -136,12 +134,12 @@ TEST(CompressServo, ShearStressesDrivenToTheTarget) {
   };
   const double tolerance = 0.01 * (4.0e6 + 4.0e6 + 5.0e6) / 3.0;
   for (const bool controlled : {false, true}) {
-    const Scene s = load_scene(write_case(
-        "shear.yaml", head + "stages:\n" + shear_run + servo +
-                          (controlled ? ", target_shear_stress: 0.0}\n" : "}\n")));
+    const Scene s = load_scene(
+        write_case("shear.yaml", head + "stages:\n" + shear_run + servo +
+                                     (controlled ? ", target_shear_stress: 0.0}\n" : "}\n")));
     Simulation sim = compressed();
     std::ostringstream log;
-    std::vector<Vec3> shear;  // after the shear run, after the servo
+    std::vector<Vec3> shear; // after the shear run, after the servo
     ProtocolObserver obs;
     obs.on_stage_done = [&](std::size_t, const State& st) {
       shear.push_back(shear_stress(measure(st).stress));
@@ -174,8 +172,8 @@ double compressed_porosity(double friction_angle) {
 
 TEST(FrictionTuning, SetAndReadFriction) {
   Physics ph;
-  ph.law = compose_contact_law(HertzNormal{1.0}, MindlinTangential{1.0, 0.5}, NoRolling{},
-                               NoTwisting{});
+  ph.law =
+      compose_contact_law(HertzNormal{1.0}, MindlinTangential{1.0, 0.5}, NoRolling{}, NoTwisting{});
   EXPECT_EQ(friction_coefficient(ph.law), 0.5);
   set_friction_coefficient(ph.law, 0.1);
   EXPECT_EQ(friction_coefficient(ph.law), 0.1);
@@ -192,11 +190,13 @@ TEST(FrictionTuning, LowerFrictionDensifiesAndTuningHitsTarget) {
 
   const double target = 0.5 * (n_low + n_high);
   const Scene s = load_scene(write_case(
-      "tune.yaml",
-      head + "stages:\n  - {stage: compress, target_stress: 5.0e6, tolerance: 0.02, "
-             "unbalanced_force: 1e-3, strain_rate: 1e4, damping: 0.2, max_steps: 100000, "
-             "target_porosity: " + std::to_string(target) + ", porosity_tolerance: 0.003, "
-             "friction_angle: 0.36, max_trials: 6}\n"));
+      "tune.yaml", head +
+                       "stages:\n  - {stage: compress, target_stress: 5.0e6, tolerance: 0.02, "
+                       "unbalanced_force: 1e-3, strain_rate: 1e4, damping: 0.2, max_steps: 100000, "
+                       "target_porosity: " +
+                       std::to_string(target) +
+                       ", porosity_tolerance: 0.003, "
+                       "friction_angle: 0.36, max_trials: 6}\n"));
   std::ostringstream log;
   Simulation sim = build_simulation(s, log);
   const auto results = run_protocol(s, sim, 0, ProtocolObserver{}, log);
@@ -213,13 +213,15 @@ TEST(FrictionTuning, LowerFrictionDensifiesAndTuningHitsTarget) {
 // Below the frictionless packing (first trial at μ_c = 0) and above the packing at the scene's
 // friction (first trial at 0.36 rad): one trial each tells the target cannot be reached.
 TEST(FrictionTuning, UnreachableTargetIsOneLineError) {
-  for (const auto& [porosity, first, fragment] :
-       {std::tuple{"0.27", "0.0", "densest packing"}, std::tuple{"0.6", "0.36", "loosest packing"}}) {
-    const Scene s = load_scene(write_case(
-        "unreach.yaml",
-        head + "stages:\n  - {stage: compress, target_stress: 5.0e6, tolerance: 0.02, "
-               "unbalanced_force: 1e-3, strain_rate: 1e4, damping: 0.2, max_steps: 100000, "
-               "target_porosity: " + porosity + ", friction_angle: " + first + "}\n"));
+  for (const auto& [porosity, first, fragment] : {std::tuple{"0.27", "0.0", "densest packing"},
+                                                  std::tuple{"0.6", "0.36", "loosest packing"}}) {
+    const Scene s = load_scene(
+        write_case("unreach.yaml",
+                   head +
+                       "stages:\n  - {stage: compress, target_stress: 5.0e6, tolerance: 0.02, "
+                       "unbalanced_force: 1e-3, strain_rate: 1e4, damping: 0.2, max_steps: 100000, "
+                       "target_porosity: " +
+                       porosity + ", friction_angle: " + first + "}\n"));
     std::ostringstream log;
     Simulation sim = build_simulation(s, log);
     try {
@@ -238,5 +240,5 @@ TEST(FrictionTuning, UnreachableTargetIsOneLineError) {
   }
 }
 
-}  // namespace
-}  // namespace granwave
+} // namespace
+} // namespace granwave

@@ -1,18 +1,16 @@
 // Restart from an HDF5 checkpoint continues bit-identically.
-#include <gtest/gtest.h>
+#include "src/checkpoint.hpp"
+#include "src/integrator.hpp"
 
 #include <cstring>
 #include <filesystem>
+#include <gtest/gtest.h>
 #include <random>
-
-#include "src/checkpoint.hpp"
-#include "src/integrator.hpp"
 
 namespace granwave {
 namespace {
 
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+template <class T> bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
@@ -28,17 +26,20 @@ TEST(Restart, ContinuesBitIdentically) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int k = 0; k < 150; ++k)
     s.particles.add_sphere(box * Vec3(u(rng), u(rng), u(rng)), 30e-6 + 10e-6 * u(rng), 2500.0);
-  for (auto& v : s.particles.velocity) v = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+  for (auto& v : s.particles.velocity)
+    v = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
   s.neighbors.skin = 4e-6;
   const double e = 70e9, nu = 0.2, g = e / (2 * (1 + nu));
   Physics ph;
-  ph.law = compose_contact_law(HertzNormal{e / (2 * (1 - nu * nu))}, MindlinTangential{g / (2 * (2 - nu)), 0.4},
+  ph.law = compose_contact_law(HertzNormal{e / (2 * (1 - nu * nu))},
+                               MindlinTangential{g / (2 * (2 - nu)), 0.4},
                                ElasticPlasticRolling{5e-6, 0.4}, ElasticTwisting{5e-6});
   ph.damping = 0.2;
   ph.time_step = 2e-9;
-  s.cell.velocity_gradient = -1e3 * Mat3::Identity();  // compress so contacts form and persist
+  s.cell.velocity_gradient = -1e3 * Mat3::Identity(); // compress so contacts form and persist
   prepare(s, ph);
-  for (int k = 0; k < 300; ++k) advance(s, ph);
+  for (int k = 0; k < 300; ++k)
+    advance(s, ph);
 
   const auto file = std::filesystem::temp_directory_path() / "granwave_restart_test.h5";
   write_checkpoint(file, s, {"restart_test", "", "", "test", ""});
@@ -58,5 +59,5 @@ TEST(Restart, ContinuesBitIdentically) {
   EXPECT_EQ(s.neighbors.builds, r.neighbors.builds);
 }
 
-}  // namespace
-}  // namespace granwave
+} // namespace
+} // namespace granwave

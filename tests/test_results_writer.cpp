@@ -2,20 +2,19 @@
 // appended rows (read with the HDF5 C API), row-size checks, atomic text files.
 #include "src/results_writer.hpp"
 
-#include <gtest/gtest.h>
-#include <hdf5.h>
-#include <unistd.h>
-
 #include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <gtest/gtest.h>
+#include <hdf5.h>
 #include <iterator>
 #include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 namespace granwave {
 namespace {
@@ -25,7 +24,9 @@ namespace {
 bool has_temporary(const std::filesystem::path& directory, const std::string& stem) {
   for (const auto& entry : std::filesystem::directory_iterator(directory)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind(stem, 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) return true;
+    if (name.rfind(stem, 0) == 0 && name.size() > 4 &&
+        name.compare(name.size() - 4, 4, ".tmp") == 0)
+      return true;
   }
   return false;
 }
@@ -35,14 +36,16 @@ namespace fs = std::filesystem;
 std::vector<std::string> read_lines(const fs::path& file) {
   std::ifstream in(file);
   std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  for (std::string line; std::getline(in, line);)
+    lines.push_back(line);
   return lines;
 }
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> cells;
   std::stringstream stream(line);
-  for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
+  for (std::string cell; std::getline(stream, cell, ',');)
+    cells.push_back(cell);
   return cells;
 }
 
@@ -78,7 +81,7 @@ std::vector<double> read_column(hid_t file, const char* name) {
 }
 
 class ResultsTableTest : public ::testing::Test {
- protected:
+protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() /
@@ -105,7 +108,8 @@ TEST_F(ResultsTableTest, CsvHeaderHasUnitsAndValuesRoundTripExactly) {
   const auto rows = rows_to_write();
   {
     ResultsTable table(dir_, "results", columns, {});
-    for (const auto& row : rows) table.append(row);
+    for (const auto& row : rows)
+      table.append(row);
     EXPECT_EQ(table.rows(), rows.size());
   }
   const auto lines = read_lines(dir_ / "results.csv");
@@ -126,13 +130,14 @@ TEST_F(ResultsTableTest, Hdf5DatasetsEqualTheRows) {
   using L = std::numeric_limits<double>;
   const std::vector<std::vector<double>> rows = {
       {0.0, L::denorm_min(), -L::infinity()}, {1.5, -L::min() / 7.0, 0.25}, {3.0, 1e300, -0.0}};
-  const std::map<std::string, std::string> attributes = {
-      {"scene_text", "name: test\nseed: 1\n"}, {"git_hash", "abcdef012345"}};
+  const std::map<std::string, std::string> attributes = {{"scene_text", "name: test\nseed: 1\n"},
+                                                         {"git_hash", "abcdef012345"}};
   {
     ResultsTable table(dir_, "series", columns, attributes);
-    for (const auto& row : rows) table.append(row);
+    for (const auto& row : rows)
+      table.append(row);
     table.close();
-    table.close();  // idempotent
+    table.close(); // idempotent
     EXPECT_THROW(table.append(rows[0]), std::logic_error);
   }
   EXPECT_FALSE(has_temporary(dir_, "series.h5"));
@@ -162,7 +167,8 @@ TEST_F(ResultsTableTest, Hdf5DatasetsEqualTheRows) {
   H5Tset_cset(type, H5T_CSET_UTF8);
   std::vector<char*> names(columns.size());
   ASSERT_GE(H5Aread(order, type, names.data()), 0);
-  for (std::size_t c = 0; c < columns.size(); ++c) EXPECT_EQ(names[c], columns[c].name);
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    EXPECT_EQ(names[c], columns[c].name);
   H5Dvlen_reclaim(type, space, H5P_DEFAULT, names.data());
   H5Tclose(type);
   H5Sclose(space);
@@ -248,13 +254,15 @@ TEST_F(ResultsTableTest, AppendModeContinuesTheCsvOfAKilledRun) {
   {
     // The killed run: its destructor is all that runs after the last append.
     ResultsTable table(dir_, "series", columns, {});
-    for (const auto& row : first) table.append(row);
+    for (const auto& row : first)
+      table.append(row);
   }
   const std::string before = read_all(dir_ / "series.csv");
   {
     ResultsTable table(dir_, "series", columns, {{"git_hash", "abc"}}, TableMode::append);
     EXPECT_EQ(table.rows(), first.size());
-    for (const auto& row : second) table.append(row);
+    for (const auto& row : second)
+      table.append(row);
     EXPECT_EQ(table.rows(), first.size() + second.size());
     table.close();
   }
@@ -305,12 +313,14 @@ TEST_F(ResultsTableTest, ResumeDropsTheRowsOfTheRepeatedStages) {
   {
     ResultsTable table(clean, "series", staged, {});
     for (const auto* rows : {&stage0, &stage1, &stage2})
-      for (const auto& row : *rows) table.append(row);
+      for (const auto& row : *rows)
+        table.append(row);
   }
   {
     // Killed during stage 1, after its first row and in the middle of a second one.
     ResultsTable table(dir_, "series", staged, {});
-    for (const auto& row : stage0) table.append(row);
+    for (const auto& row : stage0)
+      table.append(row);
     table.append(stage1[0]);
   }
   std::ofstream(dir_ / "series.csv", std::ios::app) << "1,3.5,";
@@ -324,7 +334,8 @@ TEST_F(ResultsTableTest, ResumeDropsTheRowsOfTheRepeatedStages) {
     EXPECT_EQ(table.drop_rows_from("stage_index", 1.0), 0u);
     EXPECT_THROW(table.drop_rows_from("branch", 1.0), std::invalid_argument);
     for (const auto* rows : {&stage1, &stage2})
-      for (const auto& row : *rows) table.append(row);
+      for (const auto& row : *rows)
+        table.append(row);
   }
   EXPECT_EQ(read_all(dir_ / "series.csv"), read_all(clean / "series.csv"));
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -375,7 +386,7 @@ TEST_F(ResultsTableTest, AppendModeCutsARowCutOffByTheKill) {
     ResultsTable table(dir_, "series", columns, {});
     table.append({1.0, 2.0, 3.0});
   }
-  std::ofstream(dir_ / "series.csv", std::ios::app) << "4,5";  // no line end: cut off
+  std::ofstream(dir_ / "series.csv", std::ios::app) << "4,5"; // no line end: cut off
   {
     ResultsTable table(dir_, "series", columns, {}, TableMode::append);
     EXPECT_EQ(table.rows(), 1u);
@@ -391,7 +402,8 @@ TEST_F(ResultsTableTest, AppendModeRejectsABadRow) {
   fs::create_directories(dir_);
   for (const char* row : {"1,2\n", "1,2,3,4\n", "1,x,3\n", "1,2,3 \n", "\n"}) {
     std::ofstream(dir_ / "series.csv", std::ios::trunc)
-        << "time [s],stress_zz [Pa],solid_fraction [1]\n1,2,3\n" << row;
+        << "time [s],stress_zz [Pa],solid_fraction [1]\n1,2,3\n"
+        << row;
     EXPECT_THROW(ResultsTable(dir_, "series", columns, {}, TableMode::append), std::runtime_error)
         << row;
   }
@@ -418,5 +430,5 @@ TEST_F(ResultsTableTest, WriteTextAtomicReplacesAndCleansUp) {
   EXPECT_FALSE(has_temporary(dir_, "blocked"));
 }
 
-}  // namespace
-}  // namespace granwave
+} // namespace
+} // namespace granwave

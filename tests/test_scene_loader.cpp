@@ -86,8 +86,9 @@ TEST(LoadScene, FullCase) {
   EXPECT_TRUE(std::holds_alternative<HertzNormal>(s.normal));
   EXPECT_EQ(std::get<MindlinTangential>(s.tangential).friction_angle, 0.36);
   const Physics physics = physics_of(s);
-  const auto& law = std::get<ContactLaw<HertzNormal, MindlinTangential, ElasticPlasticRolling,
-                                        ElasticTwisting>>(physics.law);
+  const auto& law =
+      std::get<ContactLaw<HertzNormal, MindlinTangential, ElasticPlasticRolling, ElasticTwisting>>(
+          physics.law);
   EXPECT_DOUBLE_EQ(law.normal.effective_modulus, e / (2 * (1 - nu * nu)));
   const MindlinTangential& t = law.tangential;
   EXPECT_DOUBLE_EQ(t.effective_shear_modulus, e / (2 * (1 + nu)) / (2 * (2 - nu)));
@@ -148,7 +149,7 @@ damping: none
   EXPECT_EQ(std::get<LinearNormal>(s.normal).normal_stiffness, 1e5);
   const auto& t = std::get<LinearTangential>(s.tangential);
   EXPECT_EQ(t.tangential_stiffness, 8e4);
-  EXPECT_FALSE(t.friction_angle.has_value());  // no cap
+  EXPECT_FALSE(t.friction_angle.has_value()); // no cap
   EXPECT_EQ(derived(t, s.material).friction_coefficient, std::numeric_limits<double>::infinity());
   EXPECT_TRUE(std::holds_alternative<NoRolling>(s.rolling));
   EXPECT_TRUE(std::holds_alternative<NoTwisting>(s.twisting));
@@ -172,8 +173,9 @@ stages: []
   const Scene f = load_scene(fixed);
   EXPECT_EQ(f.time_step.estimate, TimeStepEstimate::fixed);
   EXPECT_EQ(f.time_step.value, 1e-9);
-  EXPECT_DOUBLE_EQ(derived(std::get<LinearTangential>(f.tangential), f.material).friction_coefficient,
-                   std::tan(0.5));
+  EXPECT_DOUBLE_EQ(
+      derived(std::get<LinearTangential>(f.tangential), f.material).friction_coefficient,
+      std::tan(0.5));
 }
 
 TEST(LoadScene, ImportResolvesRelativePathsAndStoresCellRowsAsColumns) {
@@ -605,7 +607,8 @@ TEST(LoadScene, MissingCaseFile) {
 TEST(LoadScene, StrainFileRowsAreChecked) {
   TempDir dir;
   const std::string base = compose({"x", {}, {}});
-  for (const auto& [rows, fragments] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+  for (const auto& [rows, fragments] :
+       std::vector<std::pair<std::string, std::vector<std::string>>>{
            // A missing column (the record's own tab layout, trailing tabs included).
            {"#\te_a\tp\tq\tn\n0\t5.6\t1.8\t0.39\t\t\n0.01\t7\t3\t\t\n",
             {"data.dat:3:", "expected 4 columns", "got 3", "'0.01 7 3'"}},
@@ -628,7 +631,8 @@ TEST(LoadScene, StrainFileRowsAreChecked) {
       const std::string msg = e.what();
       EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
       EXPECT_NE(msg.find("stages[0].strain_file"), std::string::npos) << msg;
-      for (const auto& f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << f << " | " << msg;
+      for (const auto& f : fragments)
+        EXPECT_NE(msg.find(f), std::string::npos) << f << " | " << msg;
     }
   }
 }
@@ -643,10 +647,12 @@ TEST(LoadScene, StrainPathFromTurningPointsAndFile) {
   // 0 → 0.01 in 3 equal steps, 0.01 → 0.004 in 2, plus the inserted checkpoint strain.
   const std::vector<double> expect = {0.0, 0.001, 0.01 / 3, 0.02 / 3, 0.01, 0.007, 0.004};
   ASSERT_EQ(p.points.size(), expect.size());
-  for (std::size_t k = 0; k < expect.size(); ++k) EXPECT_NEAR(p.points[k], expect[k], 1e-15);
+  for (std::size_t k = 0; k < expect.size(); ++k)
+    EXPECT_NEAR(p.points[k], expect[k], 1e-15);
   EXPECT_EQ(p.checkpoints.at(0).name, "state_b1_e0.0010");
 
-  const auto data = dir.write("d.dat", "# e_a p q n\n1e-7 5.5873 1.79 0.391\n0.0005 6.1 2.9 0.3907\n");
+  const auto data =
+      dir.write("d.dat", "# e_a p q n\n1e-7 5.5873 1.79 0.391\n0.0005 6.1 2.9 0.3907\n");
   const Scene f = load_scene(dir.write(
       "f.yaml", base + "stages: [{stage: strain_path, strain_file: " + data.string() + "}]\n"));
   const auto& q = std::get<StrainPathStage>(f.stages[0]);
@@ -655,7 +661,7 @@ TEST(LoadScene, StrainPathFromTurningPointsAndFile) {
   EXPECT_NEAR(q.points[1], 0.0005 - 1e-7, 1e-18);
   EXPECT_EQ(q.compare_file, data);
   const auto record = read_measured_record(data);
-  EXPECT_DOUBLE_EQ(record.at(0).mean_stress, 5.5873e6);  // MPa → Pa
+  EXPECT_DOUBLE_EQ(record.at(0).mean_stress, 5.5873e6); // MPa → Pa
 }
 
 TEST(LoadScene, GlassBeadCasesLoad) {

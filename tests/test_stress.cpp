@@ -23,14 +23,14 @@ State hand_built() {
   s.contacts.push_back_key(0, 2, IVec3::Zero());
   ContactList& c = s.contacts;
   c.overlap[0] = 1.0e-6;
-  c.force.set(0, Vec3(0.0, 0.0, 2.0));    // f [N] on j
+  c.force.set(0, Vec3(0.0, 0.0, 2.0));     // f [N] on j
   c.branch.set(0, Vec3(0.0, 0.0, 1.0e-4)); // d [m]
   c.normal.set(0, Vec3(0.0, 0.0, 1.0));
   c.overlap[1] = 3.0e-6;
   c.force.set(1, Vec3(1.0, 0.0, 0.5));
   c.branch.set(1, Vec3(2.0e-4, 0.0, 0.0));
   c.normal.set(1, Vec3(1.0, 0.0, 0.0));
-  c.overlap[2] = -1.0e-6;                 // apart: excluded although it holds a force
+  c.overlap[2] = -1.0e-6; // apart: excluded although it holds a force
   c.force.set(2, Vec3(7.0, 7.0, 7.0));
   c.branch.set(2, Vec3(4.0e-4, 0.0, 0.0));
   return s;
@@ -88,16 +88,17 @@ TEST(Stress, SkewPartEqualsTheTorqueDensityOnAFrictionalContact) {
                                Material{2500.0, 70.0e9, 0.2});
   ph.time_step = 1.0e-6;
   prepare(s, ph);
-  for (int k = 0; k < 5; ++k) compute_forces(s, ph);  // positions held: the history grows
+  for (int k = 0; k < 5; ++k)
+    compute_forces(s, ph); // positions held: the history grows
   const Vec3 skew = skew_axial(love_weber_stress(s));
   const Vec3 torque = torque_density(s);
   ASSERT_GT(s.contacts.shear_force[0].norm(), 1e-3 * s.contacts.normal_force[0]);
   ASSERT_GT(skew.norm(), 0.0);
   // The same products in another order: a few ulp of |d||F|/V.
   const double scale = s.contacts.branch[0].norm() * s.contacts.force[0].norm() / s.cell.volume();
-  EXPECT_LE((skew - torque).norm(), 1e-13 * scale) << skew.transpose() << " vs "
-                                                    << torque.transpose();
+  EXPECT_LE((skew - torque).norm(), 1e-13 * scale)
+      << skew.transpose() << " vs " << torque.transpose();
 }
 
-}  // namespace
-}  // namespace granwave
+} // namespace
+} // namespace granwave

@@ -1,10 +1,10 @@
 // Results are bit-identical for any OpenMP thread count, on a system large enough that every
 // parallel loop of the step really runs in parallel (above parallel_threshold).
-#include <gtest/gtest.h>
-#include <omp.h>
-
 #include "src/integrator.hpp"
 #include "src/packing.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
 
 namespace granwave {
 namespace {
@@ -29,22 +29,25 @@ TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
                                ElasticPlasticRolling{5e-6, 0.4}, ElasticTwisting{5e-6});
   ph.damping = 0.2;
   ph.time_step = 1e-9;
-  start.cell.velocity_gradient = -2e4 * Mat3::Identity();  // compress: contacts form and slide
+  start.cell.velocity_gradient = -2e4 * Mat3::Identity(); // compress: contacts form and slide
   prepare(start, ph);
 
   const int threads = omp_get_max_threads();
   State one = start;
   State two = start;
   omp_set_num_threads(1);
-  for (int k = 0; k < 400; ++k) advance(one, ph);
+  for (int k = 0; k < 400; ++k)
+    advance(one, ph);
   omp_set_num_threads(2);
-  for (int k = 0; k < 400; ++k) advance(two, ph);
+  for (int k = 0; k < 400; ++k)
+    advance(two, ph);
   omp_set_num_threads(threads);
 
   ASSERT_GE(one.contacts.size(), static_cast<std::size_t>(parallel_threshold));
   ASSERT_GE(one.particles.size(), static_cast<std::size_t>(parallel_threshold));
   long touching = 0;
-  for (std::size_t c = 0; c < one.contacts.size(); ++c) touching += one.contacts.overlap[c] > 0.0;
+  for (std::size_t c = 0; c < one.contacts.size(); ++c)
+    touching += one.contacts.overlap[c] > 0.0;
   EXPECT_GT(touching, 100);
   EXPECT_EQ(one.particles.position, two.particles.position);
   EXPECT_EQ(one.particles.velocity, two.particles.velocity);
@@ -57,5 +60,5 @@ TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(one.boundary_work, two.boundary_work);
 }
 
-}  // namespace
-}  // namespace granwave
+} // namespace
+} // namespace granwave

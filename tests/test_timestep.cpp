@@ -12,9 +12,11 @@
 namespace granwave {
 namespace {
 
-constexpr double stiffness = 2.0e5;  // k_n [N/m]
+constexpr double stiffness = 2.0e5; // k_n [N/m]
 
-double sphere_mass(double r, double rho) { return 4.0 / 3.0 * std::numbers::pi * r * r * r * rho; }
+double sphere_mass(double r, double rho) {
+  return 4.0 / 3.0 * std::numbers::pi * r * r * r * rho;
+}
 
 // Two spheres (radii r_i, r_j, densities ρ_i, ρ_j) overlapping by 1e-3 r_i along a generic
 // direction, joined by a linear normal spring (no tangential part: rotations carry no
@@ -31,15 +33,14 @@ State spring_pair(double ri, double rhoi, double rj, double rhoj) {
 
 Physics linear_physics() {
   Physics ph;
-  ph.law = compose_contact_law(LinearNormal{stiffness}, NoTangential{}, NoRolling{},
-                               NoTwisting{});
+  ph.law = compose_contact_law(LinearNormal{stiffness}, NoTangential{}, NoRolling{}, NoTwisting{});
   return ph;
 }
 
 TEST(TimeStep, PWaveEstimateIsTheSmallestRadiusTimesSqrtDensityOverModulus) {
   Particles p;
   p.add_sphere(Vec3::Zero(), 2.0e-5, 2500.0);
-  p.add_sphere(Vec3::Ones(), 3.0e-5, 1000.0);  // R√ρ: 2e-5·50 = 1e-3 against 3e-5·31.6 = 9.5e-4
+  p.add_sphere(Vec3::Ones(), 3.0e-5, 1000.0); // R√ρ: 2e-5·50 = 1e-3 against 3e-5·31.6 = 9.5e-4
   const double young = 1.0e10;
   // min(2e-5 √(2500/1e10), 3e-5 √(1000/1e10)) = min(1.0e-8, 9.487e-9) s; ρ is recovered from
   // m and R (a few ulp).
@@ -48,7 +49,7 @@ TEST(TimeStep, PWaveEstimateIsTheSmallestRadiusTimesSqrtDensityOverModulus) {
 }
 
 TEST(TimeStep, StiffnessEstimateOfASpringPairIsTwoOverOmega) {
-  for (const double rhoj : {2500.0, 7800.0}) {  // equal and unequal masses
+  for (const double rhoj : {2500.0, 7800.0}) { // equal and unequal masses
     State s = spring_pair(1.0e-3, 2500.0, 0.7e-3, rhoj);
     const Physics ph = linear_physics();
     prepare(s, ph);
@@ -79,12 +80,12 @@ TEST(TimeStep, HeldParticleLeavesTheFreeOneOnItsSpring) {
 
 TEST(TimeStep, NoTouchingContactMeansNoStiffnessLimit) {
   State s = spring_pair(1.0e-3, 2500.0, 1.0e-3, 2500.0);
-  s.particles.position[1] += 2.0e-6 * Vec3(1.0, 2.0, 2.0) / 3.0;  // apart by 1 µm, still listed
+  s.particles.position[1] += 2.0e-6 * Vec3(1.0, 2.0, 2.0) / 3.0; // apart by 1 µm, still listed
   const Physics ph = linear_physics();
   prepare(s, ph);
   EXPECT_EQ(stiffness_time_step(s, ph.law), std::numeric_limits<double>::infinity());
   EXPECT_EQ(gershgorin_time_step(s, ph.law), std::numeric_limits<double>::infinity());
 }
 
-}  // namespace
-}  // namespace granwave
+} // namespace
+} // namespace granwave

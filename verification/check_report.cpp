@@ -93,8 +93,9 @@ void print_header() {
 
 void print_row(const CheckRow& r) {
   const std::string rel = std::isfinite(r.rel_error) ? format("%.2e", r.rel_error) : "-";
-  const std::string tol =
-      (r.kind == CheckKind::compare && std::isfinite(r.tolerance)) ? format("%.1e", r.tolerance) : "-";
+  const std::string tol = (r.kind == CheckKind::compare && std::isfinite(r.tolerance))
+                              ? format("%.1e", r.tolerance)
+                              : "-";
   std::printf("%-22s %-26s %-8s %15.8e %24s %10s %9s %8.3f  %s\n", r.name.c_str(),
               r.quantity.c_str(), r.unit.c_str(), r.simulated, reference_text(r).c_str(),
               rel.c_str(), tol.c_str(), r.wall_s, r.pass ? "PASS" : "FAIL");
@@ -106,9 +107,12 @@ void print_row(const CheckRow& r) {
 
 const char* kind_name(CheckKind kind) {
   switch (kind) {
-    case CheckKind::compare: return "compare";
-    case CheckKind::band: return "band";
-    case CheckKind::caught: return "caught";
+  case CheckKind::compare:
+    return "compare";
+  case CheckKind::band:
+    return "band";
+  case CheckKind::caught:
+    return "caught";
   }
   return "compare";
 }
@@ -314,8 +318,9 @@ void write_report_json(const std::filesystem::path& file, const Report& report) 
   for (std::size_t k = 0; k < report.rows.size(); ++k) {
     const CheckRow& r = report.rows[k];
     o << (k ? ",\n    " : "\n    ") << "{\"name\": " << json_string(r.name)
-      << ", \"kind\": " << json_string(kind_name(r.kind)) << ", \"quantity\": " << json_string(r.quantity)
-      << ", \"unit\": " << json_string(r.unit) << ", \"simulated\": " << json_number(r.simulated)
+      << ", \"kind\": " << json_string(kind_name(r.kind))
+      << ", \"quantity\": " << json_string(r.quantity) << ", \"unit\": " << json_string(r.unit)
+      << ", \"simulated\": " << json_number(r.simulated)
       << ", \"reference\": " << json_number(r.reference)
       << ", \"rel_error\": " << json_number(r.rel_error)
       << ", \"tolerance\": " << json_number(r.tolerance) << ", \"lower\": " << json_number(r.lower)
@@ -365,7 +370,8 @@ struct CheckCounts {
 std::vector<std::pair<std::string, CheckCounts>> counts_by_check(const Report& report) {
   std::vector<std::pair<std::string, CheckCounts>> out;
   for (const CheckRow& r : report.rows) {
-    auto it = std::find_if(out.begin(), out.end(), [&](const auto& e) { return e.first == r.name; });
+    auto it =
+        std::find_if(out.begin(), out.end(), [&](const auto& e) { return e.first == r.name; });
     if (it == out.end()) it = out.insert(out.end(), {r.name, CheckCounts{}});
     ++it->second.rows;
     it->second.passed += r.pass;
@@ -412,15 +418,16 @@ void write_report_markdown(const std::filesystem::path& file, const Report& repo
        "wall [s] | result | note |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const CheckRow& r : report.rows) {
     const std::string rel = std::isfinite(r.rel_error) ? format("%.2e", r.rel_error) : "-";
-    const std::string tol =
-        (r.kind == CheckKind::compare && std::isfinite(r.tolerance)) ? format("%.1e", r.tolerance) : "-";
+    const std::string tol = (r.kind == CheckKind::compare && std::isfinite(r.tolerance))
+                                ? format("%.1e", r.tolerance)
+                                : "-";
     std::string note = r.note;
     std::replace(note.begin(), note.end(), '|', '/');
     std::replace(note.begin(), note.end(), '\n', ' ');
     o << "| " << r.name << " | " << r.quantity << " | " << r.unit << " | "
       << format("%.8e", r.simulated) << " | " << reference_text(r) << " | " << rel << " | " << tol
-      << " | " << format("%.3f", r.wall_s) << " | " << (r.pass ? "PASS" : "FAIL") << " | "
-      << note << " |\n";
+      << " | " << format("%.3f", r.wall_s) << " | " << (r.pass ? "PASS" : "FAIL") << " | " << note
+      << " |\n";
   }
   write_text_atomic(file, o.str());
 }

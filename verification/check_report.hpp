@@ -13,23 +13,23 @@ namespace granwave::verification {
 // How a row passes: compare (|simulated − reference| ≤ tolerance·|reference|), band
 // (lower ≤ simulated ≤ upper), caught (the run was stopped with the expected message).
 enum class CheckKind { compare, band, caught };
-const char* kind_name(CheckKind kind);  // "compare" | "band" | "caught" (report files)
+const char* kind_name(CheckKind kind); // "compare" | "band" | "caught" (report files)
 
 // One compared quantity.
 struct CheckRow {
-  std::string name;      // check name, e.g. hertz_collision
+  std::string name; // check name, e.g. hertz_collision
   CheckKind kind = CheckKind::compare;
-  std::string quantity;  // e.g. delta_max
-  std::string unit;      // SI unit of simulated / reference
+  std::string quantity; // e.g. delta_max
+  std::string unit;     // SI unit of simulated / reference
   double simulated = 0.0;
   double reference = 0.0;
   double rel_error = 0.0;
   double tolerance = 0.0;
   double lower = 0.0;
   double upper = 0.0;
-  double wall_s = 0.0;   // wall time of the run behind the row [s]
+  double wall_s = 0.0; // wall time of the run behind the row [s]
   bool pass = false;
-  std::string note;      // e.g. the guard's message for caught rows
+  std::string note; // e.g. the guard's message for caught rows
 };
 
 // Fills rel_error and pass of a compare row.
@@ -41,8 +41,8 @@ CheckRow caught_row(std::string name, std::string quantity, bool caught, std::st
                     double wall_s);
 
 struct CheckOptions {
-  bool quick = false;                // smaller sizes / fewer Δt levels
-  std::filesystem::path output_dir;  // where convergence.csv and plots go (may be empty)
+  bool quick = false;               // smaller sizes / fewer Δt levels
+  std::filesystem::path output_dir; // where convergence.csv and plots go (may be empty)
   // The probe analysis under test: what every probe case gets unless a test breaks it on
   // purpose (test_verification_checks: a verify run must then fail).
   probes::SpectralAnalysisSettings spectral;
@@ -86,7 +86,7 @@ const std::vector<Check>& all_checks();
 
 struct Report {
   std::string git;
-  std::string mode;  // quick | full
+  std::string mode; // quick | full
   int threads = 1;
   double wall_s = 0.0;
   std::vector<CheckRow> rows;
@@ -107,4 +107,4 @@ void write_convergence_csv(const std::filesystem::path& file, const Report& repo
 // Summary table per check, then the convergence studies (observed next to expected order).
 void print_summary(const Report& report);
 
-}  // namespace granwave::verification
+} // namespace granwave::verification

@@ -239,8 +239,8 @@ CheckResult hertz_collision_check(const CheckOptions& options) {
     for (const ConvergenceStudy* study : {&overlap, &force, &time}) {
       const std::string quantity = study->name.substr(name.size() + 1);
       const std::string what = quantity.substr(quantity.find('.') + 1);
-      rows.push_back(band_row(name, prefix + ".order_" + what, "-", study->observed_order(),
-                              1.7, 2.3, wall));
+      rows.push_back(
+          band_row(name, prefix + ".order_" + what, "-", study->observed_order(), 1.7, 2.3, wall));
       result.studies.push_back(*study);
     }
   }
@@ -445,8 +445,8 @@ ImpactOutcome run_two_sphere_impact(const ImpactSetup& setup) {
   const double friction = std::tan(setup.friction_angle);
   if (std::isfinite(setup.friction_angle)) {
     const double g = shear_modulus(mat.young_modulus, mat.poisson_ratio);
-    const double g_star = effective_shear_modulus(g, mat.poisson_ratio, setup.held ? inf : g,
-                                                  mat.poisson_ratio);
+    const double g_star =
+        effective_shear_modulus(g, mat.poisson_ratio, setup.held ? inf : g, mat.poisson_ratio);
     ph.law = compose_contact_law(HertzNormal{e_star}, MindlinTangential{g_star, friction},
                                  NoRolling{}, NoTwisting{});
   } else {
@@ -454,9 +454,8 @@ ImpactOutcome run_two_sphere_impact(const ImpactSetup& setup) {
   }
   ph.time_step = o.time_step;
   prepare(s, ph);
-  const ImpactRecord r =
-      run_impact(s, ph, std::isfinite(friction) ? friction : 0.0,
-                 static_cast<std::int64_t>(4.0 * setup.steps_per_contact) + 10);
+  const ImpactRecord r = run_impact(s, ph, std::isfinite(friction) ? friction : 0.0,
+                                    static_cast<std::int64_t>(4.0 * setup.steps_per_contact) + 10);
   const ImpactTimes t = impact_times(r);
   const std::size_t k = t.peak;
   o.max_overlap = parabola_peak(r.overlap[k - 1], r.overlap[k], r.overlap[k + 1]);

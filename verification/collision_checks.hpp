@@ -4,8 +4,8 @@
 #pragma once
 
 #include "src/state.hpp"
-#include "verification/references.hpp"
 #include "verification/check_report.hpp"
+#include "verification/references.hpp"
 
 #include <cstdint>
 #include <limits>
@@ -60,10 +60,10 @@ struct ImpactOutcome {
   double max_overlap = 0.0;                    // δ_max, parabola through the peak samples [m]
   double max_force = 0.0;                      // F_max [N]
   double contact_time = 0.0;                   // t_c, interpolated sign changes [s]
-  HertzImpact reference;                       // analytic δ_max, F_max, t_c for the normal approach
-  double sliding_fraction = 0.0;               // touching steps at the Coulomb cap [-]
-  double time_step = 0.0;                      // [s]
-  double wall_s = 0.0;                         // [s]
+  HertzImpact reference;         // analytic δ_max, F_max, t_c for the normal approach
+  double sliding_fraction = 0.0; // touching steps at the Coulomb cap [-]
+  double time_step = 0.0;        // [s]
+  double wall_s = 0.0;           // [s]
 };
 // Throws std::runtime_error when the pair does not start apart and separate again.
 ImpactOutcome run_two_sphere_impact(const ImpactSetup& setup);

@@ -37,8 +37,7 @@ EmtModuli walton_emt(double g, double nu, double porosity, double z, double p) {
   return m;
 }
 
-EmtModuli digby_emt(double g, double nu, double porosity, double z, double p,
-                    double bonded_ratio) {
+EmtModuli digby_emt(double g, double nu, double porosity, double z, double p, double bonded_ratio) {
   const double s = 1.0 - porosity;
   const double rhs = 3.0 * pi * (1.0 - nu) * p / (2.0 * z * s * g);
   const double lin = 1.5 * bonded_ratio * bonded_ratio;
@@ -79,11 +78,10 @@ double emt_mean_contact_force(double p, double solid_fraction, double z, double 
   return 4.0 * pi * radius * radius * p / (solid_fraction * z);
 }
 
-double emt_overlap(double e, double nu, double p, double solid_fraction, double z,
-                   double radius) {
-  return radius * std::pow(6.0 * std::sqrt(2.0) * pi * (1.0 - nu * nu) * p /
-                               (solid_fraction * z * e),
-                           2.0 / 3.0);
+double emt_overlap(double e, double nu, double p, double solid_fraction, double z, double radius) {
+  return radius *
+         std::pow(6.0 * std::sqrt(2.0) * pi * (1.0 - nu * nu) * p / (solid_fraction * z * e),
+                  2.0 / 3.0);
 }
 
 } // namespace granwave::verification

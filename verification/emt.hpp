@@ -37,8 +37,8 @@ EmtModuli makse_emt(double grain_shear_modulus, double poisson_ratio, double sol
                     double coordination, double pressure);
 // Contact-level (affine) form with the code's own pair stiffnesses K_n, K_t [N/m]:
 // K = φ_sZK_n/(6πR), G = φ_sZ(2K_n + 3K_t)/(20πR); shear_smooth uses K_t = 0.
-EmtModuli contact_emt(double normal_stiffness, double tangential_stiffness,
-                      double solid_fraction, double coordination, double radius);
+EmtModuli contact_emt(double normal_stiffness, double tangential_stiffness, double solid_fraction,
+                      double coordination, double radius);
 // P = φ_s Z ⟨F_n⟩/(4πR²) inverted: ⟨F_n⟩ = 4πR²P/(φ_s Z) [N].
 double emt_mean_contact_force(double pressure, double solid_fraction, double coordination,
                               double radius);

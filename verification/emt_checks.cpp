@@ -5,19 +5,18 @@
 #include "verification/emt_checks.hpp"
 
 #include "src/integrator.hpp"
+#include "src/physics.hpp"
 #include "src/protocol.hpp"
 #include "src/scene.hpp"
-#include "src/physics.hpp"
 #include "src/stress.hpp"
 #include "verification/collision_checks.hpp"
-#include "verification/references.hpp"
-
 #include "verification/emt.hpp"
+#include "verification/references.hpp"
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -51,13 +50,13 @@ std::vector<CheckRow> emt_pressure_identity_check(const CheckOptions& options) {
     ++touching;
   }
   const double pressure = virial / (3.0 * volume);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                          .count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<CheckRow> rows;
   // tr σ/3 of the Love–Weber stress is the same sum in another order: rounding (≤ 1e-13 for a
   // few hundred positive terms); 1e-10 as in the issue.
-  rows.push_back(compare_row(name, "love_weber_mean_stress", "Pa", m.mean_stress, pressure, 1e-10,
-                             wall));
+  rows.push_back(
+      compare_row(name, "love_weber_mean_stress", "Pa", m.mean_stress, pressure, 1e-10, wall));
   const double radius = s.particles.radius[0];
   const double n = static_cast<double>(s.particles.size());
   const double solid_fraction = n * 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3) / volume;
@@ -70,7 +69,6 @@ std::vector<CheckRow> emt_pressure_identity_check(const CheckOptions& options) {
                              0.5 * max_overlap / radius, wall));
   return rows;
 }
-
 
 // ---- affine moduli ---------------------------------------------------------------------------
 
@@ -176,7 +174,8 @@ double linear_strain_amplitude(const State& state, double relative_change, doubl
   for (std::size_t k = 0; k < c.size(); ++k) {
     const double l = c.branch[k].norm();
     // Touching: |Δδ| ≤ η ℓ must stay below relative_change·δ; open: below half the gap.
-    const double allowed = c.overlap[k] > 0.0 ? relative_change * c.overlap[k] : -0.5 * c.overlap[k];
+    const double allowed =
+        c.overlap[k] > 0.0 ? relative_change * c.overlap[k] : -0.5 * c.overlap[k];
     amplitude = std::min(amplitude, allowed / l);
   }
   return std::max(amplitude, floor);
@@ -225,7 +224,8 @@ Mat3 relaxed_stress_change(const EmtPacking& packing, const Mat3& e) {
   Mat3 out[2];
   for (int k = 0; k < 2; ++k) {
     Simulation sim = packing.simulation;
-    strain.velocity_gradient = k == 0 ? Mat3(Mat3::Zero()) : Mat3(e / (100.0 * sim.physics.time_step));
+    strain.velocity_gradient =
+        k == 0 ? Mat3(Mat3::Zero()) : Mat3(e / (100.0 * sim.physics.time_step));
     scene.stages = {strain, relax};
     run_protocol(scene, sim, 0, {}, log);
     out[k] = love_weber_stress(sim.state);
@@ -321,12 +321,12 @@ CheckResult emt_packing_check(const CheckOptions& options) {
     const ModuliMatrix born = affine_moduli_from_contacts(s, false);
     const double affine_wall = seconds_since(start);
     if (target == 1e6)
-      isotropy.points.push_back({static_cast<double>(count), anisotropy(born),
-                                 packing.wall_s + affine_wall});
+      isotropy.points.push_back(
+          {static_cast<double>(count), anisotropy(born), packing.wall_s + affine_wall});
     const double scale = full.cwiseAbs().maxCoeff();
-    CheckRow tensor = compare_row(name, prefix + "affine_tensor_max_abs_diff_over_max", "-",
-                                  (core - full).cwiseAbs().maxCoeff() / scale, 0.0, 1e-6,
-                                  affine_wall);
+    CheckRow tensor =
+        compare_row(name, prefix + "affine_tensor_max_abs_diff_over_max", "-",
+                    (core - full).cwiseAbs().maxCoeff() / scale, 0.0, 1e-6, affine_wall);
     char note[96];
     std::snprintf(note, sizeof note, "strain amplitude %.3g", strain);
     tensor.note = note;
@@ -389,8 +389,9 @@ CheckResult emt_packing_check(const CheckOptions& options) {
   // (single-seed runs measured 0.056, 0.018, 0.015, 0.029 at N = 100, 400, 800, 1600, order
   // −0.30), so the study takes the mean over seeds per size; the 1 MPa packing of the pressure
   // loop is one of the seeds of its size.
-  const std::vector<std::int64_t> sizes = options.quick ? std::vector<std::int64_t>{50, 100}
-                                                        : std::vector<std::int64_t>{100, 200, 400, 800};
+  const std::vector<std::int64_t> sizes = options.quick
+                                              ? std::vector<std::int64_t>{50, 100}
+                                              : std::vector<std::int64_t>{100, 200, 400, 800};
   const int seeds = options.quick ? 2 : 4;
   std::vector<std::vector<double>> samples(sizes.size());
   std::vector<double> size_wall(sizes.size(), 0.0);
@@ -405,20 +406,20 @@ CheckResult emt_packing_check(const CheckOptions& options) {
   for (std::size_t i = 0; i < sizes.size(); ++i) {
     const std::int64_t n = sizes[i];
     for (int seed = 0; static_cast<int>(samples[i].size()) < seeds; ++seed) {
-      const EmtPacking packing =
-          make_emt_packing(n, 1e6, 200 + 10 * static_cast<std::uint64_t>(n) + static_cast<std::uint64_t>(seed));
+      const EmtPacking packing = make_emt_packing(
+          n, 1e6, 200 + 10 * static_cast<std::uint64_t>(n) + static_cast<std::uint64_t>(seed));
       // As for the pressure rows: a packing off its target is not the study's packing.
-      rows.push_back(band_row(name,
-                              "N" + std::to_string(n) + ".seed" + std::to_string(seed) +
-                                  ".pressure_over_target",
-                              "-", measure(packing.simulation.state).mean_stress / 1e6, 0.95, 1.05,
-                              packing.wall_s));
+      rows.push_back(band_row(
+          name, "N" + std::to_string(n) + ".seed" + std::to_string(seed) + ".pressure_over_target",
+          "-", measure(packing.simulation.state).mean_stress / 1e6, 0.95, 1.05, packing.wall_s));
       const auto start = std::chrono::steady_clock::now();
-      samples[i].push_back(anisotropy(affine_moduli_from_contacts(packing.simulation.state, false)));
+      samples[i].push_back(
+          anisotropy(affine_moduli_from_contacts(packing.simulation.state, false)));
       size_wall[i] += packing.wall_s + seconds_since(start);
     }
     double mean = 0.0;
-    for (const double a : samples[i]) mean += a / static_cast<double>(samples[i].size());
+    for (const double a : samples[i])
+      mean += a / static_cast<double>(samples[i].size());
     isotropy.points.push_back({static_cast<double>(n), mean, size_wall[i]});
     wall += size_wall[i];
   }
@@ -428,13 +429,15 @@ CheckResult emt_packing_check(const CheckOptions& options) {
   // least-squares slope over x_i = log N_i, σ² = Σ (x_i − x̄)² σ_i² / (Σ (x_i − x̄)²)²; the
   // order must lie within 3σ of −0.5. Two sizes with two seeds (quick) do not resolve it.
   double mean_x = 0.0;
-  for (const std::int64_t n : sizes) mean_x += std::log(static_cast<double>(n)) / static_cast<double>(sizes.size());
+  for (const std::int64_t n : sizes)
+    mean_x += std::log(static_cast<double>(n)) / static_cast<double>(sizes.size());
   double spread_x = 0.0, variance = 0.0;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
     const double dx = std::log(static_cast<double>(sizes[i])) - mean_x;
     const double m = isotropy.points[i].error;
     double ss = 0.0;
-    for (const double a : samples[i]) ss += (a - m) * (a - m);
+    for (const double a : samples[i])
+      ss += (a - m) * (a - m);
     const double count = static_cast<double>(samples[i].size());
     const double relative_se = std::sqrt(ss / (count - 1.0) / count) / m;
     spread_x += dx * dx;

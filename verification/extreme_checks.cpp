@@ -62,16 +62,16 @@ std::vector<CheckRow> scale_invariance_check(const CheckOptions&) {
     double young_modulus, radius;
   };
   const Scale reference{1.0e9, 1.0e-3};
-  const std::vector<Scale> scales = {{1.0e6, 1.0e-6}, {1.0e6, 1.0e-2}, {1.0e12, 1.0e-6},
-                                     {1.0e12, 1.0e-2}};
+  const std::vector<Scale> scales = {
+      {1.0e6, 1.0e-6}, {1.0e6, 1.0e-2}, {1.0e12, 1.0e-6}, {1.0e12, 1.0e-2}};
   struct Dimensionless {
     double values[8];
     double wall_s;
   };
-  const char* quantities[8] = {"delta_max_over_hertz", "force_max_over_hertz",
+  const char* quantities[8] = {"delta_max_over_hertz",    "force_max_over_hertz",
                                "contact_time_over_hertz", "vn0_after_over_v0",
-                               "vt0_after_over_v0",    "R_w0_after_over_v0",
-                               "vt1_after_over_v0",    "R_w1_after_over_v0"};
+                               "vt0_after_over_v0",       "R_w0_after_over_v0",
+                               "vt1_after_over_v0",       "R_w1_after_over_v0"};
   const auto run = [&](const Scale& sc) {
     ImpactSetup setup;
     setup.radius_0 = setup.radius_1 = sc.radius;
@@ -83,12 +83,11 @@ std::vector<CheckRow> scale_invariance_check(const CheckOptions&) {
     setup.spin_0 = Vec3(0.0, 0.0, 0.2 * v0 / sc.radius);
     setup.steps_per_contact = 100.0;
     const ImpactOutcome o = run_two_sphere_impact(setup);
-    return Dimensionless{{o.max_overlap / o.reference.max_overlap,
-                          o.max_force / o.reference.max_force,
-                          o.contact_time / o.reference.contact_time, o.velocity_0.x() / v0,
-                          o.velocity_0.y() / v0, sc.radius * o.spin_0.z() / v0,
-                          o.velocity_1.y() / v0, sc.radius * o.spin_1.z() / v0},
-                         o.wall_s};
+    return Dimensionless{
+        {o.max_overlap / o.reference.max_overlap, o.max_force / o.reference.max_force,
+         o.contact_time / o.reference.contact_time, o.velocity_0.x() / v0, o.velocity_0.y() / v0,
+         sc.radius * o.spin_0.z() / v0, o.velocity_1.y() / v0, sc.radius * o.spin_1.z() / v0},
+        o.wall_s};
   };
   // Hertz theory for the reference scale is hertz_collision's business: this oblique impact
   // tilts the normal by O(v_t t_c/R), so only the invariance is exact here.
@@ -165,11 +164,10 @@ std::vector<CheckRow> extreme_contacts_check(const CheckOptions&) {
     rows.push_back(compare_row(name, "ratio10_sliding.R0_dw0", "m/s",
                                setup.radius_0 * (o.spin_0.z() - setup.spin_0.z()),
                                -2.5 * mu * impulse / m0, 1e-3, o.wall_s));
-    rows.push_back(compare_row(name, "ratio10_sliding.R1_dw1", "m/s",
-                               setup.radius_1 * o.spin_1.z(), -2.5 * mu * impulse / m1, 1e-3,
-                               o.wall_s));
-    rows.push_back(band_row(name, "ratio10_sliding.sliding_fraction", "-", o.sliding_fraction,
-                            1.0, 1.0, o.wall_s));
+    rows.push_back(compare_row(name, "ratio10_sliding.R1_dw1", "m/s", setup.radius_1 * o.spin_1.z(),
+                               -2.5 * mu * impulse / m1, 1e-3, o.wall_s));
+    rows.push_back(band_row(name, "ratio10_sliding.sliding_fraction", "-", o.sliding_fraction, 1.0,
+                            1.0, o.wall_s));
   }
 
   // (c) Friction angle μ = 0 with a slip of 0.8 v₀: the capped shear force is exactly zero, so
@@ -223,8 +221,8 @@ std::vector<CheckRow> extreme_contacts_check(const CheckOptions&) {
                                -ref.tangential_velocity_change, 1e-3, o.wall_s));
     rows.push_back(compare_row(name, "mu1.5rad_wall.R_dw", "m/s", setup.radius_0 * o.spin_0.z(),
                                -ref.spin_change_times_radius, 1e-3, o.wall_s));
-    rows.push_back(compare_row(name, "mu1.5rad_wall.dv_n", "m/s", o.velocity_0.x() - vn,
-                               -2.0 * vn, 1e-3, o.wall_s));
+    rows.push_back(compare_row(name, "mu1.5rad_wall.dv_n", "m/s", o.velocity_0.x() - vn, -2.0 * vn,
+                               1e-3, o.wall_s));
     rows.push_back(band_row(name, "mu1.5rad_wall.sliding_fraction", "-", o.sliding_fraction, 1.0,
                             1.0, o.wall_s));
   }
@@ -304,10 +302,9 @@ std::vector<CheckRow> unstable_lattice_check(const CheckOptions&) {
 
   // The screen run before a run on the crystal: it must stop with the message naming the
   // instability.
-  rows.push_back(caught_row(name, "sc_frictionless.stopped_mechanical_instability",
-                            screen.instability.has_value(),
-                            screen.instability.value_or("the screen found the crystal stable"),
-                            seconds_since(start)));
+  rows.push_back(caught_row(
+      name, "sc_frictionless.stopped_mechanical_instability", screen.instability.has_value(),
+      screen.instability.value_or("the screen found the crystal stable"), seconds_since(start)));
   // The most unstable mode of the 2×2×2 supercell is at q = (π, π, 0)/a polarised along z:
   // the x and y bonds each contribute −4(F₀/r) sin²(π/2), the z bond nothing (q·d = 0), so
   // ω² = −8F₀/(r m) (rounding).
@@ -333,11 +330,13 @@ std::vector<CheckRow> unstable_lattice_check(const CheckOptions&) {
     // Re(e^{iα} X e^{iq·x}) with α = 0 or π/2, whichever is not zero on the sites.
     std::vector<Vec3> pattern;
     double norm = 0.0;
-    for (const std::complex<double> phase : {std::complex<double>(1, 0), std::complex<double>(0, 1)}) {
+    for (const std::complex<double> phase :
+         {std::complex<double>(1, 0), std::complex<double>(0, 1)}) {
       std::vector<Vec3> w(p.size());
       double largest = 0.0;
       for (std::size_t k = 0; k < p.size(); ++k) {
-        const std::complex<double> e = phase * std::polar(1.0, screen.wavevector.dot(p.position[k]));
+        const std::complex<double> e =
+            phase * std::polar(1.0, screen.wavevector.dot(p.position[k]));
         w[k] = (e * x.head<3>()).real();
         largest = std::max(largest, w[k].norm());
       }
@@ -388,15 +387,14 @@ std::vector<CheckRow> unstable_lattice_check(const CheckOptions&) {
 
   // The same screen passes the frictional SC crystal (k_t = 0.8 k_n: transverse stiffness
   // k_t ≫ F₀/r) and the normal-only FCC crystal (its bonds span every direction).
-  for (const auto& [label, kind, kt] :
-       {std::tuple{"sc_kt0.8", CrystalKind::simple_cubic, 0.8},
-        std::tuple{"fcc_kn_only", CrystalKind::fcc, 0.0}}) {
+  for (const auto& [label, kind, kt] : {std::tuple{"sc_kt0.8", CrystalKind::simple_cubic, 0.8},
+                                        std::tuple{"fcc_kn_only", CrystalKind::fcc, 0.0}}) {
     CrystalSpec stable = spec;
     stable.kind = kind;
     stable.tangential_ratio = kt;
     const Crystal s = make_crystal(stable);
-    const MechanicalStability m = mechanical_stability(
-        s.lattice, supercell_wavevectors(stable.cells, s.cube_edge, s.period));
+    const MechanicalStability m =
+        mechanical_stability(s.lattice, supercell_wavevectors(stable.cells, s.cube_edge, s.period));
     CheckRow r = compare_row(name, std::string(label) + ".screen_passes", "-",
                              m.instability ? 0.0 : 1.0, 1.0, 0.0, seconds_since(start));
     if (m.instability) r.note = *m.instability;

@@ -58,8 +58,7 @@ SphereLattice with_neighbors(std::vector<Vec3> half, double mass, double inertia
 
 // ---- 1D monatomic chain -----------------------------------------------------------------------
 
-double monatomic_chain_frequency(double stiffness, double mass, double spacing,
-                                 double wavenumber) {
+double monatomic_chain_frequency(double stiffness, double mass, double spacing, double wavenumber) {
   return 2.0 * std::sqrt(stiffness / mass) * std::abs(std::sin(0.5 * wavenumber * spacing));
 }
 
@@ -93,16 +92,15 @@ SphereLattice sphere_chain(double spacing, double mass, double inertia, const La
 
 SphereLattice simple_cubic_lattice(double spacing, double mass, double inertia,
                                    const LatticeSprings& s) {
-  return with_neighbors(
-      {spacing * Vec3::UnitX(), spacing * Vec3::UnitY(), spacing * Vec3::UnitZ()}, mass, inertia,
-      s);
+  return with_neighbors({spacing * Vec3::UnitX(), spacing * Vec3::UnitY(), spacing * Vec3::UnitZ()},
+                        mass, inertia, s);
 }
 
 SphereLattice fcc_lattice(double cube_edge, double mass, double inertia, const LatticeSprings& s) {
   const double h = 0.5 * cube_edge;
-  return with_neighbors({Vec3(h, h, 0), Vec3(h, -h, 0), Vec3(h, 0, h), Vec3(h, 0, -h),
-                         Vec3(0, h, h), Vec3(0, h, -h)},
-                        mass, inertia, s);
+  return with_neighbors(
+      {Vec3(h, h, 0), Vec3(h, -h, 0), Vec3(h, 0, h), Vec3(h, 0, -h), Vec3(0, h, h), Vec3(0, h, -h)},
+      mass, inertia, s);
 }
 
 SphereLattice bcc_lattice(double cube_edge, double mass, double inertia, const LatticeSprings& s) {
@@ -181,10 +179,10 @@ BranchPair chain_transverse_rotational(double tangential_stiffness, double rolli
   const double c = std::cos(0.5 * wavenumber * spacing);
   const double kt = tangential_stiffness;
   const double d11 = 4.0 * kt * s * s / mass;
-  const double d22 = (4.0 * kt * lever_arm * lever_arm * c * c + 4.0 * rolling_stiffness * s * s) /
-                     inertia;
-  const double d12 = 2.0 * kt * lever_arm * std::sin(wavenumber * spacing) /
-                     std::sqrt(mass * inertia);
+  const double d22 =
+      (4.0 * kt * lever_arm * lever_arm * c * c + 4.0 * rolling_stiffness * s * s) / inertia;
+  const double d12 =
+      2.0 * kt * lever_arm * std::sin(wavenumber * spacing) / std::sqrt(mass * inertia);
   const double mean = 0.5 * (d11 + d22);
   const double root = std::sqrt(0.25 * (d11 - d22) * (d11 - d22) + d12 * d12);
   return {std::sqrt(std::max(mean - root, 0.0)), std::sqrt(mean + root)};
@@ -229,8 +227,7 @@ CubicElasticConstants sc_elastic_constants(double normal_stiffness, double tange
   return {normal_stiffness / spacing, 0.0, tangential_stiffness / (2.0 * spacing)};
 }
 
-CubicElasticConstants elastic_constants_from_speeds(const SphereLattice& lattice,
-                                                    double density) {
+CubicElasticConstants elastic_constants_from_speeds(const SphereLattice& lattice, double density) {
   const Eigen::Vector3d s100 = long_wavelength_speeds(lattice, Vec3::UnitX());
   const Eigen::Vector3d s110 = long_wavelength_speeds(lattice, Vec3(1, 1, 0));
   CubicElasticConstants c;

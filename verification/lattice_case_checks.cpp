@@ -39,7 +39,8 @@ std::vector<std::vector<double>> read_columns(const std::filesystem::path& file,
   if (!std::getline(in, header)) throw std::runtime_error(file.string() + ": no header");
   std::vector<std::string> cells;
   std::stringstream hs(header);
-  for (std::string cell; std::getline(hs, cell, ',');) cells.push_back(cell.substr(0, cell.find(" [")));
+  for (std::string cell; std::getline(hs, cell, ',');)
+    cells.push_back(cell.substr(0, cell.find(" [")));
   std::vector<int> index;
   present.clear();
   for (const std::string& n : names) {
@@ -51,7 +52,8 @@ std::vector<std::vector<double>> read_columns(const std::filesystem::path& file,
   for (std::string row; std::getline(in, row);) {
     std::vector<double> v;
     std::stringstream rs(row);
-    for (std::string cell; std::getline(rs, cell, ',');) v.push_back(std::stod(cell));
+    for (std::string cell; std::getline(rs, cell, ',');)
+      v.push_back(std::stod(cell));
     for (std::size_t c = 0; c < names.size(); ++c)
       if (index[c] >= 0) out[c].push_back(v.at(static_cast<std::size_t>(index[c])));
   }
@@ -71,7 +73,7 @@ struct LatticeCase {
   std::string name() const { return std::string(type) + "_" + orientation + "_" + variant; }
 };
 
-}  // namespace
+} // namespace
 
 std::vector<RidgePoint> classify_ridge(const SphereLattice& lattice, double time_step, int axis,
                                        const std::vector<int>& components,
@@ -92,7 +94,8 @@ std::vector<RidgePoint> classify_ridge(const SphereLattice& lattice, double time
     p.nearest_gap = inf;
     for (const ColumnMode& m : column_modes(lattice, p.wavenumber)) {
       double weight = 0.0;
-      for (const int c : components) weight += m.translation[c];
+      for (const int c : components)
+        weight += m.translation[c];
       if (weight <= polarisation_threshold || m.frequency <= 0.0) continue;
       const double line = verlet_observed_frequency(m.frequency, time_step);
       if (std::abs(line - p.frequency) < best) {
@@ -112,17 +115,18 @@ std::vector<RidgePoint> classify_ridge(const SphereLattice& lattice, double time
 CheckResult lattice_cases_check(const CheckOptions& options) {
   const std::string name = "lattice_cases";
   CheckResult result;
-  const std::vector<LatticeCase> cases =
-      options.quick ? std::vector<LatticeCase>{{"sc", "001", "hertz"},
-                                               {"bcc", "110", "bonded"},
-                                               {"fcc", "111", "hertz"}}
-                    : [] {
-                        std::vector<LatticeCase> all;
-                        for (const char* t : {"sc", "bcc", "fcc"})
-                          for (const char* o : {"001", "110", "111"})
-                            for (const char* v : {"bonded", "hertz"}) all.push_back({t, o, v});
-                        return all;
-                      }();
+  const std::vector<LatticeCase> cases = options.quick
+                                             ? std::vector<LatticeCase>{{"sc", "001", "hertz"},
+                                                                        {"bcc", "110", "bonded"},
+                                                                        {"fcc", "111", "hertz"}}
+                                             : [] {
+                                                 std::vector<LatticeCase> all;
+                                                 for (const char* t : {"sc", "bcc", "fcc"})
+                                                   for (const char* o : {"001", "110", "111"})
+                                                     for (const char* v : {"bonded", "hertz"})
+                                                       all.push_back({t, o, v});
+                                                 return all;
+                                               }();
   if (!options.run_command || !options.probe_command) {
     result.rows.push_back(caught_row(name, "commands", false,
                                      "run by `granwave verify`: the check runs `granwave run` and "
@@ -149,7 +153,8 @@ CheckResult lattice_cases_check(const CheckOptions& options) {
       pc = probes::load_probe_case(probe_file);
       probe_out = out / pc.name;
       const std::filesystem::path checkpoint = pc.checkpoints.at(0);
-      if (options.run_command({scene_file.string(), "--out", checkpoint.parent_path().string()}) != 0)
+      if (options.run_command({scene_file.string(), "--out", checkpoint.parent_path().string()}) !=
+          0)
         failure = "granwave run " + scene_file.string() + " failed";
       else if (options.probe_command({probe_file.string(), "--out", probe_out.string()}) != 0)
         failure = "granwave probe " + probe_file.string() + " failed";
@@ -157,7 +162,8 @@ CheckResult lattice_cases_check(const CheckOptions& options) {
       failure = e.what();
     }
     if (!failure.empty()) {
-      result.rows.push_back(caught_row(name, q + "run_and_probe", false, failure, seconds_since(start)));
+      result.rows.push_back(
+          caught_row(name, q + "run_and_probe", false, failure, seconds_since(start)));
       continue;
     }
     const double run_wall = seconds_since(start);
@@ -172,10 +178,11 @@ CheckResult lattice_cases_check(const CheckOptions& options) {
       const auto cols = read_columns(state_dir / (dp.name + "_dispersion.csv"),
                                      {"k", "omega", "gamma", "r_squared", "branch"}, present);
       std::vector<int> branch;
-      for (const double b : cols[4]) branch.push_back(static_cast<int>(b));
-      const std::vector<RidgePoint> points =
-          classify_ridge(ref.lattice, dt, axis, p_wave ? std::vector<int>{2} : std::vector<int>{0, 1},
-                         cols[0], cols[1], cols[2], branch);
+      for (const double b : cols[4])
+        branch.push_back(static_cast<int>(b));
+      const std::vector<RidgePoint> points = classify_ridge(
+          ref.lattice, dt, axis, p_wave ? std::vector<int>{2} : std::vector<int>{0, 1}, cols[0],
+          cols[1], cols[2], branch);
       // The record lasts ⌊duration/Δt⌋ steps (probe.cpp): one frequency bin is 2π/T.
       const double record = std::floor(dp.duration.value_or(0.0) / dt) * dt;
       const double bin = 2 * pi / record;
@@ -223,7 +230,8 @@ CheckResult lattice_cases_check(const CheckOptions& options) {
         }
       if (present[4] && resolved > 0)
         result.rows.push_back(band_row(name, pq + "acoustic_coverage_where_resolved", "-",
-                                       static_cast<double>(covered) / resolved, 0.8, 1.0, run_wall));
+                                       static_cast<double>(covered) / resolved, 0.8, 1.0,
+                                       run_wall));
     }
 
     // Mode projection on the column the probes ran on (the checkpoint, N copies of the cell),
@@ -237,7 +245,7 @@ CheckResult lattice_cases_check(const CheckOptions& options) {
     ideal.springs.lever_arm = ref.radius;
     ideal.springs.normal_force = 0.0;
     const double length = column.cell.h(2, 2);
-    const int planes = static_cast<int>(std::lround(length / ref.nearest));  // ≥ the modes recorded
+    const int planes = static_cast<int>(std::lround(length / ref.nearest)); // ≥ the modes recorded
     double worst = 0.0, worst_residual = 0.0;
     int modes = 0;
     for (const int n : {1, std::max(2, planes / 8), std::max(3, planes / 4)}) {
@@ -248,9 +256,9 @@ CheckResult lattice_cases_check(const CheckOptions& options) {
         // Hertz: 1e-3 of F₀/k_n keeps the amplitude dependence of ω ∝ (A/δ₀)² below 1e-6;
         // bonded linear springs: any amplitude (1e-2 × 1e-6 R).
         const double amplitude = sim.state.neighbors.fixed ? 1e-2 : 1e-3;
-        const ModeMeasurement m = measure_bloch_mode(column, sim.physics, ref.lattice, ideal,
-                                                     k * Vec3::UnitZ(), b, sim.physics.time_step,
-                                                     4.0, amplitude);
+        const ModeMeasurement m =
+            measure_bloch_mode(column, sim.physics, ref.lattice, ideal, k * Vec3::UnitZ(), b,
+                               sim.physics.time_step, 4.0, amplitude);
         worst = std::max(worst, std::abs(m.frequency / m.bloch - 1.0));
         worst_residual = std::max(worst_residual, m.residual);
         ++modes;
@@ -270,4 +278,4 @@ CheckResult lattice_cases_check(const CheckOptions& options) {
   return result;
 }
 
-}  // namespace granwave::verification
+} // namespace granwave::verification

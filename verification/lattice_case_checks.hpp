@@ -15,11 +15,11 @@ namespace granwave::verification {
 
 // One row of a dispersion table, and what it is against the reference.
 struct RidgePoint {
-  double wavenumber = 0.0;  // k [1/m]
-  double frequency = 0.0;   // reported ω [rad/s]
-  double width = 0.0;       // reported γ [rad/s]
-  double acoustic = 0.0;    // ω̃ of the acoustic branch polarised along the signal [rad/s]
-  double nearest = 0.0;     // ω̃ of the Bloch line of the record nearest to the reported ω [rad/s]
+  double wavenumber = 0.0; // k [1/m]
+  double frequency = 0.0;  // reported ω [rad/s]
+  double width = 0.0;      // reported γ [rad/s]
+  double acoustic = 0.0;   // ω̃ of the acoustic branch polarised along the signal [rad/s]
+  double nearest = 0.0; // ω̃ of the Bloch line of the record nearest to the reported ω [rad/s]
   double nearest_gap = 0.0; // |ω̃ of the nearest other line of the record − acoustic| [rad/s]
   bool on_acoustic = false; // the nearest line is the acoustic branch
   int branch = -1;          // the table's `branch` column when it has one (−1: none)
@@ -37,4 +37,4 @@ std::vector<RidgePoint> classify_ridge(const SphereLattice& lattice, double time
 
 CheckResult lattice_cases_check(const CheckOptions& options);
 
-}  // namespace granwave::verification
+} // namespace granwave::verification

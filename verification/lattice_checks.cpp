@@ -34,7 +34,8 @@ struct Pattern {
 Pattern standing_wave(const Particles& p, const BlochVector& x, const Vec3& q) {
   Pattern best;
   double best_norm = -1.0;
-  for (const std::complex<double> phase : {std::complex<double>(1, 0), std::complex<double>(0, 1)}) {
+  for (const std::complex<double> phase :
+       {std::complex<double>(1, 0), std::complex<double>(0, 1)}) {
     Pattern w;
     double norm = 0.0;
     for (std::size_t k = 0; k < p.size(); ++k) {
@@ -217,9 +218,9 @@ std::vector<CheckRow> lattice_mode_projection_check(const CheckOptions& options)
   CrystalSpec sc_bonded = sc_full;
   sc_bonded.overlap = 0.0;
   sc_bonded.bonded = true;
-  for (const Case& cs : {Case{"fcc_kn", fcc_normal}, Case{"fcc_full", fcc_full},
-                         Case{"sc_full", sc_full}, Case{"fcc_full_bonded", fcc_bonded},
-                         Case{"sc_full_bonded", sc_bonded}}) {
+  for (const Case& cs :
+       {Case{"fcc_kn", fcc_normal}, Case{"fcc_full", fcc_full}, Case{"sc_full", sc_full},
+        Case{"fcc_full_bonded", fcc_bonded}, Case{"sc_full_bonded", sc_bonded}}) {
     const Crystal crystal = make_crystal(cs.spec);
     const double unit = 2.0 * pi / (cs.spec.cells * crystal.cube_edge);
     // [100] at the smallest and largest allowed q, and [110] at the smallest.
@@ -232,14 +233,14 @@ std::vector<CheckRow> lattice_mode_projection_check(const CheckOptions& options)
       for (int branch = 0; branch < 6; ++branch) {
         if (bloch_modes(crystal.lattice, q).frequency[branch] <= 0.0) continue; // zero modes
         const ModeMeasurement m = measure_bloch_mode(crystal, q, branch, 0.1, 4.0);
-        const std::string quantity = std::string(cs.label) + "." + format_q(f) + ".b" +
-                                     std::to_string(branch);
+        const std::string quantity =
+            std::string(cs.label) + "." + format_q(f) + ".b" + std::to_string(branch);
         // Linear springs: the run is the linear dynamics of the Bloch matrix with ℓ = R − δ₀/2
         // and F₀ = k_n δ₀; the remaining error is rounding of positions (displacements of
         // 1e-2 δ₀ = 1e-11 m on coordinates of 1e-3 m: 2e-8 relative noise per step, averaged
         // by the fit), far below the 1e-5.
-        rows.push_back(compare_row(name, quantity + ".omega", "rad/s", m.frequency, m.bloch, 1e-5,
-                                   m.wall_s));
+        rows.push_back(
+            compare_row(name, quantity + ".omega", "rad/s", m.frequency, m.bloch, 1e-5, m.wall_s));
         // Textbook Bloch (lever R, no pre-stress) differs by O(δ₀/R). ℓ = R(1 − δ₀/2R) scales
         // the rotational terms (ℓ²) by 1 − δ₀/R: |Δω/ω| ≤ δ₀/(2R). The geometric term
         // −(F₀/r)(I − nn), F₀/(r k_n) = δ₀/(2R), acts on the transverse projections: relative
@@ -248,12 +249,12 @@ std::vector<CheckRow> lattice_mode_projection_check(const CheckOptions& options)
         // the (h,h,0) bonds give weight 2 with (n·e)² = 0 and the four (h,0,±h), (0,h,±h)
         // bonds weight ½ each with (n·e)² = ¼, ratio (2 + 1.5)/0.5 = 7, so Δω/ω = 1.75 δ₀/R
         // (measured 1.25 δ₀/R at the finite q of the quick crystal). Bound: 2 δ₀/R.
-        if (!cs.spec.bonded)  // bonded: the reference above is already the textbook matrix
+        if (!cs.spec.bonded) // bonded: the reference above is already the textbook matrix
           rows.push_back(compare_row(name, quantity + ".omega_vs_textbook", "rad/s", m.frequency,
                                      m.ideal, 2.0 * cs.spec.overlap, m.wall_s));
         // A single Bloch mode obeys the three-term recurrence exactly.
-        rows.push_back(band_row(name, quantity + ".recurrence_residual", "-", m.residual, 0.0,
-                                1e-5, m.wall_s));
+        rows.push_back(band_row(name, quantity + ".recurrence_residual", "-", m.residual, 0.0, 1e-5,
+                                m.wall_s));
       }
     }
   }
@@ -282,9 +283,9 @@ std::vector<CheckRow> lattice_stability_check(const CheckOptions& options) {
     const double overlap = hertz_spec.overlap * hertz_spec.radius;
     const double a = std::sqrt(0.5 * hertz_spec.radius * overlap);
     const double kn = hertz_spec.normal_stiffness, kt = hertz_spec.tangential_ratio * kn;
-    hertz.physics.law = compose_contact_law(HertzNormal{kn / (2.0 * a)},
-                                            MindlinTangential{kt / (8.0 * a), inf}, NoRolling{},
-                                            NoTwisting{});
+    hertz.physics.law =
+        compose_contact_law(HertzNormal{kn / (2.0 * a)}, MindlinTangential{kt / (8.0 * a), inf},
+                            NoRolling{}, NoTwisting{});
     hertz.lattice.springs.normal_force = 2.0 / 3.0 * kn * overlap;
     prepare(hertz.state, hertz.physics);
   }
@@ -299,8 +300,8 @@ std::vector<CheckRow> lattice_stability_check(const CheckOptions& options) {
     const double critical = 2.0 / top.frequency;
     // The core's power iteration leaves out the geometric term, O(δ₀/R) ≤ 1e-4 here: 1e-3.
     rows.push_back(compare_row(name, label + "core_stiffness_time_step", "s",
-                               stiffness_time_step(crystal->state, crystal->physics.law),
-                               critical, 1e-3, seconds_since(start)));
+                               stiffness_time_step(crystal->state, crystal->physics.law), critical,
+                               1e-3, seconds_since(start)));
     const double overlap =
         crystal->lattice.springs.normal_force / crystal->lattice.springs.normal_stiffness;
     for (const double factor : {0.99, 1.01}) {
@@ -337,7 +338,8 @@ std::vector<CheckRow> lattice_stability_check(const CheckOptions& options) {
       }
       const double wall = seconds_since(run_start);
       if (factor < 1.0) {
-        rows.push_back(band_row(name, label + "dt_0.99x_mode_growth", "-", growth, 0.5, 1.05, wall));
+        rows.push_back(
+            band_row(name, label + "dt_0.99x_mode_growth", "-", growth, 0.5, 1.05, wall));
         CheckRow r = compare_row(name, label + "dt_0.99x_guard_passes", "-", stopped ? 0.0 : 1.0,
                                  1.0, 0.0, wall);
         if (stopped) r.note = message;

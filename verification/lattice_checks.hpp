@@ -19,13 +19,13 @@ enum class CrystalKind { simple_cubic, fcc };
 struct CrystalSpec {
   CrystalKind kind = CrystalKind::fcc;
   int cells = 2;
-  double radius = 1.0e-3;           // R [m]
-  double density = 2500.0;          // ρ [kg/m³]
-  double overlap = 1.0e-6;          // δ₀/R [-]
-  double normal_stiffness = 1.0e5;  // k_n [N/m]
-  double tangential_ratio = 0.0;    // k_t/k_n [-]
-  double rolling_ratio = 0.0;       // k_r/(k_n R²) [-]
-  double twisting_ratio = 0.0;      // k_tw/(k_n R²) [-]
+  double radius = 1.0e-3;          // R [m]
+  double density = 2500.0;         // ρ [kg/m³]
+  double overlap = 1.0e-6;         // δ₀/R [-]
+  double normal_stiffness = 1.0e5; // k_n [N/m]
+  double tangential_ratio = 0.0;   // k_t/k_n [-]
+  double rolling_ratio = 0.0;      // k_r/(k_n R²) [-]
+  double twisting_ratio = 0.0;     // k_tw/(k_n R²) [-]
   // Zero pre-force (overlap 0): the nearest pairs become a fixed contact list whose springs
   // carry tension and never open (DESIGN.md), so a mode's stretched half-cycle keeps its spring.
   bool bonded = false;
@@ -34,8 +34,8 @@ struct CrystalSpec {
 struct Crystal {
   State state;
   Physics physics;
-  SphereLattice lattice;  // as the core sees it: lever ℓ = R − δ₀/2, pre-force F₀ = k_n δ₀
-  SphereLattice ideal;    // textbook: lever R, no pre-force (the O(δ/R) reference)
+  SphereLattice lattice; // as the core sees it: lever ℓ = R − δ₀/2, pre-force F₀ = k_n δ₀
+  SphereLattice ideal;   // textbook: lever R, no pre-force (the O(δ/R) reference)
   double cube_edge = 0.0; // a (SC) or A (FCC) [m]
   int cells = 0;          // cubic cells per side
   int period = 1;         // reciprocal period of supercell_wavevectors (1 SC, 2 FCC)
@@ -43,17 +43,17 @@ struct Crystal {
 Crystal make_crystal(const CrystalSpec& spec);
 
 // Seeds the standing wave Re(X e^{iq·x}) of Bloch mode `branch` at q as velocities (zero
-// displacement) with displacement amplitude amplitude·δ₀ (amplitude·1e-6 R when bonded), runs `periods` periods at
-// Δt = fraction·2/ω_max, and measures ω from the projected coordinate a_n (kinetic-metric
-// projection on the seeded pattern) by the exact three-term recurrence of velocity Verlet on
-// one mode, a_{n+1} + a_{n−1} = 2cos(ω̃Δt) a_n (least squares), then ω = √(2(1 − cos ω̃Δt))/Δt,
-// i.e. the correction ω = (2/Δt) sin(ω̃Δt/2) of §1a.
+// displacement) with displacement amplitude amplitude·δ₀ (amplitude·1e-6 R when bonded), runs
+// `periods` periods at Δt = fraction·2/ω_max, and measures ω from the projected coordinate a_n
+// (kinetic-metric projection on the seeded pattern) by the exact three-term recurrence of velocity
+// Verlet on one mode, a_{n+1} + a_{n−1} = 2cos(ω̃Δt) a_n (least squares), then ω = √(2(1 − cos
+// ω̃Δt))/Δt, i.e. the correction ω = (2/Δt) sin(ω̃Δt/2) of §1a.
 struct ModeMeasurement {
-  double frequency = 0.0;       // ω from the run, Verlet-corrected [rad/s]
-  double bloch = 0.0;           // ω of the Bloch matrix with ℓ, F₀ [rad/s]
-  double ideal = 0.0;           // ω of the textbook Bloch matrix [rad/s]
-  double residual = 0.0;        // rms recurrence residual / rms a: 0 for a single mode [-]
-  double time_step = 0.0;       // [s]
+  double frequency = 0.0; // ω from the run, Verlet-corrected [rad/s]
+  double bloch = 0.0;     // ω of the Bloch matrix with ℓ, F₀ [rad/s]
+  double ideal = 0.0;     // ω of the textbook Bloch matrix [rad/s]
+  double residual = 0.0;  // rms recurrence residual / rms a: 0 for a single mode [-]
+  double time_step = 0.0; // [s]
   std::int64_t steps = 0;
   double wall_s = 0.0;
 };

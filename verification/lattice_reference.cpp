@@ -19,8 +19,10 @@ Mat3 cell_axes(const std::string& type, const std::string& orientation) {
   const double r2 = 1.0 / std::sqrt(2.0), r3 = 1.0 / std::sqrt(3.0), r6 = 1.0 / std::sqrt(6.0);
   Mat3 m;
   if (orientation == "[001]") {
-    if (type == "fcc") m << r2, r2, 0, -r2, r2, 0, 0, 0, 1;
-    else m = Mat3::Identity();
+    if (type == "fcc")
+      m << r2, r2, 0, -r2, r2, 0, 0, 0, 1;
+    else
+      m = Mat3::Identity();
   } else if (orientation == "[110]") {
     m << r2, -r2, 0, 0, 0, 1, r2, r2, 0;
   } else if (orientation == "[111]") {
@@ -68,7 +70,7 @@ LatticeSprings closed_form_springs(const Scene& scene, double radius, double ove
   return s;
 }
 
-}  // namespace
+} // namespace
 
 LatticeReference lattice_reference(const Scene& scene) {
   const auto* l = std::get_if<LatticePacking>(&scene.packing);
@@ -77,8 +79,9 @@ LatticeReference lattice_reference(const Scene& scene) {
   ref.cube_edge = l->constant;
   ref.axes = cell_axes(l->type, l->orientation);
   const double a = l->constant;
-  ref.nearest = l->type == "sc" ? a : l->type == "bcc" ? std::sqrt(3.0) / 2.0 * a
-                                                       : a / std::sqrt(2.0);
+  ref.nearest = l->type == "sc"    ? a
+                : l->type == "bcc" ? std::sqrt(3.0) / 2.0 * a
+                                   : a / std::sqrt(2.0);
   ref.radius = l->radius.value_or(0.5 * ref.nearest);
   ref.overlap = 2.0 * ref.radius - ref.nearest;
   const double mass = sphere_mass(ref.radius, scene.material.density);
@@ -87,7 +90,8 @@ LatticeReference lattice_reference(const Scene& scene) {
   ref.lattice = l->type == "sc"    ? simple_cubic_lattice(a, mass, inertia, springs)
                 : l->type == "bcc" ? bcc_lattice(a, mass, inertia, springs)
                                    : fcc_lattice(a, mass, inertia, springs);
-  for (Vec3& d : ref.lattice.half_neighbors) d = ref.axes * d;
+  for (Vec3& d : ref.lattice.half_neighbors)
+    d = ref.axes * d;
   return ref;
 }
 
@@ -111,9 +115,9 @@ std::array<ColumnMode, 6> column_modes(const SphereLattice& lattice, double wave
 }
 
 double acoustic_frequency(const SphereLattice& lattice, double wavenumber, int axis) {
-  for (const ColumnMode& mode : column_modes(lattice, wavenumber))  // ascending
+  for (const ColumnMode& mode : column_modes(lattice, wavenumber)) // ascending
     if (mode.translation[axis] > polarisation_threshold) return mode.frequency;
   throw std::invalid_argument("acoustic_frequency: no mode polarised along the axis");
 }
 
-}  // namespace granwave::verification
+} // namespace granwave::verification

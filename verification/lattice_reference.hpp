@@ -1,8 +1,8 @@
-// The Bloch reference of a lattice case file (packing.lattice of a scene, cases/README.md), rotations
-// included: the crystal of lattice.hpp in the frame of the case's cell (z = the orientation, the
-// axis of a probe column), with springs from the case's material and pre-overlap by the closed
-// forms of verification_formulas §0 (never the core's per-contact stiffnesses), and the branches
-// ω_b(k ẑ) with the polarisation of their eigenvectors.
+// The Bloch reference of a lattice case file (packing.lattice of a scene, cases/README.md),
+// rotations included: the crystal of lattice.hpp in the frame of the case's cell (z = the
+// orientation, the axis of a probe column), with springs from the case's material and pre-overlap
+// by the closed forms of verification_formulas §0 (never the core's per-contact stiffnesses), and
+// the branches ω_b(k ẑ) with the polarisation of their eigenvectors.
 #pragma once
 
 #include "src/scene.hpp"
@@ -13,12 +13,12 @@
 namespace granwave::verification {
 
 struct LatticeReference {
-  SphereLattice lattice;       // neighbours in the cell frame [m]; springs of the closed forms
-  Mat3 axes = Mat3::Identity();  // rows: the cell's x, y, z in crystal coordinates (unit)
-  double cube_edge = 0.0;      // a [m]
-  double radius = 0.0;         // R [m]
-  double nearest = 0.0;        // r_nn [m]
-  double overlap = 0.0;        // δ₀ = 2R − r_nn [m]
+  SphereLattice lattice;        // neighbours in the cell frame [m]; springs of the closed forms
+  Mat3 axes = Mat3::Identity(); // rows: the cell's x, y, z in crystal coordinates (unit)
+  double cube_edge = 0.0;       // a [m]
+  double radius = 0.0;          // R [m]
+  double nearest = 0.0;         // r_nn [m]
+  double overlap = 0.0;         // δ₀ = 2R − r_nn [m]
 };
 
 // From the scene alone: R (default r_nn/2), δ₀, m = (4/3)πR³ρ, I = (2/5)mR², lever ℓ = R − δ₀/2;
@@ -32,9 +32,9 @@ LatticeReference lattice_reference(const Scene& scene);
 // One Bloch branch at k ẑ: ω and how the kinetic energy m|U|² + I|Θ|² of its eigenvector splits
 // between the translations along x, y, z and the rotations (fractions summing to 1).
 struct ColumnMode {
-  double frequency = 0.0;                          // ω [rad/s]
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // [-]
-  double rotation = 0.0;                           // [-]
+  double frequency = 0.0;                                // ω [rad/s]
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero(); // [-]
+  double rotation = 0.0;                                 // [-]
 };
 // The six branches at k ẑ, ascending in ω.
 std::array<ColumnMode, 6> column_modes(const SphereLattice& lattice, double wavenumber);
@@ -49,4 +49,4 @@ inline constexpr double polarisation_threshold = 1e-8;
 // repel it upwards (anticrossing), so the acoustic branch is the lowest of its class.
 double acoustic_frequency(const SphereLattice& lattice, double wavenumber, int axis);
 
-}  // namespace granwave::verification
+} // namespace granwave::verification

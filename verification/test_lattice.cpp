@@ -5,7 +5,6 @@
 #include "verification/lattice.hpp"
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
@@ -83,9 +82,8 @@ TEST(Lattice, SphereChainClosedForms) {
   const SphereLattice chain = sphere_chain(1.0, mass, inertia, s);
   for (const double qa : {0.1, 0.7, 1.3, 2.9}) {
     const BlochModes m = bloch_modes(chain, qa * Vec3::UnitX());
-    const BranchPair tr = chain_transverse_rotational(s.tangential_stiffness,
-                                                      s.rolling_stiffness, mass, inertia,
-                                                      s.lever_arm, 1.0, qa);
+    const BranchPair tr = chain_transverse_rotational(s.tangential_stiffness, s.rolling_stiffness,
+                                                      mass, inertia, s.lever_arm, 1.0, qa);
     std::vector<double> expected = {tr.lower,
                                     tr.lower,
                                     tr.upper,
@@ -98,7 +96,8 @@ TEST(Lattice, SphereChainClosedForms) {
   }
   // k_r = 0: the rolling-without-sliding branch is identically zero, the other is
   // ω² = 4ω₀²(S² + C²/β).
-  const BranchPair free_rolling = chain_transverse_rotational(0.8, 0.0, mass, inertia, 0.5, 1.0, 1.1);
+  const BranchPair free_rolling =
+      chain_transverse_rotational(0.8, 0.0, mass, inertia, 0.5, 1.0, 1.1);
   EXPECT_NEAR(free_rolling.lower, 0.0, 1e-7);
   const double sn = std::sin(0.55), cs = std::cos(0.55);
   EXPECT_NEAR(free_rolling.upper, std::sqrt(4.0 * 0.8 * (sn * sn + cs * cs / 0.4)), 1e-12);
@@ -128,15 +127,16 @@ TEST(Lattice, FccClosedFormsAlong100) {
     const double sn = std::sin(qx * edge / 4.0), cs = std::cos(qx * edge / 4.0);
     const BlochModes m = bloch_modes(fcc, qx * Vec3::UnitX());
     const double lon = std::sqrt(8.0 * (kn + kt) * sn * sn / mass);
-    const double rot = std::sqrt((8.0 * r * r * kt * (1.0 + cs * cs) + 8.0 * (kr + ktw) * sn * sn) /
-                                 inertia);
+    const double rot =
+        std::sqrt((8.0 * r * r * kt * (1.0 + cs * cs) + 8.0 * (kr + ktw) * sn * sn) / inertia);
     // (U_y, Θ_z) block: D_yy, |D_yz|, D_zz mass-normalised.
     const double d11 = 4.0 * (kn + 3.0 * kt) * sn * sn / mass;
-    const double d22 = (4.0 * r * r * kt * (1.0 + 3.0 * cs * cs) + 4.0 * (3.0 * kr + ktw) * sn * sn) /
-                       inertia;
-    const double d12 = 4.0 * std::sqrt(2.0) * r * kt * std::sin(qx * edge / 2.0) /
-                       std::sqrt(mass * inertia);
-    const double mean = 0.5 * (d11 + d22), root = std::sqrt(0.25 * (d11 - d22) * (d11 - d22) + d12 * d12);
+    const double d22 =
+        (4.0 * r * r * kt * (1.0 + 3.0 * cs * cs) + 4.0 * (3.0 * kr + ktw) * sn * sn) / inertia;
+    const double d12 =
+        4.0 * std::sqrt(2.0) * r * kt * std::sin(qx * edge / 2.0) / std::sqrt(mass * inertia);
+    const double mean = 0.5 * (d11 + d22),
+                 root = std::sqrt(0.25 * (d11 - d22) * (d11 - d22) + d12 * d12);
     std::vector<double> expected = {std::sqrt(mean - root), std::sqrt(mean - root), lon,
                                     std::sqrt(mean + root), std::sqrt(mean + root), rot};
     std::sort(expected.begin(), expected.end());
@@ -233,8 +233,9 @@ TEST(Lattice, TimeStepTable) {
       max_frequency(simple_cubic_lattice(1.0, mass, inertia, s), supercell_wavevectors(8, 1.0, 1));
   EXPECT_GE(sc.frequency, std::sqrt(20.0 * 0.8) * (1.0 - 1e-12));
   // 1D chain: ω_max² = max(4k_n/m, 10k_t/m).
-  const MaxFrequency chain = max_frequency(sphere_chain(1.0, mass, inertia, s),
-                                           {Vec3::Zero(), pi * Vec3::UnitX(), 0.5 * pi * Vec3::UnitX()});
+  const MaxFrequency chain =
+      max_frequency(sphere_chain(1.0, mass, inertia, s),
+                    {Vec3::Zero(), pi * Vec3::UnitX(), 0.5 * pi * Vec3::UnitX()});
   EXPECT_NEAR(chain.frequency, std::sqrt(std::max(4.0, 10.0 * 0.8)), 1e-12);
 }
 

@@ -2,12 +2,11 @@
 // lattice: against the closed forms of lattice.hpp (sc_speeds_100, fcc_speeds_100, the cubic
 // elastic constants), against the crystals of make_crystal (lattice_checks.hpp) rotated into
 // the case's frame, and against the contacts of the states the scenes build.
-#include "verification/lattice_reference.hpp"
-
 #include "src/build_state.hpp"
 #include "src/scene.hpp"
 #include "verification/lattice_case_checks.hpp"
 #include "verification/lattice_checks.hpp"
+#include "verification/lattice_reference.hpp"
 #include "verification/references.hpp"
 
 #include <algorithm>
@@ -36,15 +35,15 @@ TEST(LatticeReference, BccElasticConstantsFromSpeeds) {
     s.rolling_stiffness = 0.05;
     s.twisting_stiffness = 0.03;
     s.lever_arm = 0.5;
-    const double a = 2.0 / std::sqrt(3.0);  // r_nn = 1
+    const double a = 2.0 / std::sqrt(3.0); // r_nn = 1
     const SphereLattice bcc = bcc_lattice(a, 1.0, 0.1, s);
-    const double density = 2.0 / (a * a * a);  // two spheres of unit mass per cube
+    const double density = 2.0 / (a * a * a); // two spheres of unit mass per cube
     const CubicElasticConstants got = elastic_constants_from_speeds(bcc, density);
     const CubicElasticConstants want = bcc_elastic_constants(1.0, kt, a);
     EXPECT_NEAR(got.c11, want.c11, 1e-7 * want.c11) << "k_t " << kt;
     EXPECT_NEAR(got.c12, want.c12, 1e-7 * want.c11) << "k_t " << kt;
     EXPECT_NEAR(got.c44, want.c44, 1e-7 * want.c11) << "k_t " << kt;
-    if (kt == 0.0) {  // central forces: the Cauchy relation C₁₁ = C₁₂ = C₄₄ = 2k_n/(3a)
+    if (kt == 0.0) { // central forces: the Cauchy relation C₁₁ = C₁₂ = C₄₄ = 2k_n/(3a)
       EXPECT_NEAR(want.c12, want.c11, 1e-15);
       EXPECT_NEAR(want.c44, want.c11, 1e-15);
     }
@@ -86,7 +85,7 @@ TEST(LatticeReference, HertzFccCaseAgainstClosedForms) {
   const LatticeReference ref = lattice_reference(lattice_scene("fcc_001_hertz"));
   const double r = 0.5e-3, e = 7e10, nu = 0.2;
   const double delta = 2 * r - ref.cube_edge / std::sqrt(2.0);
-  EXPECT_NEAR(delta, 1e-3 * r, 1e-9 * r);  // the case's r_nn = (2 − 1e-3) R to its 11 digits
+  EXPECT_NEAR(delta, 1e-3 * r, 1e-9 * r); // the case's r_nn = (2 − 1e-3) R to its 11 digits
   const double e_star = e / (2 * (1 - nu * nu)), g_star = e / (2 * (1 + nu)) / (2 * (2 - nu));
   const double contact = std::sqrt(0.5 * r * delta);
   const LatticeSprings& s = ref.lattice.springs;
@@ -100,15 +99,15 @@ TEST(LatticeReference, HertzFccCaseAgainstClosedForms) {
   SphereLattice textbook = ref.lattice;
   textbook.springs.lever_arm = r;
   textbook.springs.normal_force = 0.0;
-  const WaveSpeeds c = fcc_speeds_100(s.normal_stiffness, s.tangential_stiffness, ref.lattice.mass,
-                                      ref.cube_edge);
+  const WaveSpeeds c =
+      fcc_speeds_100(s.normal_stiffness, s.tangential_stiffness, ref.lattice.mass, ref.cube_edge);
   const Eigen::Vector3d v = long_wavelength_speeds(textbook, Vec3::UnitZ());
   EXPECT_NEAR(v[2], c.longitudinal, 1e-7 * c.longitudinal);
   EXPECT_NEAR(v[0], c.transverse, 1e-7 * c.transverse);
   const Eigen::Vector3d pre = long_wavelength_speeds(ref.lattice, Vec3::UnitZ());
   EXPECT_NEAR(pre[2], c.longitudinal, 2e-3 * c.longitudinal);
   EXPECT_NEAR(pre[0], c.transverse, 2e-3 * c.transverse);
-  EXPECT_GT(std::abs(pre[0] / c.transverse - 1.0), 1e-5);  // the pre-stress terms are there
+  EXPECT_GT(std::abs(pre[0] / c.transverse - 1.0), 1e-5); // the pre-stress terms are there
 }
 
 // Every case, rotated into its frame, against the unrotated crystal at q along the case's axis:
@@ -134,7 +133,8 @@ TEST(LatticeReference, RotatedCasesEqualMakeCrystal) {
           spec.normal_stiffness = s.normal_stiffness;
           spec.tangential_ratio = s.tangential_stiffness / s.normal_stiffness;
           spec.rolling_ratio = s.rolling_stiffness / (s.normal_stiffness * ref.radius * ref.radius);
-          spec.twisting_ratio = s.twisting_stiffness / (s.normal_stiffness * ref.radius * ref.radius);
+          spec.twisting_ratio =
+              s.twisting_stiffness / (s.normal_stiffness * ref.radius * ref.radius);
           crystal = make_crystal(spec).lattice;
           // make_crystal's linear springs carry F₀ = k_n δ₀; the Hertz case carries (2/3) k_n δ₀.
           crystal.springs.normal_force = s.normal_force;
@@ -176,8 +176,7 @@ TEST(LatticeReference, BuiltStatesHoldTheReferenceNeighbours) {
           EXPECT_LT(best, 1e-12) << name << " contact " << k;
           EXPECT_NEAR(c.overlap[k], ref.overlap, 1e-15) << name << " contact " << k;
         }
-        EXPECT_EQ(touching, sim.state.particles.size() * ref.lattice.half_neighbors.size())
-            << name;
+        EXPECT_EQ(touching, sim.state.particles.size() * ref.lattice.half_neighbors.size()) << name;
         EXPECT_EQ(sim.state.neighbors.fixed, std::string(variant) == "bonded") << name;
       }
 }
@@ -189,9 +188,11 @@ TEST(LatticeReference, AcousticBranchesStartWithTheLongWavelengthSpeeds) {
     const double k = 1e-4 * 2 * pi / ref.nearest;
     const Eigen::Vector3d v = long_wavelength_speeds(ref.lattice, Vec3::UnitZ());
     std::vector<double> got;
-    for (int axis = 0; axis < 3; ++axis) got.push_back(acoustic_frequency(ref.lattice, k, axis) / k);
+    for (int axis = 0; axis < 3; ++axis)
+      got.push_back(acoustic_frequency(ref.lattice, k, axis) / k);
     std::sort(got.begin(), got.end());
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(got[a], v[a], 1e-9 * v[2]) << name;
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(got[a], v[a], 1e-9 * v[2]) << name;
   }
 }
 
@@ -202,15 +203,14 @@ TEST(LatticeReference, ClassifyRidgeTellsAcousticFromOptical) {
   const LatticeReference ref = lattice_reference(lattice_scene("sc_001_hertz"));
   const double dt = 6e-8, k = 0.6 * pi / ref.nearest;
   const double acoustic = verlet_observed_frequency(acoustic_frequency(ref.lattice, k, 0), dt);
-  double optical = 0.0;  // the other line of the x record (U_x with Θ_y)
+  double optical = 0.0; // the other line of the x record (U_x with Θ_y)
   for (const ColumnMode& m : column_modes(ref.lattice, k))
     if (m.translation[0] > polarisation_threshold &&
         std::abs(verlet_observed_frequency(m.frequency, dt) - acoustic) > 1e-6 * acoustic)
       optical = std::max(optical, verlet_observed_frequency(m.frequency, dt));
-  ASSERT_GT(optical, 1.5 * acoustic);  // the twisting and rolling springs lift it well above
-  const std::vector<RidgePoint> s =
-      classify_ridge(ref.lattice, dt, 0, {0, 1}, {k, k}, {acoustic * (1 + 1e-4), optical},
-                     {1.0, 1.0}, {});
+  ASSERT_GT(optical, 1.5 * acoustic); // the twisting and rolling springs lift it well above
+  const std::vector<RidgePoint> s = classify_ridge(
+      ref.lattice, dt, 0, {0, 1}, {k, k}, {acoustic * (1 + 1e-4), optical}, {1.0, 1.0}, {});
   EXPECT_TRUE(s[0].on_acoustic);
   EXPECT_FALSE(s[1].on_acoustic);
   EXPECT_NEAR(s[1].nearest, optical, 1e-9 * optical);
@@ -220,8 +220,8 @@ TEST(LatticeReference, ClassifyRidgeTellsAcousticFromOptical) {
   const std::vector<RidgePoint> p =
       classify_ridge(ref.lattice, dt, 2, {2}, {k}, {optical}, {1.0}, {});
   EXPECT_NEAR(p[0].acoustic, longitudinal, 1e-12 * longitudinal);
-  EXPECT_TRUE(p[0].on_acoustic);  // the P record holds the longitudinal line alone
+  EXPECT_TRUE(p[0].on_acoustic); // the P record holds the longitudinal line alone
 }
 
-}  // namespace
-}  // namespace granwave::verification
+} // namespace
+} // namespace granwave::verification

@@ -64,8 +64,8 @@ std::size_t failing_rows(const probes::SpectralAnalysisSettings& spectral) {
   options.quick = true;
   options.spectral = spectral;
   const Report report = run_checks(options, "lattice_spectrum");
-  return static_cast<std::size_t>(
-      std::count_if(report.rows.begin(), report.rows.end(), [](const CheckRow& r) { return !r.pass; }));
+  return static_cast<std::size_t>(std::count_if(report.rows.begin(), report.rows.end(),
+                                                [](const CheckRow& r) { return !r.pass; }));
 }
 TEST(VerificationChecks, LatticeSpectrumFailsWithoutTheWindow) {
   probes::SpectralAnalysisSettings broken;

@@ -51,22 +51,22 @@ WaveColumn make_wave_column(ColumnOrientation orientation, int cells, double ove
   int across_x = 3, across_y = 3;   // ≥ 3 neighbour-list cells across: the cell-list search
   int planes_per_cell = 1;
   switch (orientation) {
-    case ColumnOrientation::fcc_001:
-      basis = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
-      planes_per_cell = 2;
-      break;
-    case ColumnOrientation::fcc_110:
-      // x = [1−10], y = [001], z = [110]: edges A/√2, A, A/√2, sites (0,0,0), (½,½,½), which map
-      // to the FCC vectors (A/2)(1,−1,0), A(0,0,1), (A/2)(1,1,0) and (A/2)(1,0,1).
-      edge = Vec3(bond, a, bond);
-      basis = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0.5)};
-      rotation << 1 / std::sqrt(2.0), -1 / std::sqrt(2.0), 0, 0, 0, 1, 1 / std::sqrt(2.0),
-          1 / std::sqrt(2.0), 0;
-      across_x = 4;
-      planes_per_cell = 2;
-      break;
-    case ColumnOrientation::sc_001:
-      break;
+  case ColumnOrientation::fcc_001:
+    basis = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
+    planes_per_cell = 2;
+    break;
+  case ColumnOrientation::fcc_110:
+    // x = [1−10], y = [001], z = [110]: edges A/√2, A, A/√2, sites (0,0,0), (½,½,½), which map
+    // to the FCC vectors (A/2)(1,−1,0), A(0,0,1), (A/2)(1,1,0) and (A/2)(1,0,1).
+    edge = Vec3(bond, a, bond);
+    basis = {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0.5)};
+    rotation << 1 / std::sqrt(2.0), -1 / std::sqrt(2.0), 0, 0, 0, 1, 1 / std::sqrt(2.0),
+        1 / std::sqrt(2.0), 0;
+    across_x = 4;
+    planes_per_cell = 2;
+    break;
+  case ColumnOrientation::sc_001:
+    break;
   }
   State& s = w.state;
   s.cell.h = Vec3(across_x * edge.x(), across_y * edge.y(), cells * edge.z()).asDiagonal();
@@ -74,8 +74,8 @@ WaveColumn make_wave_column(ColumnOrientation orientation, int cells, double ove
     for (int y = 0; y < across_y; ++y)
       for (int z = 0; z < cells; ++z)
         for (const Vec3& b : basis)
-          s.particles.add_sphere(edge.cwiseProduct(Vec3(x, y, z) + b + Vec3::Constant(0.25)), radius,
-                                 density);
+          s.particles.add_sphere(edge.cwiseProduct(Vec3(x, y, z) + b + Vec3::Constant(0.25)),
+                                 radius, density);
   s.neighbors.skin = 0.1 * radius;
   w.planes = planes_per_cell * cells;
   w.plane_spacing = edge.z() / planes_per_cell;
@@ -107,7 +107,8 @@ WaveColumn make_wave_column(ColumnOrientation orientation, int cells, double ove
   springs.normal_force /= count;
   springs.lever_arm /= count;
   const double m = s.particles.mass[0], inertia = s.particles.inertia[0];
-  w.lattice = fcc ? fcc_lattice(a, m, inertia, springs) : simple_cubic_lattice(a, m, inertia, springs);
+  w.lattice =
+      fcc ? fcc_lattice(a, m, inertia, springs) : simple_cubic_lattice(a, m, inertia, springs);
   for (Vec3& d : w.lattice.half_neighbors)
     d = rotation * d;
   return w;
@@ -126,9 +127,12 @@ namespace {
 
 const char* orientation_label(ColumnOrientation o) {
   switch (o) {
-    case ColumnOrientation::fcc_001: return "fcc_001";
-    case ColumnOrientation::fcc_110: return "fcc_110";
-    case ColumnOrientation::sc_001: return "sc_001";
+  case ColumnOrientation::fcc_001:
+    return "fcc_001";
+  case ColumnOrientation::fcc_110:
+    return "fcc_110";
+  case ColumnOrientation::sc_001:
+    return "sc_001";
   }
   return "";
 }
@@ -137,8 +141,8 @@ const char* orientation_label(ColumnOrientation o) {
 double top_frequency(const WaveColumn& c) {
   double top = 0.0;
   for (int k = 0; k <= 40; ++k)
-    top = std::max(top, bloch_modes(c.lattice, k * pi / (40 * c.plane_spacing) * Vec3::UnitZ())
-                            .frequency[5]);
+    top = std::max(
+        top, bloch_modes(c.lattice, k * pi / (40 * c.plane_spacing) * Vec3::UnitZ()).frequency[5]);
   return top;
 }
 
@@ -161,13 +165,14 @@ struct Ridge {
 // of steps to `record_time`, so that T hits a whole number of periods to within Δt (default:
 // sampled just above the highest branch).
 Ridge measure_ridge(const WaveColumn& c, int axis, probes::ColumnBoundary boundary,
-                    double record_time, int max_mode, const probes::SpectralAnalysisSettings& spectral,
+                    double record_time, int max_mode,
+                    const probes::SpectralAnalysisSettings& spectral,
                     bool sample_every_step = false) {
   const auto start = Clock::now();
   const double dt = c.physics.time_step;
   probes::DynamicProbeCase dp;
   dp.name = "ridge";
-  dp.copies = 1;  // the column is the crystal itself
+  dp.copies = 1; // the column is the crystal itself
   dp.shape = probes::SignalShape::impulse;
   dp.polarisation = axis == 2 ? probes::Polarisation::P : probes::Polarisation::S;
   dp.amplitude = 1e-2;
@@ -180,7 +185,8 @@ Ridge measure_ridge(const WaveColumn& c, int axis, probes::ColumnBoundary bounda
   dp.layer_width = c.plane_spacing;
   dp.spectral_boundary = boundary;
   const probes::DynamicProbeContext context{0.0, 0.0, nullptr, 2.0 * radius, spectral};
-  const probes::DynamicProbeOutcome o = probes::run_dynamic_probe(c.state, c.physics, dp, context, "verify", {});
+  const probes::DynamicProbeOutcome o =
+      probes::run_dynamic_probe(c.state, c.physics, dp, context, "verify", {});
   const probes::FrequencyDomainResult& f = *o.frequency_domain;
   Ridge r;
   r.time = f.sample_times;
@@ -200,12 +206,15 @@ Ridge measure_ridge(const WaveColumn& c, int axis, probes::ColumnBoundary bounda
 
 // Relative error ω_fit/ω̃ − 1 that the shipped analysis makes on an exact line cos(ω̃ t) at
 // k_n sampled at the ridge's times: its window bias alone.
-double pure_line_bias(const Ridge& r, std::size_t n, const probes::SpectralAnalysisSettings& spectral) {
+double pure_line_bias(const Ridge& r, std::size_t n,
+                      const probes::SpectralAnalysisSettings& spectral) {
   probes::ModeRecords records;
   records.wavenumber = {r.wavenumber[n]};
   records.sample_interval = r.sample_interval;
-  for (int a = 0; a < 3; ++a) records.velocity[a].assign(1, std::vector<std::complex<double>>(r.time.size()));
-  for (std::size_t j = 0; j < r.time.size(); ++j) records.velocity[2][0][j] = std::cos(r.bloch[n] * r.time[j]);
+  for (int a = 0; a < 3; ++a)
+    records.velocity[a].assign(1, std::vector<std::complex<double>>(r.time.size()));
+  for (std::size_t j = 0; j < r.time.size(); ++j)
+    records.velocity[2][0][j] = std::cos(r.bloch[n] * r.time[j]);
   const probes::FrequencyDomainResult f =
       probes::analyse_spatial_modes(records, 2, 2.0 * radius, {}, spectral);
   return f.dispersion.frequency.at(0) / r.bloch[n] - 1.0;
@@ -239,7 +248,8 @@ CheckResult lattice_spectrum_check(const CheckOptions& options) {
     // Record of 400/ω_L(π/s) (full: 800): the lowest line completes ≥ 3.5 periods.
     const double record = (options.quick ? 400.0 : 800.0) / zone_boundary_frequency(c, 2);
     const int modes = planes / 4;
-    const Ridge r = measure_ridge(c, b.axis, probes::ColumnBoundary::periodic, record, modes, options.spectral);
+    const Ridge r =
+        measure_ridge(c, b.axis, probes::ColumnBoundary::periodic, record, modes, options.spectral);
     // Error per point in units of the bound of issue 13: 0.1 record bin or 1e-3 relative,
     // whichever is larger.
     double worst = 0.0, worst_rel = 0.0, worst_bins = 0.0;
@@ -254,17 +264,20 @@ CheckResult lattice_spectrum_check(const CheckOptions& options) {
     // periodic ring's normal modes are exactly these plane waves, so each v_k holds one line
     // of the branch and the lines of the modes it couples to, which the branch analysis tells
     // apart by continuity and polarisation.
-    CheckRow row = band_row(name, q + "acoustic_branch_error_vs_bound", "-", worst, 0.0, 1.0, r.wall_s);
+    CheckRow row =
+        band_row(name, q + "acoustic_branch_error_vs_bound", "-", worst, 0.0, 1.0, r.wall_s);
     char note[200];
-    std::snprintf(note, sizeof note,
-                  "%zu of %d wavenumbers on the branch, bin %.4g rad/s, max error %.3g bins, %.3g relative",
-                  r.fitted.size(), modes, r.bin, worst_bins, worst_rel);
+    std::snprintf(
+        note, sizeof note,
+        "%zu of %d wavenumbers on the branch, bin %.4g rad/s, max error %.3g bins, %.3g relative",
+        r.fitted.size(), modes, r.bin, worst_bins, worst_rel);
     row.note = note;
     result.rows.push_back(row);
     // No rolling or twisting springs here: the acoustic branch is the lowest line of its
     // polarisation at every k of the first half zone and must be followed all the way.
     result.rows.push_back(band_row(name, q + "acoustic_branch_coverage", "-",
-                                   static_cast<double>(r.fitted.size()) / modes, 1.0, 1.0, r.wall_s));
+                                   static_cast<double>(r.fitted.size()) / modes, 1.0, 1.0,
+                                   r.wall_s));
     result.rows.push_back(band_row(name, q + "contacts_changed", "-",
                                    static_cast<double>(r.contacts_changed), 0.0, 0.0, r.wall_s));
   }
@@ -294,16 +307,16 @@ CheckResult lattice_spectrum_check(const CheckOptions& options) {
   {
     const WaveColumn c = make_wave_column(ColumnOrientation::fcc_001, 16, overlap);
     const double lowest = 2 * pi / (c.planes * c.plane_spacing);
-    const double period = 2 * pi / verlet_observed_frequency(
-                                       acoustic_branch_frequency(c.lattice, lowest, 2),
-                                       c.physics.time_step);
+    const double period = 2 * pi /
+                          verlet_observed_frequency(acoustic_branch_frequency(c.lattice, lowest, 2),
+                                                    c.physics.time_step);
     ConvergenceStudy study{name + ".fcc_001.L.record_length", "record_length_s", -4.0, {}};
     // From 3 periods (the line 3 bins above DC, 1 bin above the fit's lower end) to 8.
-    const std::vector<int> periods = options.quick ? std::vector<int>{3, 6}
-                                                   : std::vector<int>{3, 4, 6, 8};
+    const std::vector<int> periods =
+        options.quick ? std::vector<int>{3, 6} : std::vector<int>{3, 4, 6, 8};
     for (const int m : periods) {
-      const Ridge r =
-          measure_ridge(c, 2, probes::ColumnBoundary::periodic, m * period, 1, options.spectral, true);
+      const Ridge r = measure_ridge(c, 2, probes::ColumnBoundary::periodic, m * period, 1,
+                                    options.spectral, true);
       const double error = r.fitted.empty() ? 1.0 : r.fitted[0] / r.bloch[0] - 1.0;
       const double bias = r.fitted.empty() ? 0.0 : pure_line_bias(r, 0, options.spectral);
       study.points.push_back({m * period, std::abs(error), r.wall_s});
@@ -312,11 +325,13 @@ CheckResult lattice_spectrum_check(const CheckOptions& options) {
       // impulse leaves 0.3 and 0.2 % at m = 6, 8, so the growing part is the Hertz amplitude
       // dependence of ω (≈ 5e-7 relative at this impulse, ∝ A², against a bias ∝ m⁻⁴); the
       // rest is the line's phase at t = 0 (the impulse lasts two steps). 10 %.
-      CheckRow row = compare_row(name, "fcc_001.L.record_" + std::to_string(m) +
-                                           "_periods.lowest_line_error_vs_window_bias",
+      CheckRow row = compare_row(name,
+                                 "fcc_001.L.record_" + std::to_string(m) +
+                                     "_periods.lowest_line_error_vs_window_bias",
                                  "-", error, bias, 0.1, r.wall_s);
       char note[96];
-      std::snprintf(note, sizeof note, "T = %.4g s, line at %.4f bins", m * period, r.bloch[0] / r.bin);
+      std::snprintf(note, sizeof note, "T = %.4g s, line at %.4f bins", m * period,
+                    r.bloch[0] / r.bin);
       row.note = note;
       result.rows.push_back(row);
     }
@@ -398,15 +413,16 @@ std::vector<CheckRow> fcc_elastic_constants_check(const CheckOptions&) {
   // so relaxed = affine, and the affine moduli with every first-order pre-stress term
   // (affine_moduli.md) are exact: the remainder is the central difference, O((ξ r/δ₀)²/24)
   // ≈ 2e-7, and rounding; 1e-6.
-  CheckRow converged = band_row(name, "relaxations_not_converged", "-", unconverged, 0.0, 0.0, wall);
+  CheckRow converged =
+      band_row(name, "relaxations_not_converged", "-", unconverged, 0.0, 0.0, wall);
   converged.note = "7 relaxations to force and torque ratios < 1e-9, at most " +
                    std::to_string(most_steps) + " steps";
   rows.push_back(converged);
   const ModuliMatrix full = affine_moduli_from_contacts(c.state, true);
-  rows.push_back(compare_row(name, "C11_vs_contact_sum_with_prestress", "Pa", c11, full(8, 2), 1e-6,
-                             wall));
-  rows.push_back(compare_row(name, "C12_vs_contact_sum_with_prestress", "Pa", c12, full(0, 2), 1e-6,
-                             wall));
+  rows.push_back(
+      compare_row(name, "C11_vs_contact_sum_with_prestress", "Pa", c11, full(8, 2), 1e-6, wall));
+  rows.push_back(
+      compare_row(name, "C12_vs_contact_sum_with_prestress", "Pa", c12, full(0, 2), 1e-6, wall));
   return rows;
 }
 
@@ -457,7 +473,8 @@ std::vector<CheckRow> time_of_flight_check(const CheckOptions& options) {
     const double velocity = points.size() > 10 ? (nn * sxx - sx * sx) / (nn * sxy - sx * sy) : 0.0;
     const double wall = seconds_since(start);
     // 1 % (the issue): dispersion ≤ 0.2 % plus the peak pick's drift as the pulse spreads.
-    CheckRow row = compare_row(name, std::string("fcc_001.") + label, "m/s", velocity, speed, 1e-2, wall);
+    CheckRow row =
+        compare_row(name, std::string("fcc_001.") + label, "m/s", velocity, speed, 1e-2, wall);
     row.note = std::to_string(points.size()) + " receivers";
     rows.push_back(row);
     rows.push_back(band_row(name, std::string("fcc_001.") + label + ".contacts_changed", "-",

@@ -22,11 +22,11 @@ enum class ColumnOrientation { fcc_001, fcc_110, sc_001 };
 // unit cells along z and a fixed width across.
 struct WaveColumn {
   State state;
-  Physics physics;             // Δt = 0.2 × the core's stiffness estimate
-  SphereLattice lattice;       // Bloch lattice in the column frame: the contacts' k_n, k_t, ℓ, F₀
-  double plane_spacing = 0.0;  // s: distance between lattice planes normal to z [m]
-  int planes = 0;              // along z
-  double cube_edge = 0.0;      // a (SC) or A (FCC) [m]
+  Physics physics;       // Δt = 0.2 × the core's stiffness estimate
+  SphereLattice lattice; // Bloch lattice in the column frame: the contacts' k_n, k_t, ℓ, F₀
+  double plane_spacing = 0.0; // s: distance between lattice planes normal to z [m]
+  int planes = 0;             // along z
+  double cube_edge = 0.0;     // a (SC) or A (FCC) [m]
 };
 WaveColumn make_wave_column(ColumnOrientation orientation, int cells, double overlap);
 
