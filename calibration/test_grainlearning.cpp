@@ -2,6 +2,7 @@
 // read back, the offline input checks, the converter of its pickles, and the chained offline
 // calibration against GrainLearning's own posterior of its linear test ensemble
 // (calibration/testdata/grainlearning/, BSD-3, commit fcbf493 of GrainLearning).
+#include "app/child_process.hpp"
 #include "calibration/calibration_case.hpp"
 #include "calibration/grainlearning_format.hpp"
 #include "calibration/offline_calibration.hpp"
@@ -83,32 +84,33 @@ TEST(GrainLearning, PlainNpyNativePickledRefused) {
 // back the committed plain files (which it made), and a gmm pickle gives a mixture whose weights
 // sum to 1 with positive-definite covariances. Skipped without python3-numpy.
 TEST(GrainLearning, ConverterOnItsPickles) {
-  if (std::system("/usr/bin/python3 -c 'import numpy' > /dev/null 2>&1") != 0)
+  if (app::run_child({"/usr/bin/python3", "-c", "import numpy"}) != 0)
     GTEST_SKIP() << "no python3-numpy";
   const fs::path dir = scratch("convert");
-  const std::string py = "/usr/bin/python3 calibration/grainlearning_convert.py ";
-  ASSERT_EQ(std::system((py + "runs " + (dir / "one.npy").string() + " f " +
-                         (dir / "one_params.txt").string() + " a,b " +
-                         (linear_dir / "iter0" / "linear_Iter0_Sample00.npy").string())
-                            .c_str()),
+  // The converter by argument vector (no shell), its output kept out of the test log.
+  const auto convert = [](const std::vector<std::string>& args) {
+    std::vector<std::string> argv{"/usr/bin/python3", "calibration/grainlearning_convert.py"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return app::run_child(argv);
+  };
+  ASSERT_EQ(convert({"runs", (dir / "one.npy").string(), "f", (dir / "one_params.txt").string(),
+                     "a,b", (linear_dir / "iter0" / "linear_Iter0_Sample00.npy").string()}),
             0);
   const NpyArray one = read_npy(dir / "one.npy");
   const NpyArray all = read_npy(linear_dir / "iter0" / "linear_Iter0_sim.npy");
   ASSERT_EQ(one.shape, (std::vector<std::size_t>{1, 1, 100}));
   for (std::size_t t = 0; t < 100; ++t)
     EXPECT_EQ(one.values[t], all.values[t]);
-  ASSERT_EQ(std::system((py + "posterior " + (linear_dir / "iter0" / "posterior.npy").string() +
-                         " " + (dir / "posterior.txt").string())
-                            .c_str()),
+  ASSERT_EQ(convert({"posterior", (linear_dir / "iter0" / "posterior.npy").string(),
+                     (dir / "posterior.txt").string()}),
             0);
   std::ifstream a(dir / "posterior.txt"), b(linear_dir / "iter0" / "posterior0_reference.txt");
   std::stringstream sa, sb;
   sa << a.rdbuf();
   sb << b.rdbuf();
   EXPECT_EQ(sa.str(), sb.str());
-  ASSERT_EQ(std::system((py + "gmm calibration/testdata/grainlearning/oedo/gmm_iter0.pkl " +
-                         (dir / "gmm.txt").string() + " E,mu,k_r,mu_r")
-                            .c_str()),
+  ASSERT_EQ(convert({"gmm", "calibration/testdata/grainlearning/oedo/gmm_iter0.pkl",
+                     (dir / "gmm.txt").string(), "E,mu,k_r,mu_r"}),
             0);
   const ScaledMixture m = read_mixture_text(dir / "gmm.txt");
   EXPECT_EQ(m.mixture.means.size(), 10u);
@@ -130,10 +132,9 @@ TEST(GrainLearning, ConverterOnItsPickles) {
       " for w, m, c in zip(g.weights_, g.means_, g.covariances_)]\n"
       "  print(repr(np.logaddexp.reduce(terms)))\n";
   std::ofstream(dir / "density.py") << numpy_density;
-  ASSERT_EQ(std::system(("/usr/bin/python3 " + (dir / "density.py").string() + " > " +
-                         (dir / "density.txt").string())
-                            .c_str()),
-            0);
+  ASSERT_EQ(
+      app::run_child({"/usr/bin/python3", (dir / "density.py").string()}, {dir / "density.txt"}),
+      0);
   const std::vector<Parameter> oedo{{"young_modulus", 1e11, 2e11, "Pa", "E", 1.0},
                                     {"friction_angle", 0.3, 0.5, "rad", "mu", 1.0},
                                     {"rolling_stiffness", 0.0, 1e-5, "N·m/rad", "k_r", 1e-9},
@@ -150,10 +151,9 @@ TEST(GrainLearning, ConverterOnItsPickles) {
     EXPECT_NEAR(log_q(i), reference, 1e-9) << "row " << i;
   }
   // Bad input: one line, exit 2, nothing written.
-  EXPECT_NE(std::system((py + "posterior " + (linear_dir / "linear_obs.dat").string() + " " +
-                         (dir / "no.txt").string() + " 2> /dev/null")
-                            .c_str()),
-            0);
+  EXPECT_NE(
+      convert({"posterior", (linear_dir / "linear_obs.dat").string(), (dir / "no.txt").string()}),
+      0);
   EXPECT_FALSE(fs::exists(dir / "no.txt"));
 }
 

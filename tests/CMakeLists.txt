@@ -34,7 +34,7 @@ granwave_test(test_lattice_reference unit ${CMAKE_SOURCE_DIR}/verification/test_
 granwave_test(test_calibration unit ${CMAKE_SOURCE_DIR}/calibration/test_calibration.cpp)
 target_link_libraries(test_calibration PRIVATE granwave_calibration)
 granwave_test(test_grainlearning unit ${CMAKE_SOURCE_DIR}/calibration/test_grainlearning.cpp)
-target_link_libraries(test_grainlearning PRIVATE granwave_calibration)
+target_link_libraries(test_grainlearning PRIVATE granwave_calibration granwave_app_child_process)
 granwave_test(test_probe_recorders unit ${CMAKE_SOURCE_DIR}/probes/test_recorders.cpp)
 target_link_libraries(test_probe_recorders PRIVATE granwave_probes)
 granwave_test(test_static_probe unit ${CMAKE_SOURCE_DIR}/probes/test_static_probe.cpp)
