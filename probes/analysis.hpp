@@ -103,7 +103,9 @@ struct Dispersion {
   std::vector<double> r_squared;      // fit quality per k
 };
 
-// Lorentzian fit at every k of `s` → ω(k), γ(k), ω/k, dω/dk.
+// A Lorentzian fit to the strongest line at every k of `s` → ω(k), γ(k), ω/k, dω/dk: right for a
+// spectrum with one line per k (tests on single-branch records). The probes follow branches
+// instead (branches.hpp): where another line is stronger, this jumps to it.
 Dispersion dispersion(const Spectrum& s, double min_frequency = 0.0);
 
 // Phase velocity ω/k and group velocity dω/dk (second-order finite differences on a
