@@ -3,6 +3,7 @@
 #include "src/checkpoint.hpp"
 #include "src/results_writer.hpp"
 #include "src/scene.hpp"
+#include "tests/temporary_files.hpp"
 
 #include <bit>
 #include <cmath>
@@ -19,18 +20,6 @@
 
 namespace granwave {
 namespace {
-
-// True when `directory` holds a temporary of an atomic write (`<file>.<pid>-<tid>.tmp`) of a
-// file whose name starts with `stem`.
-bool has_temporary(const std::filesystem::path& directory, const std::string& stem) {
-  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind(stem, 0) == 0 && name.size() > 4 &&
-        name.compare(name.size() - 4, 4, ".tmp") == 0)
-      return true;
-  }
-  return false;
-}
 
 namespace fs = std::filesystem;
 

@@ -1,6 +1,7 @@
 // Tests of src/packing: diameter sampling statistics, loose packing generation (no overlap,
 // exact solid fraction), text round trip and every rejected input.
 #include "src/packing.hpp"
+#include "tests/temporary_files.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -14,18 +15,6 @@
 
 namespace granwave {
 namespace {
-
-// True when `directory` holds a temporary of an atomic write (`<file>.<pid>-<tid>.tmp`) of a
-// file whose name starts with `stem`.
-bool has_temporary(const std::filesystem::path& directory, const std::string& stem) {
-  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind(stem, 0) == 0 && name.size() > 4 &&
-        name.compare(name.size() - 4, 4, ".tmp") == 0)
-      return true;
-  }
-  return false;
-}
 
 class TempDir {
 public:
