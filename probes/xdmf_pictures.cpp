@@ -21,29 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using hdf5::Handle;
 
-std::string xml_escape(const std::string& text) {
-  std::string out;
-  for (const char ch : text) {
-    switch (ch) {
-    case '&':
-      out += "&amp;";
-      break;
-    case '<':
-      out += "&lt;";
-      break;
-    case '>':
-      out += "&gt;";
-      break;
-    case '"':
-      out += "&quot;";
-      break;
-    default:
-      out += ch;
-    }
-  }
-  return out;
-}
-
 std::string exact(double value) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
@@ -164,7 +141,7 @@ void SnapshotSeries::finish() {
   fs::rename(impl_->temporary, h5);
   impl_->finished = true;
 
-  const std::string name = xml_escape(h5.filename().string());
+  const std::string name = hdf5::xml_escape(h5.filename().string());
   const std::string n = std::to_string(impl_->particles);
   const char component = "xyz"[impl_->axis];
   std::ostringstream xml;
@@ -251,7 +228,7 @@ std::size_t write_force_chains(const fs::path& stem, const State& state) {
     contacts.close("close group contacts");
     file.close("close " + temporary.string());
   });
-  const std::string name = xml_escape(h5.filename().string());
+  const std::string name = hdf5::xml_escape(h5.filename().string());
   const std::string ms = std::to_string(m);
   std::ostringstream xml;
   xml << xdmf_head << "    <Grid Name=\"force_chains\" GridType=\"Uniform\">\n"

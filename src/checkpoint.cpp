@@ -388,32 +388,6 @@ void check_consistent(const State& state) {
 
 // ---- XDMF -----------------------------------------------------------------------------------
 
-std::string xml_escape(const std::string& text) {
-  std::string out;
-  for (const char ch : text) {
-    switch (ch) {
-    case '&':
-      out += "&amp;";
-      break;
-    case '<':
-      out += "&lt;";
-      break;
-    case '>':
-      out += "&gt;";
-      break;
-    case '"':
-      out += "&quot;";
-      break;
-    case '\'':
-      out += "&apos;";
-      break;
-    default:
-      out += ch;
-    }
-  }
-  return out;
-}
-
 std::string exact(double value) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
@@ -507,7 +481,7 @@ std::string scene_fingerprint(const std::string& scene_text) {
 
 void write_xdmf_snapshot(const std::filesystem::path& h5file, const State& state) {
   const std::string n = std::to_string(state.particles.size());
-  const std::string h5 = xml_escape(h5file.filename().string());
+  const std::string h5 = hdf5::xml_escape(h5file.filename().string());
   // One HDF5-backed data item: `dims` is "N" or "N 3".
   const auto item = [&](const std::string& dataset, const std::string& dims,
                         const char* number_type, int precision) {

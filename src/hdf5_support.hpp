@@ -28,6 +28,9 @@ inline void check(herr_t status, const std::string& what) {
   if (status < 0) fail(what);
 }
 
+// Text as an XML attribute value or character data (the XDMF sidecars name their HDF5 files).
+std::string xml_escape(const std::string& text);
+
 // Errors become exceptions; HDF5 must not print its own stack to stderr.
 void silence();
 

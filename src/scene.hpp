@@ -172,9 +172,8 @@ enum class SnapshotFormat { none, xdmf };
 
 struct OutputSettings {
   std::int64_t every = 0; // steps between rows of the time series; 0: end of stages
-  // TODO(issue 18, paper scale): write the snapshot series (an XDMF/HDF5 snapshot at the end of
-  // every stage). Parsed and checked, but no writer reads it yet: `granwave run` writes only
-  // the checkpoints (with their XDMF sidecars) and the results table.
+  // xdmf: `granwave run` also writes the force chains (XDMF line cells, |F_n|, the cell box) of
+  // every checkpoint and of the end state (app/run.cpp, probes/xdmf_pictures.*).
   SnapshotFormat snapshots = SnapshotFormat::none;
 };
 

@@ -1,5 +1,6 @@
 // Results table: CSV header with units and exact decimal round trip, HDF5 datasets equal to the
 // appended rows (read with the HDF5 C API), row-size checks, atomic text files.
+#include "src/hdf5_support.hpp"
 #include "src/results_writer.hpp"
 #include "tests/temporary_files.hpp"
 
@@ -421,3 +422,11 @@ TEST_F(ResultsTableTest, WriteTextAtomicReplacesAndCleansUp) {
 
 } // namespace
 } // namespace granwave
+
+// The XDMF sidecars (checkpoints, pictures) put file names in XML attributes: each of the five
+// characters XML reserves must come out as its entity, everything else unchanged.
+TEST(XmlEscape, ReservedCharactersBecomeEntities) {
+  EXPECT_EQ(granwave::hdf5::xml_escape("a&b<c>d\"e'f g.h5"),
+            "a&amp;b&lt;c&gt;d&quot;e&apos;f g.h5");
+  EXPECT_EQ(granwave::hdf5::xml_escape(""), "");
+}

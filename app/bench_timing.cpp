@@ -1,0 +1,138 @@
+// Timing of the DEM step and of the stage kinds (bench_timing.hpp).
+#include "app/bench_timing.hpp"
+
+#include "app/bench_packing.hpp"
+#include "src/integrator.hpp"
+#include "src/stress.hpp"
+
+#include <chrono>
+#include <omp.h>
+#include <sstream>
+
+namespace granwave::app {
+namespace {
+
+template <class T> double bytes_of(const std::vector<T>& v) {
+  return static_cast<double>(v.size() * sizeof(T));
+}
+
+double bytes_of(const Vec3Array& v) {
+  return bytes_of(v.x) + bytes_of(v.y) + bytes_of(v.z);
+}
+
+} // namespace
+
+double state_bytes_per_particle(const State& s) {
+  const Particles& p = s.particles;
+  const ContactList& c = s.contacts;
+  const NeighborList& nl = s.neighbors;
+  const double bytes =
+      bytes_of(p.position) + bytes_of(p.velocity) + bytes_of(p.angular_velocity) +
+      bytes_of(p.force) + bytes_of(p.torque) + bytes_of(p.radius) + bytes_of(p.mass) +
+      bytes_of(p.inertia) + bytes_of(p.motion) + bytes_of(c.i) + bytes_of(c.j) + bytes_of(c.shift) +
+      bytes_of(c.shear_force) + bytes_of(c.rolling_moment) + bytes_of(c.twisting_moment) +
+      bytes_of(c.normal) + bytes_of(c.overlap) + bytes_of(c.branch) + bytes_of(c.force) +
+      bytes_of(c.torque_i) + bytes_of(c.torque_j) + bytes_of(c.normal_force) +
+      bytes_of(c.normal_stiffness) + bytes_of(c.tangential_stiffness) +
+      bytes_of(c.potential_energy) + bytes_of(nl.reference_position) + bytes_of(nl.offset) +
+      bytes_of(nl.contact_of);
+  return bytes / static_cast<double>(p.size());
+}
+
+PackingFacts facts_of(const State& s) {
+  const Measures m = measure(s);
+  const double n = static_cast<double>(s.particles.size());
+  return {s.particles.size(), m.contacts, 2.0 * static_cast<double>(m.contacts) / n, m.porosity,
+          m.mean_stress};
+}
+
+BenchRun time_run(const Simulation& base, int threads, bool deforming, std::int64_t steps) {
+  Simulation sim = base;
+  const int default_threads = omp_get_max_threads();
+  if (threads > 0) {
+    omp_set_num_threads(threads);
+    sim.state.thread_tuner.adaptive = false;
+  }
+  if (deforming) {
+    // A slow oedometric compression, the deformation of the stress-path stages.
+    sim.state.cell.velocity_gradient.setZero();
+    sim.state.cell.velocity_gradient(2, 2) = -1e-6 / sim.physics.time_step;
+  }
+  advance(sim.state, sim.physics); // warm caches
+  const ThreadTuner before = sim.state.thread_tuner;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::int64_t k = 0; k < steps; ++k)
+    advance(sim.state, sim.physics);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const int max_threads = omp_get_max_threads();
+  omp_set_num_threads(default_threads);
+  const double n = static_cast<double>(sim.state.particles.size());
+  const double team_steps =
+      static_cast<double>(sim.state.thread_tuner.steps_team - before.steps_team);
+  return {"step",
+          sim.state.particles.size(),
+          threads > 0 ? std::to_string(threads) : "default",
+          max_threads,
+          deforming ? "deforming" : "fixed",
+          steps,
+          wall,
+          n * static_cast<double>(steps) / wall,
+          1e9 * wall / (n * static_cast<double>(steps)),
+          state_bytes_per_particle(sim.state),
+          max_threads > 1 ? team_steps / static_cast<double>(steps) : 0.0};
+}
+
+BenchRun time_stage(const Simulation& base, const std::string& kind, std::int64_t steps) {
+  Simulation sim = base;
+  sim.state.thread_tuner.adaptive = false;
+  const int default_threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Scene scene = bench_scene();
+  if (kind == "compress") {
+    CompressStage c;
+    c.target_stress = Vec3::Constant(5.5e6); // 10 % above the packing's 5 MPa
+    c.tolerance = 1e-12;
+    c.max_steps = steps;
+    scene.stages.emplace_back(std::in_place_type<CompressStage>, c);
+  } else if (kind == "relax") {
+    RelaxStage r;
+    r.unbalanced_force = 1e-30;
+    r.damping = 0.9;
+    r.max_steps = steps;
+    scene.stages.emplace_back(std::in_place_type<RelaxStage>, r);
+  } else if (kind == "strain_path") {
+    // Half the steps straining at the default 1e-6 per step, two relaxations of a quarter.
+    StrainPathStage st;
+    st.points = {0.0, 1e-6 * static_cast<double>(steps / 2)};
+    st.unbalanced_force = 1e-30;
+    st.max_relax_steps = steps / 4;
+    scene.stages.emplace_back(std::in_place_type<StrainPathStage>, st);
+  } else {
+    RunStage r;
+    r.steps = steps;
+    scene.stages.emplace_back(std::in_place_type<RunStage>, r);
+  }
+  std::ostringstream quiet;
+  const std::int64_t first = sim.state.step;
+  const auto start = std::chrono::steady_clock::now();
+  run_protocol(scene, sim, 0, {}, quiet);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  omp_set_num_threads(default_threads);
+  const std::int64_t taken = sim.state.step - first;
+  const double n = static_cast<double>(sim.state.particles.size());
+  return {kind,
+          sim.state.particles.size(),
+          "1",
+          1,
+          kind == "run" || kind == "relax" ? "fixed" : "deforming",
+          taken,
+          wall,
+          n * static_cast<double>(taken) / wall,
+          1e9 * wall / (n * static_cast<double>(taken)),
+          state_bytes_per_particle(sim.state),
+          0.0};
+}
+
+} // namespace granwave::app
