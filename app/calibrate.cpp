@@ -3,6 +3,7 @@
 // offline re-weights runs made earlier or by another code.
 #include "app/child_process.hpp"
 #include "app/commands.hpp"
+#include "app/output_folder.hpp"
 #include "calibration/calibration_case.hpp"
 #include "calibration/dem_oedometer_model.hpp"
 #include "calibration/offline_calibration.hpp"
@@ -19,6 +20,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace granwave::app {
@@ -126,7 +128,7 @@ int calibrate_command(const std::vector<std::string>& args, const ProcessGroup& 
   const bool mixed = c.model.type == "offline" && c.model.continue_with != "none";
   if (c.model.type == "offline" && !mixed) {
     if (!lead) return 0; // no forward runs to share out
-    fs::create_directories(out);
+    const OutputFolder folder(out, "calibrate");
     write_text_atomic(out / "case.yaml", file_text(c.file));
     const calibration::OfflineChainResult r = calibration::run_offline_chain(c, data, out);
     calibration::export_grainlearning(c, data, r.iterations, out);
@@ -174,11 +176,14 @@ int calibrate_command(const std::vector<std::string>& args, const ProcessGroup& 
   settings.rank = group.rank;
   settings.ranks = group.ranks;
   settings.barrier = group.barrier;
+  // The lead rank holds the folder's lock for the whole calibration (a second calibration into
+  // it refuses, exit 2), taken before any rank may write.
+  std::optional<OutputFolder> folder;
+  if (lead) folder.emplace(out, "calibrate");
   // No rank may create out/runs before every rank has made the check above.
   if (group.ranks > 1) group.barrier();
   if (lead) {
     // The case itself, for `granwave propagate` (which reruns its forward scene).
-    fs::create_directories(out);
     write_text_atomic(out / "case.yaml", file_text(c.file));
   }
   // Mixed mode: the foreign iterations first (re-weighted, written), then own iterations.

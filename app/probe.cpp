@@ -4,6 +4,7 @@
 // skips the finished ones. Every input is checked before anything is written.
 #include "app/child_process.hpp"
 #include "app/commands.hpp"
+#include "app/output_folder.hpp"
 #include "granwave_version.hpp"
 #include "probes/probe_output.hpp"
 #include "probes/probe_state.hpp"
@@ -165,7 +166,8 @@ int probe_command(const std::vector<std::string>& args) {
     rows[i] = {};
     todo.push_back(i);
   }
-  fs::create_directories(out);
+  // The folder is ours from here: a second probe into it refuses (exit 2, naming the holder).
+  const OutputFolder folder(out, "probe");
   say(pc.name + ": " + std::to_string(states.size()) + " states (" + std::to_string(todo.size()) +
       " to probe), Δt " + fmt(states.front().sim.physics.time_step) + " s, output in " +
       out.string());

@@ -6,7 +6,8 @@
 #     mean overlap opens or closes contacts and is reported with the count on one warning line;
 # (2) a missing checkpoint, a checkpoint of another scene, N = 0 copies and a frequency above the
 #     Nyquist frequency of the time step each exit 2 with one error line naming the file and key,
-#     and write no output folder.
+#     and write no output folder;
+# (3) a probe into a folder another process holds exits 2.
 set -euo pipefail
 granwave=$1
 here=$(cd "$(dirname "$0")" && pwd)
@@ -69,4 +70,12 @@ printf 'name: none\nscene: rv.yaml\ncheckpoints: [rv/rv.h5]\ndynamic:\n  - {name
   expect_error none "none.yaml: key 'dynamic\[0\].copies': must be > 0, got '0'"
 printf 'name: nyquist\nscene: rv.yaml\ncheckpoints: [rv/rv.h5]\ndynamic:\n  - {name: p, copies: 3, signal: {shape: cosine, frequency: 1e9}, analyses: [time_domain]}\n' |
   expect_error nyquist "nyquist.yaml: key 'dynamic\[0\].signal.frequency': 1e+09 Hz is above the Nyquist frequency"
-echo "probe CLI: good case (control ratio $ratio, v0 $v0 m/s, nonlinear warning) and 4 bad inputs checked"
+# (3) the output folder is locked while a probe writes it: a second probe into it exits 2 naming
+# the lock (flock(1) holds the same flock(2) lock granwave takes).
+set +e
+flock good/.granwave.lock "$granwave" probe good.yaml --out good > /dev/null 2> locked.err
+rc=$?
+set -e
+[[ $rc == 2 ]] || fail "probe into a locked folder: exit $rc, expected 2: $(cat locked.err)"
+grep -q "granwave.lock\|locked\|in use" locked.err || fail "locked folder: message '$(cat locked.err)'"
+echo "probe CLI: good case (control ratio $ratio, v0 $v0 m/s, nonlinear warning) 4 bad inputs and the folder lock checked"
