@@ -1,6 +1,8 @@
-// Time-step estimates: P-wave, Gershgorin bound and power iteration on the contact stiffness.
+// Time-step estimates: P-wave, Gershgorin bound and Lanczos on the contact stiffness.
 #include "timestep.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -142,38 +144,78 @@ double stiffness_time_step(const State& s, const ContactLawVariant& law, int ite
     }
   };
   normalise(xu, xt);
-  double lambda = 0.0, residual = 0.0;
-  for (int it = 0; it < iterations; ++it) {
+  auto apply = [&](const std::vector<Vec3>& u, const std::vector<Vec3>& t, std::vector<Vec3>& au,
+                   std::vector<Vec3>& at) {
     for (std::size_t k = 0; k < n; ++k) {
-      yu[k].setZero();
-      yt[k].setZero();
+      au[k].setZero();
+      at[k].setZero();
     }
     for (std::size_t c = 0; c < springs.size(); ++c) {
       const auto [i, j] = ends[c];
       Vec3 fi, gi, fj, gj;
-      springs[c].apply(su[i] * xu[i], st[i] * xt[i], su[j] * xu[j], st[j] * xt[j], fi, gi, fj, gj);
-      yu[i] += su[i] * fi;
-      yt[i] += st[i] * gi;
-      yu[j] += su[j] * fj;
-      yt[j] += st[j] * gj;
+      springs[c].apply(su[i] * u[i], st[i] * t[i], su[j] * u[j], st[j] * t[j], fi, gi, fj, gj);
+      au[i] += su[i] * fi;
+      at[i] += st[i] * gi;
+      au[j] += su[j] * fj;
+      at[j] += st[j] * gj;
     }
-    double rayleigh = 0.0, image2 = 0.0;
+  };
+  auto dot = [&](const std::vector<Vec3>& au, const std::vector<Vec3>& at,
+                 const std::vector<Vec3>& bu, const std::vector<Vec3>& bt) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < n; ++k)
+      sum += au[k].dot(bu[k]) + at[k].dot(bt[k]);
+    return sum;
+  };
+  // Lanczos from the unit start vector x: the largest Ritz value θ of the tridiagonal T_m, a
+  // lower bound of ω_max², plus the residual ‖Ay − θy‖ = β_m |s_m| of its Ritz vector y.
+  // Power iteration (used before) converges at the rate of the top gap, which the clustered top
+  // modes of a bidisperse crystal make ~1e-4: after 200 iterations its ρ + ‖r‖ still sat 1e-3
+  // below ω_max² (measured on the 1:5 decorated crystal of verification/time_step_checks: Δt
+  // 5e-4 above the stability threshold; 1e-4 at 1:10); the Krylov space converges at the rate
+  // of the square root of the gap. No reorthogonalisation: the extreme Ritz value stays
+  // accurate when orthogonality is lost (Paige), only copies of it appear.
+  std::vector<Vec3> pu(n, Vec3::Zero()), pt(n, Vec3::Zero()); // previous Lanczos vector
+  std::vector<double> alpha, beta;
+  double theta = 0.0, residual = 0.0, previous_beta = 0.0;
+  const int limit =
+      static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(iterations), 6 * n));
+  for (int it = 0; it < limit; ++it) {
+    apply(xu, xt, yu, yt);
+    const double a = dot(xu, xt, yu, yt);
     for (std::size_t k = 0; k < n; ++k) {
-      rayleigh += xu[k].dot(yu[k]) + xt[k].dot(yt[k]);
-      image2 += yu[k].squaredNorm() + yt[k].squaredNorm();
+      yu[k] -= a * xu[k] + previous_beta * pu[k];
+      yt[k] -= a * xt[k] + previous_beta * pt[k];
     }
-    // ‖Ax − ρx‖ of the unit x: an eigenvalue lies within it of ρ, and ρ ≤ λ_max, so ρ + ‖r‖
-    // is the estimate of λ_max: on the safe side of the top of the spectrum where ρ alone,
-    // not yet converged (clustered top modes of a polydisperse packing), would put 2/√ρ above
-    // the stability threshold (measured: +0.13 % at size ratio 1:5).
-    residual = std::sqrt(std::max(image2 - rayleigh * rayleigh, 0.0));
-    const bool converged = it > 10 && residual <= 1e-8 * std::abs(rayleigh);
-    lambda = rayleigh;
-    xu.swap(yu);
-    xt.swap(yt);
-    normalise(xu, xt);
-    if (converged) break;
+    // One pass of local reorthogonalisation against x keeps the recurrence accurate.
+    const double again = dot(xu, xt, yu, yt);
+    for (std::size_t k = 0; k < n; ++k) {
+      yu[k] -= again * xu[k];
+      yt[k] -= again * xt[k];
+    }
+    const double b = std::sqrt(std::max(dot(yu, yt, yu, yt), 0.0));
+    alpha.push_back(a + again);
+    beta.push_back(b);
+    const int m = static_cast<int>(alpha.size());
+    Eigen::VectorXd diagonal(m), off(std::max(m - 1, 1));
+    for (int k = 0; k < m; ++k)
+      diagonal[k] = alpha[k];
+    for (int k = 0; k + 1 < m; ++k)
+      off[k] = beta[k];
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> tri;
+    tri.computeFromTridiagonal(diagonal, off.head(m - 1), Eigen::ComputeEigenvectors);
+    theta = tri.eigenvalues()[m - 1];
+    residual = b * std::abs(tri.eigenvectors()(m - 1, m - 1));
+    if (residual <= 1e-10 * std::abs(theta) || b <= 1e-300) break;
+    pu.swap(xu);
+    pt.swap(xt);
+    for (std::size_t k = 0; k < n; ++k) {
+      xu[k] = yu[k] / b;
+      xt[k] = yt[k] / b;
+    }
+    previous_beta = b;
   }
+  const double lambda = theta;
   const double top = lambda + residual;
   return top > 0.0 ? 2.0 / std::sqrt(top) : std::numeric_limits<double>::infinity();
 }

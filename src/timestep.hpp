@@ -15,9 +15,10 @@ double p_wave_time_step(const Particles& particles, double young_modulus);
 // infinity when no contact carries stiffness.
 double gershgorin_time_step(const State& state, const ContactLawVariant& law);
 
-// 2/ω_max with ω_max² estimated as ρ + ‖Kx − ρx‖ after power iteration on M^{-1/2} K M^{-1/2}
-// (ρ the Rayleigh quotient, a lower bound of ω_max²; the residual term keeps an unconverged
-// iteration on the safe side) [s]; stops at a residual of 1e-8 ρ or after `iterations`.
+// 2/ω_max with ω_max² estimated as θ + ‖Ky − θy‖ after Lanczos on M^{-1/2} K M^{-1/2} (θ the
+// largest Ritz value, a lower bound of ω_max², y its Ritz vector; the residual term keeps an
+// unconverged iteration on the safe side) [s]; stops at a residual of 1e-10 θ or after
+// `iterations` Lanczos steps.
 // K is the tangent stiffness of the touching contacts: k_n, k_t as last evaluated, rolling and
 // twisting stiffnesses of the law, lever arms R − δ/2; the geometric (pre-stress) term is left
 // out (O(δ/R), verification_formulas §0). Kinematic particles are held.

@@ -284,7 +284,7 @@ CheckResult chain_mode_projection_check(const CheckOptions& options) {
 
   // The uncorrected Verlet frequency against Δt: ω̃/ω − 1 = (ωΔt)²/24 + O(Δt⁴) (§1a), order 2.
   // One longitudinal mode at q = π/(2a) (j = N/4), Δt from 0.4 to 0.025 × 2/ω_max; each level
-  // timed as the minimum of 5 repetitions.
+  // timed by time_level (minimum CPU time of 5 repetitions).
   {
     const double q = 2.0 * pi * (count / 4) / (count * spacing);
     const ChainMode mode = chain_mode(chain, Branch::longitudinal, q);
@@ -292,16 +292,12 @@ CheckResult chain_mode_projection_check(const CheckOptions& options) {
     double last_error = 0.0, last_wall = 0.0, last_dt = 0.0;
     for (const double fraction : {0.4, 0.2, 0.1, 0.05, 0.025}) {
       const double dt = fraction * 2.0 / omega_max;
-      double wall = inf;
       ModeRun r;
-      for (int repeat = 0; repeat < 5; ++repeat) {
-        r = run_mode(chain, mode, q, dt, 5.0);
-        wall = std::min(wall, r.wall_s);
-      }
+      const LevelCost cost = time_level([&] { r = run_mode(chain, mode, q, dt, 5.0); });
       last_error = r.observed / mode.frequency - 1.0;
-      last_wall = wall;
+      last_wall = cost.wall_s;
       last_dt = dt;
-      study.points.push_back({dt, last_error, wall});
+      study.points.push_back({dt, last_error, cost.wall_s, cost.cpu_s, cost.repetitions});
     }
     // The observed error against the Verlet dispersion ω̃ = (2/Δt) arcsin(ωΔt/2) of §1a at the
     // finest level (ω̃/ω − 1 = 2.6e-5 there): measured 5.4e-7 relative (the fit's rounding,

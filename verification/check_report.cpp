@@ -24,6 +24,7 @@
 #include <omp.h>
 #include <sstream>
 #include <stdexcept>
+#include <time.h>
 
 namespace granwave::verification {
 namespace {
@@ -199,6 +200,78 @@ double ConvergenceStudy::observed_order() const {
   }
   const double n = static_cast<double>(points.size());
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+namespace {
+
+// Slope of log|y| against log x by least squares over the points with x > 0 [-].
+double log_log_slope(const std::vector<std::pair<double, double>>& xy) {
+  double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, n = 0.0;
+  for (const auto& [xv, yv] : xy) {
+    if (!(xv > 0.0) || yv == 0.0) continue;
+    const double x = std::log(xv), y = std::log(std::abs(yv));
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+    n += 1.0;
+  }
+  return n < 2.0 ? 0.0 : (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+} // namespace
+
+LevelCost time_level(const std::function<void()>& run) {
+  LevelCost cost{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                 0};
+  while (cost.repetitions < 5) {
+    const double cpu0 = process_cpu_seconds();
+    const auto wall0 = std::chrono::steady_clock::now();
+    run();
+    const double cpu = process_cpu_seconds() - cpu0;
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    cost.cpu_s = std::min(cost.cpu_s, cpu);
+    cost.wall_s = std::min(cost.wall_s, wall);
+    ++cost.repetitions;
+    if (cost.repetitions == 1 && cpu >= 0.1) break;
+  }
+  return cost;
+}
+
+double ConvergenceStudy::work_precision_order() const {
+  std::vector<std::pair<double, double>> xy;
+  for (const ConvergencePoint& p : points)
+    xy.emplace_back(p.cpu_s, p.error);
+  return log_log_slope(xy);
+}
+
+double ConvergenceStudy::cost_order() const {
+  std::vector<std::pair<double, double>> xy;
+  for (const ConvergencePoint& p : points)
+    if (p.cpu_s > 0.0) xy.emplace_back(p.parameter, p.cpu_s);
+  return log_log_slope(xy);
+}
+
+bool ConvergenceStudy::cost_monotone() const {
+  // Levels in any order: sort by cost direction of the parameter (finer = more expensive).
+  std::vector<ConvergencePoint> sorted = points;
+  if (sorted.size() < 2 || sorted.front().cpu_s <= 0.0) return true;
+  std::sort(sorted.begin(), sorted.end(), [](const ConvergencePoint& a, const ConvergencePoint& b) {
+    return a.parameter < b.parameter;
+  });
+  const bool rising = cost_order() > 0.0;
+  for (std::size_t k = 1; k < sorted.size(); ++k)
+    if (rising ? !(sorted[k].cpu_s > sorted[k - 1].cpu_s)
+               : !(sorted[k].cpu_s < sorted[k - 1].cpu_s))
+      return false;
+  return true;
 }
 
 const char* class_name(CheckClass check_class) {
@@ -510,11 +583,16 @@ void write_report_json(const std::filesystem::path& file, const Report& report) 
     o << (k ? ",\n    " : "\n    ") << "{\"study\": " << json_string(c.name)
       << ", \"parameter\": " << json_string(c.parameter)
       << ", \"expected_order\": " << json_number(c.expected_order)
-      << ", \"observed_order\": " << json_number(c.observed_order()) << ", \"points\": [";
+      << ", \"observed_order\": " << json_number(c.observed_order())
+      << ", \"cost_order\": " << json_number(c.cost_order())
+      << ", \"work_precision_order\": " << json_number(c.work_precision_order())
+      << ", \"cost_monotone\": " << (c.cost_monotone() ? "true" : "false") << ", \"points\": [";
     for (std::size_t q = 0; q < c.points.size(); ++q)
       o << (q ? ", " : "") << "{\"parameter_value\": " << json_number(c.points[q].parameter)
         << ", \"rel_error\": " << json_number(c.points[q].error)
-        << ", \"wall_s\": " << json_number(c.points[q].wall_s) << "}";
+        << ", \"wall_s\": " << json_number(c.points[q].wall_s)
+        << ", \"cpu_s\": " << json_number(c.points[q].cpu_s)
+        << ", \"repetitions\": " << c.points[q].repetitions << "}";
     o << "]}";
   }
   o << (report.studies.empty() ? "]\n}\n" : "\n  ]\n}\n");
@@ -522,14 +600,15 @@ void write_report_json(const std::filesystem::path& file, const Report& report) 
 }
 
 void write_convergence_csv(const std::filesystem::path& file, const Report& report) {
-  std::string text =
-      "study,parameter,parameter_value,rel_error,wall_s,expected_order,observed_order\n";
-  char line[512];
+  std::string text = "study,parameter,parameter_value,rel_error,wall_s,cpu_s,repetitions,"
+                     "expected_order,observed_order,cost_order,work_precision_order\n";
+  char line[640];
   for (const ConvergenceStudy& c : report.studies)
     for (const ConvergencePoint& p : c.points) {
-      std::snprintf(line, sizeof line, "%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g\n", c.name.c_str(),
-                    c.parameter.c_str(), p.parameter, p.error, p.wall_s, c.expected_order,
-                    c.observed_order());
+      std::snprintf(line, sizeof line, "%s,%s,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g\n",
+                    c.name.c_str(), c.parameter.c_str(), p.parameter, p.error, p.wall_s, p.cpu_s,
+                    p.repetitions, c.expected_order, c.observed_order(), c.cost_order(),
+                    c.work_precision_order());
       text += line;
     }
   write_text_atomic(file, text);
@@ -589,17 +668,25 @@ void write_report_markdown(const std::filesystem::path& file, const Report& repo
     o << line << source << " |\n";
   }
   if (!report.studies.empty()) {
-    o << "\n## Convergence (error ∝ parameter^order; data in convergence.csv)\n\n"
-         "| study | parameter | levels | expected order | observed order | smallest error | "
-         "its wall time [s] |\n|---|---|---|---|---|---|---|\n";
+    o << "\n## Convergence and work–precision (error ∝ parameter^order ∝ CPU^wp; data in "
+         "convergence.csv, plot convergence.png)\n\n"
+         "Each level's CPU time is the minimum over its repetitions (5, or 1 run of ≥ 0.1 s). "
+         "Expected work–precision order = expected order / measured cost order.\n\n"
+         "| study | parameter | levels | expected order | observed order | cost order | "
+         "expected wp order | observed wp order | cost monotone | smallest error | its CPU "
+         "[s] |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const ConvergenceStudy& c : report.studies) {
       const auto best = std::min_element(c.points.begin(), c.points.end(), [](auto& a, auto& b) {
         return std::abs(a.error) < std::abs(b.error);
       });
-      std::snprintf(line, sizeof line, "| %s | %s | %zu | %.2f | %.3f | %.2e | %.3f |\n",
+      const double cost = c.cost_order();
+      std::snprintf(line, sizeof line,
+                    "| %s | %s | %zu | %.2f | %.3f | %.3f | %.2f | %.3f | %s | %.2e | %.3g |\n",
                     c.name.c_str(), c.parameter.c_str(), c.points.size(), c.expected_order,
-                    c.observed_order(), best == c.points.end() ? 0.0 : std::abs(best->error),
-                    best == c.points.end() ? 0.0 : best->wall_s);
+                    c.observed_order(), cost, cost != 0.0 ? c.expected_order / cost : 0.0,
+                    c.work_precision_order(), c.cost_monotone() ? "yes" : "NO",
+                    best == c.points.end() ? 0.0 : std::abs(best->error),
+                    best == c.points.end() ? 0.0 : best->cpu_s);
       o << line;
     }
   }
@@ -647,14 +734,19 @@ void print_summary(const Report& report) {
     std::printf("  (%s) %-22s %3d checks %5d rows\n", class_letter(n.check_class),
                 class_name(n.check_class), n.checks, n.rows);
   if (!report.studies.empty()) {
-    std::printf("\nconvergence (error ∝ parameter^order)\n%-48s %-10s %6s %9s %9s %12s\n", "study",
-                "parameter", "levels", "expected", "observed", "total_wall_s");
+    std::printf("\nconvergence and work-precision (error ∝ parameter^order ∝ cpu^wp; expected "
+                "wp = expected / cost order)\n%-48s %-16s %6s %9s %9s %7s %8s %8s %9s %12s\n",
+                "study", "parameter", "levels", "expected", "observed", "cost", "exp_wp", "obs_wp",
+                "monotone", "total_cpu_s");
     for (const ConvergenceStudy& c : report.studies) {
-      double wall = 0.0;
+      double cpu = 0.0;
       for (const ConvergencePoint& p : c.points)
-        wall += p.wall_s;
-      std::printf("%-48s %-10s %6zu %9.2f %9.3f %12.3f\n", c.name.c_str(), c.parameter.c_str(),
-                  c.points.size(), c.expected_order, c.observed_order(), wall);
+        cpu += p.cpu_s * p.repetitions;
+      const double cost = c.cost_order();
+      std::printf("%-48s %-16s %6zu %9.2f %9.3f %7.3f %8.2f %8.3f %9s %12.3f\n", c.name.c_str(),
+                  c.parameter.c_str(), c.points.size(), c.expected_order, c.observed_order(), cost,
+                  cost != 0.0 ? c.expected_order / cost : 0.0, c.work_precision_order(),
+                  c.cost_monotone() ? "yes" : "NO", cpu);
     }
   }
   std::fflush(stdout);

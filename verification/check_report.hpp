@@ -74,13 +74,30 @@ struct CheckOptions {
   std::function<int(const std::vector<std::string>&)> run_command, probe_command;
 };
 
-// One level of a convergence study: the error of a quantity at one resolution and the wall
-// time that level cost.
+// One level of a convergence study: the error of a quantity at one resolution and what that
+// level cost (a point of the work–precision diagram).
 struct ConvergencePoint {
   double parameter = 0.0; // the resolution parameter (Δt [s], particle count [-], ...)
   double error = 0.0;     // relative error of the quantity [-] (its magnitude enters the order)
   double wall_s = 0.0;    // [s]
+  // CPU seconds of the level (all threads of the process), the minimum over `repetitions`
+  // runs (time_level); 0 where a level is not timed that way [s].
+  double cpu_s = 0.0;
+  int repetitions = 0; // [-]
 };
+
+// The cost of one level, measured so that the work–precision diagram cannot fold back by timer
+// noise: `run` is repeated until it has run 5 times, or once if that run took ≥ 0.1 s of CPU,
+// and the minimum process CPU time of a run is kept (a level of a few ms, timed once, scatters
+// by more than the factor 2 between neighbouring levels on a loaded machine; the minimum of 5
+// is the run least disturbed by other processes). wall_s is the minimum wall time of the same
+// runs.
+struct LevelCost {
+  double cpu_s = 0.0;  // [s]
+  double wall_s = 0.0; // [s]
+  int repetitions = 0; // [-]
+};
+LevelCost time_level(const std::function<void()>& run);
 
 // error ∝ parameter^expected_order in the asymptotic range (2 for Δt under velocity Verlet).
 struct ConvergenceStudy {
@@ -90,6 +107,15 @@ struct ConvergenceStudy {
   std::vector<ConvergencePoint> points;
   // Least-squares slope of log|error| against log parameter [-].
   double observed_order() const;
+  // Least-squares slope of log|error| against log CPU seconds [-] (0 without CPU times): the
+  // work–precision order, expected_order / (the cost's order in the parameter).
+  double work_precision_order() const;
+  // The CPU cost grows strictly from the coarsest to the finest level (the diagram does not
+  // fold back); true when the levels carry no CPU times.
+  bool cost_monotone() const;
+  // Least-squares slope of log CPU seconds against log parameter [-] (−1 for a Δt study whose
+  // cost is the step count; flatter where a fixed set-up cost dominates the coarse levels).
+  double cost_order() const;
 };
 
 struct CheckResult {
@@ -143,8 +169,8 @@ Report run_checks(const CheckOptions& options, const std::string& only);
 void write_report_json(const std::filesystem::path& file, const Report& report);
 // The same content as a Markdown document: summary per check, convergence orders, every row.
 void write_report_markdown(const std::filesystem::path& file, const Report& report);
-// Columns study, parameter, parameter_value, rel_error, wall_s, expected_order, observed_order
-// (one line per level), written atomically.
+// Columns study, parameter, parameter_value, rel_error, wall_s, cpu_s, repetitions,
+// expected_order, observed_order, work_precision_order (one line per level), written atomically.
 void write_convergence_csv(const std::filesystem::path& file, const Report& report);
 // Summary table per check, then the convergence studies (observed next to expected order).
 void print_summary(const Report& report);

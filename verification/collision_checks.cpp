@@ -216,10 +216,11 @@ CheckResult hertz_collision_check(const CheckOptions& options) {
     rows.push_back(compare_row(name, prefix + ".contact_time_vs_table", "s", m.contact_time,
                                hc.contact_time, 1e-4, m.wall_s));
 
-    // Δt convergence: quick mode keeps glass with three levels.
+    // Δt convergence: quick mode keeps glass.
     if (options.quick && std::string(hc.label) != glass_case.label) continue;
+    // Four levels at least in both modes (a work–precision line needs them; each costs ms).
     const std::vector<double> divisions = options.quick
-                                              ? std::vector<double>{50, 100, 200}
+                                              ? std::vector<double>{50, 100, 200, 400}
                                               : std::vector<double>{20, 50, 100, 200, 400};
     // Velocity Verlet is second order; the parabolic peak fit (error O(Δt⁴) at a symmetric
     // maximum) and the interpolated start/end (exact on the free-flight side) do not lower it.
@@ -228,12 +229,17 @@ CheckResult hertz_collision_check(const CheckOptions& options) {
     ConvergenceStudy time{name + "." + prefix + ".contact_time", "dt_s", 2.0, {}};
     double wall = 0.0;
     for (const double division : divisions) {
-      const CollisionMeasurement c =
-          measure_hertz_collision(mat, chung_ooi_radius, chung_ooi_approach_speed, division);
-      overlap.points.push_back({c.time_step, c.max_overlap / ref.max_overlap - 1.0, c.wall_s});
-      force.points.push_back({c.time_step, c.max_force / ref.max_force - 1.0, c.wall_s});
-      time.points.push_back({c.time_step, c.contact_time / ref.contact_time - 1.0, c.wall_s});
-      wall += c.wall_s;
+      CollisionMeasurement c;
+      const LevelCost cost = time_level([&] {
+        c = measure_hertz_collision(mat, chung_ooi_radius, chung_ooi_approach_speed, division);
+      });
+      overlap.points.push_back({c.time_step, c.max_overlap / ref.max_overlap - 1.0, cost.wall_s,
+                                cost.cpu_s, cost.repetitions});
+      force.points.push_back({c.time_step, c.max_force / ref.max_force - 1.0, cost.wall_s,
+                              cost.cpu_s, cost.repetitions});
+      time.points.push_back({c.time_step, c.contact_time / ref.contact_time - 1.0, cost.wall_s,
+                             cost.cpu_s, cost.repetitions});
+      wall += cost.wall_s * cost.repetitions;
     }
     // ±0.3 leaves room for the higher-order terms at t_c/20 (formulas §3 table: local orders
     // 1.98 and 2.02) while rejecting first order. Measured 1.95 (δ_max), 1.94 (F_max), 1.99 (t_c).
@@ -602,9 +608,21 @@ CheckResult energy_conservation_check(const CheckOptions& options) {
                                seconds_since(start)));
   }
 
+  // Four levels, Δt = 0.1 … 0.0125 × 2/ω_max over the same simulated time (`steps` at 0.05);
+  // the rows below use the 0.05 level.
   const std::int64_t steps = options.quick ? 2000 : 6000;
-  const PackingRun coarse = run_packing(h, 0.05, steps);
-  const PackingRun fine = run_packing(h, 0.025, 2 * steps);
+  ConvergenceStudy study{name + ".max_rel_energy_error", "dt_s", 2.0, {}};
+  PackingRun coarse;
+  double study_wall = 0.0;
+  for (const double fraction : {0.1, 0.05, 0.025, 0.0125}) {
+    PackingRun r;
+    const auto level_steps = static_cast<std::int64_t>(std::llround(steps * 0.05 / fraction));
+    const LevelCost cost = time_level([&] { r = run_packing(h, fraction, level_steps); });
+    if (fraction == 0.05) coarse = r;
+    study.points.push_back(
+        {fraction * h.critical, r.max_energy_error, cost.wall_s, cost.cpu_s, cost.repetitions});
+    study_wall += cost.wall_s * cost.repetitions;
+  }
   // Velocity Verlet conserves a shadow energy H̃ = H + O(Δt²), so H oscillates without drift.
   // Per linear mode of frequency ω, H/H̃ − 1 ∈ [0, (ωΔt)²/4] (potential share × (ωΔt)²/4), so
   // at Δt = 0.05·2/ω_max (ω_max Δt = 0.1) the bound is 2.5e-3 with all energy in the top mode.
@@ -618,12 +636,10 @@ CheckResult energy_conservation_check(const CheckOptions& options) {
                              tolerance, coarse.wall_s));
   rows.push_back(compare_row(name, "final_rel_energy_error", "-",
                              std::abs(coarse.final_energy_error), 0.0, tolerance, coarse.wall_s));
-  // Halving Δt must divide the energy error by 4: observed order log2(ratio) in 2 ± 0.3.
-  ConvergenceStudy study{name + ".max_rel_energy_error", "dt_s", 2.0, {}};
-  study.points.push_back({0.05 * h.critical, coarse.max_energy_error, coarse.wall_s});
-  study.points.push_back({0.025 * h.critical, fine.max_energy_error, fine.wall_s});
-  rows.push_back(band_row(name, "energy_error_order", "-", study.observed_order(), 1.7, 2.3,
-                          coarse.wall_s + fine.wall_s));
+  // Halving Δt must divide the energy error by 4: the fitted order over the four levels in
+  // 2 ± 0.3 (the O(Δt⁴) term is (ωΔt)²/12 ≲ 0.3 % of the error at the coarsest level).
+  rows.push_back(
+      band_row(name, "energy_error_order", "-", study.observed_order(), 1.7, 2.3, study_wall));
   result.studies.push_back(study);
   // Pairwise equal and opposite forces keep Σ m v = 0 to rounding (1e-12 of Σ m|v|).
   rows.push_back(

@@ -140,8 +140,8 @@ CheckResult restitution_check(const CheckOptions&) {
     row.note = "binary Hertz impact, R = 2.5 mm, v0 = 3.9 m/s, dt = t_c/2000";
     result.rows.push_back(row);
   }
-  // The e error against Δt at e = 0.5 (alumina), t_c/25 … t_c/400, each level the minimum
-  // wall time of 5 repetitions: expected order 1 (half-step velocity in the dashpot). The
+  // The e error against Δt at e = 0.5 (alumina), t_c/25 … t_c/400, each level timed by
+  // time_level: expected order 1 (half-step velocity in the dashpot). The
   // levels scatter about the line with the phase of the last contact step (the dashpot force
   // ∝ δ^{1/4} is not small there): measured −9.97e-3, −1.94e-3, −2.29e-3, −6.1e-4, −5.4e-4,
   // fitted order 1.01.
@@ -153,13 +153,10 @@ CheckResult restitution_check(const CheckOptions&) {
       hertz_contact_time(effective_mass(mass, mass), effective_radius(impact_radius, impact_radius),
                          e_star, impact_speed);
   for (const double steps : {25.0, 50.0, 100.0, 200.0, 400.0}) {
-    double wall = std::numeric_limits<double>::infinity();
     RestitutionRun r;
-    for (int repeat = 0; repeat < 5; ++repeat) {
-      r = run_restitution(alumina, 0.5, steps);
-      wall = std::min(wall, r.wall_s);
-    }
-    study.points.push_back({t_c / steps, r.restitution / 0.5 - 1.0, wall});
+    const LevelCost cost = time_level([&] { r = run_restitution(alumina, 0.5, steps); });
+    study.points.push_back(
+        {t_c / steps, r.restitution / 0.5 - 1.0, cost.wall_s, cost.cpu_s, cost.repetitions});
   }
   result.studies.push_back(study);
   return result;
@@ -284,21 +281,17 @@ CheckResult sphere_wall_check(const CheckOptions&) {
     result.rows.push_back(compare_row(name, "aluminium_alloy.damped_e_0.50", "-", w.restitution,
                                       0.5, 5e-4, w.wall_s));
   }
-  // t_c error against Δt, t_c/25 … t_c/400, minimum wall time of 5 repetitions: order 2.
+  // t_c error against Δt, t_c/25 … t_c/400, each level timed by time_level: order 2.
   ConvergenceStudy study{name + ".aluminium_alloy.t_c", "dt_s", 2.0, {}};
   const double e_star = effective_young_modulus(aluminium_alloy.young_modulus,
                                                 aluminium_alloy.poisson_ratio, inf, 0.0);
   const HertzImpact ref = hertz_impact(sphere_mass(wall_radius_sphere, aluminium_alloy.density),
                                        wall_radius_sphere, e_star, wall_impact_speed);
   for (const double steps : {25.0, 50.0, 100.0, 200.0, 400.0}) {
-    double wall = inf;
     WallImpact w;
-    for (int repeat = 0; repeat < 5; ++repeat) {
-      w = run_wall_impact(aluminium_alloy, steps, 1.0);
-      wall = std::min(wall, w.wall_s);
-    }
-    study.points.push_back(
-        {ref.contact_time / steps, w.contact_time / ref.contact_time - 1.0, wall});
+    const LevelCost cost = time_level([&] { w = run_wall_impact(aluminium_alloy, steps, 1.0); });
+    study.points.push_back({ref.contact_time / steps, w.contact_time / ref.contact_time - 1.0,
+                            cost.wall_s, cost.cpu_s, cost.repetitions});
   }
   result.studies.push_back(study);
   return result;

@@ -246,7 +246,7 @@ CheckResult partial_slip_check(const CheckOptions&) {
     result.rows.push_back(row);
   }
   // The DEM β against Δt for test 6 at χ = 3 relative to the reference: the model difference
-  // (−47 %) stays as Δt → 0 (expected order 0); each level the minimum of 5 repetitions.
+  // (−47 %) stays as Δt → 0 (expected order 0); each level timed by time_level.
   {
     const ObliqueCase c{"", aluminium_alloy, 0.1, inf, 0.4, 0.2, 0.0, 7.0 * 0.4 * 0.2 / 0.3};
     const double reference = reference_beta(c, 4000, 20000.0);
@@ -256,13 +256,10 @@ CheckResult partial_slip_check(const CheckOptions&) {
         hertz_impact(p.effective_mass, p.effective_radius, p.effective_modulus, c.normal_speed)
             .contact_time;
     for (const double steps : {50.0, 100.0, 200.0, 400.0, 800.0}) {
-      double wall = inf;
       DemOblique d;
-      for (int repeat = 0; repeat < 5; ++repeat) {
-        d = run_dem(c, steps);
-        wall = std::min(wall, d.wall_s);
-      }
-      study.points.push_back({t_c / steps, d.beta / reference - 1.0, wall});
+      const LevelCost cost = time_level([&] { d = run_dem(c, steps); });
+      study.points.push_back(
+          {t_c / steps, d.beta / reference - 1.0, cost.wall_s, cost.cpu_s, cost.repetitions});
     }
     result.studies.push_back(study);
   }

@@ -1,5 +1,8 @@
 """Plots convergence.csv of `granwave verify`: |relative error| against the resolution parameter
-and against wall time, log-log, one line per study (observed and expected order in the legend)."""
+(observed and expected order in the legend) and the work-precision diagram, |relative error|
+against the CPU seconds of the level (the minimum over its repetitions; observed work-precision
+order next to the expected one, expected order / measured cost order), log-log, one line per
+study. Studies whose levels carry no CPU time (cpu_s = 0) appear in the left panel only."""
 import csv
 import os
 import sys
@@ -15,28 +18,43 @@ def main(csv_path, png_path):
     studies = OrderedDict()
     with open(csv_path, newline="") as f:
         for row in csv.DictReader(f):
-            s = studies.setdefault(row["study"], {"parameter": row["parameter"], "x": [], "err": [],
-                                                  "wall": [], "expected": float(row["expected_order"]),
-                                                  "observed": float(row["observed_order"])})
+            s = studies.setdefault(row["study"], {
+                "parameter": row["parameter"], "x": [], "err": [], "cpu": [],
+                "expected": float(row["expected_order"]),
+                "observed": float(row["observed_order"]),
+                "cost": float(row["cost_order"]),
+                "wp": float(row["work_precision_order"])})
             s["x"].append(float(row["parameter_value"]))
-            s["err"].append(abs(float(row["rel_error"])))
-            s["wall"].append(max(float(row["wall_s"]), 1e-6))
+            s["err"].append(max(abs(float(row["rel_error"])), 1e-300))
+            s["cpu"].append(float(row["cpu_s"]))
     parameters = list(OrderedDict.fromkeys(s["parameter"] for s in studies.values()))
-    fig, axes = plt.subplots(len(parameters), 2, figsize=(12, 4.2 * len(parameters)), squeeze=False)
+    fig, axes = plt.subplots(len(parameters), 2, figsize=(13, 4.4 * len(parameters)),
+                             squeeze=False)
     for row, parameter in enumerate(parameters):
         ax_p, ax_w = axes[row]
+        timed = False
         for name, s in studies.items():
             if s["parameter"] != parameter:
                 continue
             label = f"{name} (order {s['observed']:.2f}, expected {s['expected']:g})"
-            ax_p.loglog(s["x"], s["err"], "o-", label=label)
-            ax_w.loglog(s["wall"], s["err"], "o-", label=name)
+            line, = ax_p.loglog(s["x"], s["err"], "o-", label=label)
+            if all(c > 0.0 for c in s["cpu"]):
+                timed = True
+                expected_wp = s["expected"] / s["cost"] if s["cost"] != 0.0 else float("nan")
+                ax_w.loglog(s["cpu"], s["err"], "o-", color=line.get_color(),
+                            label=f"{name} (wp order {s['wp']:.2f}, expected {expected_wp:.2f})")
         ax_p.set_xlabel(parameter)
         ax_p.set_ylabel("|relative error| [-]")
         ax_p.legend(fontsize=7)
         ax_p.grid(True, which="both", alpha=0.3)
-        ax_w.set_xlabel("wall time of the level [s]")
+        ax_w.set_xlabel("CPU time of the level [s] (minimum of its repetitions)")
         ax_w.set_ylabel("|relative error| [-]")
+        ax_w.set_title("work-precision", fontsize=9)
+        if timed:
+            ax_w.legend(fontsize=7)
+        else:
+            ax_w.text(0.5, 0.5, "levels not timed (a sample-size study, not a discretisation)",
+                      ha="center", va="center", transform=ax_w.transAxes, fontsize=8)
         ax_w.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     tmp = png_path + ".tmp.png"

@@ -3,7 +3,11 @@
 // a dense eigen-solve of the closed-form contact stiffness.
 #include "verification/time_step_checks.hpp"
 
+#include "src/build_state.hpp"
+#include "src/input_error.hpp"
 #include "src/integrator.hpp"
+#include "src/protocol.hpp"
+#include "src/scene.hpp"
 #include "src/timestep.hpp"
 #include "verification/lattice_checks.hpp"
 #include "verification/references.hpp"
@@ -13,8 +17,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <random>
+#include <sstream>
 
 namespace granwave::verification {
 namespace {
@@ -93,6 +99,53 @@ bool grows_tenfold(State s, Physics ph, double time_step, double equilibrium_ene
   return false;
 }
 
+// A random polydisperse Hertz–Mindlin packing at rest in equilibrium:
+// cases/verification/polydisperse_packing.yaml (120 spheres, diameters uniform in [0.5, 1.5] mm)
+// servo-compressed and relaxed frictionless, then given the scene's friction (published
+// workflow, SCIENCE §4: friction lowered while compressing, then restored). Prepared with
+// friction, the relaxed packing held contacts at the Coulomb cap and a mode of negative
+// curvature in the stick linearisation (dense ω²_min/ω²_max = −1.1e-5 measured): any
+// perturbation slid and released stored energy (−540× the perturbation's within 1e4 steps),
+// so no Δt threshold exists to measure. Frictionless, the relaxed state is a minimum of the
+// Hertz energy (ω²_min/ω²_max = −3e-16, rounding); the tangential springs start unloaded and a
+// perturbation of 1e-3 of the overlap stays 1e3 × below the cap, so every contact sticks and
+// the dynamics are the linearisation the dense solve describes. Velocities are zeroed: the
+// relax stage leaves rattlers (no contact, so Cundall damping cannot act) moving.
+BinaryCrystal polydisperse_packing() {
+  const std::filesystem::path file = std::filesystem::path(GRANWAVE_SOURCE_DIR) / "cases" /
+                                     "verification" / "polydisperse_packing.yaml";
+  const Scene scene = load_scene(file);
+  Scene prep = scene;
+  auto* mindlin = std::get_if<MindlinTangential>(&prep.tangential);
+  if (mindlin == nullptr || !std::holds_alternative<HertzNormal>(scene.normal))
+    throw InputError(file.string() + ": key 'contact': the check needs hertz normal and mindlin "
+                                     "tangential parts");
+  mindlin->friction_angle = 0.0;
+  std::ostringstream log;
+  Simulation sim = build_simulation(prep, log);
+  run_protocol(prep, sim, 0, {}, log);
+  BinaryCrystal b;
+  b.state = sim.state;
+  // The servo's work on the cell belongs to the preparation, not to the runs from this state
+  // (the guard adds it to its budget).
+  b.state.boundary_work = 0.0;
+  for (std::size_t k = 0; k < b.state.particles.size(); ++k) {
+    b.state.particles.velocity[k] = Vec3::Zero();
+    b.state.particles.angular_velocity[k] = Vec3::Zero();
+  }
+  b.physics = physics_of(scene);
+  b.physics.damping = 0.0;
+  b.physics.time_step = sim.physics.time_step; // replaced by every run
+  const Material& m = scene.material;
+  const double g = shear_modulus(m.young_modulus, m.poisson_ratio);
+  b.springs.effective_young_modulus =
+      effective_young_modulus(m.young_modulus, m.poisson_ratio, m.young_modulus, m.poisson_ratio);
+  b.springs.effective_shear_modulus =
+      effective_shear_modulus(g, m.poisson_ratio, g, m.poisson_ratio);
+  prepare(b.state, b.physics);
+  return b;
+}
+
 } // namespace
 
 double DenseSpectrum::critical_time_step() const {
@@ -167,21 +220,24 @@ DenseSpectrum dense_spectrum(const State& s, const ReferenceSprings& k) {
 }
 
 GuardedRun run_guarded(State state, const Physics& physics, std::int64_t steps,
-                       std::int64_t check_every) {
+                       std::int64_t check_every, double reference_energy, double energy_growth) {
   const auto start = Clock::now();
   GuardedRun run;
   prepare(state, physics);
   StabilityGuard guard;
   guard.check_time_step = false;
   guard.check_every = check_every;
+  guard.reference_energy = reference_energy;
+  guard.energy_growth = energy_growth;
   run.message = "run finished without a StabilityError";
+  const std::int64_t first = state.step; // a prepared packing carries its preparation's steps
   try {
     run_steps(state, physics, steps, guard);
   } catch (const StabilityError& e) {
     run.stopped = true;
     run.message = e.what();
   }
-  run.stop_step = state.step;
+  run.stop_step = state.step - first;
   run.finite = state_finite(state);
   run.wall_s = seconds_since(start);
   return run;
@@ -253,6 +309,14 @@ CheckResult time_step_threshold_check(const CheckOptions& options) {
     const double amplitude = 1e-3 * mean_overlap(b.state); // the 1e-3 of the mean overlap
     cases.push_back(
         {"ratio_1_" + fmt("%.0f", 1.0 / ratio), b.state, b.physics, b.springs, amplitude});
+  }
+  {
+    // Random polydisperse Hertz–Mindlin packing (size ratio 1:3, rotations free, every contact
+    // sticking): the estimators on a disordered contact network, where the fastest mode is not
+    // set by one symmetric motif.
+    BinaryCrystal b = polydisperse_packing();
+    const double amplitude = 1e-3 * mean_overlap(b.state);
+    cases.push_back({"random_polydisperse_1_3", b.state, b.physics, b.springs, amplitude});
   }
   {
     // Zero-overlap bonded FCC crystal with tangential, rolling and twisting springs (the
@@ -338,12 +402,30 @@ CheckResult time_step_threshold_check(const CheckOptions& options) {
 std::vector<CheckRow> stability_past_limit_check(const CheckOptions&) {
   const std::string name = "stability_past_limit";
   std::vector<CheckRow> rows;
-  const std::int64_t steps = 5000; // ≈ 0.5 s per run here
+  const std::int64_t steps = 5000; // ≈ 0.1–0.5 s per run here
+  // Each case starts at rest from its equilibrium displaced by `perturbation` (the instability
+  // criterion of time_step_threshold: 1e-3 of the mean overlap), and the guard's budget is the
+  // energy that perturbation put in, E₀ − U_eq, with the ×10 of that criterion. Why not the
+  // guard's default budget (the total energy E₀ at the first check, ×1e3): near a stable
+  // equilibrium U ≥ U_eq, so a stable run's kinetic energy is bounded by E₀ − U_eq, not E₀; the
+  // pre-stress energy U_eq of a Hertz packing cannot turn into kinetic energy. Past the limit on
+  // a pre-stressed Hertz packing the unstable period-2 motion saturates instead of diverging:
+  // its growth lowers the overlaps (transverse swing of the fastest, rotational–tangential
+  // modes), k_n, k_t ∝ √δ fall and ω_max drops back to 2/Δt. Measured at 1.01×: the 1:5 crystal
+  // settles with every overlap 4.5 % down (k −2.3 %, ω −1.1 %: the 1 % excess) and a peak kinetic
+  // energy 2e-3 E₀ (1.5e3 × E₀ − U_eq); the random packing peaks at 7.6e-4 E₀ (1e3 × E₀ − U_eq).
+  // The default budget (×1e3 of E₀) never sees that: the previous design (jitter of 1e-2 of the
+  // overlap plus random velocities, E₀ − U_eq = 0.43 U_eq, overlaps swinging ±30 %) ran 5000
+  // steps at 1.01× unstopped, its kinetic energy falling (friction) while the Hertz amplitude
+  // dependence of ω hid the limit. With the perturbation's budget the criterion is the
+  // physical one and the same as the threshold measurement's; for a zero-pre-stress lattice
+  // (U_eq = 0) the budget equals the default one.
   struct Case {
     std::string label;
-    State state;
+    State state; // the equilibrium
     Physics physics;
     ReferenceSprings springs;
+    double perturbation; // displacement amplitude [m]
   };
   std::vector<Case> cases;
   {
@@ -361,45 +443,45 @@ std::vector<CheckRow> stability_past_limit_check(const CheckOptions&) {
     k.tangential_stiffness = spec.tangential_ratio * spec.normal_stiffness;
     k.rolling_stiffness = spec.rolling_ratio * spec.normal_stiffness * spec.radius * spec.radius;
     k.twisting_stiffness = spec.twisting_ratio * spec.normal_stiffness * spec.radius * spec.radius;
-    perturb_positions(c.state, 1e-9 * spec.radius, 11);
-    cases.push_back({"bonded_fcc_lattice", c.state, c.physics, k});
+    cases.push_back({"bonded_fcc_lattice", c.state, c.physics, k, 1e-9 * spec.radius});
   }
   {
-    // Bidisperse (1:5) Hertz–Mindlin packing with rotations, out of equilibrium: positions
-    // jittered by 1e-2 of the mean overlap, random velocities and spins.
+    // Bidisperse (1:5) decorated cubic Hertz–Mindlin crystal with rotations.
     BinaryCrystal b = decorated_cubic_crystal(0.2, 2, 1e-3);
-    const double overlap = mean_overlap(b.state);
-    perturb_positions(b.state, 1e-2 * overlap, 12);
-    std::mt19937_64 g(13);
-    const double small = 0.2e-3;
-    const double speed = 1e-2 * overlap * std::sqrt(b.springs.effective_young_modulus / 2500.0) /
-                         small; // ~1 % of the overlap per P-wave time of a small sphere
-    for (std::size_t k = 0; k < b.state.particles.size(); ++k)
-      for (int a = 0; a < 3; ++a) {
-        b.state.particles.velocity[k][a] = speed * symmetric_uniform(g);
-        b.state.particles.angular_velocity[k][a] =
-            speed / b.state.particles.radius[k] * symmetric_uniform(g);
-      }
-    cases.push_back({"bidisperse_1_5_hertz_mindlin", b.state, b.physics, b.springs});
+    const double amplitude = 1e-3 * mean_overlap(b.state);
+    cases.push_back({"bidisperse_1_5_hertz_mindlin", b.state, b.physics, b.springs, amplitude});
   }
+  {
+    // Random polydisperse (1:3) Hertz–Mindlin packing with rotations.
+    BinaryCrystal b = polydisperse_packing();
+    const double amplitude = 1e-3 * mean_overlap(b.state);
+    cases.push_back({"random_polydisperse_1_3", b.state, b.physics, b.springs, amplitude});
+  }
+  constexpr double growth = 10.0; // the ×10 of the instability criterion
   for (Case& cs : cases) {
     prepare(cs.state, cs.physics);
-    const double critical = dense_spectrum(cs.state, cs.springs).critical_time_step();
-    // Open finding: on the jittered bidisperse Hertz–Mindlin packing the energy criterion does
-    // not stop the run at 1.01× or 1.1× within 5000 steps (it does at 1.5×, step 30); not yet
-    // known whether the growth saturates or the dense reference overestimates ω_max there.
+    const double equilibrium_energy = energy(cs.state).total();
+    State perturbed = cs.state;
+    perturb_positions(perturbed, cs.perturbation, 11);
+    prepare(perturbed, cs.physics);
+    const double budget = energy(perturbed).total() - equilibrium_energy;
+    const double critical = dense_spectrum(perturbed, cs.springs).critical_time_step();
     for (const double factor : {1.01, 1.5}) {
       Physics ph = cs.physics;
       ph.time_step = factor * critical;
-      const GuardedRun run = run_guarded(cs.state, ph, steps);
-      rows.push_back(guarded_stop_row(
-          name, cs.label + ".dt_" + fmt("%.2f", factor) + "x_guarded_stop_step", run, steps));
+      const GuardedRun run = run_guarded(perturbed, ph, steps, 10, budget, growth);
+      CheckRow r = guarded_stop_row(
+          name, cs.label + ".dt_" + fmt("%.2f", factor) + "x_guarded_stop_step", run, steps);
+      r.note += "; budget E0 - U_eq = " + fmt("%.3e", budget) + " J";
+      rows.push_back(r);
     }
-    // Below the limit the same guard (pre-check off) lets the run finish. 0.95: the jittered
-    // Hertz overlaps (±2 %) and their oscillation move ω_max by ~1 % during the run.
+    // Below the limit the same guard (pre-check off, same budget) lets the run finish: velocity
+    // Verlet conserves ½v² + ½ω²u²(1 − (ωΔt/2)²) per linear mode, so from rest the kinetic
+    // energy never exceeds the perturbation's (the Hertz amplitude dependence at 1e-3 of the
+    // overlap moves ω by ~1e-6, far inside the 5 % margin).
     Physics ph = cs.physics;
     ph.time_step = 0.95 * critical;
-    const GuardedRun run = run_guarded(cs.state, ph, steps);
+    const GuardedRun run = run_guarded(perturbed, ph, steps, 10, budget, growth);
     CheckRow r = compare_row(name, cs.label + ".dt_0.95x_steps_completed", "steps",
                              static_cast<double>(run.stop_step), static_cast<double>(steps), 0.0,
                              run.wall_s);

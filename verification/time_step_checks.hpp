@@ -36,16 +36,20 @@ struct DenseSpectrum {
 DenseSpectrum dense_spectrum(const State& state, const ReferenceSprings& springs);
 
 // A run of the real integrator with StabilityGuard::check_time_step off (only the state and
-// energy criteria act), checked every `check_every` steps.
+// energy criteria act), checked every `check_every` steps. reference_energy < 0 leaves the
+// guard's budget at its default (the total energy at the first check); ≥ 0 sets it [J], with
+// energy_growth the guard's factor [-] (stability_past_limit: the perturbation's energy about
+// a pre-stressed equilibrium and the ×10 of the instability criterion).
 struct GuardedRun {
   bool stopped = false;       // the guard threw StabilityError
-  std::int64_t stop_step = 0; // state.step at the stop [-]
+  std::int64_t stop_step = 0; // steps run before the stop (or all of them) [-]
   bool finite = false;        // positions, velocities, spins, forces and energy finite then
   std::string message;
   double wall_s = 0.0;
 };
 GuardedRun run_guarded(State state, const Physics& physics, std::int64_t steps,
-                       std::int64_t check_every = 10);
+                       std::int64_t check_every = 10, double reference_energy = -1.0,
+                       double energy_growth = 1.0e3);
 // Band row stop_step ∈ [1, steps] that also fails unless the guard stopped the run with every
 // value finite; the note holds the guard's message.
 CheckRow guarded_stop_row(const std::string& name, const std::string& quantity,

@@ -310,14 +310,18 @@ CheckResult lattice_spectrum_check(const CheckOptions& options) {
                                                     c.physics.time_step);
     ConvergenceStudy study{name + ".fcc_001.L.record_length", "record_length_s", -4.0, {}};
     // From 3 periods (the line 3 bins above DC, 1 bin above the fit's lower end) to 8.
-    const std::vector<int> periods =
-        options.quick ? std::vector<int>{3, 6} : std::vector<int>{3, 4, 6, 8};
+    // Four levels in quick mode too (a work–precision line needs them): ~60 CPU s.
+    const std::vector<int> periods = {3, 4, 6, 8};
     for (const int m : periods) {
-      const Ridge r = measure_ridge(c, 2, probes::ColumnBoundary::periodic, m * period, 1,
-                                    options.spectral, true);
+      Ridge r;
+      const LevelCost cost = time_level([&] {
+        r = measure_ridge(c, 2, probes::ColumnBoundary::periodic, m * period, 1, options.spectral,
+                          true);
+      });
       const double error = r.fitted.empty() ? 1.0 : r.fitted[0] / r.bloch[0] - 1.0;
       const double bias = r.fitted.empty() ? 0.0 : pure_line_bias(r, 0, options.spectral);
-      study.points.push_back({m * period, std::abs(error), r.wall_s});
+      study.points.push_back(
+          {m * period, std::abs(error), cost.wall_s, cost.cpu_s, cost.repetitions});
       // The simulated line against the window bias of an exact line cos(ω̃t) at the Bloch
       // frequency: they differ by 0.4, 0.6, 1.7 and 4 % at m = 3, 4, 6, 8. A tenth of the
       // impulse leaves 0.3 and 0.2 % at m = 6, 8, so the growing part is the Hertz amplitude
