@@ -306,13 +306,17 @@ std::vector<CheckRow> oblique_gross_sliding_check(const CheckOptions& options) {
   // normal and lever arm R, the DEM has lever arm R − δ/2 and (for the pair) a normal that
   // turns by O(δ_max/R) during the impact. Both corrections are O(δ_max/R) ≲ 3e-4, velocity
   // Verlet adds O((Δt/t_c)²) ≈ 3e-5 at t_c/200; formulas §6 item 4 asks for 1e-3. Measured
-  // (full mode): pair Δv_t 4.3e-5, RΔω 7.3e-5; wall Δv_t 3.1e-6, RΔω 3.4e-5, β 5.9e-5.
+  // quick (t_c/100) / full (t_c/200): pair Δv_t 4.1e-5 / 4.3e-5, RΔω 7.5e-5 / 7.3e-5, Δv_n
+  // 1.9e-5 / 1.7e-5; wall Δv_t 4.7e-6 / 3.1e-6, RΔω 3.6e-5 / 3.4e-5, Δv_n 3.4e-6 / 1.8e-6,
+  // e_t 1.2e-6 / 7.7e-7, β 6.3e-5 / 5.9e-5. Each row's tolerance is below 10× the larger of
+  // the two (margins 8–10, stated at each): the O(δ/R) bound above is an upper bound that the
+  // symmetric cases do not reach, so it is not used as the tolerance. A rigid-body result with
+  // a wrong factor (7/2, 5/2, 1 + e) misses by ≥ 1e-2.
   const Material mat = chung_ooi_aluminium;
   const double radius = 0.1;
   const double normal_speed = 0.02;                             // V_n of each body [m/s]
   const double friction_coefficient = std::tan(std::atan(0.4)); // friction angle atan(0.4)
   const double restitution = 1.0; // undamped Hertz (hertz_collision: 1 ± 1e-5)
-  const double tolerance = 1e-3;
   const double steps_per_contact = options.quick ? 100.0 : 200.0;
   const double mass = sphere_mass(radius, mat.density);
   const double shear = shear_modulus(mat.young_modulus, mat.poisson_ratio);
@@ -347,16 +351,17 @@ std::vector<CheckRow> oblique_gross_sliding_check(const CheckOptions& options) {
         friction_coefficient, steps_per_contact, t_c);
     // Friction on j acts along +ŷ (against its slip −ŷ), on i along −ŷ; both torques are −ẑ.
     rows.push_back(compare_row(name, "pair.dv_t_j", "m/s", o.velocity_change.y(),
-                               ref.tangential_velocity_change, tolerance, o.wall_s));
+                               ref.tangential_velocity_change, 4e-4 /* margin 9.3 */, o.wall_s));
     rows.push_back(compare_row(name, "pair.dv_t_i", "m/s", o.partner_velocity_change.y(),
-                               -ref.tangential_velocity_change, tolerance, o.wall_s));
+                               -ref.tangential_velocity_change, 4e-4 /* margin 9.3 */, o.wall_s));
     rows.push_back(compare_row(name, "pair.R_dw_j", "m/s", radius * o.spin_change.z(),
-                               -ref.spin_change_times_radius, tolerance, o.wall_s));
+                               -ref.spin_change_times_radius, 7e-4 /* margin 9.3 */, o.wall_s));
     rows.push_back(compare_row(name, "pair.R_dw_i", "m/s", radius * o.partner_spin_change.z(),
-                               -ref.spin_change_times_radius, tolerance, o.wall_s));
+                               -ref.spin_change_times_radius, 7e-4 /* margin 9.3 */, o.wall_s));
     // Normal impulse J_n = m(1+e)V_n: Δv_n of j is −(1+e)V_n·(−x̂) = +2V_n x̂.
     rows.push_back(compare_row(name, "pair.dv_n_j", "m/s", o.velocity_change.x(),
-                               (1.0 + restitution) * normal_speed, tolerance, o.wall_s));
+                               (1.0 + restitution) * normal_speed, 1.5e-4 /* margin 7.9 */,
+                               o.wall_s));
     // Every touching step must be at the Coulomb cap (gross sliding throughout).
     rows.push_back(
         band_row(name, "pair.sliding_fraction", "-", o.sliding_fraction, 1.0, 1.0, o.wall_s));
@@ -394,21 +399,22 @@ std::vector<CheckRow> oblique_gross_sliding_check(const CheckOptions& options) {
     // Friction on the sphere is −ŷ; its torque (−R x̂) × (−F ŷ) = +RF ẑ. The contact point
     // moves at u_c = v_y − Rω_z.
     rows.push_back(compare_row(name, "wall.dv_t", "m/s", o.velocity_change.y(),
-                               -ref.tangential_velocity_change, tolerance, o.wall_s));
+                               -ref.tangential_velocity_change, 4e-5 /* margin 8.5 */, o.wall_s));
     rows.push_back(compare_row(name, "wall.R_dw", "m/s", radius * o.spin_change.z(),
-                               ref.spin_change_times_radius, tolerance, o.wall_s));
+                               ref.spin_change_times_radius, 3e-4 /* margin 8.3 */, o.wall_s));
     rows.push_back(compare_row(name, "wall.dv_n", "m/s", o.velocity_change.x(),
-                               (1.0 + restitution) * normal_speed, tolerance, o.wall_s));
+                               (1.0 + restitution) * normal_speed, 3e-5 /* margin 8.8 */,
+                               o.wall_s));
     rows.push_back(compare_row(
         name, "wall.tangential_restitution", "-", o.final_velocity.y() / tangential_speed,
         sphere_wall_tangential_restitution(normal_speed, tangential_speed, friction_coefficient,
                                            restitution),
-        tolerance, o.wall_s));
+        1e-5 /* margin 8.5 */, o.wall_s));
     const double slip_after = o.final_velocity.y() - radius * o.final_spin.z();
     rows.push_back(compare_row(name, "wall.slip_reversal_beta", "-", -slip_after / tangential_speed,
                                sphere_wall_slip_reversal(normal_speed, tangential_speed,
                                                          friction_coefficient, restitution),
-                               tolerance, o.wall_s));
+                               6e-4 /* margin 9.5 */, o.wall_s));
     rows.push_back(
         band_row(name, "wall.sliding_fraction", "-", o.sliding_fraction, 1.0, 1.0, o.wall_s));
   }
@@ -600,6 +606,9 @@ CheckResult energy_conservation_check(const CheckOptions& options) {
       u += hertz_potential_energy(normal.effective_modulus, effective_radius(ri, rj), c.overlap[k]);
       ++touching;
     }
+    // The core's stored U against the closed form (2/5)F δ per contact, summed here: rounding
+    // of ~N_c terms (≲ N_c · 1e-16 ≈ 1e-13; measured 1.6e-16); 1e-12, a rounding bound, not 10×
+    // this machine's last digit (the SIMD path changes it).
     rows.push_back(compare_row(name, "potential_energy_formula", "J", energy(h.state).potential, u,
                                1e-12, seconds_since(start)));
     // FCC nearest neighbours all touch: 6 contacts per particle.
@@ -775,15 +784,17 @@ std::vector<CheckRow> stability_guard_check(const CheckOptions& options) {
     const auto start = Clock::now();
     const HertzChain c = hertz_chain();
     const double exact = chain_critical_time_step(c.stiffness, c.mass); // √(m/k)
-    // All contacts are equal to rounding (~1e-11 of δ₀ from box-scale positions) and the power
-    // iteration stops at a 1e-10 change of the Rayleigh quotient on a spectrum whose top gap
-    // is 15 %, so 2/√λ agrees to ≲ 1e-10; 1e-9 leaves a margin of 10.
+    // All contacts are equal to rounding (~1e-11 of δ₀ from box-scale positions, i.e. ~1e-12
+    // of k_n ∝ √δ₀ and of 2/ω_max) and Lanczos stops at a Ritz residual of 1e-10 θ on a
+    // spectrum whose top gap is 15 %, so 2/√λ agrees to ≲ 1e-12 (measured 1.2e-13); 1e-11
+    // (rounding of the overlaps with a margin of 10; not tied to this machine's last digits).
     rows.push_back(compare_row(name, "chain.stiffness_time_step", "s",
-                               stiffness_time_step(c.state, c.physics.law), exact, 1e-9,
+                               stiffness_time_step(c.state, c.physics.law), exact, 1e-11,
                                seconds_since(start)));
-    // Gershgorin is exact on the ring (row sum 4k/m = ω_max²).
+    // Gershgorin is exact on the ring (row sum 4k/m = ω_max²): the same rounding (measured
+    // 8.7e-14); 1e-11.
     rows.push_back(compare_row(name, "chain.gershgorin_time_step", "s",
-                               gershgorin_time_step(c.state, c.physics.law), exact, 1e-9,
+                               gershgorin_time_step(c.state, c.physics.law), exact, 1e-11,
                                seconds_since(start)));
     Physics ph = c.physics;
     ph.time_step = 1.01 * exact;

@@ -308,7 +308,12 @@ CheckResult emt_packing_check(const CheckOptions& options) {
     rows.push_back(band_row(name, prefix + "pressure_over_target", "-", m.mean_stress / target,
                             0.95, 1.05, packing.wall_s));
 
-    // Affine moduli from the core against the full contact sums (affine_moduli.md).
+    // Affine moduli from the core against the full contact sums (affine_moduli.md). The core's
+    // are a central difference at a strain that changes no touching overlap by more than 1e-3
+    // of itself: the Hertz curvature leaves ≲ (1e-3)²/24 ≈ 4e-8 on the weakest contact, less on
+    // the sums, plus rounding (the strain floor 1e-9 is not reached). Measured worst 4.3e-8
+    // (quick) and 4.6e-8 (full), the tensor at 0.1 MPa; ≤ 2.7e-9 at 1 and 10 MPa. Tolerance
+    // 4e-7: 10× the bound, margin 8.7 on the worst.
     const double floor = 1e-9;
     const double strain = linear_strain_amplitude(s, 1e-3, floor);
     const ModuliMatrix core = affine_moduli_from_core(s, packing.simulation.physics, strain);
@@ -321,7 +326,7 @@ CheckResult emt_packing_check(const CheckOptions& options) {
     const double scale = full.cwiseAbs().maxCoeff();
     CheckRow tensor =
         compare_row(name, prefix + "affine_tensor_max_abs_diff_over_max", "-",
-                    (core - full).cwiseAbs().maxCoeff() / scale, 0.0, 1e-6, affine_wall);
+                    (core - full).cwiseAbs().maxCoeff() / scale, 0.0, 4e-7, affine_wall);
     char note[96];
     std::snprintf(note, sizeof note, "strain amplitude %.3g", strain);
     tensor.note = note;
@@ -330,9 +335,9 @@ CheckResult emt_packing_check(const CheckOptions& options) {
     const IsotropicModuli full_iso = isotropic_projection(full);
     const IsotropicModuli born_iso = isotropic_projection(born);
     rows.push_back(compare_row(name, prefix + "affine_K_vs_contact_sum", "Pa", core_iso.bulk,
-                               full_iso.bulk, 1e-6, affine_wall));
+                               full_iso.bulk, 4e-7, affine_wall));
     rows.push_back(compare_row(name, prefix + "affine_G_vs_contact_sum", "Pa", core_iso.shear,
-                               full_iso.shear, 1e-6, affine_wall));
+                               full_iso.shear, 4e-7, affine_wall));
     // Born alone: K = K_Born + (2/3)P, G = G_Born − (4/5)P, both below δ_max/R relative
     // (affine_moduli.md).
     const double bound = max_overlap / packing.radius;

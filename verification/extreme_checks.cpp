@@ -56,8 +56,11 @@ std::vector<CheckRow> scale_invariance_check(const CheckOptions&) {
   // and velocity Verlet are homogeneous in these units, so every dimensionless result must be
   // the same at every E and R. In floating point the trajectories differ by rounding only
   // (≈1e-16 per operation, growing at most linearly over ~300 steps of a non-chaotic
-  // two-body problem: ≲1e-12); 1e-9 rejects any scale-dependent term (an absolute tolerance, an
-  // ε in a comparison, a length-dimensioned constant), which shows up at ≥1e-6.
+  // two-body problem: ≲1e-12, more where the Coulomb cap switches: a rounding difference moves
+  // a switch by a step). Measured worst over the scales: 2e-12 (δ_max, t_c) to 9.3e-11 (R₀Δω₀);
+  // 1e-9 (margin 11 on the worst quantity; one tolerance for the invariance) rejects any
+  // scale-dependent term (an absolute tolerance, an ε in a comparison, a length-dimensioned
+  // constant), which shows up at ≥1e-6.
   const double friction_angle = 0.5; // μ [rad]
   struct Scale {
     double young_modulus, radius;
@@ -147,7 +150,9 @@ std::vector<CheckRow> extreme_contacts_check(const CheckOptions&) {
   // Δv₁ = +μJ_n/m₁ ŷ, Δω₀ = −(5/2)μJ_n/(m₀R₀) ẑ, Δω₁ = −(5/2)μJ_n/(m₁R₁) ẑ. Aluminium (Chung–Ooi
   // tests 7–8), V = 0.02 m/s: δ_max/R₀ ≈ 1e-4, so the lever arm R − δ/2 and the turn of the
   // normal (the spheres slide ≈ 2.3 δ_max past each other) change the results by O(δ/R) ≲
-  // 3e-4; with Δt = t_c/200, 1e-3 as in oblique_gross_sliding.
+  // 3e-4 (an upper bound, not reached). Measured (deterministic, quick = full): Δv₀,t and
+  // Δv₁,t 4.9e-6, R₀Δω₀ 4.5e-5, R₁Δω₁ 5.7e-6 at Δt = t_c/200; tolerances 4e-5, 4e-5, 4e-4,
+  // 5e-5 (margins 8.1, 8.1, 8.9, 8.8). A wrong rigid-body factor misses by ≥ 1e-2.
   {
     ImpactSetup setup;
     setup.radius_0 = 0.01;
@@ -163,14 +168,14 @@ std::vector<CheckRow> extreme_contacts_check(const CheckOptions&) {
     setup.spin_0 = Vec3(0.0, 0.0, 4.5 * mu * 2.0 * v / setup.radius_0);
     const ImpactOutcome o = run_two_sphere_impact(setup);
     rows.push_back(compare_row(name, "ratio10_sliding.dv0_t", "m/s", o.velocity_0.y(),
-                               -mu * impulse / m0, 1e-3, o.wall_s));
+                               -mu * impulse / m0, 4e-5, o.wall_s));
     rows.push_back(compare_row(name, "ratio10_sliding.dv1_t", "m/s", o.velocity_1.y(),
-                               mu * impulse / m1, 1e-3, o.wall_s));
+                               mu * impulse / m1, 4e-5, o.wall_s));
     rows.push_back(compare_row(name, "ratio10_sliding.R0_dw0", "m/s",
                                setup.radius_0 * (o.spin_0.z() - setup.spin_0.z()),
-                               -2.5 * mu * impulse / m0, 1e-3, o.wall_s));
+                               -2.5 * mu * impulse / m0, 4e-4, o.wall_s));
     rows.push_back(compare_row(name, "ratio10_sliding.R1_dw1", "m/s", setup.radius_1 * o.spin_1.z(),
-                               -2.5 * mu * impulse / m1, 1e-3, o.wall_s));
+                               -2.5 * mu * impulse / m1, 5e-5, o.wall_s));
     rows.push_back(band_row(name, "ratio10_sliding.sliding_fraction", "-", o.sliding_fraction, 1.0,
                             1.0, o.wall_s));
   }
@@ -208,7 +213,9 @@ std::vector<CheckRow> extreme_contacts_check(const CheckOptions&) {
   // results hold: Δv_t = −μ(1+e)V_n, RΔω = −(5/2)μ(1+e)V_n. The sphere slides v_t t_c ≈ 2.8 mm
   // along the wall, whose normal turns by θ = 2.8e-7 and feeds v_t θ = 3.4e-5 V_n into the
   // normal velocity (with a wall of 1000 R this was 3.4e-3, measured 1.3e-3 in Δv_n: the wall
-  // must be flat on the scale v_t² t_c/V_n). Lever arm R − δ/2 (δ/R ≈ 2e-4): 1e-3.
+  // must be flat on the scale v_t² t_c/V_n). Lever arm R − δ/2 (δ/R ≈ 2e-4, a bound). Measured
+  // (deterministic): Δv_t 1.4e-5, RΔω 4.7e-5, Δv_n 1.2e-5; tolerances 1.2e-4, 4e-4, 1e-4
+  // (margins 8.4, 8.6, 8.1).
   {
     ImpactSetup setup;
     setup.radius_0 = 0.1;
@@ -223,11 +230,11 @@ std::vector<CheckRow> extreme_contacts_check(const CheckOptions&) {
     if (!ref.gross_sliding) throw std::logic_error("mu = 1.5 rad case is not in gross sliding");
     const ImpactOutcome o = run_two_sphere_impact(setup);
     rows.push_back(compare_row(name, "mu1.5rad_wall.dv_t", "m/s", o.velocity_0.y() - vt,
-                               -ref.tangential_velocity_change, 1e-3, o.wall_s));
+                               -ref.tangential_velocity_change, 1.2e-4, o.wall_s));
     rows.push_back(compare_row(name, "mu1.5rad_wall.R_dw", "m/s", setup.radius_0 * o.spin_0.z(),
-                               -ref.spin_change_times_radius, 1e-3, o.wall_s));
+                               -ref.spin_change_times_radius, 4e-4, o.wall_s));
     rows.push_back(compare_row(name, "mu1.5rad_wall.dv_n", "m/s", o.velocity_0.x() - vn, -2.0 * vn,
-                               1e-3, o.wall_s));
+                               1e-4, o.wall_s));
     rows.push_back(band_row(name, "mu1.5rad_wall.sliding_fraction", "-", o.sliding_fraction, 1.0,
                             1.0, o.wall_s));
   }
@@ -324,20 +331,22 @@ std::vector<CheckRow> unstable_lattice_check(const CheckOptions&) {
   }
   // The most unstable mode of the 2×2×2 supercell is at q = (π, π, 0)/a polarised along z:
   // the x and y bonds each contribute −4(F₀/r) sin²(π/2), the z bond nothing (q·d = 0), so
-  // ω² = −8F₀/(r m) (rounding).
+  // ω² = −8F₀/(r m) up to rounding of the eigen-solve (~1e-15 of ω_max² ≈ 6 k_n/m, i.e. ~1e-12
+  // of this ω²; measured 2e-16 and 1.8e-13 for the two rows below): 1e-11, a margin of 10 over
+  // the rounding estimate (rounding differs between SIMD paths, so not 10× this machine's).
   const double bond = (2.0 - spec.overlap) * spec.radius;
   const double force = spec.normal_stiffness * spec.overlap * spec.radius;
   const double mass = crystal.state.particles.mass[0];
   rows.push_back(with_reference(
       compare_row(name, "sc_frictionless.bloch_min_omega2_vs_closed_form", "rad^2/s^2",
-                  screen.min_squared_frequency, -8.0 * force / (bond * mass), 1e-9,
+                  screen.min_squared_frequency, -8.0 * force / (bond * mass), 1e-11,
                   seconds_since(start)),
       CheckClass::closed_form, "omega^2 = -8 F0/(r m) of the (pi, pi, 0)/a mode, closed form"));
   // The core's dense screen of the state against the same closed form: the same matrix up to
-  // rounding of the eigen-solve (~1e-15 of ω_max² ≈ 6 k_n/m, i.e. ~1e-12 of this ω²); 1e-9.
+  // rounding of the eigen-solve (as above); 1e-11.
   rows.push_back(with_reference(
       compare_row(name, "sc_frictionless.core_screen_min_omega2_vs_closed_form", "rad^2/s^2",
-                  core_screen.min_eigenvalue, -8.0 * force / (bond * mass), 1e-9,
+                  core_screen.min_eigenvalue, -8.0 * force / (bond * mass), 1e-11,
                   seconds_since(start)),
       CheckClass::closed_form, "omega^2 = -8 F0/(r m) of the (pi, pi, 0)/a mode, closed form"));
 

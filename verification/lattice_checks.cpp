@@ -312,10 +312,14 @@ std::vector<CheckRow> lattice_stability_check(const CheckOptions& options) {
         supercell_wavevectors(crystal->cells, crystal->cube_edge, crystal->period);
     const MaxFrequency top = max_frequency(crystal->lattice, qs);
     const double critical = 2.0 / top.frequency;
-    // The core's power iteration leaves out the geometric term, O(δ₀/R) ≤ 1e-4 here: 1e-3.
+    // The core's Lanczos estimate stops at a Ritz residual of 1e-10 θ (Δt within ~5e-11 plus the
+    // residual term it adds on the safe side) and leaves out the geometric term, which does not
+    // act on the top mode here (longitudinal at the zone boundary: the pre-force term is
+    // transverse). Measured 2.2e-11 (linear) and 2.3e-11 (Hertz–Mindlin), quick and full;
+    // tolerance 2e-10 (margin 9). The power iteration used before reached only ~1e-4.
     rows.push_back(compare_row(name, label + "core_stiffness_time_step", "s",
                                stiffness_time_step(crystal->state, crystal->physics.law), critical,
-                               1e-3, seconds_since(start)));
+                               2e-10, seconds_since(start)));
     const double overlap =
         crystal->lattice.springs.normal_force / crystal->lattice.springs.normal_stiffness;
     for (const double factor : {0.99, 1.01}) {

@@ -144,5 +144,26 @@ TEST(VerificationChecks, ReportFilesCarryRowsAndStudies) {
   std::filesystem::remove_all(dir);
 }
 
+// The work–precision bookkeeping on synthetic levels: error ∝ Δt², CPU ∝ 1/Δt gives cost order
+// −1 and work–precision order −2 (exact power laws: rounding only); swapping two costs folds
+// the line back, which cost_monotone reports. time_level repeats a run that takes < 0.1 s CPU
+// five times (no timing is asserted).
+TEST(VerificationChecks, WorkPrecisionOrders) {
+  ConvergenceStudy study{"synthetic", "dt_s", 2.0, {}};
+  for (const double dt : {1e-3, 5e-4, 2.5e-4, 1.25e-4})
+    study.points.push_back({dt, 3.0 * dt * dt, 0.0, 1e-6 / dt, 5});
+  EXPECT_NEAR(study.observed_order(), 2.0, 1e-12);
+  EXPECT_NEAR(study.cost_order(), -1.0, 1e-12);
+  EXPECT_NEAR(study.work_precision_order(), -2.0, 1e-12);
+  EXPECT_TRUE(study.cost_monotone());
+  std::swap(study.points[1].cpu_s, study.points[2].cpu_s);
+  EXPECT_FALSE(study.cost_monotone());
+  int calls = 0;
+  const LevelCost cost = time_level([&] { ++calls; });
+  EXPECT_EQ(cost.repetitions, 5);
+  EXPECT_EQ(calls, 5);
+  EXPECT_GE(cost.cpu_s, 0.0);
+}
+
 } // namespace
 } // namespace granwave::verification

@@ -414,7 +414,8 @@ std::vector<CheckRow> fcc_elastic_constants_check(const CheckOptions&) {
   // Axial increments of a Bravais lattice leave every particle balanced (inversion symmetry),
   // so relaxed = affine, and the affine moduli with every first-order pre-stress term
   // (affine_moduli.md) are exact: the remainder is the central difference, O((ξ r/δ₀)²/24)
-  // ≈ 2e-7, and rounding; 1e-6.
+  // ≈ 2e-7 at most, and rounding. Measured 4.5e-8 (C11) and 1.1e-8 (C12), quick = full (the same
+  // crystal); tolerances 4e-7 and 1e-7 (margins 8.9 and 9.2; C11's also covers the bound).
   CheckRow converged =
       band_row(name, "relaxations_not_converged", "-", unconverged, 0.0, 0.0, wall);
   converged.note = "7 relaxations to force and torque ratios < 1e-9, at most " +
@@ -422,9 +423,9 @@ std::vector<CheckRow> fcc_elastic_constants_check(const CheckOptions&) {
   rows.push_back(converged);
   const ModuliMatrix full = affine_moduli_from_contacts(c.state, true);
   rows.push_back(
-      compare_row(name, "C11_vs_contact_sum_with_prestress", "Pa", c11, full(8, 2), 1e-6, wall));
+      compare_row(name, "C11_vs_contact_sum_with_prestress", "Pa", c11, full(8, 2), 4e-7, wall));
   rows.push_back(
-      compare_row(name, "C12_vs_contact_sum_with_prestress", "Pa", c12, full(0, 2), 1e-6, wall));
+      compare_row(name, "C12_vs_contact_sum_with_prestress", "Pa", c12, full(0, 2), 1e-7, wall));
   return rows;
 }
 
