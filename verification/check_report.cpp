@@ -240,7 +240,7 @@ LevelCost time_level(const std::function<void()>& run) {
     cost.cpu_s = std::min(cost.cpu_s, cpu);
     cost.wall_s = std::min(cost.wall_s, wall);
     ++cost.repetitions;
-    if (cost.repetitions == 1 && cpu >= 2.0) break;
+    if (cost.repetitions == 2 && cost.cpu_s >= 2.0) break;
   }
   return cost;
 }
@@ -670,7 +670,7 @@ void write_report_markdown(const std::filesystem::path& file, const Report& repo
   if (!report.studies.empty()) {
     o << "\n## Convergence and work–precision (error ∝ parameter^order ∝ CPU^wp; data in "
          "convergence.csv, plot convergence.png)\n\n"
-         "Each level's CPU time is the minimum over its repetitions (5, or 1 run of ≥ 2 s). "
+         "Each level's CPU time is the minimum over its repetitions (5, or 2 runs of ≥ 2 s). "
          "Expected work–precision order = expected order / measured cost order.\n\n"
          "| study | parameter | levels | expected order | observed order | cost order | "
          "expected wp order | observed wp order | cost monotone | smallest error | its CPU "

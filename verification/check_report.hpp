@@ -87,13 +87,14 @@ struct ConvergencePoint {
 };
 
 // The cost of one level, measured so that the work–precision diagram cannot fold back by timer
-// noise: `run` is repeated 5 times, or once if that run took ≥ 2 s of CPU, and the minimum
-// process CPU time of a run is kept (a level of a few ms, timed once, scatters by more than the
-// factor 2 between neighbouring levels on a loaded machine; the minimum of 5 is the run least
-// disturbed by other processes). The "or one run ≥ 0.1 s" was not enough: on the
-// shared 2-core machine (load 3.5) single runs of the wave record-length levels (0.4–1.4 s
-// CPU, OpenMP threads spinning for a core) came out 0.87 s at 4 periods and 0.67 s at 6, a fold.
-// wall_s is the minimum wall time of the same runs.
+// noise: `run` is repeated 5 times, or twice if both took ≥ 2 s of CPU, and the minimum
+// process CPU time of a run is kept (twice at least: a first run also pays one-off set-up, e.g.
+// FFTW planning for a new record length: 4.1 s against 0.7 s for the wave study's first level) (a
+// level of a few ms, timed once, scatters by more than the factor 2 between neighbouring levels on
+// a loaded machine; the minimum of 5 is the run least disturbed by other processes). The issue's
+// "or one run ≥ 0.1 s" was not enough: on the shared 2-core machine (load 3.5) single runs of the
+// wave record-length levels (0.4–1.4 s CPU, OpenMP threads spinning for a core) came out 0.87 s at
+// 4 periods and 0.67 s at 6, a fold. wall_s is the minimum wall time of the same runs.
 struct LevelCost {
   double cpu_s = 0.0;  // [s]
   double wall_s = 0.0; // [s]
