@@ -310,14 +310,18 @@ CheckResult lattice_spectrum_check(const CheckOptions& options) {
                                                     c.physics.time_step);
     ConvergenceStudy study{name + ".fcc_001.L.record_length", "record_length_s", -4.0, {}};
     // From 3 periods (the line 3 bins above DC, 1 bin above the fit's lower end) to 8.
-    const std::vector<int> periods =
-        options.quick ? std::vector<int>{3, 6} : std::vector<int>{3, 4, 6, 8};
+    // Four levels in quick mode too (a work–precision line needs them): ~60 CPU s.
+    const std::vector<int> periods = {3, 4, 6, 8};
     for (const int m : periods) {
-      const Ridge r = measure_ridge(c, 2, probes::ColumnBoundary::periodic, m * period, 1,
-                                    options.spectral, true);
+      Ridge r;
+      const LevelCost cost = time_level([&] {
+        r = measure_ridge(c, 2, probes::ColumnBoundary::periodic, m * period, 1, options.spectral,
+                          true);
+      });
       const double error = r.fitted.empty() ? 1.0 : r.fitted[0] / r.bloch[0] - 1.0;
       const double bias = r.fitted.empty() ? 0.0 : pure_line_bias(r, 0, options.spectral);
-      study.points.push_back({m * period, std::abs(error), r.wall_s});
+      study.points.push_back(
+          {m * period, std::abs(error), cost.wall_s, cost.cpu_s, cost.repetitions});
       // The simulated line against the window bias of an exact line cos(ω̃t) at the Bloch
       // frequency: they differ by 0.4, 0.6, 1.7 and 4 % at m = 3, 4, 6, 8. A tenth of the
       // impulse leaves 0.3 and 0.2 % at m = 6, 8, so the growing part is the Hertz amplitude
@@ -410,7 +414,8 @@ std::vector<CheckRow> fcc_elastic_constants_check(const CheckOptions&) {
   // Axial increments of a Bravais lattice leave every particle balanced (inversion symmetry),
   // so relaxed = affine, and the affine moduli with every first-order pre-stress term
   // (affine_moduli.md) are exact: the remainder is the central difference, O((ξ r/δ₀)²/24)
-  // ≈ 2e-7, and rounding; 1e-6.
+  // ≈ 2e-7 at most, and rounding. Measured 4.5e-8 (C11) and 1.1e-8 (C12), quick = full (the same
+  // crystal); tolerances 4e-7 and 1e-7 (margins 8.9 and 9.2; C11's also covers the bound).
   CheckRow converged =
       band_row(name, "relaxations_not_converged", "-", unconverged, 0.0, 0.0, wall);
   converged.note = "7 relaxations to force and torque ratios < 1e-9, at most " +
@@ -418,9 +423,9 @@ std::vector<CheckRow> fcc_elastic_constants_check(const CheckOptions&) {
   rows.push_back(converged);
   const ModuliMatrix full = affine_moduli_from_contacts(c.state, true);
   rows.push_back(
-      compare_row(name, "C11_vs_contact_sum_with_prestress", "Pa", c11, full(8, 2), 1e-6, wall));
+      compare_row(name, "C11_vs_contact_sum_with_prestress", "Pa", c11, full(8, 2), 4e-7, wall));
   rows.push_back(
-      compare_row(name, "C12_vs_contact_sum_with_prestress", "Pa", c12, full(0, 2), 1e-6, wall));
+      compare_row(name, "C12_vs_contact_sum_with_prestress", "Pa", c12, full(0, 2), 1e-7, wall));
   return rows;
 }
 
