@@ -60,6 +60,12 @@ void warn(const std::string& line) {
   const std::lock_guard<std::mutex> lock(log_mutex);
   std::cerr << "granwave probe: warning: " << line << std::endl;
 }
+// Progress of the long dynamic runs: stderr, so that stdout (the record of what was run and
+// found) stays as it was.
+void progress(const std::string& line) {
+  const std::lock_guard<std::mutex> lock(log_mutex);
+  std::cerr << "granwave probe: " << line << std::endl;
+}
 
 std::string fmt(double v, int digits = 4) {
   std::ostringstream s;
@@ -193,7 +199,7 @@ int probe_command(const std::vector<std::string>& args) {
         // Pictures go into the state's folder (relative HDF5 references survive the rename).
         const StateProbeResult r =
             probe_state(states[i].sim.state, states[i].sim.physics, pc,
-                        states[i].file.stem().string(), {say, warn}, {}, partial);
+                        states[i].file.stem().string(), {say, warn, progress}, {}, partial);
         rows[i] = summary_row(r, states[i].label);
         write_state_tables(partial, pc, r, rows[i], attributes(pc, states[i].file));
         fs::remove_all(final_dir);

@@ -60,10 +60,12 @@ int propagate_command(const std::vector<std::string>& args) {
     if (used != v.size())
       throw InputError("granwave propagate: --samples: expected an integer >= 1, got '" + v + "'");
   }
-  const probes::ProbeLog log{[](const std::string& line) { std::cout << line << std::endl; },
-                             [](const std::string& line) {
-                               std::cerr << "granwave propagate: warning: " << line << std::endl;
-                             }};
+  const probes::ProbeLog log{
+      [](const std::string& line) { std::cout << line << std::endl; },
+      [](const std::string& line) {
+        std::cerr << "granwave propagate: warning: " << line << std::endl;
+      },
+      [](const std::string& line) { std::cerr << "granwave propagate: " << line << std::endl; }};
   const calibration::PropagationReport r = calibration::propagate(settings, log);
 
   if (run_child(

@@ -10,6 +10,7 @@ add_library(granwave_probes
   recorders.cpp
   static_probe.cpp
   dynamic_probe.cpp
+  progress.cpp
 )
 target_link_libraries(granwave_probes PUBLIC granwave_core PRIVATE PkgConfig::FFTW3 NLopt::nlopt)
 

@@ -1,6 +1,7 @@
 // Dynamic probes (SCIENCE §6): column building, signals, the driven run with recorders.
 #include "probes/dynamic_probe.hpp"
 
+#include "probes/progress.hpp"
 #include "src/integrator.hpp"
 
 #include <algorithm>
@@ -225,6 +226,10 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
   using clock = std::chrono::steady_clock;
   const auto run_start = clock::now();
   clock::duration recording{};
+  ProgressMeter progress(settings.progress_name, settings.steps, dt, settings.progress,
+                         settings.progress_check_steps > 0 ? settings.progress_check_steps
+                                                           : progress_check_every(p.size()),
+                         settings.progress_interval);
   for (std::int64_t step = 0; step < settings.steps; ++step) {
     const double t = static_cast<double>(step) * dt;
     if (driving && !held && t >= signal_end * (1.0 - 1e-12)) {
@@ -257,6 +262,7 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
     if (settings.on_snapshot && settings.snapshot_every > 0 && step % settings.snapshot_every == 0)
       settings.on_snapshot(t, s);
     advance(s, undamped);
+    progress.update(step + 1);
   }
   r.run_seconds = std::chrono::duration<double>(clock::now() - run_start).count();
   r.recording_seconds = std::chrono::duration<double>(recording).count();

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 
 namespace granwave::probes {
 
@@ -62,6 +63,12 @@ struct DynamicProbeSettings {
   // the run does nothing for it.
   std::int64_t snapshot_every = 0;
   std::function<void(double, const State&)> on_snapshot;
+  // Progress of a long run (progress.hpp): at most one line per progress_interval seconds of
+  // wall time to `progress`, named `progress_name`; unset, nothing is printed or timed.
+  std::function<void(const std::string&)> progress;
+  std::string progress_name = "dynamic probe";
+  double progress_interval = 10.0;       // [s]
+  std::int64_t progress_check_steps = 0; // clock read every N steps (0: from the particle count)
 };
 
 struct DynamicProbeResult {

@@ -204,6 +204,9 @@ Controls no_signal_controls(const ProbeCase& pc, const State& base, const Physic
     set.layer_width = width;
     set.record_layers = false;
     set.track_max_speed = true;
+    set.progress = log.progress;
+    set.progress_name = tag + ": no-signal control, " + std::to_string(copies) + " × RV " +
+                        (boundary == ColumnBoundary::held ? "held" : "periodic") + " column";
     const DynamicProbeResult r = dynamic_probe(column, physics, set);
     c.particles = column.particles.size();
     c.max_speed = r.max_particle_speed;
@@ -287,6 +290,8 @@ DynamicProbeOutcome run_dynamic_probe(const State& base, const Physics& physics,
     out.time_domain_steps = set.steps;
     std::optional<SnapshotSeries> movie;
     attach_snapshots(dp, picture_dir, "_time_domain_snapshots", axis, set, movie);
+    set.progress = log.progress;
+    set.progress_name = tag + ": " + dp.name + " time domain";
     const DynamicProbeResult r = dynamic_probe(column, physics, set);
     if (movie) movie->finish();
     out.contacts_changed += r.contacts_opened + r.contacts_closed;
@@ -315,6 +320,8 @@ DynamicProbeOutcome run_dynamic_probe(const State& base, const Physics& physics,
     out.frequency_domain_steps = set.steps;
     std::optional<SnapshotSeries> movie;
     attach_snapshots(dp, picture_dir, "_frequency_domain_snapshots", axis, set, movie);
+    set.progress = log.progress;
+    set.progress_name = tag + ": " + dp.name + " frequency domain";
     const DynamicProbeResult r = dynamic_probe(column, physics, set);
     if (movie) movie->finish();
     out.contacts_changed += r.contacts_opened + r.contacts_closed;

@@ -28,6 +28,9 @@ namespace granwave::probes {
 struct ProbeLog {
   std::function<void(const std::string&)> say = [](const std::string&) {};
   std::function<void(const std::string&)> warn = [](const std::string&) {};
+  // Progress lines of the long dynamic runs (probes, controls), ~every 10 s of wall time;
+  // empty: the runs neither time nor print their progress.
+  std::function<void(const std::string&)> progress;
 };
 
 // ---- frequency domain ---------------------------------------------------------------------

@@ -18,6 +18,8 @@
 #include <cmath>
 #include <gtest/gtest.h>
 #include <omp.h>
+#include <string>
+#include <vector>
 
 namespace granwave::probes {
 namespace {
@@ -120,6 +122,31 @@ TEST(DynamicProbe, UndrivenColumnStaysAtRest) {
   set.signal.frequency = 0.6 / s.rv.physics.time_step;
   set.signal.amplitude = 1.0;
   EXPECT_THROW(dynamic_probe(s.column, s.rv.physics, set), std::invalid_argument); // > Nyquist
+}
+
+// Progress lines leave the run unchanged: the same samples bit for bit, one line per check
+// when the interval is zero (steps 100, …, 500 of 600; the end is the caller's own line).
+TEST(DynamicProbe, ProgressLinesLeaveTheRunUnchanged) {
+  ColumnSetup s = fcc_column(4);
+  DynamicProbeSettings set;
+  set.signal = {SignalShape::cosine, 1e-2 * mean_overlap(s.column), 0.0, Vec3::UnitZ()};
+  set.signal.frequency = 0.02 / s.rv.physics.time_step;
+  set.steps = 600;
+  set.layer_width = 0.5 * s.a;
+  const DynamicProbeResult quiet = dynamic_probe(s.column, s.rv.physics, set);
+  std::vector<std::string> lines;
+  set.progress = [&](const std::string& l) { lines.push_back(l); };
+  set.progress_name = "fcc";
+  set.progress_interval = 0.0;
+  set.progress_check_steps = 100;
+  const DynamicProbeResult told = dynamic_probe(s.column, s.rv.physics, set);
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines.front().rfind("fcc: step 100/600 (16.7 %), t ", 0), 0u) << lines.front();
+  EXPECT_EQ(lines.back().rfind("fcc: step 500/600 (83.3 %), t ", 0), 0u) << lines.back();
+  ASSERT_EQ(quiet.layers.samples.size(), told.layers.samples.size());
+  for (std::size_t i = 0; i < quiet.layers.samples.size(); ++i)
+    for (std::size_t l = 0; l < quiet.layers.samples[i].size(); ++l)
+      EXPECT_EQ(quiet.layers.samples[i][l], told.layers.samples[i][l]) << i << " " << l;
 }
 
 TEST(DynamicProbe, CosineTimeOfFlightMatchesPlaneChainSpeed) {
