@@ -79,15 +79,27 @@ class Outputs:
         return rows
 
     def column(self, n, pol, sig, copies):
-        d = self.out / f"n{n}" / "column" / f"{pol.lower()}_{sig}_{copies}"
-        t = read_table(d / "summary.csv")
-        if not t:
-            return None
-        stem = next((p for p in d.iterdir() if p.is_dir()), None)
+        # One unit per column length and polarisation (reproduce.py): its signals are the
+        # probes <pol>_<signal>_<copies> of out/n<N>/column/<pol>_<copies>/.
+        # Folders <pol>_<copies>_<k>signals: the one with the most signals that has this one.
         name = f"{pol.lower()}_{sig}_{copies}"
-        return {"summary": t[0], "name": name,
+        root = self.out / f"n{n}" / "column"
+        found = []
+        for d in (root.glob(f"{pol.lower()}_{copies}_*signals") if root.is_dir() else []):
+            t = read_table(d / "summary.csv")
+            if t and f"{name}_v0" in t[0]:
+                found.append((int(d.name.split("_")[-1][:-len("signals")]), d, t))
+        if not found:
+            return None
+        _, d, t = max(found, key=lambda x: x[0])
+        summary = dict(t[0])
+        # A plan with `frequency_domain` runs the two domains as <name> (time) and <name>_fd.
+        fd = f"{name}_fd" if f"{name}_fd_v0" in summary else name
+        summary[f"{name}_v0"] = summary.get(f"{fd}_v0")
+        stem = next((p for p in sorted(d.iterdir()) if p.is_dir()), None)
+        return {"summary": summary, "name": name,
                 "travel": read_table(stem / f"{name}_travel.csv") if stem else None,
-                "dispersion": read_table(stem / f"{name}_dispersion.csv") if stem else None}
+                "dispersion": read_table(stem / f"{fd}_dispersion.csv") if stem else None}
 
     def length(self, n, copies, stem, pol):
         d = self.out / f"n{n}" / f"length{copies}" / f"{stem}_{pol}"
@@ -109,9 +121,18 @@ def acoustic_branch(disp):
     return [r["k"] for r in pts], [r["phase_velocity"] for r in pts]
 
 
-def max_dispersion(disp, v0):
-    """max(1 − v(k)/v⁰) over the acoustic branch (None without a branch)."""
-    _, v = acoustic_branch(disp)
+# The k range of max(1 − v(k)/v⁰): the paper's, k/2π < 2.0 mm⁻¹ (P) and < 3.0 mm⁻¹ (S), where
+# it finds the normalised curves to collapse (beyond, the P curve rises again; reference §5).
+# Beyond it our branch follower may hop between crowded lines (4 transits: a 4 % rise of the P
+# curve, an S curve rising to 1.5 v⁰), so the maximum over the whole branch is not a property
+# of the packing.
+DISPERSION_K_MAX = {"P": 2 * math.pi * 2.0e3, "S": 2 * math.pi * 3.0e3}  # [1/m]
+
+
+def max_dispersion(disp, v0, k_max=math.inf):
+    """max(1 − v(k)/v⁰) over the acoustic branch below k_max (None without a branch)."""
+    k, v = acoustic_branch(disp)
+    v = [x for kk, x in zip(k, v) if kk < k_max]
     if not v or not finite(v0):
         return None
     return max(1.0 - x / v0 for x in v)
@@ -216,7 +237,7 @@ def finding_dispersion(rows):
         per_state = []
         for r in rows:
             disp = read_table(r["dir"] / f"{probe}_dispersion.csv")
-            d = max_dispersion(disp, r.get(f"{probe}_v0"))
+            d = max_dispersion(disp, r.get(f"{probe}_v0"), DISPERSION_K_MAX[pol])
             if d is not None:
                 per_state.append((int(r["branch"]), r["axial_strain"], d))
         if not per_state:
@@ -255,6 +276,39 @@ def finding_three_times(o: Outputs, n):
         res[pol] = {"ref": ref, "ref_copies": max(measured), "freq": l_freq, "time": l_time,
                     "cols": cols}
     return res or None
+
+
+def run_length_check(o: Outputs):
+    """v⁰ and max(1 − v/v⁰) of the same state's 11 × RV impulses at 8 transits (granwave's
+    default, out/n1000/reference_8transits/) and at the plans' 4."""
+    lines = []
+    for n in SIZES:
+        ref_root = o.out / f"n{n}" / "reference_8transits"
+        if not ref_root.is_dir():
+            continue
+        for d in sorted(p for p in ref_root.iterdir() if (p / "summary.csv").is_file()):
+            ref = read_table(d / "summary.csv")[0]
+            cur_t = read_table(o.out / f"n{n}" / "states" / d.name / "summary.csv")
+            if not cur_t:
+                continue
+            cur = cur_t[0]
+            for probe in ("p_impulse_11", "s_impulse_11"):
+                a, b = ref.get(f"{probe}_v0"), cur.get(f"{probe}_v0")
+                if not (finite(a) and finite(b)):
+                    continue
+                km = DISPERSION_K_MAX[probe[0].upper()]
+                da = max_dispersion(read_table(d / d.name / f"{probe}_dispersion.csv"), a, km)
+                db = max_dispersion(read_table(o.out / f"n{n}" / "states" / d.name / d.name /
+                                               f"{probe}_dispersion.csv"), b, km)
+                lines.append(f"| {n:,} | {d.name} | {probe} | {a:.1f} | {b:.1f} | {b / a - 1:+.2%} | "
+                             f"{pct(da)} | {pct(db)} |")
+    if not lines:
+        return "Not run: no 8-transit reference (out/paper/n<N>/reference_8transits/)."
+    return "\n".join(
+        ["The plans run S(k, ω) for 4 transits L/v; the same state's run at granwave's default 8 "
+         "(same base relaxation, same column) is the reference:", "",
+         "| RV | state | probe | v⁰, 8 transits [m/s] | v⁰, 4 transits [m/s] | change | "
+         "max(1 − v/v⁰), 8 (finding 4's k range) | max(1 − v/v⁰), 4 |", "|---|---|---|---|---|---|---|---|"] + lines)
 
 
 # ---- the calibration gap ---------------------------------------------------------------------
@@ -434,11 +488,16 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
                             label=f"{100 * r['axial_strain']:.2f} %")
                 ax.set_title(f"{'M_z' if mode == 'axial_zz' else 'G_xz'}, branch {b}")
                 drawn = True
+        for row_i, lab in enumerate(("M_z", "G_xz")):
+            for b in range(4):
+                axes[row_i][b].set_title(f"{lab}, branch {b + 1}", fontsize=9)
         for ax in axes.flat:
             legend(ax)
+        for ax in axes[1]:
             ax.set_xlabel("ξ [-]")
         axes[0][0].set_ylabel("M/M^e [-]")
         axes[1][0].set_ylabel("G/G^e [-]")
+        fig.tight_layout()
         if drawn:
             save(fig, f"fig05_06_degradation_n{n}")
         else:
@@ -457,11 +516,16 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
                                         label=f"{100 * r['axial_strain']:.2f} %")
                 axes[row_i][b - 1].set_title(f"{probe[0].upper()}, branch {b}")
                 drawn = True
+        for row_i, lab in enumerate(("P", "S")):
+            for b in range(4):
+                axes[row_i][b].set_title(f"{lab}, branch {b + 1}", fontsize=9)
         for ax in axes.flat:
             legend(ax)
+        for ax in axes[1]:
             ax.set_xlabel("k d̄ [-]")
         axes[0][0].set_ylabel("v_p(k)/v_p⁰")
         axes[1][0].set_ylabel("v_s(k)/v_s⁰")
+        fig.tight_layout()
         if drawn:
             save(fig, f"fig16_dispersion_normalised_n{n}")
         else:
@@ -485,12 +549,25 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
         # Fig. 18: vDOS along the path.
         fig, ax = plt.subplots(figsize=(7, 4.5))
         drawn = False
+        f_max = 0.0
         for r in rows:
             t = read_table(r["dir"] / "p_impulse_11_vdos.csv")
             if t:
-                ax.plot([x["omega"] / (2e6 * math.pi) for x in t], [x["D"] for x in t],
-                        label=f"b{int(r['branch'])} {100 * r['axial_strain']:.2f} %", lw=0.8)
+                f = [x["omega"] / (2e6 * math.pi) for x in t]
+                D = [x["D"] for x in t]
+                ax.plot(f, D, label=f"b{int(r['branch'])} {100 * r['axial_strain']:.2f} %", lw=0.8)
+                # Show the band that holds 98 % of D (the impulse spectrum's tail is flat zero
+                # up to the sampling's Nyquist frequency).
+                total, acc = sum(D), 0.0
+                for fi, di in zip(f, D):
+                    acc += di
+                    if acc >= 0.98 * total:
+                        f_max = max(f_max, fi)
+                        break
                 drawn = True
+        if f_max > 0.0:
+            ax.set_xlim(0.0, 1.1 * f_max)
+        ax.set_title("P impulse, 11×RV", fontsize=9)
         ax.set_xlabel("f [MHz]")
         ax.set_ylabel("D(ω) [s/rad]")
         legend(ax)
@@ -521,7 +598,8 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
                 plt.close(fig)
         # Fig. 10 (lengths) and Fig. 14 (signals): frequency-domain dispersion.
         for figname, series in (("fig10_dispersion_lengths", [("impulse", c) for c in (11, 22, 33, 44)]),
-                                ("fig14_dispersion_signals", [(s, 22) for s in SIGNAL_NAMES])):
+                                ("fig14_dispersion_signals",
+                                 [(s, c) for c in (11, 22) for s in SIGNAL_NAMES])):
             fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
             drawn = False
             for ax, pol in zip(axes, ("P", "S")):
@@ -699,7 +777,7 @@ def main():
         else:
             verdicts.append("Not reproduced (outside 20 % of the paper's values or no fall; see "
                             "numbers)" + tail)
-    w(f"| 4 | max(1 − v(k)/v⁰) falls during first loading; normalised curves collapse after cycling | "
+    w(f"| 4 | max(1 − v(k)/v⁰) (k/2π < 2.0 mm⁻¹ P, < 3.0 mm⁻¹ S, the paper's range) falls during first loading; normalised curves collapse after cycling | "
       f"P 6.5 % → 4.5 %, S 20 % → 13 % (0.11 % → 1.69 %) | {cells[0]} | {cells[1]} | {verdicts[0]} | "
       f"{verdicts[1]} | 15, 16 |")
 
@@ -719,7 +797,12 @@ def main():
             if d["freq"] and d["time"]:
                 ratios.append(d["time"] / d["freq"])
         cells.append("; ".join(parts))
-        if not ratios:
+        longest = max(d["ref_copies"] for d in f.values())
+        if not ratios and longest < 33:
+            verdicts.append(f"Not run (columns up to {longest}×RV only: the frequency domain "
+                            f"is judged against the longest column itself, and the paper's 33×RV "
+                            f"needs the full plan's 33× and 44× columns)")
+        elif not ratios:
             verdicts.append("Not run (a domain did not converge within the columns run)")
         else:
             verdicts.append("Reproduced" if all(abs(r - 3) <= TOLERANCE * 3 for r in ratios) else
@@ -728,9 +811,15 @@ def main():
       f"\\|v(L_far) − v⁰\\|/v⁰ < 2 %) | 33×RV against 11×RV | {cells[0]} | {cells[1]} | {verdicts[0]} | "
       f"{verdicts[1]} | 8, 10 |")
     w("")
-    w("What was cut (issue 18, \"where to cut\"): the nine signals run on 11 × and 22 × RV, three "
-      "(impulse, 0.38 MHz cosine, 0.38 MHz sine) on 33 × and 44 × RV; the quick version runs three "
-      "signals on 11 × and 22 × RV at 1,000 spheres.")
+    w("What was cut (cases/paper/README.md, \"Cost\", and the plans' comments): frequency-domain "
+      "runs of 4 transits L/v instead of 8 (checked below, \"Run length\"); one no-signal control "
+      "per column length and polarisation shared by its signals. The quick version "
+      "(plan_quick.yaml): 1,000 spheres, 8 states, 11 × and 22 × RV with three signals (impulse, "
+      "0.38 MHz cosine, 0.38 MHz sine), S(k, ω) of the cosine and sine on 11 × RV only. The full "
+      "study (plan_full.yaml): the issue's cut (nine signals on 11 × and 22 × RV, three on 33 × "
+      "and 44 × RV) at 1,000 spheres only, 44 × RV P only, S(k, ω) of the single-period signals on "
+      "11 × RV only; at 5,000 spheres static probes (M_z, G_xz) at all 30 states, P and S impulses "
+      "at 0.11 % and 1.69 %, the time domain of three signals on 11 × RV, no 33 × RV length check.")
     w("")
     w("## Figures (paper figure numbers)")
     w("")
@@ -740,7 +829,7 @@ def main():
                             (f"fig08_vL_lengths_n{n}", "Fig. 8: time-domain v(L), column lengths"),
                             (f"fig10_dispersion_lengths_n{n}", "Fig. 10: dispersion, column lengths"),
                             (f"fig11_vL_signals_n{n}", "Fig. 11: time-domain v(L), signals (22×RV)"),
-                            (f"fig14_dispersion_signals_n{n}", "Fig. 14: dispersion, signals (22×RV)"),
+                            (f"fig14_dispersion_signals_n{n}", "Fig. 14: dispersion, signals (11× and 22×RV)"),
                             (f"fig16_dispersion_normalised_n{n}", "Fig. 16: normalised dispersion per branch"),
                             (f"fig17_static_vs_dynamic_n{n}", "Fig. 17: static against dynamic velocities"),
                             (f"fig18_vdos_n{n}", "Fig. 18: vDOS along the path")):
@@ -768,6 +857,10 @@ def main():
               f"{num(r.get('wall_s'), '{:.0f}')} |")
         w("")
 
+    w("## Run length of the frequency-domain runs")
+    w("")
+    w(run_length_check(o))
+    w("")
     w("## The cyclic path against the record")
     w("")
     if record is None:

@@ -5,6 +5,15 @@ name: paper-quick
 out: out/paper
 record: ../shared/data/glass_beads_oedometer/obsdata.dat
 
+# Cut to stay ≤ 1 h CPU (cases/paper/README.md "Cost"): frequency-domain runs of 4 transits
+# L/v instead of granwave's 8 (run length = transits × N_RV × rv_height / speed; the speeds are
+# the static estimates at 0.11 %, the lowest of the path, so every state gets ≥ 4 transits).
+# Checked against 8 transits at 0.11 %: docs/paper_reproduction.md, "Run length".
+frequency_domain:
+  transits: 4
+  speed: {P: 1389.0, S: 886.0}       # [m/s]
+  rv_height: {1000: 4.434e-4}        # RV height of the 1,000-sphere RV [m]
+
 sizes:
   - {count: 1000, rv: cases/paper/rv1000.yaml, path: cases/paper/path1000.yaml}
 
@@ -24,10 +33,19 @@ state_probes:
     - {name: p_impulse_11, copies: 11, signal: {shape: impulse, polarisation: P}, analyses: [dispersion, vdos]}
     - {name: s_impulse_11, copies: 11, signal: {shape: impulse, polarisation: S}, analyses: [dispersion, vdos]}
 
+# The column study at 0.11 %: 11 × RV P and S, 22 × RV P (cut: 22 × RV S, 1,000 s CPU of the
+# ≈ 1 h measured under load, is left to the full plan), three signals each; S(k, ω) of the cosine
+# and sine on 11 × RV only (their time domain on both; the impulse gets both domains).
 column_study:
-  sizes: [1000]
-  state: state_b1_e0.0011
-  polarisations: [P, S]
-  columns:
-    11: [impulse, cosine_380kHz, sine_380kHz]
-    22: [impulse, cosine_380kHz, sine_380kHz]
+  - sizes: [1000]
+    state: state_b1_e0.0011
+    polarisations: [P, S]
+    signal_dispersion_on: [11]
+    columns:
+      11: [impulse, cosine_380kHz, sine_380kHz]
+  - sizes: [1000]
+    state: state_b1_e0.0011
+    polarisations: [P]
+    signal_dispersion_on: [11]
+    columns:
+      22: [impulse, cosine_380kHz, sine_380kHz]

@@ -14,7 +14,7 @@ docs/paper_reproduction.md (cases/paper/findings.py).
 Usage: reproduce.py --plan PLAN.yaml --granwave BUILD/app/granwave [--record FILE]
                     [--only KIND[,KIND]] [--match TEXT] [--list] [--budget SECONDS]
                     [--nice N] [--no-docs]
-Kinds: rv, path, state, length, column, gap. Exit 0 done (or budget reached), 1 a unit failed,
+Kinds: rv, path, state, static, length, column, gap. Exit 0 done (or budget reached), 1 a unit failed,
 2 bad input.
 """
 import argparse
@@ -37,9 +37,31 @@ SIGNALS = {  # name → signal keys of a probe case (SCIENCE §6); frequencies i
 }
 # CPU seconds per unit of weight before any unit of a kind was measured (README "Cost": measured
 # on this machine, one thread; replaced by the running mean of costs.csv as units finish).
-# Weights: rv, path, gap N; state N^(4/3); length, column N_RV² N^(4/3) (particles × run length).
-PRIOR_RATE = {"rv": 0.03, "path": 0.065, "state": 0.02, "length": 1.0e-4, "column": 1.0e-4,
-              "gap": 0.1}
+# Weights: rv, path, gap N; state N^(4/3); length, column N_RV² N^(4/3) (particles × run length)
+# per time- plus frequency-domain run pair of a P wave (column_weight).
+PRIOR_RATE = {"rv": 0.03, "path": 0.065, "state": 0.02, "static": 2.0e-3, "length": 8.0e-5,
+              "column": 8.0e-5, "gap": 0.1}
+# Run lengths in units of the column's L/v (probes/probe_state.cpp planned_runs): time domain
+# 1.2 L/v, frequency domain 8 L/v; an S wave is ≈ 1.6 × slower than a P wave at these states
+# (v_p/v_s = 1,403/894 m/s at 0.11 %), so its runs are 1.6 × longer.
+RUN_TIME_DOMAIN, RUN_FREQUENCY_DOMAIN, S_SLOWER = 1.2, 8.0, 1.6
+
+
+def cache_factor(particles):
+    """CPU per particle-step relative to a column that fits the 32 MB L3 (≈ 37,000 spheres):
+    1 up to there, 2 from 128,000 on, log-linear between (docs/results.md: 84 ns at 16,000,
+    172 ns at 128,000 on one thread)."""
+    lo, hi = 37000.0, 128000.0
+    if particles <= lo:
+        return 1.0
+    return 1.0 + min(1.0, math.log(particles / lo) / math.log(hi / lo))
+
+
+def column_weight(n, copies, pol, runs):
+    """particles × run length of a column unit: N_RV N × N_RV N^(1/3) per L/v of run, × runs
+    (in units of a 1.2 + 8 L/v pair), × the cache factor."""
+    return copies * copies * n ** (4 / 3) * runs / (RUN_TIME_DOMAIN + RUN_FREQUENCY_DOMAIN) * \
+        (S_SLOWER if pol == "S" else 1.0) * cache_factor(copies * n)
 
 
 class BadInput(Exception):
@@ -111,6 +133,37 @@ def signal_probe(name, copies, signal, polarisation, analyses):
     return {"name": name, "copies": copies, "signal": sig, "analyses": analyses}
 
 
+def fd_duration(plan_file, plan, n, copies, polarisation):
+    """Frequency-domain run length [s] of the plan's `frequency_domain` key (None: granwave's
+    default of 8 L/v): transits × N_RV × h_RV / v, v the plan's wave speed (the lowest along the
+    path, so every state gets at least that many transits)."""
+    fd = plan.get("frequency_domain")
+    if not fd:
+        return None
+    try:
+        return (float(fd["transits"]) * copies * float(fd["rv_height"][n]) /
+                float(fd["speed"][polarisation]))
+    except (KeyError, TypeError, ValueError):
+        fail(plan_file, "frequency_domain", fd,
+             f"needs transits, speed.{polarisation} [m/s] and rv_height.{n} [m]")
+
+
+def split_domains(probe, duration):
+    """A probe with both domains as a time-domain probe (granwave's 1.2 L/v) and a frequency-
+    domain one, <name>_fd, of `duration` [s] (the case key `duration` sets both runs)."""
+    if duration is None:
+        return [probe]
+    fd = [a for a in probe["analyses"] if a != "time_domain"]
+    td = [a for a in probe["analyses"] if a == "time_domain"]
+    out = []
+    if td:
+        out.append(dict(probe, analyses=td))
+    if fd:
+        out.append(dict(probe, name=probe["name"] + ("_fd" if td else ""), analyses=fd,
+                        signal=dict(probe["signal"]), duration=float(f"{duration:.6g}")))
+    return out
+
+
 def build_units(plan_file: Path, plan: dict, granwave: str, record: Path):
     out = Path(plan.get("out", "out/paper"))
     units, skipped = [], []
@@ -141,23 +194,45 @@ def build_units(plan_file: Path, plan: dict, granwave: str, record: Path):
             fail(plan_file, key, n, f"no entry of 'sizes' has count {n}")
         return sizes[n]
 
-    sp = plan.get("state_probes")
-    if sp:
+    # state_probes: one block, or a list of blocks (e.g. static probes at every state of one
+    # size and the dynamic ones at a few); a block without `dynamic` makes `static` units.
+    sp_blocks = plan.get("state_probes") or []
+    if isinstance(sp_blocks, dict):
+        sp_blocks = [sp_blocks]
+    seen = set()
+    for bi, sp in enumerate(sp_blocks):
+        key = "state_probes" if len(sp_blocks) == 1 else f"state_probes[{bi}]"
+        dynamic = sp.get("dynamic") or []
         for n in sp.get("sizes", []):
-            sz = size_of("state_probes.sizes", n)
+            sz = size_of(f"{key}.sizes", n)
             states = sz["stems"] if sp.get("states", "all") == "all" else sp["states"]
+            if sp.get("except"):
+                states = [st for st in states if st not in sp["except"]]
             for st in states:
                 if st not in sz["stems"]:
-                    fail(plan_file, "state_probes.states", st,
+                    fail(plan_file, f"{key}.states", st,
                          f"not a checkpoint of {sz['path_case']} ({', '.join(sz['stems'])})")
+                if (n, st) in seen:
+                    fail(plan_file, f"{key}.states", st, f"probed by two blocks at {n} spheres")
+                seen.add((n, st))
                 d = out / f"n{n}" / "states" / st
                 case_file = out / "cases" / f"n{n}_state_{st}.yaml"
+                dyn = [q for dp in dynamic for q in split_domains(
+                    dp, fd_duration(plan_file, plan, n, int(dp["copies"]),
+                                    dp["signal"].get("polarisation", "P")))]
                 text = probe_case(f"paper_n{n}_{st}", sz["path_case"], sz["path_out"] / f"{st}.h5",
-                                  sp["relax"], sp["dynamic"], sp.get("static"))
-                units.append(Unit("state", f"n{n} {st} static + 11×RV P/S",
+                                  sp["relax"], dyn, sp.get("static"))
+                kind = "state" if dyn else "static"
+                what = "static + 11×RV P/S" if dyn else "static"
+                # Weight: particles × steps, N^(4/3) (relaxation and run lengths grow like
+                # the RV's height), × the cache factor of the 11 × RV column.
+                # A static unit: × its number of strain modes over 3.
+                weight = n ** (4 / 3) * (cache_factor(11 * n) if dyn else
+                                         len((sp.get("static") or {}).get("modes", [1, 2, 3])) / 3)
+                units.append(Unit(kind, f"n{n} {st} {what}",
                                   [granwave, "probe", str(case_file), "--out", str(d), "--resume"],
                                   [d / "summary.csv"], [sz["path_out"] / f"{st}.h5"],
-                                  n ** (4 / 3), text, case_file, size=n, copies=11))
+                                  weight, text, case_file, size=n, copies=11 if dyn else 0))
     lc = plan.get("length_check")
     if lc:
         for n in lc.get("sizes", []):
@@ -169,16 +244,32 @@ def build_units(plan_file: Path, plan: dict, granwave: str, record: Path):
                     d = out / f"n{n}" / f"length{c}" / f"{st}_{pol}"
                     case_file = out / "cases" / f"n{n}_length{c}_{st}_{pol}.yaml"
                     text = probe_case(f"paper_n{n}_length{c}_{st}_{pol}", sz["path_case"],
-                                      sz["path_out"] / f"{st}.h5", plan["state_probes"]["relax"],
-                                      [signal_probe(name, c, "impulse", pol, ["dispersion", "vdos"])])
+                                      sz["path_out"] / f"{st}.h5", sp_blocks[0]["relax"],
+                                      split_domains(signal_probe(name, c, "impulse", pol,
+                                                                 ["dispersion", "vdos"]),
+                                                    fd_duration(plan_file, plan, n, c, pol)))
                     units.append(Unit("length", f"n{n} {st} {c}×RV {pol} impulse",
                                       [granwave, "probe", str(case_file), "--out", str(d), "--resume"],
                                       [d / "summary.csv"], [sz["path_out"] / f"{st}.h5"],
-                                      c * c * n ** (4 / 3), text, case_file, size=n, copies=c))
-    cs = plan.get("column_study")
-    if cs:
-        relax = (plan.get("state_probes") or {}).get(
+                                      column_weight(n, c, pol, 2 * float(
+                                          (plan.get("frequency_domain") or {}).get(
+                                              "transits", RUN_FREQUENCY_DOMAIN))),
+                                      text, case_file, size=n, copies=c))
+    # column_study: one block or a list of blocks (different columns per RV size).
+    cs_blocks = plan.get("column_study") or []
+    if isinstance(cs_blocks, dict):
+        cs_blocks = [cs_blocks]
+    first_sp = sp_blocks[0] if sp_blocks else {}
+    for cs in cs_blocks:
+        relax = first_sp.get(
             "relax", {"unbalanced_force": 1.0e-9, "damping": 0.7, "max_steps": 1000000})
+        # Frequency-domain (S(k, ω)) runs of the single-period signals only on these column
+        # lengths (default: all); the impulse always gets both domains.
+        fd_signals_on = cs.get("signal_dispersion_on")
+        # false: time domain only, also for the impulse (its S(k, ω) comes from a state unit).
+        impulse_fd = cs.get("impulse_dispersion", True)
+        fd_transits = float((plan.get("frequency_domain") or {}).get("transits",
+                                                                      RUN_FREQUENCY_DOMAIN))
         for n in cs.get("sizes", []):
             sz = size_of("column_study.sizes", n)
             st = cs["state"]
@@ -188,19 +279,37 @@ def build_units(plan_file: Path, plan: dict, granwave: str, record: Path):
                     if sig not in SIGNALS:
                         fail(plan_file, f"column_study.columns.{copies}", sig,
                              "valid signals: " + ", ".join(SIGNALS))
-                    for pol in cs["polarisations"]:
-                        name = f"{pol.lower()}_{sig}_{c}"
-                        d = out / f"n{n}" / "column" / name
-                        case_file = out / "cases" / f"n{n}_column_{name}.yaml"
-                        text = probe_case(f"paper_n{n}_column_{name}", sz["path_case"],
-                                          sz["path_out"] / f"{st}.h5", relax,
-                                          [signal_probe(name, c, sig, pol,
-                                                        ["time_domain", "dispersion"])])
-                        units.append(Unit("column", f"n{n} {c}×RV {pol} {sig}",
-                                          [granwave, "probe", str(case_file), "--out", str(d),
-                                           "--resume"],
-                                          [d / "summary.csv"], [sz["path_out"] / f"{st}.h5"],
-                                          c * c * n ** (4 / 3), text, case_file, size=n, copies=c))
+                # One unit per column length and polarisation with all its signals: the
+                # column's no-signal controls (one per boundary, as long as its longest run)
+                # are shared by the signals instead of repeated per signal (SCIENCE §6 asks one
+                # per column); resumable per column and polarisation.
+                for pol in cs["polarisations"]:
+                    probes, runs = [], 0.0
+                    for sig in signals:
+                        fd = (impulse_fd if sig == "impulse" else
+                              fd_signals_on is None or c in fd_signals_on)
+                        probes += split_domains(
+                            signal_probe(f"{pol.lower()}_{sig}_{c}", c, sig, pol,
+                                         ["time_domain", "dispersion"] if fd else ["time_domain"]),
+                            fd_duration(plan_file, plan, n, c, pol))
+                        runs += RUN_TIME_DOMAIN + (fd_transits if fd else 0.0)
+                    # The controls: held (time domain) and periodic (frequency domain) columns.
+                    any_fd = impulse_fd and "impulse" in signals or fd_signals_on is None or \
+                        c in fd_signals_on
+                    runs += RUN_TIME_DOMAIN + (fd_transits if any_fd else 0.0)
+                    # Named by its signal count too: the quick plan's 3-signal column is not
+                    # the full plan's 9-signal one.
+                    name = f"{pol.lower()}_{c}_{len(signals)}signals"
+                    d = out / f"n{n}" / "column" / name
+                    case_file = out / "cases" / f"n{n}_column_{name}.yaml"
+                    text = probe_case(f"paper_n{n}_column_{name}", sz["path_case"],
+                                      sz["path_out"] / f"{st}.h5", relax, probes)
+                    units.append(Unit("column", f"n{n} {c}×RV {pol} {len(signals)} signals",
+                                      [granwave, "probe", str(case_file), "--out", str(d),
+                                       "--resume"],
+                                      [d / "summary.csv"], [sz["path_out"] / f"{st}.h5"],
+                                      column_weight(n, c, pol, runs), text, case_file, size=n,
+                                      copies=c))
     cg = plan.get("calibration_gap")
     if cg:
         if not record.is_file():
@@ -293,7 +402,7 @@ def main(argv):
         if not isinstance(plan, dict):
             raise BadInput(f"{plan_file}: expected a map of plan keys")
         unknown = set(plan) - {"name", "out", "record", "sizes", "state_probes", "length_check",
-                               "column_study", "calibration_gap"}
+                               "column_study", "calibration_gap", "frequency_domain"}
         if unknown:
             fail(plan_file, sorted(unknown)[0], None, "unknown key")
         record = Path(a.record or plan.get("record", ""))
@@ -341,7 +450,9 @@ def main(argv):
         if a.budget and time.monotonic() - start > a.budget:
             print(f"budget of {a.budget:.0f} s reached: stopping; run the same command to resume")
             break
-        print(f"[{k}/{len(todo)}] {u.label}: running ({' '.join(u.argv[1:3])} …)", flush=True)
+        log = out / "logs" / (u.label.replace(" ", "_").replace("×", "x").replace("/", "") + ".log")
+        print(f"[{k}/{len(todo)}] {u.label}: running ({' '.join(u.argv[1:3])} …; progress in "
+              f"{log})", flush=True)
         rc, cpu, wall, log = run_unit(u, out, costs)
         rates = read_costs(costs)
         finished = sum(v.finished() for v in todo)

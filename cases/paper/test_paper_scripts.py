@@ -2,8 +2,9 @@
 """ctest paper_scripts: the driver and the findings generator without running any DEM.
 
 - reproduce.py: a plan with an unknown key exits 2 with one line naming the file and the key;
-  --list on the quick plan lists its 22 units (1 RV, 1 path, 8 states, 12 column units) and
-  exits 0.
+  --list on the quick plan lists its 13 units (1 RV, 1 path, 8 states, 3 column units: 11 × RV
+  P and S, 22 × RV P, each with its three signals) and exits 0; the full plan's --list ETA with
+  the driver's priors (a fresh clone) is ≤ 8 h.
 - findings.py on a synthetic output tree (two first-loading states at 1,000 spheres whose
   acoustic branches have max(1 − v/v⁰) of exactly 6.5 % / 4.5 % (P) and 20 % / 13 % (S), static
   velocities 0.9 × v⁰): finding 4 at 1,000 spheres is "Reproduced", finding 3 "Reproduced" with
@@ -65,10 +66,19 @@ with tempfile.TemporaryDirectory() as tmp:
              "/bin/true", "--list", "--no-docs"])
     check(r.returncode == 0, f"--list exit {r.returncode}: {r.stderr}")
     listed = [l for l in r.stdout.splitlines() if l.startswith("  [")]
-    check(len(listed) == 22, f"quick plan: {len(listed)} units, expected 22")
+    check(len(listed) == 13, f"quick plan: {len(listed)} units, expected 13")
     kinds = [l.split("]")[1].split()[0] for l in listed]
-    check(kinds.count("state") == 8 and kinds.count("column") == 12,
+    check(kinds.count("state") == 8 and kinds.count("column") == 3,
           f"quick plan kinds {kinds}")
+
+    # The full plan priced with the priors only: an empty output root (no costs.csv).
+    full = tmp / "plan_full.yaml"
+    full.write_text((HERE / "plan_full.yaml").read_text().replace("out: out/paper", f"out: {tmp / 'fresh'}"))
+    r = run([str(HERE / "reproduce.py"), "--plan", str(full), "--granwave", "/bin/true", "--list",
+             "--no-docs"])
+    eta = r.stdout.splitlines()[0].split("ETA ")[1].split(" CPU")[0] if r.returncode == 0 else "?"
+    hours = float(eta.split()[0]) * (1 if eta.endswith(" h") else 1 / 60) if eta != "?" else 99
+    check(hours <= 8.0, f"full plan ETA with priors {eta}, expected ≤ 8 h")
 
     out = tmp / "out"
     state(out, "state_b1_e0.0011", 1, 0.0011, 0.065, 0.20)
