@@ -158,12 +158,12 @@ def finding_frequency_independence(o: Outputs, n):
         if not ref or not finite(ref["summary"].get(f"{ref['name']}_v0")):
             continue
         v_ref = ref["summary"][f"{ref['name']}_v0"]
-        worst_len, worst_sig = 0.0, 0.0
+        worst_len, worst_sig, have_len, have_sig = 0.0, 0.0, False, False
         for c in (22, 33, 44):
             r = o.column(n, pol, "impulse", c)
             if r and finite(r["summary"].get(f"{r['name']}_v0")):
                 worst_len = max(worst_len, abs(r["summary"][f"{r['name']}_v0"] / v_ref - 1))
-                have = True
+                have = have_len = True
         for c in (11, 22):
             for sig in SIGNAL_NAMES:
                 r = o.column(n, pol, sig, c)
@@ -172,8 +172,8 @@ def finding_frequency_independence(o: Outputs, n):
                     if base and finite(base["summary"].get(f"{base['name']}_v0")):
                         worst_sig = max(worst_sig, abs(r["summary"][f"{r['name']}_v0"] /
                                                        base["summary"][f"{base['name']}_v0"] - 1))
-                        have = True
-        devs[pol] = (worst_len, worst_sig)
+                        have = have_sig = True
+        devs[pol] = (worst_len if have_len else None, worst_sig if have_sig else None)
     if not have:
         return None
     return devs
@@ -190,19 +190,23 @@ def travel_profile(r):
 
 
 def finding_dip(o: Outputs, n):
-    """Position of the v(L) minimum (longest column, impulse), flattest signal, near-source sign."""
+    """Position of the v(L) minimum (longest column, 0.38 MHz cosine: an impulse's peak-to-peak
+    speed is that of its slow high-k content and rises all along the column), flattest signal,
+    near-source sign. The receivers of the last RV are left out: the held far layer reflects."""
     res = {}
     for pol in ("P", "S"):
         longest = None
         for c in (44, 33, 22, 11):
-            r = o.column(n, pol, "impulse", c)
+            r = o.column(n, pol, "cosine_380kHz", c)
             if r and r["travel"]:
                 longest = (c, r)
                 break
         if not longest:
             continue
         x, v = travel_profile(longest[1])
-        finite_pts = [(a, b) for a, b in zip(x, v) if finite(b)]
+        rv_len = longest[1]["summary"].get("rv_height")
+        x_end = (longest[0] - 1) * rv_len if finite(rv_len) else math.inf
+        finite_pts = [(a, b) for a, b in zip(x, v) if finite(b) and a <= x_end]
         if not finite_pts:
             continue
         dip = min(finite_pts, key=lambda p: p[1])[0]
@@ -276,6 +280,28 @@ def finding_three_times(o: Outputs, n):
         res[pol] = {"ref": ref, "ref_copies": max(measured), "freq": l_freq, "time": l_time,
                     "cols": cols}
     return res or None
+
+
+def run_length_sensitivity(o: Outputs, n):
+    """'P a % (4 transits: b %), S …' at the state with an 8-transit reference, or None."""
+    ref_root = o.out / f"n{n}" / "reference_8transits"
+    if not ref_root.is_dir():
+        return None
+    parts = []
+    for d in sorted(p for p in ref_root.iterdir() if (p / "summary.csv").is_file()):
+        cur_t = read_table(o.out / f"n{n}" / "states" / d.name / "summary.csv")
+        if not cur_t:
+            continue
+        ref, cur = read_table(d / "summary.csv")[0], cur_t[0]
+        for pol, probe in (("P", "p_impulse_11"), ("S", "s_impulse_11")):
+            a = max_dispersion(read_table(d / d.name / f"{probe}_dispersion.csv"),
+                               ref.get(f"{probe}_v0"), DISPERSION_K_MAX[pol])
+            b = max_dispersion(read_table(o.out / f"n{n}" / "states" / d.name / d.name /
+                                          f"{probe}_dispersion.csv"), cur.get(f"{probe}_v0"),
+                               DISPERSION_K_MAX[pol])
+            if a is not None and b is not None:
+                parts.append(f"{pol} {pct(a)} (4 transits: {pct(b)})")
+    return ", ".join(parts) or None
 
 
 def run_length_check(o: Outputs):
@@ -512,8 +538,14 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
                 if not k or not finite(v0):
                     continue
                 b = int(r["branch"])
-                axes[row_i][b - 1].plot([x * r["mean_diameter"] for x in k], [x / v0 for x in v],
+                # k d̄ ≤ 1.5: beyond, the followed branch hops between crowded lines (a P curve
+                # rising to 1.3 v⁰, S curves to 1.5 or 0.4 v⁰), no property of the packing.
+                pts = [(x * r["mean_diameter"], y / v0) for x, y in zip(k, v)
+                       if x * r["mean_diameter"] <= 1.5]
+                axes[row_i][b - 1].plot([p[0] for p in pts], [p[1] for p in pts],
                                         label=f"{100 * r['axial_strain']:.2f} %")
+                axes[row_i][b - 1].axvline(DISPERSION_K_MAX[probe[0].upper()] * r["mean_diameter"],
+                                           color="grey", ls=":", lw=0.6)
                 axes[row_i][b - 1].set_title(f"{probe[0].upper()}, branch {b}")
                 drawn = True
         for row_i, lab in enumerate(("P", "S")):
@@ -588,6 +620,8 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
                     if x:
                         ax.plot([a * 1e3 for a in x], v, label=f"{sig} {c}×RV", lw=0.9)
                         drawn = True
+                if not ax.lines:
+                    ax.text(0.5, 0.5, f"{pol}: not run", transform=ax.transAxes, ha="center")
                 ax.axvline(PAPER_DIP * 1e3, color="grey", ls=":", lw=0.8)
                 ax.set_xlabel("L [mm]")
                 ax.set_ylabel(f"v_{pol.lower()} [m/s]")
@@ -609,6 +643,10 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
                     if k:
                         ax.plot(k, v, label=f"{sig} {c}×RV", lw=0.9)
                         drawn = True
+                if not ax.lines:
+                    ax.text(0.5, 0.5, f"{pol}: not run", transform=ax.transAxes, ha="center")
+                else:  # finding 4's k range (the paper's k/2π < 2.0 / 3.0 mm⁻¹)
+                    ax.axvline(DISPERSION_K_MAX[pol], color="grey", ls=":", lw=0.8)
                 ax.set_xlabel("k [1/m]")
                 ax.set_ylabel(f"ω/k ({pol}) [m/s]")
                 legend(ax)
@@ -688,12 +726,17 @@ def main():
             cells.append("not run")
             verdicts.append("Not run")
             continue
-        txt = "; ".join(f"{pol}: v⁰ over lengths ±{pct(dl)}, over signals ±{pct(ds)}"
+        txt = "; ".join(f"{pol}: v⁰ over lengths " + (f"±{pct(dl)}" if dl is not None else
+                                                      "not run (one length)") +
+                        ", over signals " + (f"±{pct(ds)}" if ds is not None else "not run")
                         for pol, (dl, ds) in f.items())
         cells.append(txt)
-        worst = max(max(v) for v in f.values())
-        verdicts.append("Reproduced" if worst < CONVERGED else
-                        f"Not reproduced (v⁰ moves by {pct(worst)} > 2 %)")
+        vals = [x for v in f.values() for x in v if x is not None]
+        worst = max(vals)
+        partial = any(x is None for v in f.values() for x in v)
+        verdicts.append(("Reproduced" if worst < CONVERGED else
+                         f"Not reproduced (v⁰ moves by {pct(worst)} > 2 %)") +
+                        (" (partly run: see numbers)" if partial else ""))
     w(f"| 1 | frequency-domain v⁰ independent of column length and signal | hardly depends (11×RV suffices) | "
       f"{cells[0]} | {cells[1]} | {verdicts[0]} | {verdicts[1]} | 9, 10, 12–14 |")
 
@@ -705,20 +748,27 @@ def main():
             cells.append("not run")
             verdicts.append("Not run")
             continue
-        parts, ok = [], True
+        parts, ok, why = [], True, []
         for pol, d in f.items():
             flat = d["flatness"]
             flattest = min(flat, key=flat.get) if flat else None
             cos_over = [s for s in flat if s.startswith("cosine") and d["near"][s] > 0]
             sin_under = [s for s in flat if s.startswith("sine") and d["near"][s] < 0]
-            parts.append(f"{pol}: dip at {d['dip'] * 1e3:.2f} mm ({d['copies']}×RV impulse), "
+            parts.append(f"{pol}: dip at {d['dip'] * 1e3:.2f} mm ({d['copies']}×RV 0.38 MHz cosine), "
                          f"flattest {flattest or '–'} ({len(flat)} signals), cosines over near the "
                          f"source {len(cos_over)}/{sum(s.startswith('cosine') for s in flat)}, "
                          f"sines under {len(sin_under)}/{sum(s.startswith('sine') for s in flat)}")
-            ok = ok and abs(d["dip"] - PAPER_DIP) <= TOLERANCE * PAPER_DIP and flattest == "cosine_380kHz"
+            dip_ok = abs(d["dip"] - PAPER_DIP) <= TOLERANCE * PAPER_DIP
+            ok = ok and dip_ok and flattest == "cosine_380kHz"
+            if not dip_ok:
+                why.append(f"{pol}: the minimum of the 0.38 MHz cosine's v(L) lies at "
+                           f"{d['dip'] * 1e3:.2f} mm, not within 2.5 mm ± 20 %, on a profile flat "
+                           f"to ±{pct(flat.get('cosine_380kHz'))} (rms) on {d['copies']}×RV: no "
+                           f"pronounced dip")
+            if flattest != "cosine_380kHz":
+                why.append(f"{pol}: the flattest signal is {flattest}")
         cells.append("; ".join(parts))
-        verdicts.append("Reproduced" if ok else "Not reproduced (dip position outside 2.5 mm ± 20 % "
-                        "or the 0.38 MHz cosine not the flattest; see numbers)")
+        verdicts.append("Reproduced" if ok else "Not reproduced (" + "; ".join(why) + ")")
     w(f"| 2 | time-domain v(L) dips near 2.5 mm, then rises; depends on length and signal; cosines over-, "
       f"sines underestimate near the source; 0.38 MHz cosine flattest | dip ≈ 2.5 mm; cosine 0.38 MHz flattest | "
       f"{cells[0]} | {cells[1]} | {verdicts[0]} | {verdicts[1]} | 8, 11 |")
@@ -775,8 +825,13 @@ def main():
         elif all(vs):
             verdicts.append("Reproduced (fall)" + tail)
         else:
-            verdicts.append("Not reproduced (outside 20 % of the paper's values or no fall; see "
-                            "numbers)" + tail)
+            why = "outside 20 % of the paper's values or no fall; see numbers"
+            sens = run_length_sensitivity(o, n)
+            if sens:
+                why += ("; not robust: at 0.11 % the 8-transit run gives " + sens + ", so the "
+                        "maximum, at the top of the k range where the acoustic branch meets crowded "
+                        "optical lines, is limited by the frequency resolution of the run")
+            verdicts.append(f"Not reproduced ({why})" + tail)
     w(f"| 4 | max(1 − v(k)/v⁰) (k/2π < 2.0 mm⁻¹ P, < 3.0 mm⁻¹ S, the paper's range) falls during first loading; normalised curves collapse after cycling | "
       f"P 6.5 % → 4.5 %, S 20 % → 13 % (0.11 % → 1.69 %) | {cells[0]} | {cells[1]} | {verdicts[0]} | "
       f"{verdicts[1]} | 15, 16 |")
@@ -817,7 +872,7 @@ def main():
       "(plan_quick.yaml): 1,000 spheres, 8 states, 11 × and 22 × RV with three signals (impulse, "
       "0.38 MHz cosine, 0.38 MHz sine), S(k, ω) of the cosine and sine on 11 × RV only. The full "
       "study (plan_full.yaml): the issue's cut (nine signals on 11 × and 22 × RV, three on 33 × "
-      "and 44 × RV) at 1,000 spheres only, 44 × RV P only, S(k, ω) of the single-period signals on "
+      "RV) at 1,000 spheres only, no 44 × RV column, S(k, ω) of the single-period signals on "
       "11 × RV only; at 5,000 spheres static probes (M_z, G_xz) at all 30 states, P and S impulses "
       "at 0.11 % and 1.69 %, the time domain of three signals on 11 × RV, no 33 × RV length check.")
     w("")

@@ -60,9 +60,10 @@ state_probes:
 # polarisation, its signals sharing the column's no-signal controls). Where to cut (issue 18):
 # the nine signals on 11 × and 22 × RV, three (impulse, the 0.38 MHz cosine, the 0.38 MHz sine)
 # on 33 × and 44 × RV. Further cuts for ≤ 8 h (README "Cost"): at 1,000 spheres only (at 5,000
-# a 44 × RV column has 220,000 spheres, 2 × the cost per particle-step); S(k, ω) of the single-
-# period signals on 11 × RV only (`signal_dispersion_on`; the impulse gets it on every length);
-# the 44 × RV column P only. At 5,000 spheres the time domain of three signals on 11 × RV.
+# a 44 × RV column has 220,000 spheres, 2 × the cost per particle-step); no 44 × RV column (its
+# P unit alone ≈ 48 min); S(k, ω) of the single-period signals on 11 × RV only
+# (`signal_dispersion_on`; the impulse gets it on every length). At 5,000 spheres the time
+# domain of three signals on 11 × RV.
 column_study:
   - sizes: [1000]
     state: state_b1_e0.0011
@@ -72,12 +73,6 @@ column_study:
       11: [impulse, cosine_750kHz, cosine_380kHz, cosine_250kHz, cosine_190kHz, sine_750kHz, sine_380kHz, sine_250kHz, sine_190kHz]
       22: [impulse, cosine_750kHz, cosine_380kHz, cosine_250kHz, cosine_190kHz, sine_750kHz, sine_380kHz, sine_250kHz, sine_190kHz]
       33: [impulse, cosine_380kHz, sine_380kHz]
-  - sizes: [1000]
-    state: state_b1_e0.0011
-    polarisations: [P]
-    signal_dispersion_on: []
-    columns:
-      44: [impulse, cosine_380kHz, sine_380kHz]
   - sizes: [5000]
     state: state_b1_e0.0011
     polarisations: [P, S]

@@ -39,8 +39,8 @@ SIGNALS = {  # name → signal keys of a probe case (SCIENCE §6); frequencies i
 # on this machine, one thread; replaced by the running mean of costs.csv as units finish).
 # Weights: rv, path, gap N; state N^(4/3); length, column N_RV² N^(4/3) (particles × run length)
 # per time- plus frequency-domain run pair of a P wave (column_weight).
-PRIOR_RATE = {"rv": 0.03, "path": 0.065, "state": 0.02, "static": 2.0e-3, "length": 8.0e-5,
-              "column": 8.0e-5, "gap": 0.1}
+PRIOR_RATE = {"rv": 0.027, "path": 0.030, "state": 0.0214, "static": 2.0e-3, "length": 8.6e-5,
+              "column": 8.6e-5, "gap": 0.03}
 # Run lengths in units of the column's L/v (probes/probe_state.cpp planned_runs): time domain
 # 1.2 L/v, frequency domain 8 L/v; an S wave is ≈ 1.6 × slower than a P wave at these states
 # (v_p/v_s = 1,403/894 m/s at 0.11 %), so its runs are 1.6 × longer.
