@@ -48,7 +48,7 @@ verify: build
 
 # The paper's study at its own scale (cases/paper/README.md): resumable per state, signal and
 # column (rerun the same target to continue), progress with an ETA, then
-# docs/paper_reproduction.md. paper: ≈ 8 h CPU; paper-quick: 1,000 spheres, ≤ 1 h.
+# docs/paper_reproduction.md. paper: ≤ 8 h CPU; paper-quick: 1,000 spheres, ≤ 1 h.
 # PAPER_FLAGS: e.g. --record FILE, --budget SECONDS, --only state,column, --list.
 PAPER_FLAGS ?=
 paper: build

@@ -615,11 +615,24 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
             fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
             drawn = False
             for ax, pol in zip(axes, ("P", "S")):
+                shown = []
                 for sig, c in series:
-                    x, v = travel_profile(o.column(n, pol, sig, c))
-                    if x:
-                        ax.plot([a * 1e3 for a in x], v, label=f"{sig} {c}×RV", lw=0.9)
+                    r = o.column(n, pol, sig, c)
+                    x, v = travel_profile(r)
+                    # Without the last RV's receivers (the held far layer reflects; finding 2).
+                    rv_len = r["summary"].get("rv_height") if r else None
+                    x_end = (c - 1) * rv_len if finite(rv_len) else math.inf
+                    pts = [(a, b) for a, b in zip(x, v) if a <= x_end and finite(b)]
+                    if pts:
+                        ax.plot([a * 1e3 for a, _ in pts], [b for _, b in pts],
+                                label=f"{sig} {c}×RV", lw=0.9)
+                        shown += [b for _, b in pts]
                         drawn = True
+                if len(shown) > 20:
+                    # A few peak-picking outliers near the source must not squash the profiles.
+                    shown.sort()
+                    lo, hi = shown[len(shown) // 50], shown[-1]
+                    ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
                 if not ax.lines:
                     ax.text(0.5, 0.5, f"{pol}: not run", transform=ax.transAxes, ha="center")
                 ax.axvline(PAPER_DIP * 1e3, color="grey", ls=":", lw=0.8)
@@ -846,9 +859,13 @@ def main():
             continue
         parts, ratios = [], []
         for pol, d in f.items():
+            far = ", ".join(f"{c}×RV {d['cols'][c][1]:.0f}" for c in sorted(d["cols"])
+                            if finite(d["cols"][c][1]))
+            v0s = ", ".join(f"{c}×RV {d['cols'][c][0]:.0f}" for c in sorted(d["cols"])
+                            if finite(d["cols"][c][0]))
             parts.append(f"{pol}: frequency domain {d['freq'] or '> longest'}×RV, time domain (0.38 MHz "
                          f"cosine) {d['time'] or '> longest'}×RV (v⁰ of {d['ref_copies']}×RV "
-                         f"{d['ref']:.1f} m/s)")
+                         f"{d['ref']:.1f} m/s; v⁰ {v0s}; cosine v(L_far) {far} m/s)")
             if d["freq"] and d["time"]:
                 ratios.append(d["time"] / d["freq"])
         cells.append("; ".join(parts))
@@ -861,7 +878,11 @@ def main():
             verdicts.append("Not run (a domain did not converge within the columns run)")
         else:
             verdicts.append("Reproduced" if all(abs(r - 3) <= TOLERANCE * 3 for r in ratios) else
-                            f"Not reproduced (ratio {', '.join(f'{r:.1f}' for r in ratios)})")
+                            f"Not reproduced (ratio {', '.join(f'{r:.1f}' for r in ratios)}: the "
+                            f"0.38 MHz cosine's far-receiver speed is within 2 % of v⁰ on the "
+                            f"shortest column already, its v(L) having no pronounced near-source "
+                            f"dip (finding 2); the 2 % criterion cannot tell lengths apart finer "
+                            f"than the columns run)")
     w(f"| 5 | time domain needs ~3× the particles of the frequency domain (column length with "
       f"\\|v(L_far) − v⁰\\|/v⁰ < 2 %) | 33×RV against 11×RV | {cells[0]} | {cells[1]} | {verdicts[0]} | "
       f"{verdicts[1]} | 8, 10 |")
@@ -877,6 +898,13 @@ def main():
       "at 0.11 % and 1.69 %, the time domain of three signals on 11 × RV, no 33 × RV length check.")
     w("")
     w("## Figures (paper figure numbers)")
+    w("")
+    w("Reading them: the impulse's time-domain speed (Fig. 8) is the peak-to-peak speed of its "
+      "slow high-k content, so it lies far below v⁰ and rises along the column; its jumps two to "
+      "three RVs before the far end are most likely the reflection from the held far layer "
+      "overtaking the pulse's peak (the last RV is not drawn). Dispersion curves (Figs. 10, 14, "
+      "16) beyond the dotted line (finding 4's k range) and k d̄ ≈ 1 follow crowded lines and "
+      "are not a property of the packing.")
     w("")
     for n in SIZES:
         for name, title in ((f"fig02_path_n{n}", "Fig. 2: the cyclic path against the record"),
@@ -971,9 +999,15 @@ def main():
         w("")
         w("| kind | unit | CPU [s] | wall [s] |")
         w("|---|---|---|---|")
-        for c in costs:
-            if c.get("rc") == 0.0:
-                w(f"| {c['kind']} | {c['label']} | {c['cpu_s']:.0f} | {c['wall_s']:.0f} |")
+        ok = [c for c in costs if c.get("rc") == 0.0]
+        for c in ok:
+            w(f"| {c['kind']} | {c['label']} | {c['cpu_s']:.0f} | {c['wall_s']:.0f} |")
+        w(f"| **all** | {len(ok)} units | **{sum(c['cpu_s'] for c in ok):.0f}** | "
+          f"**{sum(c['wall_s'] for c in ok):.0f}** |")
+        w("")
+        w("The rates are measured on 1,000-sphere units; the 5,000-sphere units below are "
+          "extrapolated by their weights (particles × steps and a cache factor, reproduce.py), "
+          "estimates until a 5,000-sphere unit of the kind has run.")
     else:
         w("Not run: no unit has finished.")
     w("")

@@ -4,7 +4,8 @@
 - reproduce.py: a plan with an unknown key exits 2 with one line naming the file and the key;
   --list on the quick plan lists its 13 units (1 RV, 1 path, 8 states, 3 column units: 11 × RV
   P and S, 22 × RV P, each with its three signals) and exits 0; the full plan's --list ETA with
-  the driver's priors (a fresh clone) is ≤ 8 h.
+  the driver's priors (a fresh clone) is ≤ 8 h; the quick plan's 22 × RV P unit holds its three
+  signals, the impulse split into time and frequency domain (4 transits).
 - findings.py on a synthetic output tree (two first-loading states at 1,000 spheres whose
   acoustic branches have max(1 − v/v⁰) of exactly 6.5 % / 4.5 % (P) and 20 % / 13 % (S), static
   velocities 0.9 × v⁰): finding 4 at 1,000 spheres is "Reproduced", finding 3 "Reproduced" with
@@ -70,6 +71,29 @@ with tempfile.TemporaryDirectory() as tmp:
     kinds = [l.split("]")[1].split()[0] for l in listed]
     check(kinds.count("state") == 8 and kinds.count("column") == 3,
           f"quick plan kinds {kinds}")
+
+    # The quick plan's 22 × RV P unit: three signals in one case (shared controls); the impulse
+    # split into a time-domain probe and a frequency-domain one of 4 transits,
+    # 4 × 22 × 4.434e-4 m / 1389 m/s = 2.8092e-5 s.
+    import importlib.util
+    import yaml
+    spec = importlib.util.spec_from_file_location("reproduce", HERE / "reproduce.py")
+    rep = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(rep)
+    plan = HERE / "plan_quick.yaml"
+    units = rep.build_units(plan, yaml.safe_load(plan.read_text()), "gw", tmp / "absent")[1]
+    col = [u for u in units if u.kind == "column" and u.copies == 22]
+    check(len(col) == 1, f"one 22 × RV column unit, got {len(col)}")
+    if col:
+        dyn = {d["name"]: d for d in yaml.safe_load(col[0].case_text)["dynamic"]}
+        check(sorted(dyn) == ["p_cosine_380kHz_22", "p_impulse_22", "p_impulse_22_fd",
+                              "p_sine_380kHz_22"], f"22 × RV probes {sorted(dyn)}")
+        fd = dyn.get("p_impulse_22_fd", {})
+        check(fd.get("analyses") == ["dispersion"] and
+              abs(fd.get("duration", 0) / (4 * 22 * 4.434e-4 / 1389.0) - 1) < 1e-5,
+              f"frequency-domain probe {fd}")
+        check("duration" not in dyn.get("p_impulse_22", {"duration": 1}),
+              "the time-domain probe keeps granwave's run length")
 
     # The full plan priced with the priors only: an empty output root (no costs.csv).
     full = tmp / "plan_full.yaml"
