@@ -270,7 +270,7 @@ def finding_three_times(o: Outputs, n):
             cols[c] = (imp["summary"].get(f"{imp['name']}_v0") if imp else None,
                        cos["summary"].get(f"{cos['name']}_v_far") if cos else None)
         measured = [c for c in cols if finite(cols[c][0])]
-        if not measured:
+        if len(measured) < 2:  # one length: nothing to converge against
             continue
         ref = cols[max(measured)][0]
         l_freq = next((c for c in sorted(cols) if finite(cols[c][0]) and
@@ -569,7 +569,7 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
                          ("shear_xz_velocity", "S static"), ("s_impulse_11_v0", "S v⁰ (11×RV)")):
             pts = [(r["p"], r[key]) for r in rows if finite(r.get(key))]
             if pts:
-                ax.plot([p[0] / 1e6 for p in pts], [p[1] for p in pts], "o-", label=lab)
+                ax.plot([p[0] / 1e6 for p in pts], [p[1] for p in pts], "o", label=lab)  # states, not a path
                 drawn = True
         ax.set_xlabel("p' [MPa]")
         ax.set_ylabel("v [m/s]")
@@ -928,7 +928,7 @@ def main():
         w(f"{n:,} spheres:")
         w("")
         w("| branch | e_a | p' [MPa] | M_z^e [GPa] | G_xz^e [GPa] | G_yz^e [GPa] | v_p static [m/s] | v_p⁰ [m/s] | "
-          "v_s static [m/s] | v_s⁰ [m/s] | CPU of the state [s] |")
+          "v_s static [m/s] | v_s⁰ [m/s] | wall time of the state [s] |")
         w("|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rows[n]:
             w(f"| {int(r['branch'])} | {pct(r['axial_strain'], 2)} | {num(r['p'] / 1e6, '{:.3f}')} | "

@@ -12,6 +12,7 @@
   the ratio 0.900, and every 5,000-sphere column "Not run"; with the first state's P value
   moved to 9 % (38 % off) finding 4 is "Not reproduced".
 """
+import os
 import subprocess
 import sys
 import tempfile
@@ -81,6 +82,7 @@ with tempfile.TemporaryDirectory() as tmp:
     rep = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(rep)
     plan = HERE / "plan_quick.yaml"
+    os.chdir(REPO)  # the plan's case paths are relative to the repository root
     units = rep.build_units(plan, yaml.safe_load(plan.read_text()), "gw", tmp / "absent")[1]
     col = [u for u in units if u.kind == "column" and u.copies == 22]
     check(len(col) == 1, f"one 22 × RV column unit, got {len(col)}")
