@@ -79,15 +79,27 @@ class Outputs:
         return rows
 
     def column(self, n, pol, sig, copies):
-        d = self.out / f"n{n}" / "column" / f"{pol.lower()}_{sig}_{copies}"
-        t = read_table(d / "summary.csv")
-        if not t:
-            return None
-        stem = next((p for p in d.iterdir() if p.is_dir()), None)
+        # One unit per column length and polarisation (reproduce.py): its signals are the
+        # probes <pol>_<signal>_<copies> of out/n<N>/column/<pol>_<copies>/.
+        # Folders <pol>_<copies>_<k>signals: the one with the most signals that has this one.
         name = f"{pol.lower()}_{sig}_{copies}"
-        return {"summary": t[0], "name": name,
+        root = self.out / f"n{n}" / "column"
+        found = []
+        for d in (root.glob(f"{pol.lower()}_{copies}_*signals") if root.is_dir() else []):
+            t = read_table(d / "summary.csv")
+            if t and f"{name}_v0" in t[0]:
+                found.append((int(d.name.split("_")[-1][:-len("signals")]), d, t))
+        if not found:
+            return None
+        _, d, t = max(found, key=lambda x: x[0])
+        summary = dict(t[0])
+        # A plan with `frequency_domain` runs the two domains as <name> (time) and <name>_fd.
+        fd = f"{name}_fd" if f"{name}_fd_v0" in summary else name
+        summary[f"{name}_v0"] = summary.get(f"{fd}_v0")
+        stem = next((p for p in sorted(d.iterdir()) if p.is_dir()), None)
+        return {"summary": summary, "name": name,
                 "travel": read_table(stem / f"{name}_travel.csv") if stem else None,
-                "dispersion": read_table(stem / f"{name}_dispersion.csv") if stem else None}
+                "dispersion": read_table(stem / f"{fd}_dispersion.csv") if stem else None}
 
     def length(self, n, copies, stem, pol):
         d = self.out / f"n{n}" / f"length{copies}" / f"{stem}_{pol}"
@@ -109,9 +121,18 @@ def acoustic_branch(disp):
     return [r["k"] for r in pts], [r["phase_velocity"] for r in pts]
 
 
-def max_dispersion(disp, v0):
-    """max(1 − v(k)/v⁰) over the acoustic branch (None without a branch)."""
-    _, v = acoustic_branch(disp)
+# The k range of max(1 − v(k)/v⁰): the paper's, k/2π < 2.0 mm⁻¹ (P) and < 3.0 mm⁻¹ (S), where
+# it finds the normalised curves to collapse (beyond, the P curve rises again; reference §5).
+# Beyond it our branch follower may hop between crowded lines (4 transits: a 4 % rise of the P
+# curve, an S curve rising to 1.5 v⁰), so the maximum over the whole branch is not a property
+# of the packing.
+DISPERSION_K_MAX = {"P": 2 * math.pi * 2.0e3, "S": 2 * math.pi * 3.0e3}  # [1/m]
+
+
+def max_dispersion(disp, v0, k_max=math.inf):
+    """max(1 − v(k)/v⁰) over the acoustic branch below k_max (None without a branch)."""
+    k, v = acoustic_branch(disp)
+    v = [x for kk, x in zip(k, v) if kk < k_max]
     if not v or not finite(v0):
         return None
     return max(1.0 - x / v0 for x in v)
@@ -137,12 +158,12 @@ def finding_frequency_independence(o: Outputs, n):
         if not ref or not finite(ref["summary"].get(f"{ref['name']}_v0")):
             continue
         v_ref = ref["summary"][f"{ref['name']}_v0"]
-        worst_len, worst_sig = 0.0, 0.0
+        worst_len, worst_sig, have_len, have_sig = 0.0, 0.0, False, False
         for c in (22, 33, 44):
             r = o.column(n, pol, "impulse", c)
             if r and finite(r["summary"].get(f"{r['name']}_v0")):
                 worst_len = max(worst_len, abs(r["summary"][f"{r['name']}_v0"] / v_ref - 1))
-                have = True
+                have = have_len = True
         for c in (11, 22):
             for sig in SIGNAL_NAMES:
                 r = o.column(n, pol, sig, c)
@@ -151,8 +172,8 @@ def finding_frequency_independence(o: Outputs, n):
                     if base and finite(base["summary"].get(f"{base['name']}_v0")):
                         worst_sig = max(worst_sig, abs(r["summary"][f"{r['name']}_v0"] /
                                                        base["summary"][f"{base['name']}_v0"] - 1))
-                        have = True
-        devs[pol] = (worst_len, worst_sig)
+                        have = have_sig = True
+        devs[pol] = (worst_len if have_len else None, worst_sig if have_sig else None)
     if not have:
         return None
     return devs
@@ -169,19 +190,23 @@ def travel_profile(r):
 
 
 def finding_dip(o: Outputs, n):
-    """Position of the v(L) minimum (longest column, impulse), flattest signal, near-source sign."""
+    """Position of the v(L) minimum (longest column, 0.38 MHz cosine: an impulse's peak-to-peak
+    speed is that of its slow high-k content and rises all along the column), flattest signal,
+    near-source sign. The receivers of the last RV are left out: the held far layer reflects."""
     res = {}
     for pol in ("P", "S"):
         longest = None
         for c in (44, 33, 22, 11):
-            r = o.column(n, pol, "impulse", c)
+            r = o.column(n, pol, "cosine_380kHz", c)
             if r and r["travel"]:
                 longest = (c, r)
                 break
         if not longest:
             continue
         x, v = travel_profile(longest[1])
-        finite_pts = [(a, b) for a, b in zip(x, v) if finite(b)]
+        rv_len = longest[1]["summary"].get("rv_height")
+        x_end = (longest[0] - 1) * rv_len if finite(rv_len) else math.inf
+        finite_pts = [(a, b) for a, b in zip(x, v) if finite(b) and a <= x_end]
         if not finite_pts:
             continue
         dip = min(finite_pts, key=lambda p: p[1])[0]
@@ -216,7 +241,7 @@ def finding_dispersion(rows):
         per_state = []
         for r in rows:
             disp = read_table(r["dir"] / f"{probe}_dispersion.csv")
-            d = max_dispersion(disp, r.get(f"{probe}_v0"))
+            d = max_dispersion(disp, r.get(f"{probe}_v0"), DISPERSION_K_MAX[pol])
             if d is not None:
                 per_state.append((int(r["branch"]), r["axial_strain"], d))
         if not per_state:
@@ -245,7 +270,7 @@ def finding_three_times(o: Outputs, n):
             cols[c] = (imp["summary"].get(f"{imp['name']}_v0") if imp else None,
                        cos["summary"].get(f"{cos['name']}_v_far") if cos else None)
         measured = [c for c in cols if finite(cols[c][0])]
-        if not measured:
+        if len(measured) < 2:  # one length: nothing to converge against
             continue
         ref = cols[max(measured)][0]
         l_freq = next((c for c in sorted(cols) if finite(cols[c][0]) and
@@ -255,6 +280,61 @@ def finding_three_times(o: Outputs, n):
         res[pol] = {"ref": ref, "ref_copies": max(measured), "freq": l_freq, "time": l_time,
                     "cols": cols}
     return res or None
+
+
+def run_length_sensitivity(o: Outputs, n):
+    """'P a % (4 transits: b %), S …' at the state with an 8-transit reference, or None."""
+    ref_root = o.out / f"n{n}" / "reference_8transits"
+    if not ref_root.is_dir():
+        return None
+    parts = []
+    for d in sorted(p for p in ref_root.iterdir() if (p / "summary.csv").is_file()):
+        cur_t = read_table(o.out / f"n{n}" / "states" / d.name / "summary.csv")
+        if not cur_t:
+            continue
+        ref, cur = read_table(d / "summary.csv")[0], cur_t[0]
+        for pol, probe in (("P", "p_impulse_11"), ("S", "s_impulse_11")):
+            a = max_dispersion(read_table(d / d.name / f"{probe}_dispersion.csv"),
+                               ref.get(f"{probe}_v0"), DISPERSION_K_MAX[pol])
+            b = max_dispersion(read_table(o.out / f"n{n}" / "states" / d.name / d.name /
+                                          f"{probe}_dispersion.csv"), cur.get(f"{probe}_v0"),
+                               DISPERSION_K_MAX[pol])
+            if a is not None and b is not None:
+                parts.append(f"{pol} {pct(a)} (4 transits: {pct(b)})")
+    return ", ".join(parts) or None
+
+
+def run_length_check(o: Outputs):
+    """v⁰ and max(1 − v/v⁰) of the same state's 11 × RV impulses at 8 transits (granwave's
+    default, out/n1000/reference_8transits/) and at the plans' 4."""
+    lines = []
+    for n in SIZES:
+        ref_root = o.out / f"n{n}" / "reference_8transits"
+        if not ref_root.is_dir():
+            continue
+        for d in sorted(p for p in ref_root.iterdir() if (p / "summary.csv").is_file()):
+            ref = read_table(d / "summary.csv")[0]
+            cur_t = read_table(o.out / f"n{n}" / "states" / d.name / "summary.csv")
+            if not cur_t:
+                continue
+            cur = cur_t[0]
+            for probe in ("p_impulse_11", "s_impulse_11"):
+                a, b = ref.get(f"{probe}_v0"), cur.get(f"{probe}_v0")
+                if not (finite(a) and finite(b)):
+                    continue
+                km = DISPERSION_K_MAX[probe[0].upper()]
+                da = max_dispersion(read_table(d / d.name / f"{probe}_dispersion.csv"), a, km)
+                db = max_dispersion(read_table(o.out / f"n{n}" / "states" / d.name / d.name /
+                                               f"{probe}_dispersion.csv"), b, km)
+                lines.append(f"| {n:,} | {d.name} | {probe} | {a:.1f} | {b:.1f} | {b / a - 1:+.2%} | "
+                             f"{pct(da)} | {pct(db)} |")
+    if not lines:
+        return "Not run: no 8-transit reference (out/paper/n<N>/reference_8transits/)."
+    return "\n".join(
+        ["The plans run S(k, ω) for 4 transits L/v; the same state's run at granwave's default 8 "
+         "(same base relaxation, same column) is the reference:", "",
+         "| RV | state | probe | v⁰, 8 transits [m/s] | v⁰, 4 transits [m/s] | change | "
+         "max(1 − v/v⁰), 8 (finding 4's k range) | max(1 − v/v⁰), 4 |", "|---|---|---|---|---|---|---|---|"] + lines)
 
 
 # ---- the calibration gap ---------------------------------------------------------------------
@@ -434,11 +514,16 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
                             label=f"{100 * r['axial_strain']:.2f} %")
                 ax.set_title(f"{'M_z' if mode == 'axial_zz' else 'G_xz'}, branch {b}")
                 drawn = True
+        for row_i, lab in enumerate(("M_z", "G_xz")):
+            for b in range(4):
+                axes[row_i][b].set_title(f"{lab}, branch {b + 1}", fontsize=9)
         for ax in axes.flat:
             legend(ax)
+        for ax in axes[1]:
             ax.set_xlabel("ξ [-]")
         axes[0][0].set_ylabel("M/M^e [-]")
         axes[1][0].set_ylabel("G/G^e [-]")
+        fig.tight_layout()
         if drawn:
             save(fig, f"fig05_06_degradation_n{n}")
         else:
@@ -453,15 +538,26 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
                 if not k or not finite(v0):
                     continue
                 b = int(r["branch"])
-                axes[row_i][b - 1].plot([x * r["mean_diameter"] for x in k], [x / v0 for x in v],
+                # k d̄ ≤ 1.5: beyond, the followed branch hops between crowded lines (a P curve
+                # rising to 1.3 v⁰, S curves to 1.5 or 0.4 v⁰), no property of the packing.
+                pts = [(x * r["mean_diameter"], y / v0) for x, y in zip(k, v)
+                       if x * r["mean_diameter"] <= 1.5]
+                axes[row_i][b - 1].plot([p[0] for p in pts], [p[1] for p in pts],
                                         label=f"{100 * r['axial_strain']:.2f} %")
+                axes[row_i][b - 1].axvline(DISPERSION_K_MAX[probe[0].upper()] * r["mean_diameter"],
+                                           color="grey", ls=":", lw=0.6)
                 axes[row_i][b - 1].set_title(f"{probe[0].upper()}, branch {b}")
                 drawn = True
+        for row_i, lab in enumerate(("P", "S")):
+            for b in range(4):
+                axes[row_i][b].set_title(f"{lab}, branch {b + 1}", fontsize=9)
         for ax in axes.flat:
             legend(ax)
+        for ax in axes[1]:
             ax.set_xlabel("k d̄ [-]")
         axes[0][0].set_ylabel("v_p(k)/v_p⁰")
         axes[1][0].set_ylabel("v_s(k)/v_s⁰")
+        fig.tight_layout()
         if drawn:
             save(fig, f"fig16_dispersion_normalised_n{n}")
         else:
@@ -473,7 +569,7 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
                          ("shear_xz_velocity", "S static"), ("s_impulse_11_v0", "S v⁰ (11×RV)")):
             pts = [(r["p"], r[key]) for r in rows if finite(r.get(key))]
             if pts:
-                ax.plot([p[0] / 1e6 for p in pts], [p[1] for p in pts], "o-", label=lab)
+                ax.plot([p[0] / 1e6 for p in pts], [p[1] for p in pts], "o", label=lab)  # states, not a path
                 drawn = True
         ax.set_xlabel("p' [MPa]")
         ax.set_ylabel("v [m/s]")
@@ -485,12 +581,25 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
         # Fig. 18: vDOS along the path.
         fig, ax = plt.subplots(figsize=(7, 4.5))
         drawn = False
+        f_max = 0.0
         for r in rows:
             t = read_table(r["dir"] / "p_impulse_11_vdos.csv")
             if t:
-                ax.plot([x["omega"] / (2e6 * math.pi) for x in t], [x["D"] for x in t],
-                        label=f"b{int(r['branch'])} {100 * r['axial_strain']:.2f} %", lw=0.8)
+                f = [x["omega"] / (2e6 * math.pi) for x in t]
+                D = [x["D"] for x in t]
+                ax.plot(f, D, label=f"b{int(r['branch'])} {100 * r['axial_strain']:.2f} %", lw=0.8)
+                # Show the band that holds 98 % of D (the impulse spectrum's tail is flat zero
+                # up to the sampling's Nyquist frequency).
+                total, acc = sum(D), 0.0
+                for fi, di in zip(f, D):
+                    acc += di
+                    if acc >= 0.98 * total:
+                        f_max = max(f_max, fi)
+                        break
                 drawn = True
+        if f_max > 0.0:
+            ax.set_xlim(0.0, 1.1 * f_max)
+        ax.set_title("P impulse, 11×RV", fontsize=9)
         ax.set_xlabel("f [MHz]")
         ax.set_ylabel("D(ω) [s/rad]")
         legend(ax)
@@ -506,11 +615,26 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
             fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
             drawn = False
             for ax, pol in zip(axes, ("P", "S")):
+                shown = []
                 for sig, c in series:
-                    x, v = travel_profile(o.column(n, pol, sig, c))
-                    if x:
-                        ax.plot([a * 1e3 for a in x], v, label=f"{sig} {c}×RV", lw=0.9)
+                    r = o.column(n, pol, sig, c)
+                    x, v = travel_profile(r)
+                    # Without the last RV's receivers (the held far layer reflects; finding 2).
+                    rv_len = r["summary"].get("rv_height") if r else None
+                    x_end = (c - 1) * rv_len if finite(rv_len) else math.inf
+                    pts = [(a, b) for a, b in zip(x, v) if a <= x_end and finite(b)]
+                    if pts:
+                        ax.plot([a * 1e3 for a, _ in pts], [b for _, b in pts],
+                                label=f"{sig} {c}×RV", lw=0.9)
+                        shown += [b for _, b in pts]
                         drawn = True
+                if len(shown) > 20:
+                    # A few peak-picking outliers near the source must not squash the profiles.
+                    shown.sort()
+                    lo, hi = shown[len(shown) // 50], shown[-1]
+                    ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
+                if not ax.lines:
+                    ax.text(0.5, 0.5, f"{pol}: not run", transform=ax.transAxes, ha="center")
                 ax.axvline(PAPER_DIP * 1e3, color="grey", ls=":", lw=0.8)
                 ax.set_xlabel("L [mm]")
                 ax.set_ylabel(f"v_{pol.lower()} [m/s]")
@@ -521,7 +645,8 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
                 plt.close(fig)
         # Fig. 10 (lengths) and Fig. 14 (signals): frequency-domain dispersion.
         for figname, series in (("fig10_dispersion_lengths", [("impulse", c) for c in (11, 22, 33, 44)]),
-                                ("fig14_dispersion_signals", [(s, 22) for s in SIGNAL_NAMES])):
+                                ("fig14_dispersion_signals",
+                                 [(s, c) for c in (11, 22) for s in SIGNAL_NAMES])):
             fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
             drawn = False
             for ax, pol in zip(axes, ("P", "S")):
@@ -531,6 +656,10 @@ def figures(o: Outputs, figdir: Path, rows_by_size, record=None):
                     if k:
                         ax.plot(k, v, label=f"{sig} {c}×RV", lw=0.9)
                         drawn = True
+                if not ax.lines:
+                    ax.text(0.5, 0.5, f"{pol}: not run", transform=ax.transAxes, ha="center")
+                else:  # finding 4's k range (the paper's k/2π < 2.0 / 3.0 mm⁻¹)
+                    ax.axvline(DISPERSION_K_MAX[pol], color="grey", ls=":", lw=0.8)
                 ax.set_xlabel("k [1/m]")
                 ax.set_ylabel(f"ω/k ({pol}) [m/s]")
                 legend(ax)
@@ -610,12 +739,17 @@ def main():
             cells.append("not run")
             verdicts.append("Not run")
             continue
-        txt = "; ".join(f"{pol}: v⁰ over lengths ±{pct(dl)}, over signals ±{pct(ds)}"
+        txt = "; ".join(f"{pol}: v⁰ over lengths " + (f"±{pct(dl)}" if dl is not None else
+                                                      "not run (one length)") +
+                        ", over signals " + (f"±{pct(ds)}" if ds is not None else "not run")
                         for pol, (dl, ds) in f.items())
         cells.append(txt)
-        worst = max(max(v) for v in f.values())
-        verdicts.append("Reproduced" if worst < CONVERGED else
-                        f"Not reproduced (v⁰ moves by {pct(worst)} > 2 %)")
+        vals = [x for v in f.values() for x in v if x is not None]
+        worst = max(vals)
+        partial = any(x is None for v in f.values() for x in v)
+        verdicts.append(("Reproduced" if worst < CONVERGED else
+                         f"Not reproduced (v⁰ moves by {pct(worst)} > 2 %)") +
+                        (" (partly run: see numbers)" if partial else ""))
     w(f"| 1 | frequency-domain v⁰ independent of column length and signal | hardly depends (11×RV suffices) | "
       f"{cells[0]} | {cells[1]} | {verdicts[0]} | {verdicts[1]} | 9, 10, 12–14 |")
 
@@ -627,20 +761,27 @@ def main():
             cells.append("not run")
             verdicts.append("Not run")
             continue
-        parts, ok = [], True
+        parts, ok, why = [], True, []
         for pol, d in f.items():
             flat = d["flatness"]
             flattest = min(flat, key=flat.get) if flat else None
             cos_over = [s for s in flat if s.startswith("cosine") and d["near"][s] > 0]
             sin_under = [s for s in flat if s.startswith("sine") and d["near"][s] < 0]
-            parts.append(f"{pol}: dip at {d['dip'] * 1e3:.2f} mm ({d['copies']}×RV impulse), "
+            parts.append(f"{pol}: dip at {d['dip'] * 1e3:.2f} mm ({d['copies']}×RV 0.38 MHz cosine), "
                          f"flattest {flattest or '–'} ({len(flat)} signals), cosines over near the "
                          f"source {len(cos_over)}/{sum(s.startswith('cosine') for s in flat)}, "
                          f"sines under {len(sin_under)}/{sum(s.startswith('sine') for s in flat)}")
-            ok = ok and abs(d["dip"] - PAPER_DIP) <= TOLERANCE * PAPER_DIP and flattest == "cosine_380kHz"
+            dip_ok = abs(d["dip"] - PAPER_DIP) <= TOLERANCE * PAPER_DIP
+            ok = ok and dip_ok and flattest == "cosine_380kHz"
+            if not dip_ok:
+                why.append(f"{pol}: the minimum of the 0.38 MHz cosine's v(L) lies at "
+                           f"{d['dip'] * 1e3:.2f} mm, not within 2.5 mm ± 20 %, on a profile flat "
+                           f"to ±{pct(flat.get('cosine_380kHz'))} (rms) on {d['copies']}×RV: no "
+                           f"pronounced dip")
+            if flattest != "cosine_380kHz":
+                why.append(f"{pol}: the flattest signal is {flattest}")
         cells.append("; ".join(parts))
-        verdicts.append("Reproduced" if ok else "Not reproduced (dip position outside 2.5 mm ± 20 % "
-                        "or the 0.38 MHz cosine not the flattest; see numbers)")
+        verdicts.append("Reproduced" if ok else "Not reproduced (" + "; ".join(why) + ")")
     w(f"| 2 | time-domain v(L) dips near 2.5 mm, then rises; depends on length and signal; cosines over-, "
       f"sines underestimate near the source; 0.38 MHz cosine flattest | dip ≈ 2.5 mm; cosine 0.38 MHz flattest | "
       f"{cells[0]} | {cells[1]} | {verdicts[0]} | {verdicts[1]} | 8, 11 |")
@@ -697,9 +838,14 @@ def main():
         elif all(vs):
             verdicts.append("Reproduced (fall)" + tail)
         else:
-            verdicts.append("Not reproduced (outside 20 % of the paper's values or no fall; see "
-                            "numbers)" + tail)
-    w(f"| 4 | max(1 − v(k)/v⁰) falls during first loading; normalised curves collapse after cycling | "
+            why = "outside 20 % of the paper's values or no fall; see numbers"
+            sens = run_length_sensitivity(o, n)
+            if sens:
+                why += ("; not robust: at 0.11 % the 8-transit run gives " + sens + ", so the "
+                        "maximum, at the top of the k range where the acoustic branch meets crowded "
+                        "optical lines, is limited by the frequency resolution of the run")
+            verdicts.append(f"Not reproduced ({why})" + tail)
+    w(f"| 4 | max(1 − v(k)/v⁰) (k/2π < 2.0 mm⁻¹ P, < 3.0 mm⁻¹ S, the paper's range) falls during first loading; normalised curves collapse after cycling | "
       f"P 6.5 % → 4.5 %, S 20 % → 13 % (0.11 % → 1.69 %) | {cells[0]} | {cells[1]} | {verdicts[0]} | "
       f"{verdicts[1]} | 15, 16 |")
 
@@ -713,26 +859,52 @@ def main():
             continue
         parts, ratios = [], []
         for pol, d in f.items():
+            far = ", ".join(f"{c}×RV {d['cols'][c][1]:.0f}" for c in sorted(d["cols"])
+                            if finite(d["cols"][c][1]))
+            v0s = ", ".join(f"{c}×RV {d['cols'][c][0]:.0f}" for c in sorted(d["cols"])
+                            if finite(d["cols"][c][0]))
             parts.append(f"{pol}: frequency domain {d['freq'] or '> longest'}×RV, time domain (0.38 MHz "
                          f"cosine) {d['time'] or '> longest'}×RV (v⁰ of {d['ref_copies']}×RV "
-                         f"{d['ref']:.1f} m/s)")
+                         f"{d['ref']:.1f} m/s; v⁰ {v0s}; cosine v(L_far) {far} m/s)")
             if d["freq"] and d["time"]:
                 ratios.append(d["time"] / d["freq"])
         cells.append("; ".join(parts))
-        if not ratios:
+        longest = max(d["ref_copies"] for d in f.values())
+        if not ratios and longest < 33:
+            verdicts.append(f"Not run (columns up to {longest}×RV only: the frequency domain "
+                            f"is judged against the longest column itself, and the paper's 33×RV "
+                            f"needs the full plan's 33× and 44× columns)")
+        elif not ratios:
             verdicts.append("Not run (a domain did not converge within the columns run)")
         else:
             verdicts.append("Reproduced" if all(abs(r - 3) <= TOLERANCE * 3 for r in ratios) else
-                            f"Not reproduced (ratio {', '.join(f'{r:.1f}' for r in ratios)})")
+                            f"Not reproduced (ratio {', '.join(f'{r:.1f}' for r in ratios)}: the "
+                            f"0.38 MHz cosine's far-receiver speed is within 2 % of v⁰ on the "
+                            f"shortest column already, its v(L) having no pronounced near-source "
+                            f"dip (finding 2); the 2 % criterion cannot tell lengths apart finer "
+                            f"than the columns run)")
     w(f"| 5 | time domain needs ~3× the particles of the frequency domain (column length with "
       f"\\|v(L_far) − v⁰\\|/v⁰ < 2 %) | 33×RV against 11×RV | {cells[0]} | {cells[1]} | {verdicts[0]} | "
       f"{verdicts[1]} | 8, 10 |")
     w("")
-    w("What was cut (issue 18, \"where to cut\"): the nine signals run on 11 × and 22 × RV, three "
-      "(impulse, 0.38 MHz cosine, 0.38 MHz sine) on 33 × and 44 × RV; the quick version runs three "
-      "signals on 11 × and 22 × RV at 1,000 spheres.")
+    w("What was cut (cases/paper/README.md, \"Cost\", and the plans' comments): frequency-domain "
+      "runs of 4 transits L/v instead of 8 (checked below, \"Run length\"); one no-signal control "
+      "per column length and polarisation shared by its signals. The quick version "
+      "(plan_quick.yaml): 1,000 spheres, 8 states, 11 × and 22 × RV with three signals (impulse, "
+      "0.38 MHz cosine, 0.38 MHz sine), S(k, ω) of the cosine and sine on 11 × RV only. The full "
+      "study (plan_full.yaml): the issue's cut (nine signals on 11 × and 22 × RV, three on 33 × "
+      "RV) at 1,000 spheres only, no 44 × RV column, S(k, ω) of the single-period signals on "
+      "11 × RV only; at 5,000 spheres static probes (M_z, G_xz) at all 30 states, P and S impulses "
+      "at 0.11 % and 1.69 %, the time domain of three signals on 11 × RV, no 33 × RV length check.")
     w("")
     w("## Figures (paper figure numbers)")
+    w("")
+    w("Reading them: the impulse's time-domain speed (Fig. 8) is the peak-to-peak speed of its "
+      "slow high-k content, so it lies far below v⁰ and rises along the column; its jumps two to "
+      "three RVs before the far end are most likely the reflection from the held far layer "
+      "overtaking the pulse's peak (the last RV is not drawn). Dispersion curves (Figs. 10, 14, "
+      "16) beyond the dotted line (finding 4's k range) and k d̄ ≈ 1 follow crowded lines and "
+      "are not a property of the packing.")
     w("")
     for n in SIZES:
         for name, title in ((f"fig02_path_n{n}", "Fig. 2: the cyclic path against the record"),
@@ -740,7 +912,7 @@ def main():
                             (f"fig08_vL_lengths_n{n}", "Fig. 8: time-domain v(L), column lengths"),
                             (f"fig10_dispersion_lengths_n{n}", "Fig. 10: dispersion, column lengths"),
                             (f"fig11_vL_signals_n{n}", "Fig. 11: time-domain v(L), signals (22×RV)"),
-                            (f"fig14_dispersion_signals_n{n}", "Fig. 14: dispersion, signals (22×RV)"),
+                            (f"fig14_dispersion_signals_n{n}", "Fig. 14: dispersion, signals (11× and 22×RV)"),
                             (f"fig16_dispersion_normalised_n{n}", "Fig. 16: normalised dispersion per branch"),
                             (f"fig17_static_vs_dynamic_n{n}", "Fig. 17: static against dynamic velocities"),
                             (f"fig18_vdos_n{n}", "Fig. 18: vDOS along the path")):
@@ -756,7 +928,7 @@ def main():
         w(f"{n:,} spheres:")
         w("")
         w("| branch | e_a | p' [MPa] | M_z^e [GPa] | G_xz^e [GPa] | G_yz^e [GPa] | v_p static [m/s] | v_p⁰ [m/s] | "
-          "v_s static [m/s] | v_s⁰ [m/s] | CPU of the state [s] |")
+          "v_s static [m/s] | v_s⁰ [m/s] | wall time of the state [s] |")
         w("|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rows[n]:
             w(f"| {int(r['branch'])} | {pct(r['axial_strain'], 2)} | {num(r['p'] / 1e6, '{:.3f}')} | "
@@ -768,6 +940,10 @@ def main():
               f"{num(r.get('wall_s'), '{:.0f}')} |")
         w("")
 
+    w("## Run length of the frequency-domain runs")
+    w("")
+    w(run_length_check(o))
+    w("")
     w("## The cyclic path against the record")
     w("")
     if record is None:
@@ -823,9 +999,15 @@ def main():
         w("")
         w("| kind | unit | CPU [s] | wall [s] |")
         w("|---|---|---|---|")
-        for c in costs:
-            if c.get("rc") == 0.0:
-                w(f"| {c['kind']} | {c['label']} | {c['cpu_s']:.0f} | {c['wall_s']:.0f} |")
+        ok = [c for c in costs if c.get("rc") == 0.0]
+        for c in ok:
+            w(f"| {c['kind']} | {c['label']} | {c['cpu_s']:.0f} | {c['wall_s']:.0f} |")
+        w(f"| **all** | {len(ok)} units | **{sum(c['cpu_s'] for c in ok):.0f}** | "
+          f"**{sum(c['wall_s'] for c in ok):.0f}** |")
+        w("")
+        w("The rates are measured on 1,000-sphere units; the 5,000-sphere units below are "
+          "extrapolated by their weights (particles × steps and a cache factor, reproduce.py), "
+          "estimates until a 5,000-sphere unit of the kind has run.")
     else:
         w("Not run: no unit has finished.")
     w("")

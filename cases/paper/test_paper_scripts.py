@@ -2,14 +2,17 @@
 """ctest paper_scripts: the driver and the findings generator without running any DEM.
 
 - reproduce.py: a plan with an unknown key exits 2 with one line naming the file and the key;
-  --list on the quick plan lists its 22 units (1 RV, 1 path, 8 states, 12 column units) and
-  exits 0.
+  --list on the quick plan lists its 13 units (1 RV, 1 path, 8 states, 3 column units: 11 × RV
+  P and S, 22 × RV P, each with its three signals) and exits 0; the full plan's --list ETA with
+  the driver's priors (a fresh clone) is ≤ 8 h; the quick plan's 22 × RV P unit holds its three
+  signals, the impulse split into time and frequency domain (4 transits).
 - findings.py on a synthetic output tree (two first-loading states at 1,000 spheres whose
   acoustic branches have max(1 − v/v⁰) of exactly 6.5 % / 4.5 % (P) and 20 % / 13 % (S), static
   velocities 0.9 × v⁰): finding 4 at 1,000 spheres is "Reproduced", finding 3 "Reproduced" with
   the ratio 0.900, and every 5,000-sphere column "Not run"; with the first state's P value
   moved to 9 % (38 % off) finding 4 is "Not reproduced".
 """
+import os
 import subprocess
 import sys
 import tempfile
@@ -65,10 +68,43 @@ with tempfile.TemporaryDirectory() as tmp:
              "/bin/true", "--list", "--no-docs"])
     check(r.returncode == 0, f"--list exit {r.returncode}: {r.stderr}")
     listed = [l for l in r.stdout.splitlines() if l.startswith("  [")]
-    check(len(listed) == 22, f"quick plan: {len(listed)} units, expected 22")
+    check(len(listed) == 13, f"quick plan: {len(listed)} units, expected 13")
     kinds = [l.split("]")[1].split()[0] for l in listed]
-    check(kinds.count("state") == 8 and kinds.count("column") == 12,
+    check(kinds.count("state") == 8 and kinds.count("column") == 3,
           f"quick plan kinds {kinds}")
+
+    # The quick plan's 22 × RV P unit: three signals in one case (shared controls); the impulse
+    # split into a time-domain probe and a frequency-domain one of 4 transits,
+    # 4 × 22 × 4.434e-4 m / 1389 m/s = 2.8092e-5 s.
+    import importlib.util
+    import yaml
+    spec = importlib.util.spec_from_file_location("reproduce", HERE / "reproduce.py")
+    rep = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(rep)
+    plan = HERE / "plan_quick.yaml"
+    os.chdir(REPO)  # the plan's case paths are relative to the repository root
+    units = rep.build_units(plan, yaml.safe_load(plan.read_text()), "gw", tmp / "absent")[1]
+    col = [u for u in units if u.kind == "column" and u.copies == 22]
+    check(len(col) == 1, f"one 22 × RV column unit, got {len(col)}")
+    if col:
+        dyn = {d["name"]: d for d in yaml.safe_load(col[0].case_text)["dynamic"]}
+        check(sorted(dyn) == ["p_cosine_380kHz_22", "p_impulse_22", "p_impulse_22_fd",
+                              "p_sine_380kHz_22"], f"22 × RV probes {sorted(dyn)}")
+        fd = dyn.get("p_impulse_22_fd", {})
+        check(fd.get("analyses") == ["dispersion"] and
+              abs(fd.get("duration", 0) / (4 * 22 * 4.434e-4 / 1389.0) - 1) < 1e-5,
+              f"frequency-domain probe {fd}")
+        check("duration" not in dyn.get("p_impulse_22", {"duration": 1}),
+              "the time-domain probe keeps granwave's run length")
+
+    # The full plan priced with the priors only: an empty output root (no costs.csv).
+    full = tmp / "plan_full.yaml"
+    full.write_text((HERE / "plan_full.yaml").read_text().replace("out: out/paper", f"out: {tmp / 'fresh'}"))
+    r = run([str(HERE / "reproduce.py"), "--plan", str(full), "--granwave", "/bin/true", "--list",
+             "--no-docs"])
+    eta = r.stdout.splitlines()[0].split("ETA ")[1].split(" CPU")[0] if r.returncode == 0 else "?"
+    hours = float(eta.split()[0]) * (1 if eta.endswith(" h") else 1 / 60) if eta != "?" else 99
+    check(hours <= 8.0, f"full plan ETA with priors {eta}, expected ≤ 8 h")
 
     out = tmp / "out"
     state(out, "state_b1_e0.0011", 1, 0.0011, 0.065, 0.20)
