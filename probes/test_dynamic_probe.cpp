@@ -101,13 +101,20 @@ ColumnSetup fcc_column(int copies) {
   return s;
 }
 
-TEST(DynamicProbe, UndrivenColumnStaysAtRest) {
-  ColumnSetup s = fcc_column(4);
+// A cosine of 1e-2 of the mean overlap at 0.02 of the step frequency, 600 steps, layers of half
+// the lattice spacing.
+DynamicProbeSettings small_cosine(const ColumnSetup& s) {
   DynamicProbeSettings set;
   set.signal = {SignalShape::cosine, 1e-2 * mean_overlap(s.column), 0.0, Vec3::UnitZ()};
   set.signal.frequency = 0.02 / s.rv.physics.time_step;
   set.steps = 600;
   set.layer_width = 0.5 * s.a;
+  return set;
+}
+
+TEST(DynamicProbe, UndrivenColumnStaysAtRest) {
+  ColumnSetup s = fcc_column(4);
+  DynamicProbeSettings set = small_cosine(s);
   const DynamicProbeResult driven = dynamic_probe(s.column, s.rv.physics, set);
   set.signal.amplitude = 0.0;
   const DynamicProbeResult control = dynamic_probe(s.column, s.rv.physics, set);
@@ -128,11 +135,7 @@ TEST(DynamicProbe, UndrivenColumnStaysAtRest) {
 // when the interval is zero (steps 100, …, 500 of 600; the end is the caller's own line).
 TEST(DynamicProbe, ProgressLinesLeaveTheRunUnchanged) {
   ColumnSetup s = fcc_column(4);
-  DynamicProbeSettings set;
-  set.signal = {SignalShape::cosine, 1e-2 * mean_overlap(s.column), 0.0, Vec3::UnitZ()};
-  set.signal.frequency = 0.02 / s.rv.physics.time_step;
-  set.steps = 600;
-  set.layer_width = 0.5 * s.a;
+  DynamicProbeSettings set = small_cosine(s);
   const DynamicProbeResult quiet = dynamic_probe(s.column, s.rv.physics, set);
   std::vector<std::string> lines;
   set.progress = [&](const std::string& l) { lines.push_back(l); };
