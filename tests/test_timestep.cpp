@@ -56,8 +56,8 @@ TEST(TimeStep, StiffnessEstimateOfASpringPairIsTwoOverOmega) {
     ASSERT_EQ(s.contacts.size(), 1u);
     const double mi = sphere_mass(1.0e-3, 2500.0), mj = sphere_mass(0.7e-3, rhoj);
     const double exact = 2.0 / std::sqrt(stiffness * (1.0 / mi + 1.0 / mj));
-    // The power iteration stops when the Rayleigh quotient changes by < 1e-10; the matrix has a
-    // single non-zero eigenvalue, so one iteration reaches it up to rounding: 1e-12 is a margin.
+    // Lanczos stops when its Ritz residual is < 1e-10 of the Ritz value; the matrix has a single
+    // non-zero eigenvalue, so the first step reaches it up to rounding: 1e-12 is a margin.
     EXPECT_NEAR(stiffness_time_step(s, ph.law) / exact, 1.0, 1e-12);
     // Gershgorin: ω² ≤ max_i (k/m_i + k/√(m_i m_j)) along the normal (the row sums of the
     // mass-scaled stiffness: n_a n_b summed over b is at most the sum of |n_a n_b|, here with
