@@ -475,9 +475,12 @@ std::vector<CheckRow> time_of_flight_check(const CheckOptions& options) {
     const double nn = static_cast<double>(points.size() - half);
     const double velocity = points.size() > 10 ? (nn * sxx - sx * sx) / (nn * sxy - sx * sy) : 0.0;
     const double wall = seconds_since(start);
-    // 1 % (the issue): dispersion ≤ 0.2 % plus the peak pick's drift as the pulse spreads.
+    // 5 × the dispersion slow-down (quick 0.2 %: 1e-2) and 3 × it (full 0.04 %: 1.2e-3), the
+    // rest the peak pick's drift as the pulse spreads. Measured here: quick 1.05e-3 (c_L) and
+    // 3.6e-3 (c_T), margins 9.5 and 2.8; full 1.35e-4 and 5.3e-4, margins 8.9 and 2.3.
+    const double tolerance = options.quick ? 1e-2 : 1.2e-3;
     CheckRow row =
-        compare_row(name, std::string("fcc_001.") + label, "m/s", velocity, speed, 1e-2, wall);
+        compare_row(name, std::string("fcc_001.") + label, "m/s", velocity, speed, tolerance, wall);
     row.note = std::to_string(points.size()) + " receivers";
     rows.push_back(row);
     rows.push_back(band_row(name, std::string("fcc_001.") + label + ".contacts_changed", "-",
