@@ -46,7 +46,7 @@ test: build
 verify: build
 	$(GRANWAVE) verify --out out/verify
 
-# The paper's study at its own scale (cases/paper/README.md): resumable per state, signal and
+# The paper's study at its own scale (cases/paper/README.md): resumable per state and
 # column (rerun the same target to continue), progress with an ETA, then
 # docs/paper_reproduction.md. paper: ≤ 8 h CPU; paper-quick: 1,000 spheres, ≤ 1 h.
 # PAPER_FLAGS: e.g. --record FILE, --budget SECONDS, --only state,column, --list.

@@ -2,12 +2,12 @@
 """The paper's reproduction driver (issue 18): `make paper` / `make paper-quick`.
 
 Reads a plan (cases/paper/plan_full.yaml or plan_quick.yaml), splits it into units of work —
-an RV preparation, a cyclic path, the probes of one state, one column length × signal ×
-polarisation of the column study, one cell of the calibration-gap design — and runs each as
+an RV preparation, a cyclic path, the probes of one state, one column length ×
+polarisation of the column study (all its signals), one cell of the calibration-gap design — and runs each as
 `granwave run` or `granwave probe` (child processes by argument vector, never a shell) into its
 own folder under the plan's `out`. A unit whose outputs exist is skipped, so a killed or
-interrupted study resumes per state, per signal and per column. After every unit it prints the
-progress and an ETA in CPU seconds from the measured cost of the finished units of the same kind
+interrupted study resumes per state and per column length and polarisation. After every unit
+it prints the progress and an ETA in CPU seconds from the measured cost of the finished units of the same kind
 (out/paper/costs.csv; priors from cases/paper/README.md before the first one), then regenerates
 docs/paper_reproduction.md (cases/paper/findings.py).
 
