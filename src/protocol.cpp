@@ -518,7 +518,7 @@ std::vector<StageResult> run_protocol(const Scene& scene, Simulation& sim, std::
     log << "[" << r.stage << "] " << (r.converged ? "done" : "stopped at max_steps") << " after "
         << r.steps << " steps (" << fmt(r.cpu_seconds, "%.1f") << " s CPU): p "
         << r.final.mean_stress << " Pa, n " << r.final.porosity << ", unbalanced "
-        << r.final.unbalanced_force_ratio << "\n";
+        << r.final.unbalanced_force_ratio << std::endl; // seen at once by a log's reader
     results.push_back(r);
     if (observer.on_stage_done) observer.on_stage_done(k, sim.state);
   }

@@ -14,7 +14,7 @@ here=$(realpath "$2")/tests/bad_inputs
 work=$(mktemp -d)
 # Only run A, by its pid, and only while it runs (an empty pid would make `kill` signal the
 # whole process group, ctest included).
-trap '[ -n "${pid_a:-}" ] && kill "$pid_a" 2> /dev/null; rm -rf "$work"' EXIT
+trap '[ -n "${pid_a:-}" ] && kill "$pid_a" 2> /dev/null && kill -CONT "$pid_a" 2> /dev/null; rm -rf "$work"' EXIT
 cd "$work" || exit 1
 fail() { echo "FAIL: $*"; exit 1; }
 
@@ -29,6 +29,11 @@ for _ in $(seq 1 600); do
   sleep 0.05
 done
 grep -q '^\[relax\]' a.log || fail "run A never reached its run stage"
+# A is held (SIGSTOP) inside its run stage from here until the SIGTERM: on a quiet machine the
+# stage's 300,000 steps take about 2 s, less than run B and a fixed sleep could be relied on
+# to leave. A stopped process keeps its lock, and a SIGTERM sent while it is stopped is handled
+# as soon as it continues.
+kill -STOP "$pid_a"
 
 "$granwave" run "$here/long.yaml" --out shared > b.log 2>&1
 rc_b=$?
@@ -37,8 +42,8 @@ grep -Eq "^granwave: error: granwave run: --out 'shared': the folder is in use b
   fail "run B's message does not name A (pid $pid_a): $(cat b.log)"
 echo "ok   second run refused: $(grep error b.log)"
 
-sleep 0.2
 kill -TERM "$pid_a"
+kill -CONT "$pid_a"
 wait "$pid_a"
 rc_a=$?
 pid_a=""
