@@ -102,7 +102,9 @@ with tempfile.TemporaryDirectory() as tmp:
     full.write_text((HERE / "plan_full.yaml").read_text().replace("out: out/paper", f"out: {tmp / 'fresh'}"))
     r = run([str(HERE / "reproduce.py"), "--plan", str(full), "--granwave", "/bin/true", "--list",
              "--no-docs"])
-    eta = r.stdout.splitlines()[0].split("ETA ")[1].split(" CPU")[0] if r.returncode == 0 else "?"
+    # The summary line (a note on an absent measured record may come first).
+    summary = [line for line in r.stdout.splitlines() if " ETA " in line]
+    eta = summary[0].split("ETA ")[1].split(" CPU")[0] if r.returncode == 0 and summary else "?"
     hours = float(eta.split()[0]) * (1 if eta.endswith(" h") else 1 / 60) if eta != "?" else 99
     check(hours <= 8.0, f"full plan ETA with priors {eta}, expected ≤ 8 h")
 
