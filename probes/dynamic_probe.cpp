@@ -22,15 +22,6 @@ int floor_div(int a, int b) {
   return a >= 0 ? a / b : -((-a + b - 1) / b);
 }
 
-// Same orientation rule as the neighbour list: i < j, or for a self-image the first non-zero
-// shift component positive.
-bool canonical(std::int32_t i, std::int32_t j, const IVec3& s) {
-  if (i != j) return i < j;
-  for (int a = 0; a < 3; ++a)
-    if (s[a] != 0) return s[a] > 0;
-  return false;
-}
-
 } // namespace
 
 State build_column(const State& rv, const Physics& physics, int copies) {
@@ -59,6 +50,7 @@ State build_column(const State& rv, const Physics& physics, int copies) {
       p.mass[q] = rv.particles.mass[k];
       p.inertia[q] = rv.particles.inertia[k];
       p.motion[q] = rv.particles.motion[k];
+      p.id[q] = static_cast<std::int32_t>(static_cast<std::size_t>(c) * n) + rv.particles.id[k];
     }
   const ContactList& in = rv.contacts;
   ContactList& out = col.contacts;
@@ -74,28 +66,14 @@ State build_column(const State& rv, const Physics& physics, int copies) {
       IVec3 s(in.shift[k].x(), in.shift[k].y(), floor_div(target, copies));
       out.push_back_key(i, j, s);
       const std::size_t o = out.size() - 1;
-      const bool flip = !canonical(i, j, s);
-      const double sign = flip ? -1.0 : 1.0;
-      if (flip) { // the same contact seen from j: vectors on j from i change sign
-        out.i[o] = j;
-        out.j[o] = i;
-        out.shift[o] = -s;
-      }
-      out.shear_force.set(o, sign * in.shear_force[k]);
-      out.rolling_moment.set(o, sign * in.rolling_moment[k]);
-      out.twisting_moment[o] = in.twisting_moment[k]; // (−M_t n)·(−n): unchanged
-      out.normal.set(o, sign * in.normal[k]);
-      out.overlap[o] = in.overlap[k];
-      out.branch.set(o, sign * in.branch[k]);
-      out.force.set(o, sign * in.force[k]);
-      out.torque_i.set(o, flip ? in.torque_j[k] : in.torque_i[k]);
-      out.torque_j.set(o, flip ? in.torque_i[k] : in.torque_j[k]);
-      out.normal_force[o] = in.normal_force[k];
-      out.normal_stiffness[o] = in.normal_stiffness[k];
-      out.tangential_stiffness[o] = in.tangential_stiffness[k];
-      out.potential_energy[o] = in.potential_energy[k];
+      out.copy_state(o, in, k);
+      if (!canonical_pair(i, j, s)) out.flip(o);
     }
+  // One build in a spatial order (the copies interleave along the column), then the order is
+  // kept: the probe's layers, source and receivers are index lists.
+  col.neighbors.spatial_order = true;
   rebuild(col.neighbors, col.particles, col.cell, col.contacts);
+  col.neighbors.spatial_order = false;
   // A bonded RV (fixed list of its nearest pairs) gives a bonded column: the rebuild found the
   // same pairs between the copies (its skin stops short of the second neighbours).
   col.neighbors.fixed = rv.neighbors.fixed;

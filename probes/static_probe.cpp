@@ -90,6 +90,7 @@ Run probe_run(const State& base, const Physics& physics, const Mat3& gradient,
               const RelaxSettings& settings) {
   if (!(physics.time_step > 0.0)) throw std::invalid_argument("static probe: Δt must be > 0");
   State s = base;
+  s.neighbors.spatial_order = false; // `motion` below is restored by index
   Particles& p = s.particles;
   const std::vector<Motion> motion = p.motion;
   std::fill(p.motion.begin(), p.motion.end(), Motion::kinematic);

@@ -74,14 +74,22 @@ TEST(Column, KeepsEveryContactAndItsHistory) {
   double fmax = 0.0;
   for (const Vec3& f : c.state.particles.force)
     fmax = std::max(fmax, f.norm());
-  for (int k = 0; k < copies; ++k)
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t q = k * n + i;
-      EXPECT_LT((col.particles.force[q] - c.state.particles.force[i]).norm(), 1e-9 * fmax) << q;
-      EXPECT_LT((col.particles.torque[q] - c.state.particles.torque[i]).norm(),
-                1e-9 * fmax * c.state.particles.radius[i])
-          << q;
-    }
+  // The column is in its own spatial order: copy k of RV sphere i has id k·n + id_i.
+  std::vector<std::size_t> rv_index(n);
+  for (std::size_t i = 0; i < n; ++i)
+    rv_index[static_cast<std::size_t>(c.state.particles.id[i])] = i;
+  std::vector<bool> seen(copies * n, false);
+  for (std::size_t q = 0; q < col.particles.size(); ++q) {
+    const auto id = static_cast<std::size_t>(col.particles.id[q]);
+    ASSERT_LT(id, seen.size());
+    EXPECT_FALSE(seen[id]) << q;
+    seen[id] = true;
+    const std::size_t i = rv_index[id % n];
+    EXPECT_LT((col.particles.force[q] - c.state.particles.force[i]).norm(), 1e-9 * fmax) << q;
+    EXPECT_LT((col.particles.torque[q] - c.state.particles.torque[i]).norm(),
+              1e-9 * fmax * c.state.particles.radius[i])
+        << q;
+  }
   EXPECT_THROW(build_column(c.state, c.physics, 0), std::invalid_argument);
 }
 

@@ -24,7 +24,7 @@ cat > probes.yaml <<'EOF'
 name: golden
 scene: rv.yaml
 checkpoints: [rv/rv.h5]
-relax: {unbalanced_force: 1.0e-6, damping: 0.7, max_steps: 200000}
+relax: {unbalanced_force: 1.0e-7, damping: 0.7, max_steps: 200000}
 static:
   modes: [axial_zz, shear_xz]
   magnitudes: {from: 1.0e-6, to: 1.0e-5, per_decade: 1}

@@ -237,8 +237,8 @@ TEST_F(XdmfPictures, SnapshotSeriesIsATemporalCollectionOfTheFrames) {
     movie.finish();
   }
   const std::vector<Element> xml = parse_xml(read_text(dir_ / "movie.xmf"));
-  // Per frame: geometry, radius, velocity, and the velocity inside the z hyperslab.
-  EXPECT_EQ(check_data_items(xml, dir_), 12);
+  // Per frame: geometry, radius, id, velocity, and the velocity inside the z hyperslab.
+  EXPECT_EQ(check_data_items(xml, dir_), 15);
   std::vector<double> times;
   int collections = 0;
   for (const Element& e : xml) {

@@ -40,6 +40,7 @@ void write_dataset(hid_t location, const std::string& name, const std::vector<T>
   hid_t memory_type = H5T_NATIVE_DOUBLE;
   if constexpr (std::is_same_v<T, float>) memory_type = H5T_NATIVE_FLOAT;
   if constexpr (std::is_same_v<T, std::int64_t>) memory_type = H5T_NATIVE_INT64;
+  if constexpr (std::is_same_v<T, std::int32_t>) memory_type = H5T_NATIVE_INT32;
   hdf5::check(H5Dwrite(set, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
               "write dataset " + name);
 }
@@ -119,8 +120,6 @@ void SnapshotSeries::append(double time, const State& state) {
   const hid_t file = *impl_->file;
   if (impl_->times.empty()) {
     impl_->particles = p.size();
-    std::vector<float> radius(p.radius.begin(), p.radius.end());
-    write_dataset(file, "radius", radius, p.size(), 0, H5T_IEEE_F32LE);
   } else if (p.size() != impl_->particles) {
     throw std::invalid_argument("SnapshotSeries: particle count changed between frames");
   }
@@ -129,6 +128,11 @@ void SnapshotSeries::append(double time, const State& state) {
                H5Gclose, "create group " + group_name);
   write_dataset(group, "position", flat(p.position), p.size(), 3, H5T_IEEE_F32LE);
   write_dataset(group, "velocity", flat(p.velocity), p.size(), 3, H5T_IEEE_F32LE);
+  // Per frame: a run's neighbour-list builds may renew the particles' spatial order between
+  // frames; the id follows a particle (Particles::id).
+  const std::vector<float> radius(p.radius.begin(), p.radius.end());
+  write_dataset(group, "radius", radius, p.size(), 0, H5T_IEEE_F32LE);
+  write_dataset(group, "id", p.id, p.size(), 0, H5T_STD_I32LE);
   impl_->times.push_back(time);
 }
 
@@ -157,7 +161,9 @@ void SnapshotSeries::finish() {
         << "        <Geometry GeometryType=\"XYZ\">"
         << data_item(name, frame + "/position", n + " 3", "Float", 4) << "</Geometry>\n"
         << "        <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">"
-        << data_item(name, "/radius", n, "Float", 4) << "</Attribute>\n"
+        << data_item(name, frame + "/radius", n, "Float", 4) << "</Attribute>\n"
+        << "        <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">"
+        << data_item(name, frame + "/id", n, "Int", 4) << "</Attribute>\n"
         << "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">"
         << data_item(name, frame + "/velocity", n + " 3", "Float", 4)
         << "</Attribute>\n"

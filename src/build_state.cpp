@@ -9,6 +9,7 @@
 #include <limits>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 
 namespace granwave {
 
@@ -124,6 +125,7 @@ Simulation build_simulation(const Scene& scene, std::ostream& log) {
   sim.physics.time_step = 0.0;
   const auto* lattice = std::get_if<LatticePacking>(&scene.packing);
   if (lattice && lattice->bonded) check_bonded_lattice(scene, *lattice, s.neighbors.skin);
+  s.neighbors.spatial_order = scene.spatial_order && !lattice && s.walls.empty();
   prepare(s, sim.physics);
   // The list just built holds exactly the nearest pairs (checked above): it becomes the bonds.
   // The forces again, now of bonds (a pair at δ ≤ 0 by rounding was left out as apart).
@@ -136,11 +138,27 @@ Simulation build_simulation(const Scene& scene, std::ostream& log) {
   return sim;
 }
 
+void use_spatial_order(State& state, const Physics& physics) {
+  if (!state.walls.empty())
+    throw std::invalid_argument("spatial order: not for a state with walls");
+  state.neighbors.spatial_order = true;
+  if (state.neighbors.fixed) return; // a fixed list keeps its order
+  rebuild(state.neighbors, state.particles, state.cell, state.contacts);
+  prepare(state, physics);
+}
+
 Simulation simulation_from_state(const Scene& scene, State state, std::ostream& log) {
   Simulation sim;
   sim.state = std::move(state);
   sim.state.cell.velocity_gradient.setZero();
   sim.physics = physics_of(scene);
+  // The scene's choice; a state already in the order (a checkpoint of a run that had it) is
+  // taken as it is, so that every command continues it alike.
+  NeighborList& list = sim.state.neighbors;
+  if (!scene.spatial_order || std::holds_alternative<LatticePacking>(scene.packing))
+    list.spatial_order = false;
+  else if (!list.spatial_order && !list.fixed && sim.state.walls.empty())
+    use_spatial_order(sim.state, sim.physics);
   sim.time_step = choose_time_step(scene, sim.state, sim.physics);
   prepare(sim.state, sim.physics);
   print_time_step(sim.time_step, log);

@@ -32,8 +32,14 @@ Physics physics_of(const Scene& scene);
 Simulation build_simulation(const Scene& scene, std::ostream& log);
 
 // A Simulation continuing from `state` (e.g. read from a checkpoint by the I/O layer): physics
-// of the scene, cell velocity gradient zeroed, forces prepared, time step chosen.
+// of the scene, cell velocity gradient zeroed, the scene's spatial order (applied now if the
+// state is not yet in it), forces prepared, time step chosen.
 Simulation simulation_from_state(const Scene& scene, State state, std::ostream& log);
+
+// Puts the particles of `state` in the spatial order now and renews it at every neighbour-list
+// build (NeighborList::spatial_order); a relabelling: ids, forces and contacts' history are
+// carried. Not for states with walls (their contacts are indexed by particle).
+void use_spatial_order(State& state, const Physics& physics);
 
 // Evaluates the estimates on the current state and sets physics.time_step.
 TimeStepReport choose_time_step(const Scene& scene, const State& state, Physics& physics);

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -150,6 +151,7 @@ void write_state(hid_t file, const State& state, const CheckpointMeta& meta) {
     motion[k] = static_cast<std::uint8_t>(p.motion[k]);
   }
   write_array(file, "/particles/motion", motion, "1");
+  write_array(file, "/particles/id", p.id, "1");
 
   const ContactList& c = state.contacts;
   create_group(file, "/contacts");
@@ -184,6 +186,8 @@ void write_state(hid_t file, const State& state, const CheckpointMeta& meta) {
   write_array(file, "/neighbors/contact_of", n.contact_of, "1");
   write_scalar(file, "/neighbors/builds", n.builds, "1");
   write_scalar(file, "/neighbors/fixed", static_cast<std::uint8_t>(n.fixed ? 1 : 0), "1");
+  write_scalar(file, "/neighbors/spatial_order", static_cast<std::uint8_t>(n.spatial_order ? 1 : 0),
+               "1");
 }
 
 // ---- reading --------------------------------------------------------------------------------
@@ -265,6 +269,12 @@ std::vector<T> read_dataset(hid_t file, const std::string& path, std::vector<hsi
   return values;
 }
 
+bool has_dataset(hid_t file, const std::string& path) {
+  const htri_t exists = H5Lexists(file, path.c_str(), H5P_DEFAULT);
+  if (exists < 0) throw Hdf5Error("cannot look up " + path);
+  return exists > 0;
+}
+
 template <class T> T read_scalar(hid_t file, const std::string& path) {
   return read_dataset<T>(file, path, {}).front();
 }
@@ -319,6 +329,13 @@ State read_state(hid_t file) {
     }
     p.motion[k] = static_cast<Motion>(motion[k]);
   }
+  // Written since the spatial order; an older checkpoint's particles are in packing order.
+  if (has_dataset(file, "/particles/id")) {
+    p.id = read_array<std::int32_t>(file, "/particles/id");
+  } else {
+    p.id.resize(p.radius.size());
+    std::iota(p.id.begin(), p.id.end(), 0);
+  }
 
   ContactList& c = state.contacts;
   c.i = read_array<std::int32_t>(file, "/contacts/i");
@@ -350,6 +367,8 @@ State read_state(hid_t file) {
   n.contact_of = read_array<std::int32_t>(file, "/neighbors/contact_of");
   n.builds = read_scalar<std::int64_t>(file, "/neighbors/builds");
   n.fixed = read_scalar<std::uint8_t>(file, "/neighbors/fixed") != 0;
+  n.spatial_order = has_dataset(file, "/neighbors/spatial_order") &&
+                    read_scalar<std::uint8_t>(file, "/neighbors/spatial_order") != 0;
   return state;
 }
 
@@ -359,9 +378,10 @@ void check_consistent(const State& state) {
   const std::size_t n = p.size();
   for (const std::size_t size :
        {p.position.size(), p.velocity.size(), p.angular_velocity.size(), p.force.size(),
-        p.torque.size(), p.mass.size(), p.inertia.size(), p.motion.size()}) {
+        p.torque.size(), p.mass.size(), p.inertia.size(), p.motion.size(), p.id.size()}) {
     if (size != n) throw Hdf5Error("particle arrays have different lengths");
   }
+
   const ContactList& c = state.contacts;
   const std::size_t m = c.size();
   for (const std::size_t size :
@@ -508,7 +528,8 @@ void write_xdmf_snapshot(const std::filesystem::path& h5file, const State& state
       << item("position", n + " 3", "Float", 8) << "      </Geometry>\n"
       << attribute("radius", false, "Float", 8) << attribute("velocity", true, "Float", 8)
       << attribute("angular_velocity", true, "Float", 8) << attribute("force", true, "Float", 8)
-      << attribute("motion", false, "UChar", 1) << "    </Grid>\n"
+      << attribute("motion", false, "UChar", 1) << attribute("id", false, "Int", 4)
+      << "    </Grid>\n"
       << "  </Domain>\n"
       << "</Xdmf>\n";
   std::filesystem::path xmf = h5file;

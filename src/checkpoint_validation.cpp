@@ -79,6 +79,14 @@ void validate_state(const State& state, const std::string& source, const StateLi
   check.length("/particles/mass", p.mass.size(), n, "one per particle");
   check.length("/particles/inertia", p.inertia.size(), n, "one per particle");
   check.length("/particles/motion", p.motion.size(), n, "one per particle");
+  check.length("/particles/id", p.id.size(), n, "one per particle");
+  std::vector<bool> seen(n, false); // ids: a permutation of 0 … N − 1
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t id = p.id[k];
+    if (id < 0 || static_cast<std::size_t>(id) >= n || seen[static_cast<std::size_t>(id)])
+      check.fail("/particles/id", k, std::to_string(id), "ids must be distinct, 0 <= id < N");
+    seen[static_cast<std::size_t>(id)] = true;
+  }
 
   // Scalars.
   if (state.step < 0) check.fail("/step", 0, std::to_string(state.step), "must be >= 0");

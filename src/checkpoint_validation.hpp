@@ -26,13 +26,13 @@ struct StateLimits {
 
 // Throws InputError "<source>: dataset '<path>' index <k>: value <v> <unit>: <rule>" for the
 // first violation. `source` names the file. Checks, in order: array lengths agree (N ≥ 1
-// particles, C ≥ 0 contacts); per particle finite x, v, ω, F, τ, R > 0, m > 0, I > 0, |v| and
-// |ω| R ≤ max_speed, |fractional x| ≤ bound; the cell h and L finite, det h > 0, widths ≥
-// min_width × R_max; per contact 0 ≤ i ≤ j < N (i == j only for a self-image, shift ≠ 0),
-// |shift_a| ≤ 2 (⌈(2 R_max + skin)/w_a⌉ + 1) + 2 (what a Verlet build and the wraps after it can
-// produce), every float finite; the neighbour list's skin, R_max, reference h and positions
-// finite, offset of length N + 1, offset[0] = 0, monotone, offset[N] = 2C = |contact_of|, and
-// every entry 2c + side names a contact c < C whose side is the particle listing it.
+// particles, C ≥ 0 contacts); ids a permutation of 0 … N − 1; per particle finite x, v, ω, F, τ, R
+// > 0, m > 0, I > 0, |v| and |ω| R ≤ max_speed, |fractional x| ≤ bound; the cell h and L finite,
+// det h > 0, widths ≥ min_width × R_max; per contact 0 ≤ i ≤ j < N (i == j only for a self-image,
+// shift ≠ 0), |shift_a| ≤ 2 (⌈(2 R_max + skin)/w_a⌉ + 1) + 2 (what a Verlet build and the wraps
+// after it can produce), every float finite; the neighbour list's skin, R_max, reference h and
+// positions finite, offset of length N + 1, offset[0] = 0, monotone, offset[N] = 2C = |contact_of|,
+// and every entry 2c + side names a contact c < C whose side is the particle listing it.
 void validate_state(const State& state, const std::string& source, const StateLimits& limits = {});
 
 } // namespace granwave

@@ -33,6 +33,26 @@ void ContactList::push_back_key(std::int32_t ii, std::int32_t jj, const IVec3& s
   shift.back() = s;
 }
 
+bool canonical_pair(std::int32_t i, std::int32_t j, const IVec3& shift) {
+  if (i != j) return i < j;
+  for (int a = 0; a < 3; ++a)
+    if (shift[a] != 0) return shift[a] > 0;
+  return false;
+}
+
+void ContactList::flip(std::size_t c) {
+  std::swap(i[c], j[c]);
+  shift[c] = -shift[c];
+  shear_force.set(c, -shear_force[c]);
+  rolling_moment.set(c, -rolling_moment[c]);
+  normal.set(c, -normal[c]);
+  branch.set(c, -branch[c]);
+  force.set(c, -force[c]);
+  const Vec3 t = torque_i[c];
+  torque_i.set(c, torque_j[c]);
+  torque_j.set(c, t);
+}
+
 void ContactList::copy_state(std::size_t to, const ContactList& source, std::size_t from) {
   shear_force.set(to, source.shear_force[from]);
   rolling_moment.set(to, source.rolling_moment[from]);

@@ -11,6 +11,10 @@
 
 namespace granwave {
 
+// The orientation a pair is stored in: i < j, or for a self-image (i == j, through a periodic
+// image) the first non-zero shift component positive.
+bool canonical_pair(std::int32_t i, std::int32_t j, const IVec3& shift);
+
 struct ContactList {
   // key
   std::vector<std::int32_t> i;
@@ -40,6 +44,9 @@ struct ContactList {
   void push_back_key(std::int32_t ii, std::int32_t jj, const IVec3& s);
   // Copies every per-contact field except the key from entry `from` of `source` to entry `to`.
   void copy_state(std::size_t to, const ContactList& source, std::size_t from);
+  // The same contact seen from its other side: key (j, i, −shift), the vectors on j from i and
+  // the branch negated, τ_i and τ_j swapped; M_t is unchanged ((−M_t n)·(−n)).
+  void flip(std::size_t c);
   void resize(std::size_t n);
 };
 

@@ -18,15 +18,6 @@ Key key_of(std::int32_t i, std::int32_t j, const IVec3& s) {
   return {i, j, s[0], s[1], s[2]};
 }
 
-// Canonical orientation of a pair: i < j, or for a self-image i == j the shift with the first
-// non-zero component positive.
-bool canonical(std::int32_t i, std::int32_t j, const IVec3& s) {
-  if (i != j) return i < j;
-  for (int a = 0; a < 3; ++a)
-    if (s[a] != 0) return s[a] > 0;
-  return false;
-}
-
 struct Candidate {
   std::int32_t i, j;
   IVec3 shift;
@@ -51,7 +42,8 @@ void brute_force_pairs(const Particles& p, const PeriodicCell& cell, double skin
         for (int sy = -range[1]; sy <= range[1]; ++sy)
           for (int sz = -range[2]; sz <= range[2]; ++sz) {
             const IVec3 s(sx, sy, sz);
-            if (!canonical(static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), s)) continue;
+            if (!canonical_pair(static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), s))
+              continue;
             const Vec3 d = p.position[j] + cell.image_offset(s) - p.position[i];
             const double cut = p.radius[i] + p.radius[j] + skin;
             if (d.squaredNorm() < cut * cut)
@@ -106,6 +98,59 @@ void cell_list_pairs(const Particles& p, const PeriodicCell& cell, const std::ve
             if (d.squaredNorm() < cut * cut) out.push_back({static_cast<std::int32_t>(i), j, s});
           }
         }
+  }
+}
+
+// 10 bits of each bin index interleaved (x highest): the Z-order curve through the bins.
+std::uint32_t morton_key(const std::array<int, 3>& b) {
+  std::uint32_t key = 0;
+  for (int bit = 9; bit >= 0; --bit)
+    for (int a = 0; a < 3; ++a)
+      key = (key << 1) | ((static_cast<std::uint32_t>(b[a]) >> bit) & 1u);
+  return key;
+}
+
+// new_to_old of the Z-order of the particles' bins (ties: old order), or empty when the order
+// is already that one.
+std::vector<std::int32_t> spatial_order(const std::vector<Vec3>& frac,
+                                        const std::array<int, 3>& bins) {
+  const std::size_t n = frac.size();
+  std::vector<std::pair<std::uint32_t, std::int32_t>> keyed(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::array<int, 3> b{};
+    for (int a = 0; a < 3; ++a)
+      b[a] = std::min(static_cast<int>(frac[k][a] * bins[a]), bins[a] - 1);
+    keyed[k] = {morton_key(b), static_cast<std::int32_t>(k)};
+  }
+  if (std::is_sorted(keyed.begin(), keyed.end())) return {};
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::int32_t> new_to_old(n);
+  for (std::size_t k = 0; k < n; ++k)
+    new_to_old[k] = keyed[k].second;
+  return new_to_old;
+}
+
+// Applies new_to_old to the particles and to what is indexed by particle in this build (the
+// fractional positions, the wrap jumps, the old contacts' keys, kept canonical).
+void reorder(const std::vector<std::int32_t>& new_to_old, Particles& particles,
+             std::vector<Vec3>& frac, std::vector<IVec3>& jump, ContactList& contacts) {
+  particles.permute(new_to_old);
+  const std::size_t n = new_to_old.size();
+  std::vector<std::int32_t> old_to_new(n);
+  std::vector<Vec3> frac_new(n);
+  std::vector<IVec3> jump_new(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto old = static_cast<std::size_t>(new_to_old[k]);
+    old_to_new[old] = static_cast<std::int32_t>(k);
+    frac_new[k] = frac[old];
+    jump_new[k] = jump[old];
+  }
+  frac = std::move(frac_new);
+  jump = std::move(jump_new);
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    contacts.i[c] = old_to_new[static_cast<std::size_t>(contacts.i[c])];
+    contacts.j[c] = old_to_new[static_cast<std::size_t>(contacts.j[c])];
+    if (!canonical_pair(contacts.i[c], contacts.j[c], contacts.shift[c])) contacts.flip(c);
   }
 }
 
@@ -168,8 +213,12 @@ void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
   std::array<int, 3> bins{};
   bool small = false;
   for (int a = 0; a < 3; ++a) {
-    bins[a] = std::min(static_cast<int>(widths[a] / (2.0 * rmax + list.skin)), 1024);
+    bins[a] = std::clamp(static_cast<int>(widths[a] / (2.0 * rmax + list.skin)), 1, 1024);
     small = small || bins[a] < 3;
+  }
+  if (list.spatial_order && !list.fixed && n > 1) {
+    const std::vector<std::int32_t> new_to_old = spatial_order(frac, bins);
+    if (!new_to_old.empty()) reorder(new_to_old, particles, frac, jump, contacts);
   }
   std::vector<Candidate> pairs;
   pairs.reserve(8 * n);

@@ -26,14 +26,21 @@ struct NeighborList {
   std::vector<std::int32_t> contact_of;
   std::int64_t builds = 0;
   bool fixed = false; // a fixed contact list (bonded verification lattices): never rebuilt
+  // Each build first puts the particles in a spatial (Morton, Z-order) order of their cell-list
+  // bins, so that the contacts' gathers touch nearby memory: beyond the caches a random order
+  // costs 2–3× per step (README, Performance). The arrays are permuted; Particles::id stays.
+  // Off where index lists outlive a build (probes, verification set-ups).
+  bool spatial_order = false;
 };
 
 // True when the list may miss a contact at the current configuration.
 bool needs_rebuild(const NeighborList& list, const Particles& particles, const PeriodicCell& cell);
 
-// Wraps particles into the cell, rebuilds the candidate pairs (|d| < R_i + R_j + skin),
-// carries the history of pairs already in `contacts` over (keys remapped by the wrap) and
-// rebuilds the gather index. Pairs are sorted by (i, j, shift).
+// Wraps particles into the cell, puts them in the spatial order when list.spatial_order (the
+// contacts' keys remapped, particle ids kept), rebuilds the candidate pairs
+// (|d| < R_i + R_j + skin), carries the history of pairs already in `contacts` over (keys
+// remapped by the wrap and the order) and rebuilds the gather index. Pairs are sorted by
+// (i, j, shift).
 void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
              ContactList& contacts);
 

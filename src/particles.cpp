@@ -2,6 +2,7 @@
 #include "particles.hpp"
 
 #include <numbers>
+#include <utility>
 
 namespace granwave {
 
@@ -16,6 +17,7 @@ void Particles::add_sphere(const Vec3& x, double r, double rho) {
   mass.push_back(m);
   inertia.push_back(0.4 * m * r * r);
   motion.push_back(Motion::free);
+  id.push_back(static_cast<std::int32_t>(id.size()));
 }
 
 void Particles::resize(std::size_t n) {
@@ -28,6 +30,34 @@ void Particles::resize(std::size_t n) {
   mass.resize(n, 0.0);
   inertia.resize(n, 0.0);
   motion.resize(n, Motion::free);
+  const std::size_t old = id.size();
+  id.resize(n);
+  for (std::size_t k = old; k < n; ++k)
+    id[k] = static_cast<std::int32_t>(k);
+}
+
+namespace {
+
+template <class T> void permute_array(std::vector<T>& a, const std::vector<std::int32_t>& from) {
+  std::vector<T> out(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k)
+    out[k] = a[static_cast<std::size_t>(from[k])];
+  a = std::move(out);
+}
+
+} // namespace
+
+void Particles::permute(const std::vector<std::int32_t>& new_to_old) {
+  permute_array(position, new_to_old);
+  permute_array(velocity, new_to_old);
+  permute_array(angular_velocity, new_to_old);
+  permute_array(force, new_to_old);
+  permute_array(torque, new_to_old);
+  permute_array(radius, new_to_old);
+  permute_array(mass, new_to_old);
+  permute_array(inertia, new_to_old);
+  permute_array(motion, new_to_old);
+  permute_array(id, new_to_old);
 }
 
 } // namespace granwave

@@ -24,12 +24,18 @@ struct Particles {
   std::vector<double> mass;           // m [kg]
   std::vector<double> inertia;        // I [kg·m²], solid sphere (2/5) m R²
   std::vector<Motion> motion;         // free or kinematic
+  // Stable id: the particle's row in the scene's packing, whatever its place in these arrays
+  // (a spatial order permutes them, neighbor_list.hpp). Outputs carry it [-].
+  std::vector<std::int32_t> id;
 
   std::size_t size() const { return radius.size(); }
 
   // Appends a free solid sphere of density rho [kg/m³] at rest.
   void add_sphere(const Vec3& x, double r, double rho);
+  // New entries get their index as id.
   void resize(std::size_t n);
+  // Reorders every array: entry k becomes the old entry new_to_old[k] (a permutation).
+  void permute(const std::vector<std::int32_t>& new_to_old);
 };
 
 } // namespace granwave

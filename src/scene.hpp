@@ -195,6 +195,9 @@ struct Scene {
   IntegratorScheme scheme = IntegratorScheme::velocity_verlet;
   TimeStepSettings time_step;
   double skin = 0.0; // Verlet skin [m]; 0: 0.1 × smallest diameter... set by loader
+  // Particles in a spatial order renewed at each neighbour-list build (NeighborList::
+  // spatial_order); not for crystal packings, whose site order the verification reads.
+  bool spatial_order = true;
   GuardSettings guard;
   std::vector<Stage> stages;
   OutputSettings output;

@@ -629,9 +629,11 @@ Scene parse_scene(const Parser& p, const YAML::Node& root, const std::filesystem
                    : IntegratorScheme::velocity_verlet;
   if (const YAML::Node v = root["timestep"]; v.IsDefined()) s.time_step = parse_timestep(p, v);
   if (const YAML::Node v = root["neighbors"]; v.IsDefined()) {
-    p.check_keys(v, "neighbors", {"skin"});
+    p.check_keys(v, "neighbors", {"skin", "spatial_order"});
     if (const YAML::Node skin = v["skin"]; skin.IsDefined())
       s.skin = p.positive(skin, "neighbors.skin");
+    if (const YAML::Node order = v["spatial_order"]; order.IsDefined())
+      s.spatial_order = p.choice(order, "neighbors.spatial_order", {"true", "false"}) == "true";
   }
   if (const YAML::Node v = root["guard"]; v.IsDefined()) {
     p.check_keys(v, "guard", {"check_every", "energy_growth"});

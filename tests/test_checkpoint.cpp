@@ -80,6 +80,7 @@ State make_state(std::size_t particles, std::size_t contacts, std::uint64_t seed
     p.mass.push_back(random());
     p.inertia.push_back(random());
     p.motion.push_back(k % 3 == 1 ? Motion::kinematic : Motion::free);
+    p.id.push_back(static_cast<std::int32_t>(particles - 1 - k)); // not the identity
   }
   ContactList& c = s.contacts;
   const auto n = static_cast<std::int32_t>(particles);
@@ -120,6 +121,7 @@ State make_state(std::size_t particles, std::size_t contacts, std::uint64_t seed
   }
   s.neighbors.builds = std::int64_t{1} << 40;
   s.neighbors.fixed = true;
+  s.neighbors.spatial_order = true;
   s.time = random();
   s.step = -(std::int64_t{1} << 53) - 7;
   s.boundary_work = std::numeric_limits<double>::denorm_min();
@@ -162,6 +164,7 @@ void expect_bit_identical(const State& a, const State& b) {
   EXPECT_TRUE(same_array(p.mass, q.mass));
   EXPECT_TRUE(same_array(p.inertia, q.inertia));
   EXPECT_TRUE(same_array(p.motion, q.motion));
+  EXPECT_TRUE(same_array(p.id, q.id));
 
   const ContactList &c = a.contacts, &d = b.contacts;
   EXPECT_TRUE(same_array(c.i, d.i));
@@ -193,6 +196,7 @@ void expect_bit_identical(const State& a, const State& b) {
   EXPECT_TRUE(same_array(n.contact_of, m.contact_of));
   EXPECT_EQ(n.builds, m.builds);
   EXPECT_EQ(n.fixed, m.fixed);
+  EXPECT_EQ(n.spatial_order, m.spatial_order);
 
   EXPECT_TRUE(same_bits(a.time, b.time));
   EXPECT_EQ(a.step, b.step);
@@ -337,6 +341,24 @@ TEST_F(CheckpointTest, CheckpointWithTheRemovedDissipatedEnergyStillLoads) {
   expect_bit_identical(state, read_checkpoint(file));
 }
 
+TEST_F(CheckpointTest, CheckpointWithoutIdsLoadsInPackingOrder) {
+  // Checkpoints written before the spatial order hold neither /particles/id nor
+  // /neighbors/spatial_order: the particles are then in packing order and stay there.
+  const State state = make_state(4, 2, 9);
+  const fs::path file = dir_ / "old_order.h5";
+  write_checkpoint(file, state, {"old", "name: old\n", "0123", "granwave 0.1.0", ""});
+  {
+    const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(h5, 0);
+    ASSERT_GE(H5Ldelete(h5, "/particles/id", H5P_DEFAULT), 0);
+    ASSERT_GE(H5Ldelete(h5, "/neighbors/spatial_order", H5P_DEFAULT), 0);
+    H5Fclose(h5);
+  }
+  const State back = read_checkpoint(file);
+  EXPECT_EQ(back.particles.id, (std::vector<std::int32_t>{0, 1, 2, 3}));
+  EXPECT_FALSE(back.neighbors.spatial_order);
+}
+
 TEST_F(CheckpointTest, OtherHdf5FileIsInputError) {
   // A results table is a valid HDF5 file but not a checkpoint.
   {
@@ -430,7 +452,8 @@ TEST_F(CheckpointTest, XdmfSidecarDescribesTheParticles) {
     EXPECT_EQ(open, count("</" + tag + ">")) << tag;
     EXPECT_GT(open, 0u) << tag;
   }
-  EXPECT_EQ(count("<DataItem "), 6u);
+  EXPECT_EQ(count("<DataItem "), 7u); // position, radius, v, ω, F, motion, id
+  EXPECT_NE(text.find("Name=\"id\" AttributeType=\"Scalar\""), std::string::npos);
 }
 
 } // namespace

@@ -33,6 +33,7 @@ State valid_state() {
     p.mass.push_back(2.0);
     p.inertia.push_back(0.8);
     p.motion.push_back(Motion::free);
+    p.id.push_back(static_cast<std::int32_t>(p.id.size()));
   }
   s.neighbors.skin = 0.2;
   rebuild(s.neighbors, s.particles, s.cell, s.contacts);
@@ -93,6 +94,12 @@ TEST(CheckpointValidation, ContactKeysAndShiftsAreCaught) {
                   {"/contacts/shift", "non-zero image shift"});
   expect_rejected([](State& s) { s.contacts.overlap.pop_back(); },
                   {"/contacts/overlap", "length 1", "expected 2"});
+}
+
+TEST(CheckpointValidation, IdsMustBeAPermutation) {
+  expect_rejected([](State& s) { s.particles.id[2] = 0; }, {"/particles/id", "index 2", "0"});
+  expect_rejected([](State& s) { s.particles.id[1] = 4; }, {"/particles/id", "index 1", "4"});
+  expect_rejected([](State& s) { s.particles.id.pop_back(); }, {"/particles/id", "length 3"});
 }
 
 TEST(CheckpointValidation, NonFiniteAndUnphysicalValuesAreCaught) {

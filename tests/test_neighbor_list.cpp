@@ -1,9 +1,14 @@
 // Verlet list: finds every touching pair that an all-images search finds, through shear and
 // compression of the cell, with rebuilds only when the skin criterion asks for them.
+#include "src/checkpoint.hpp"
 #include "src/integrator.hpp"
 #include "src/neighbor_list.hpp"
 
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
 #include <gtest/gtest.h>
+#include <map>
 #include <random>
 #include <set>
 #include <tuple>
@@ -90,6 +95,128 @@ TEST(NeighborList, AffineMotionAloneRebuildsOnlyWhenTheCellHasDeformedBeyondTheS
   s.particles.position[0].x() += 0.11;
   EXPECT_TRUE(needs_rebuild(s.neighbors, s.particles, s.cell));
   EXPECT_EQ(s.neighbors.builds, builds);
+}
+
+// The spatial order relabels particles and contacts; the dynamics are those of the unordered run
+// up to the summation order of each particle's force sum. Two runs through the same sheared,
+// compressed history (rebuilds renew the order) against each other, particle by particle via
+// the ids, and contact by contact with the flip of orientation.
+TEST(NeighborList, SpatialOrderRelabelsWithoutChangingTheDynamics) {
+  State plain = random_dense_state(300, 12.0, 7);
+  Physics ph;
+  ph.law = compose_contact_law(HertzNormal{200.0}, MindlinTangential{80.0, 0.4},
+                               ElasticPlasticRolling{0.2, 0.3}, ElasticTwisting{0.2});
+  ph.damping = 0.2;
+  ph.time_step = 2e-3;
+  State ordered = plain;
+  ordered.neighbors.spatial_order = true;
+  prepare(plain, ph);
+  prepare(ordered, ph);
+  // The random insertion order is not the Z-order: the first build permuted.
+  EXPECT_FALSE(std::is_sorted(ordered.particles.id.begin(), ordered.particles.id.end()));
+  const Mat3 shear = (Mat3() << -0.01, 0.0, 0.2, 0.0, -0.01, 0.0, 0.0, 0.0, -0.03).finished();
+  plain.cell.velocity_gradient = shear;
+  ordered.cell.velocity_gradient = shear;
+  for (int step = 0; step < 600; ++step) {
+    advance(plain, ph);
+    advance(ordered, ph);
+  }
+  ASSERT_GT(ordered.neighbors.builds, 3); // renewed several times
+  ASSERT_EQ(touching_pairs_from_list(ordered), touching_pairs_brute_force(ordered));
+
+  // Round-off: the same terms summed in another order differ by ~1e-16 relative; 600 steps with
+  // 164 builds amplify that to (measured) 5e-15 of the box in position, 5e-14 of the largest
+  // speed in v and ωR, 6e-14 of the largest shear force in the contacts' history. 1e-11 leaves
+  // two decades; a history carried with the wrong sign through a flip fails it by far.
+  const Particles& a = plain.particles;
+  const Particles& b = ordered.particles;
+  double v_max = 0.0;
+  for (const Vec3& v : a.velocity)
+    v_max = std::max(v_max, v.norm());
+  ASSERT_GT(v_max, 0.0);
+  double dx = 0.0, dv = 0.0, dw = 0.0;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const auto id = static_cast<std::size_t>(b.id[k]);
+    dx = std::max(dx, (b.position[k] - a.position[id]).norm());
+    dv = std::max(dv, (b.velocity[k] - a.velocity[id]).norm());
+    dw = std::max(dw, (b.angular_velocity[k] - a.angular_velocity[id]).norm() * a.radius[id]);
+  }
+  EXPECT_LT(dx, 1e-11 * 12.0);
+  EXPECT_LT(dv, 1e-11 * v_max);
+  EXPECT_LT(dw, 1e-11 * v_max);
+
+  // Contact histories: the same pair by ids, its vectors negated where its orientation flipped.
+  using IdKey = std::tuple<int, int, int, int, int>;
+  std::map<IdKey, std::size_t> by_ids;
+  for (std::size_t c = 0; c < plain.contacts.size(); ++c)
+    if (plain.contacts.touching(c))
+      by_ids[{plain.contacts.i[c], plain.contacts.j[c], plain.contacts.shift[c][0],
+              plain.contacts.shift[c][1], plain.contacts.shift[c][2]}] = c;
+  double shear_max = 0.0;
+  for (const auto& [key, c] : by_ids)
+    shear_max = std::max(shear_max, plain.contacts.shear_force[c].norm());
+  ASSERT_GT(shear_max, 0.0);
+  std::size_t matched = 0;
+  double ds = 0.0, dr = 0.0;
+  for (std::size_t c = 0; c < ordered.contacts.size(); ++c) {
+    if (!ordered.contacts.touching(c)) continue;
+    int i = b.id[static_cast<std::size_t>(ordered.contacts.i[c])];
+    int j = b.id[static_cast<std::size_t>(ordered.contacts.j[c])];
+    IVec3 s = ordered.contacts.shift[c];
+    double sign = 1.0;
+    if (!canonical_pair(i, j, s)) {
+      std::swap(i, j);
+      s = -s;
+      sign = -1.0;
+    }
+    const auto it = by_ids.find({i, j, s[0], s[1], s[2]});
+    ASSERT_NE(it, by_ids.end()) << "contact " << c << " has no partner in the unordered run";
+    ++matched;
+    ds = std::max(
+        ds,
+        (sign * ordered.contacts.shear_force[c] - plain.contacts.shear_force[it->second]).norm());
+    dr = std::max(
+        dr, (sign * ordered.contacts.rolling_moment[c] - plain.contacts.rolling_moment[it->second])
+                .norm());
+  }
+  EXPECT_EQ(matched, by_ids.size());
+  EXPECT_LT(ds, 1e-11 * shear_max);
+  EXPECT_LT(dr, 1e-11 * shear_max); // R ~ 1 m: moments on the force scale
+}
+
+// A checkpoint holds the order and the ids: the ordered run resumes bit-identically, its later
+// rebuilds renewing the order as the uninterrupted run does.
+TEST(NeighborList, SpatialOrderResumesBitIdentically) {
+  State s = random_dense_state(250, 11.0, 9);
+  s.neighbors.spatial_order = true;
+  Physics ph;
+  ph.law = compose_contact_law(HertzNormal{200.0}, MindlinTangential{80.0, 0.4},
+                               ElasticPlasticRolling{0.2, 0.3}, ElasticTwisting{0.2});
+  ph.damping = 0.2;
+  ph.time_step = 2e-3;
+  prepare(s, ph);
+  s.cell.velocity_gradient << 0.0, 0.0, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0, -0.02;
+  for (int k = 0; k < 200; ++k)
+    advance(s, ph);
+  const auto file = std::filesystem::temp_directory_path() / "granwave_spatial_order_test.h5";
+  write_checkpoint(file, s, {"spatial_order_test", "", "", "test", ""});
+  State r = read_checkpoint(file);
+  std::filesystem::remove(file);
+  EXPECT_TRUE(r.neighbors.spatial_order);
+  EXPECT_EQ(r.particles.id, s.particles.id);
+  const auto builds = s.neighbors.builds;
+  for (int k = 0; k < 300; ++k) {
+    advance(s, ph);
+    advance(r, ph);
+  }
+  ASSERT_GT(s.neighbors.builds, builds); // the order was renewed after the restart
+  EXPECT_EQ(r.particles.id, s.particles.id);
+  const auto same = [](const std::vector<Vec3>& x, const std::vector<Vec3>& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(Vec3)) == 0;
+  };
+  EXPECT_TRUE(same(r.particles.position, s.particles.position));
+  EXPECT_TRUE(same(r.particles.angular_velocity, s.particles.angular_velocity));
+  EXPECT_EQ(r.contacts.shear_force, s.contacts.shear_force);
 }
 
 } // namespace

@@ -22,6 +22,7 @@ TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
   for (std::size_t k = 0; k < packing.radius.size(); ++k)
     start.particles.add_sphere(packing.position[k], packing.radius[k], 2500.0);
   start.neighbors.skin = 4e-6;
+  start.neighbors.spatial_order = true; // as `granwave run`
   const double e = 70e9, nu = 0.2, shear = e / (2 * (1 + nu));
   Physics ph;
   ph.law = compose_contact_law(HertzNormal{e / (2 * (1 - nu * nu))},

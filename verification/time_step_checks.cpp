@@ -371,11 +371,14 @@ CheckResult time_step_threshold_check(const CheckOptions& options) {
     }
     const double measured = 0.5 * (stable + unstable);
     const double wall = seconds_since(start);
-    // The pass band: the estimator may be up to 10 % conservative, never above.
+    // The pass band: the estimator may be up to 10 % conservative, never above; the
+    // measured threshold is only known to the bracket's half width, so "above" starts there
+    // (a converged estimate equals the dense 2/ω_max, which the bracket holds to ±resolution/2).
+    const double bracket = 0.5 * (unstable - stable) / measured;
     CheckRow ratio = band_row(name, q + "stiffness_estimate_over_measured", "-",
-                              estimate / measured, 0.9, 1.0, wall);
+                              estimate / measured, 0.9, 1.0 + bracket, wall);
     ratio.note = "measured threshold " + fmt("%.6e", measured) + " s (bracket ±" +
-                 fmt("%.1e", 0.5 * (unstable - stable) / measured) + ", " + std::to_string(runs) +
+                 fmt("%.1e", bracket) + ", " + std::to_string(runs) +
                  " runs of ≤ 1e4 steps), estimate " + fmt("%.6e", estimate) + " s";
     result.rows.push_back(ratio);
     // A mechanically unstable state grows at any Δt and has no threshold to measure: the

@@ -27,7 +27,7 @@ def set_item(path, index, value):
 def zero_particles(f):
     for name in ("position", "velocity", "angular_velocity", "force", "torque"):
         replace(f, "/particles/" + name, np.zeros((0, 3)))
-    for name in ("radius", "mass", "inertia", "motion"):
+    for name in ("radius", "mass", "inertia", "motion", "id"):
         replace(f, "/particles/" + name, np.zeros((0,)))
     for name in list(f["/contacts"].keys()):
         shape = f["/contacts/" + name].shape

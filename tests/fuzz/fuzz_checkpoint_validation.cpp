@@ -44,6 +44,7 @@ State base_state(std::size_t n, std::size_t m) {
     p.mass.push_back(1.0);
     p.inertia.push_back(0.4);
     p.motion.push_back(Motion::free);
+    p.id.push_back(static_cast<std::int32_t>(k));
   }
   ContactList& c = s.contacts;
   std::vector<std::vector<std::int32_t>> lists(n);
