@@ -138,7 +138,7 @@ Simulation bench_simulation(const std::filesystem::path& cache_dir, int copies, 
   sim.state.cell = p.cell;
   for (std::size_t k = 0; k < p.radius.size(); ++k)
     sim.state.particles.add_sphere(p.position[k], p.radius[k], scene.material.density);
-  sim.state.neighbors.skin = 4e-6; // as the glass-bead RV [m]
+  sim.state.neighbors.skin = 4e-6;                         // as the glass-bead RV [m]
   sim.state.neighbors.spatial_order = scene.spatial_order; // as `granwave run`
   sim.physics = physics_of(scene);
   prepare(sim.state, sim.physics);
