@@ -14,6 +14,7 @@
 #include <ostream>
 #include <string>
 #include <tuple>
+#include <vector>
 
 namespace granwave {
 namespace {
@@ -72,6 +73,21 @@ void restore_counters(State& s, const State& c) {
   s.time = c.time;
   s.boundary_work = std::max(s.boundary_work, c.boundary_work);
 }
+
+// A particle with neither force nor torque: a rattler (no contact), which damping proportional
+// to |F| leaves coasting.
+bool force_free(const Particles& p, std::size_t k) {
+  return p.force[k].squaredNorm() == 0.0 && p.torque[k].squaredNorm() == 0.0;
+}
+
+// How a relaxation damps (scene.hpp, RelaxMethod).
+struct RelaxSettings {
+  double ratio = 1.0e-5; // stop when both unbalanced ratios are below [-]
+  std::int64_t max_steps = 0;
+  std::int64_t check_every = 100; // steps between checks [-]
+  RelaxMethod method = RelaxMethod::cundall;
+  double adaptive_below = 5.0e-4; // adaptive: viscous damping once both ratios are below [-]
+};
 
 struct StageRunner {
   const Scene& scene;
@@ -338,15 +354,18 @@ struct StageRunner {
       r.steps = resume_from->steps;
       resume_from.reset();
     }
-    r.converged =
-        relax(st.unbalanced_force, st.max_steps, st.check_every, "relax", r, progress, "", true);
+    const RelaxSettings settings{st.unbalanced_force, st.max_steps, st.check_every, st.method,
+                                 st.adaptive_below};
+    r.converged = relax(settings, "relax", r, progress, "", true);
     return r;
   }
 
   // `resumable`: a relax stage (its start is step 0 of the stage); inside a strain path the
   // stage restarts instead.
-  bool relax(double ratio, std::int64_t max_steps, std::int64_t check_every,
-             const std::string& name, StageResult& r, Progress& progress,
+  // Each block's damping is chosen from the measures at its start alone, and the viscous blocks
+  // keep nothing from one block to the next: a relax stage stopped between blocks and resumed
+  // continues bit-identically.
+  bool relax(const RelaxSettings& st, const std::string& name, StageResult& r, Progress& progress,
              const std::string& detail = "", bool resumable = false) {
     const std::int64_t start = resumable ? 0 : r.steps;
     while (true) {
@@ -354,10 +373,52 @@ struct StageRunner {
                            : std::nullopt);
       const Measures m = measure(sim.state);
       progress.maybe_print(sim.state, r.steps, m, false, detail);
-      if (m.contacts > 0 && is_balanced(m, ratio)) return true;
-      if (r.steps - start >= max_steps) return false;
-      step_block(check_every, name, r.steps);
+      if (m.contacts > 0 && is_balanced(m, st.ratio)) return true;
+      if (r.steps - start >= st.max_steps) return false;
+      if (st.method == RelaxMethod::adaptive && m.contacts > 0 && is_balanced(m, st.adaptive_below))
+        viscous_block(st.check_every, name, r.steps);
+      else
+        step_block(st.check_every, name, r.steps);
     }
+  }
+
+  // n steps of adaptive dynamic relaxation: no local damping; after each step the velocities and
+  // spins of the loaded free particles are scaled by exp(−2ω Δt), mass- and inertia-proportional
+  // damping at the critical rate of the motion's frequency ω. The Rayleigh quotient of the step,
+  // ω² = −Σ (ΔF·v + ΔT·w) / (Δt Σ (m v² + I w²)) (the force change over the step is −K v Δt),
+  // picks the slowest mode once the faster ones have died out, so that mode is critically damped
+  // and the faster ones, under-damped, decay at the same rate 2ω/2. Force-free particles
+  // (rattlers) are left out of both sums and left coasting: local damping, proportional to |F|,
+  // does not stop them either, and stopping them moves the recorded stresses of a strain path by
+  // more than the 1e-3 the method keeps to (cases/README.md). A step whose quotient is not
+  // positive (the motion climbs no stiffness) is left undamped.
+  void viscous_block(std::int64_t n, const std::string& name, std::int64_t& stage_steps) {
+    Particles& p = sim.state.particles;
+    const double dt = sim.physics.time_step;
+    const double lambda = sim.physics.damping;
+    sim.physics.damping = 0.0;
+    std::vector<Vec3> force = p.force, torque = p.torque; // at the start of the step
+    for (std::int64_t k = 0; k < n; ++k) {
+      step_block(1, name, stage_steps);
+      double stiffness = 0.0, inertia = 0.0; // v·K·v Δt, v·M·v [serial sums: any thread count]
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.motion[i] != Motion::free || force_free(p, i)) continue;
+        stiffness -= (p.force[i] - force[i]).dot(p.velocity[i]) +
+                     (p.torque[i] - torque[i]).dot(p.angular_velocity[i]);
+        inertia += p.mass[i] * p.velocity[i].squaredNorm() +
+                   p.inertia[i] * p.angular_velocity[i].squaredNorm();
+        force[i] = p.force[i];
+        torque[i] = p.torque[i];
+      }
+      if (!(stiffness > 0.0 && inertia > 0.0)) continue;
+      const double scale = std::exp(-2.0 * std::sqrt(stiffness / (dt * inertia)) * dt);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.motion[i] != Motion::free || force_free(p, i)) continue;
+        p.velocity[i] *= scale;
+        p.angular_velocity[i] *= scale;
+      }
+    }
+    sim.physics.damping = lambda;
   }
 
   StageResult operator()(const RunStage& st) {
@@ -411,8 +472,9 @@ struct StageRunner {
     const auto record = [&](std::size_t q) {
       sim.physics.damping = st.relaxing_damping;
       sim.state.cell.velocity_gradient.setZero();
-      if (!relax(st.unbalanced_force, st.max_relax_steps, st.check_every, "strain_path", r,
-                 progress, detail(q))) {
+      const RelaxSettings settings{st.unbalanced_force, st.max_relax_steps, st.check_every,
+                                   st.relax_method, st.adaptive_below};
+      if (!relax(settings, "strain_path", r, progress, detail(q))) {
         r.converged = false;
         log << "[strain_path] warning: increment " << q << " not relaxed below "
             << st.unbalanced_force << " after " << st.max_relax_steps << " steps\n";

@@ -114,9 +114,23 @@ struct CompressStage {
   std::int64_t max_trials = 10;          // compressions before giving up [-]
 };
 
+// How a relaxation takes the kinetic energy out (key `relax_method` of the relax and strain_path
+// stages; cases/README.md).
+//  cundall:  Cundall local damping λ throughout.
+//  adaptive: Cundall λ while the unbalanced force or torque ratio is at or above
+//            `adaptive_below`; below it, no local damping but a viscous one proportional to mass
+//            and inertia at the critical rate 2ω of the motion, ω² its Rayleigh quotient
+//            (adaptive dynamic relaxation, Underwood 1983). Local damping acts in proportion to
+//            |F|, so the slowest mode, the cell's fundamental, decays with an e-folding time of
+//            about 4/ω; critical viscous damping takes about 1/ω. Force-free particles (rattlers)
+//            keep coasting, as local damping leaves them.
+enum class RelaxMethod { cundall, adaptive };
+
 struct RelaxStage {
-  double unbalanced_force = 1.0e-5; // stop when the ratio falls below [-]
-  std::optional<double> damping;    // λ during the stage [-]
+  double unbalanced_force = 1.0e-5;          // stop when the ratio falls below [-]
+  RelaxMethod method = RelaxMethod::cundall; // key relax_method
+  double adaptive_below = 5.0e-4;            // adaptive: the ratio where it switches [-]
+  std::optional<double> damping;             // λ during the stage [-]
   std::int64_t max_steps = 1000000;
   std::int64_t check_every = 100; // steps between checks of the criterion [-]
 };
@@ -142,15 +156,17 @@ struct StrainCheckpoint {
 // Oedometric strain path (SCIENCE §4): ε_xx = ε_yy = 0 (L_xx = L_yy = 0), h_zz = h0 (1 − e_a)
 // reached exactly at the end of each increment, each increment followed by relaxation.
 struct StrainPathStage {
-  std::vector<double> points;             // e_a after each increment, first = start [-] (resolved)
-  std::vector<double> turning_points;     // as written in the case (empty when from a file) [-]
-  double increment = 0.0;                 // max |Δe_a| per increment for turning points [-]
-  std::filesystem::path strain_file;      // record with columns e_a p q n (empty: none)
-  std::filesystem::path compare_file;     // record overlaid on the plot (strain_file by default);
-                                          // may be absent (the plot then says so and skips it)
-  double strain_rate = 0.0;               // |ε̇_zz| while straining [1/s]; 0: 1e-6 per step
-  double straining_damping = 0.2;         // λ while straining [-]
-  double relaxing_damping = 0.9;          // λ while relaxing [-]
+  std::vector<double> points;         // e_a after each increment, first = start [-] (resolved)
+  std::vector<double> turning_points; // as written in the case (empty when from a file) [-]
+  double increment = 0.0;             // max |Δe_a| per increment for turning points [-]
+  std::filesystem::path strain_file;  // record with columns e_a p q n (empty: none)
+  std::filesystem::path compare_file; // record overlaid on the plot (strain_file by default);
+                                      // may be absent (the plot then says so and skips it)
+  double strain_rate = 0.0;           // |ε̇_zz| while straining [1/s]; 0: 1e-6 per step
+  double straining_damping = 0.2;     // λ while straining [-]
+  double relaxing_damping = 0.9;      // λ while relaxing [-]
+  RelaxMethod relax_method = RelaxMethod::cundall; // how each increment relaxes
+  double adaptive_below = 5.0e-4;         // relax_method adaptive: the ratio where it switches [-]
   double unbalanced_force = 1.0e-5;       // relax each increment below this ratio [-]
   std::int64_t max_relax_steps = 1000000; // per increment [-]
   std::int64_t check_every = 100;         // steps between relaxation checks [-]

@@ -17,7 +17,9 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <tuple>
 #include <unistd.h> // sysconf: physical memory for the particle-count check
+#include <utility>
 #include <vector>
 #include <yaml-cpp/yaml.h>
 
@@ -388,6 +390,23 @@ std::optional<double> stage_damping(const Parser& p, const YAML::Node& n, const 
   return std::nullopt;
 }
 
+// Keys relax_method and adaptive_below of the relax and strain_path stages (src/scene.hpp).
+std::pair<RelaxMethod, double> relax_method(const Parser& p, const YAML::Node& n,
+                                            const std::string& k) {
+  RelaxMethod method = RelaxMethod::cundall;
+  double below = 5.0e-4;
+  if (const YAML::Node v = n["relax_method"]; v.IsDefined())
+    method = p.choice(v, k + ".relax_method", {"cundall", "adaptive"}) == "adaptive"
+                 ? RelaxMethod::adaptive
+                 : RelaxMethod::cundall;
+  if (const YAML::Node v = n["adaptive_below"]; v.IsDefined()) {
+    if (method != RelaxMethod::adaptive)
+      p.fail(k + ".adaptive_below", "only valid with relax_method: adaptive");
+    below = p.in_range(v, k + ".adaptive_below", 0.0, 1.0, false, "(0, 1)");
+  }
+  return {method, below};
+}
+
 // Equal sub-increments of at most `increment` between turning points (both ends included).
 std::vector<double> path_from_turning_points(const std::vector<double>& turning, double increment) {
   std::vector<double> out{turning.front()};
@@ -413,7 +432,8 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
   p.check_keys(n, k,
                {"stage", "turning_points", "increment", "strain_file", "compare_file",
                 "strain_rate", "straining_damping", "relaxing_damping", "unbalanced_force",
-                "max_relax_steps", "checkpoints", "checkpoint_every", "check_every"},
+                "max_relax_steps", "checkpoints", "checkpoint_every", "check_every", "relax_method",
+                "adaptive_below"},
                context);
   StrainPathStage st;
   const YAML::Node tp = n["turning_points"];
@@ -477,6 +497,7 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
     st.unbalanced_force = p.positive(v, k + ".unbalanced_force");
   if (const YAML::Node v = n["max_relax_steps"]; v.IsDefined())
     st.max_relax_steps = p.positive_integer(v, k + ".max_relax_steps");
+  std::tie(st.relax_method, st.adaptive_below) = relax_method(p, n, k);
   if (const YAML::Node v = n["check_every"]; v.IsDefined())
     st.check_every = p.positive_integer(v, k + ".check_every");
 
@@ -564,9 +585,12 @@ Stage parse_stage(const Parser& p, const YAML::Node& n, const std::string& k,
     return c;
   }
   if (type == "relax") {
-    p.check_keys(n, k, {"stage", "unbalanced_force", "damping", "max_steps", "check_every"},
+    p.check_keys(n, k,
+                 {"stage", "unbalanced_force", "damping", "max_steps", "check_every",
+                  "relax_method", "adaptive_below"},
                  context);
     RelaxStage r;
+    std::tie(r.method, r.adaptive_below) = relax_method(p, n, k);
     if (const YAML::Node v = n["check_every"]; v.IsDefined())
       r.check_every = p.positive_integer(v, k + ".check_every");
     if (const YAML::Node v = n["unbalanced_force"]; v.IsDefined())

@@ -240,5 +240,99 @@ TEST(FrictionTuning, UnreachableTargetIsOneLineError) {
   }
 }
 
+// relax_method adaptive against the damped relaxation (cundall) on the same packing and path: the
+// recorded p and q of every row agree, every row meets the one criterion (force and torque
+// ratios below the stage's 1e-5), and the relaxation takes fewer steps. Both methods strain
+// alike (the straining steps are the same), so the step difference is the relaxation's.
+TEST(Relaxation, AdaptiveMatchesCundallOnAPathInFewerSteps) {
+  const auto run = [](const std::string& method) {
+    const Scene s = load_scene(write_case("relax_" + method + ".yaml", head + R"(stages:
+  - stage: strain_path
+    turning_points: [0.0, 0.002, 0.001]
+    increment: 5.0e-4
+    strain_rate: 1.0e3
+    unbalanced_force: 1.0e-5
+    relax_method: )" + method + "\n"));
+    Simulation sim = compressed();
+    std::vector<Measures> rows;
+    ProtocolObserver obs;
+    obs.on_row = [&](const std::string&, const State&, const Measures& m, const PathPoint&) {
+      rows.push_back(m);
+    };
+    std::ostringstream log;
+    const auto results = run_protocol(s, sim, 0, obs, log);
+    EXPECT_TRUE(results.at(0).converged) << log.str();
+    return std::pair{rows, results.at(0).steps};
+  };
+  const auto [damped, damped_steps] = run("cundall");
+  const auto [adaptive, adaptive_steps] = run("adaptive");
+  ASSERT_EQ(damped.size(), 7u);
+  ASSERT_EQ(adaptive.size(), damped.size());
+  for (std::size_t q = 0; q < damped.size(); ++q) {
+    EXPECT_TRUE(is_balanced(adaptive[q], 1e-5)) << q << ": " << adaptive[q].unbalanced_force_ratio
+                                                << " " << adaptive[q].unbalanced_torque_ratio;
+    // 1e-3: issue 17's bound on the recorded stresses. A relaxation stopped at a ratio of 1e-5
+    // is not a unique state: on the 1,000-sphere glass-bead path the damped relaxation itself
+    // moves q by up to 8.4e-4 (relative) when only its check interval changes (25 to 200 steps)
+    // and by 1.3e-3 when relaxed to 1e-6; the adaptive method stays within 6e-4 there.
+    EXPECT_NEAR(adaptive[q].mean_stress, damped[q].mean_stress, 1e-3 * damped[q].mean_stress) << q;
+    EXPECT_NEAR(adaptive[q].deviatoric_stress, damped[q].deviatoric_stress,
+                1e-3 * damped[q].deviatoric_stress)
+        << q;
+  }
+  EXPECT_LT(adaptive_steps, damped_steps);
+}
+
+// A relax stage with relax_method adaptive, stopped between every few blocks and resumed from
+// where it stood (the State and the stage's progress, as granwave run saves them), ends in the
+// same bits as the uninterrupted stage, and meets its criterion. The run stage before it leaves
+// the packing well above adaptive_below, so both kinds of block are crossed.
+TEST(Relaxation, AdaptiveRelaxStageResumesBitIdentically) {
+  const Scene s = load_scene(write_case("relax_resume.yaml", head + R"(stages:
+  - {stage: run, steps: 300, damping: 0.2, velocity_gradient: [[0, 0, 0], [0, 0, 0], [0, 0, -2.0e3]]}
+  - {stage: relax, unbalanced_force: 1.0e-6, damping: 0.9, max_steps: 100000, check_every: 50,
+     relax_method: adaptive}
+)"));
+  std::ostringstream log;
+  Simulation straight = compressed();
+  std::vector<double> start_ratio;
+  ProtocolObserver first;
+  first.on_stage_done = [&](std::size_t k, const State& st) {
+    if (k == 0) start_ratio.push_back(measure(st).unbalanced_force_ratio);
+  };
+  const auto results = run_protocol(s, straight, 0, first, log);
+  ASSERT_EQ(start_ratio.size(), 1u);
+  EXPECT_GT(start_ratio[0], 5.0e-4); // the default adaptive_below: damped blocks first
+  EXPECT_TRUE(results.at(1).converged) << log.str();
+  EXPECT_TRUE(is_balanced(measure(straight.state), 1e-6));
+
+  Simulation resumed = compressed();
+  int calls = 0, stops = 0;
+  ProtocolObserver obs;
+  obs.stop_requested = [&] { return ++calls % 7 == 0; };
+  std::size_t stage = 0;
+  StageProgress progress;
+  while (true) {
+    try {
+      run_protocol(s, resumed, stage, obs, log, progress);
+      break;
+    } catch (const Interrupted& e) {
+      ASSERT_TRUE(e.resumable);
+      ++stops;
+      stage = e.stage_index;
+      progress = e.progress;
+    }
+  }
+  EXPECT_GT(stops, 3);
+  EXPECT_EQ(resumed.state.step, straight.state.step);
+  const Particles& a = straight.state.particles;
+  const Particles& b = resumed.state.particles;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a.position[k], b.position[k]) << k;
+    ASSERT_EQ(a.velocity[k], b.velocity[k]) << k;
+    ASSERT_EQ(a.angular_velocity[k], b.angular_velocity[k]) << k;
+  }
+}
+
 } // namespace
 } // namespace granwave
