@@ -86,7 +86,7 @@ struct RelaxSettings {
   std::int64_t max_steps = 0;
   std::int64_t check_every = 100; // steps between checks [-]
   RelaxMethod method = RelaxMethod::cundall;
-  double adaptive_below = 5.0e-4; // adaptive: viscous damping once both ratios are below [-]
+  double adaptive_below = 3.0e-4; // adaptive: viscous damping once both ratios are below [-]
 };
 
 struct StageRunner {
@@ -386,12 +386,12 @@ struct StageRunner {
   // spins of the loaded free particles are scaled by exp(−2ω Δt), mass- and inertia-proportional
   // damping at the critical rate of the motion's frequency ω. The Rayleigh quotient of the step,
   // ω² = −Σ (ΔF·v + ΔT·w) / (Δt Σ (m v² + I w²)) (the force change over the step is −K v Δt),
-  // picks the slowest mode once the faster ones have died out, so that mode is critically damped
-  // and the faster ones, under-damped, decay at the same rate 2ω/2. Force-free particles
+  // picks the slowest mode once the faster ones have died out: that mode is critically damped,
+  // and every faster one, under-damped, decays at the same rate ω. Force-free particles
   // (rattlers) are left out of both sums and left coasting: local damping, proportional to |F|,
-  // does not stop them either, and stopping them moves the recorded stresses of a strain path by
-  // more than the 1e-3 the method keeps to (cases/README.md). A step whose quotient is not
-  // positive (the motion climbs no stiffness) is left undamped.
+  // does not stop them either, and damping them too biases a strain path's recorded stresses
+  // along each loading branch (q +1e-3 after 50 glass-bead increments; cases/README.md). A step
+  // whose quotient is not positive (the motion climbs no stiffness) is left undamped.
   void viscous_block(std::int64_t n, const std::string& name, std::int64_t& stage_steps) {
     Particles& p = sim.state.particles;
     const double dt = sim.physics.time_step;

@@ -129,7 +129,7 @@ enum class RelaxMethod { cundall, adaptive };
 struct RelaxStage {
   double unbalanced_force = 1.0e-5;          // stop when the ratio falls below [-]
   RelaxMethod method = RelaxMethod::cundall; // key relax_method
-  double adaptive_below = 5.0e-4;            // adaptive: the ratio where it switches [-]
+  double adaptive_below = 3.0e-4;            // adaptive: the ratio where it switches [-]
   std::optional<double> damping;             // λ during the stage [-]
   std::int64_t max_steps = 1000000;
   std::int64_t check_every = 100; // steps between checks of the criterion [-]
@@ -166,7 +166,7 @@ struct StrainPathStage {
   double straining_damping = 0.2;     // λ while straining [-]
   double relaxing_damping = 0.9;      // λ while relaxing [-]
   RelaxMethod relax_method = RelaxMethod::cundall; // how each increment relaxes
-  double adaptive_below = 5.0e-4;         // relax_method adaptive: the ratio where it switches [-]
+  double adaptive_below = 3.0e-4;         // relax_method adaptive: the ratio where it switches [-]
   double unbalanced_force = 1.0e-5;       // relax each increment below this ratio [-]
   std::int64_t max_relax_steps = 1000000; // per increment [-]
   std::int64_t check_every = 100;         // steps between relaxation checks [-]

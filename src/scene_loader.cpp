@@ -394,7 +394,7 @@ std::optional<double> stage_damping(const Parser& p, const YAML::Node& n, const 
 std::pair<RelaxMethod, double> relax_method(const Parser& p, const YAML::Node& n,
                                             const std::string& k) {
   RelaxMethod method = RelaxMethod::cundall;
-  double below = 5.0e-4;
+  double below = 3.0e-4;
   if (const YAML::Node v = n["relax_method"]; v.IsDefined())
     method = p.choice(v, k + ".relax_method", {"cundall", "adaptive"}) == "adaptive"
                  ? RelaxMethod::adaptive

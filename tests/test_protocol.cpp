@@ -274,7 +274,8 @@ TEST(Relaxation, AdaptiveMatchesCundallOnAPathInFewerSteps) {
     // 1e-3: issue 17's bound on the recorded stresses. A relaxation stopped at a ratio of 1e-5
     // is not a unique state: on the 1,000-sphere glass-bead path the damped relaxation itself
     // moves q by up to 8.4e-4 (relative) when only its check interval changes (25 to 200 steps)
-    // and by 1.3e-3 when relaxed to 1e-6; the adaptive method stays within 6e-4 there.
+    // and by 1.3e-3 when relaxed to 1e-6; the adaptive method stays within 5.9e-4 to 8.4e-4 on
+    // three such paths (cases/README.md), and within 3e-4 on this one.
     EXPECT_NEAR(adaptive[q].mean_stress, damped[q].mean_stress, 1e-3 * damped[q].mean_stress) << q;
     EXPECT_NEAR(adaptive[q].deviatoric_stress, damped[q].deviatoric_stress,
                 1e-3 * damped[q].deviatoric_stress)
@@ -302,7 +303,7 @@ TEST(Relaxation, AdaptiveRelaxStageResumesBitIdentically) {
   };
   const auto results = run_protocol(s, straight, 0, first, log);
   ASSERT_EQ(start_ratio.size(), 1u);
-  EXPECT_GT(start_ratio[0], 5.0e-4); // the default adaptive_below: damped blocks first
+  EXPECT_GT(start_ratio[0], 3.0e-4); // the default adaptive_below: damped blocks first
   EXPECT_TRUE(results.at(1).converged) << log.str();
   EXPECT_TRUE(is_balanced(measure(straight.state), 1e-6));
 
