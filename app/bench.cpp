@@ -33,6 +33,56 @@ std::string json_string(const std::string& s) {
   return "\"" + s + "\"";
 }
 
+// The speed issue's targets, each as {"value", "target", "met"} (null where its runs are not in
+// this bench, e.g. --quick has no 1,024,000): one thread ≥ 1.4e7 particle-steps/s at 2,000 and
+// 16,000 (native build); 2 threads ≥ 1.6× one at 16,000 (quiet machine); default threads at
+// most 1.2× the wall time of one (busy machine); 1,024,000 at most 1.3× the cost per
+// particle-step of 16,000; ≤ 650 bytes per particle; each stage kind ≥ 0.8× `run`.
+std::string targets_json(const std::vector<BenchRun>& runs) {
+  const auto rate = [&](const std::string& what, std::size_t n, const std::string& threads,
+                        const std::string& cell) {
+    for (const BenchRun& r : runs)
+      if (r.what == what && r.n_particles == n && r.threads == threads && r.cell == cell)
+        return r.particle_steps_per_s;
+    return std::nan("");
+  };
+  std::ostringstream js;
+  js.precision(6);
+  bool first = true;
+  const auto entry = [&](const std::string& name, double value, double target, bool at_most) {
+    js << (first ? "" : ", ") << json_string(name) << ": {\"value\": ";
+    first = false;
+    if (std::isfinite(value))
+      js << value << ", \"target\": " << target
+         << ", \"met\": " << ((at_most ? value <= target : value >= target) ? "true" : "false")
+         << "}";
+    else
+      js << "null, \"target\": " << target << ", \"met\": null}";
+  };
+  entry("one_thread_2000", rate("step", 2000, "1", "fixed"), 1.4e7, false);
+  entry("one_thread_16000", rate("step", 16000, "1", "fixed"), 1.4e7, false);
+  entry("two_threads_speedup_16000",
+        rate("step", 16000, "2", "fixed") / rate("step", 16000, "1", "fixed"), 1.6, false);
+  for (const std::size_t n : {2000, 16000})
+    entry(std::string("default_wall_over_one_thread_").append(std::to_string(n)),
+          rate("step", n, "1", "fixed") / rate("step", n, "default", "fixed"), 1.2, true);
+  entry("cost_1024000_over_16000",
+        rate("step", 16000, "1", "fixed") / rate("step", 1024000, "1", "fixed"), 1.3, true);
+  entry("bytes_per_particle", runs.empty() ? std::nan("") : runs.front().bytes_per_particle, 650.0,
+        true);
+  const auto stage_rate = [&](const std::string& kind) {
+    for (const BenchRun& r : runs)
+      if (r.what == kind) return r.particle_steps_per_s;
+    return std::nan("");
+  };
+  for (const char* kind : {"compress", "relax", "strain_path"})
+    entry(std::string(kind).append("_over_run"), stage_rate(kind) / stage_rate("run"), 0.8, false);
+  std::string out(1, '{'); // (not "{" + …: GCC 12 -Wrestrict false positive)
+  out += js.str();
+  out += '}';
+  return out;
+}
+
 } // namespace
 
 int bench_command(const std::vector<std::string>& args) {
@@ -47,6 +97,8 @@ int bench_command(const std::vector<std::string>& args) {
            "1,024,000 spheres, about 1 GB) for a few steps, to show the cost per particle-step\n"
            "stays flat; then the compress, relax, strain_path and run stages on 2,000 spheres.\n"
            "The packing is made once (about a minute) and cached in out/bench.\n"
+           "The JSON ends with `targets`: each speed target's value, target and whether it\n"
+           "is met.\n"
            "--quick: fewer steps, no 128k/1M runs.\n";
     return 0;
   }
@@ -129,7 +181,7 @@ int bench_command(const std::vector<std::string>& args) {
          << ", \"ns_per_particle_step\": " << r.ns_per_particle_step
          << ", \"bytes_per_particle\": " << r.bytes_per_particle << "}";
     }
-    js << "]}\n";
+    js << "], \"targets\": " << targets_json(runs) << "}\n";
     write_text_atomic(json_file, js.str());
     std::cout << "wrote " << json_file << "\n";
   }
