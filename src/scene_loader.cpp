@@ -155,11 +155,11 @@ std::filesystem::path existing_file(const Parser& p, const YAML::Node& n, const 
 }
 
 // A generated packing must fit in memory and in the 32-bit particle indices of the contact
-// list. The estimate is the measured state size (granwave bench: 869-876 bytes per particle at
-// ~6 contacts each, contacts included) rounded up, twice over for the generator's and the
-// checkpoint writer's copies.
+// list. The estimate is the measured state size (granwave bench: 1,132 bytes per particle on
+// the dense 5 MPa packing, Z 5.5, Verlet pairs included) rounded up, twice over for the
+// generator's and the checkpoint writer's copies.
 void check_particle_count(const Parser& p, std::int64_t count, const std::string& key) {
-  constexpr double bytes_per_particle = 2.0 * 900.0;
+  constexpr double bytes_per_particle = 2.0 * 1150.0;
   const double estimate = bytes_per_particle * static_cast<double>(count);
   const long pages = ::sysconf(_SC_PHYS_PAGES);
   const long page_size = ::sysconf(_SC_PAGESIZE);

@@ -94,7 +94,7 @@ expect 2 "key 'name'.*plain file name" run inputs/name_slash.yaml
 sed 's/^name: tiny /name: ".." /' tiny.yaml > inputs/name_dots.yaml
 expect 2 "key 'name'.*plain file name" run inputs/name_dots.yaml
 sed 's/count: 40 /count: 1e12 /' tiny.yaml > inputs/count_huge.yaml
-expect 2 "packing.generate.count.*1000000000000 particles need about 1.8e\+06 GB" run inputs/count_huge.yaml
+expect 2 "packing.generate.count.*1000000000000 particles need about 2.3e\+06 GB" run inputs/count_huge.yaml
 sed 's/count: 40 /count: abc /' tiny.yaml > inputs/count_text.yaml
 expect 2 "packing.generate.count.*expected an integer, got 'abc'" run inputs/count_text.yaml
 sed 's/^seed: 3 /sede: 3 /' tiny.yaml > inputs/unknown_key.yaml
