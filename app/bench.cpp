@@ -134,8 +134,11 @@ int bench_command(const std::vector<std::string>& args) {
     const Simulation sim = bench_simulation(cache, copies, std::cout);
     describe(sim);
     const std::int64_t n_steps = copies == 1 ? steps : std::max<std::int64_t>(steps / 8, 20);
+    // The default right after one thread, before the forced team: on a busy machine the row
+    // after a 2-thread run came out 1.2–1.5× slower on one thread (median of 5, `stress -c 2`),
+    // an after-effect of that run, not of the default's own choice (its team share was 0).
     for (bool deforming : {false, true})
-      for (int threads : {1, 2, 0})
+      for (int threads : {1, 0, 2})
         report(time_run(sim, threads, deforming, n_steps));
   }
   // Linearity in N: 128,000 and 1,024,000 spheres (4³ and 8³ copies), a few steps each.
