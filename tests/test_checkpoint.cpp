@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <limits>
@@ -220,6 +221,16 @@ protected:
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
+  // A checkpoint of `state` edited by `edit` (the open file) into what an older build wrote.
+  fs::path write_old_checkpoint(const State& state, const std::function<void(hid_t)>& edit) {
+    const fs::path file = dir_ / "old.h5";
+    write_checkpoint(file, state, {"old", "name: old\n", "0123", "granwave 0.1.0", ""});
+    const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    EXPECT_GE(h5, 0);
+    edit(h5);
+    H5Fclose(h5);
+    return file;
+  }
   fs::path dir_;
 };
 
@@ -324,36 +335,25 @@ TEST_F(CheckpointTest, CheckpointWithTheRemovedDissipatedEnergyStillLoads) {
   // Older checkpoints carry a scalar /dissipated_energy (never accumulated, since removed from
   // State): such a file must still load, bit-identical in everything else.
   const State state = make_state(3, 2, 5);
-  const fs::path file = dir_ / "old.h5";
-  write_checkpoint(file, state, {"old", "name: old\n", "0123", "granwave 0.1.0", ""});
-  {
-    const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    ASSERT_GE(h5, 0);
+  const fs::path file = write_old_checkpoint(state, [](hid_t h5) {
     const hid_t space = H5Screate(H5S_SCALAR);
     const hid_t set = H5Dcreate2(h5, "/dissipated_energy", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
                                  H5P_DEFAULT, H5P_DEFAULT);
     const double value = 1.5;
-    ASSERT_GE(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), 0);
+    EXPECT_GE(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value), 0);
     H5Dclose(set);
     H5Sclose(space);
-    H5Fclose(h5);
-  }
+  });
   expect_bit_identical(state, read_checkpoint(file));
 }
 
 TEST_F(CheckpointTest, CheckpointWithoutIdsLoadsInPackingOrder) {
   // Checkpoints written before the spatial order hold neither /particles/id nor
   // /neighbors/spatial_order: the particles are then in packing order and stay there.
-  const State state = make_state(4, 2, 9);
-  const fs::path file = dir_ / "old_order.h5";
-  write_checkpoint(file, state, {"old", "name: old\n", "0123", "granwave 0.1.0", ""});
-  {
-    const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    ASSERT_GE(h5, 0);
-    ASSERT_GE(H5Ldelete(h5, "/particles/id", H5P_DEFAULT), 0);
-    ASSERT_GE(H5Ldelete(h5, "/neighbors/spatial_order", H5P_DEFAULT), 0);
-    H5Fclose(h5);
-  }
+  const fs::path file = write_old_checkpoint(make_state(4, 2, 9), [](hid_t h5) {
+    EXPECT_GE(H5Ldelete(h5, "/particles/id", H5P_DEFAULT), 0);
+    EXPECT_GE(H5Ldelete(h5, "/neighbors/spatial_order", H5P_DEFAULT), 0);
+  });
   const State back = read_checkpoint(file);
   EXPECT_EQ(back.particles.id, (std::vector<std::int32_t>{0, 1, 2, 3}));
   EXPECT_FALSE(back.neighbors.spatial_order);
