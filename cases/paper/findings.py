@@ -453,6 +453,9 @@ def gap_verdicts(cells):
                 continue
             effect = means[1] - means[0]
             verdict = "explains" if abs(effect) > spread else "does not explain"
+            run = sum(len(v) for v in groups.values())
+            if run < 12:  # an unbalanced design mixes the factors: the means are not comparable
+                verdict += f" (provisional: {run} of 12 cells run)"
             lines.append(f"| {metric} | {factor} ({levels[1]} − {levels[0]}) | {effect:+.3g} | "
                          f"{spread:.3g} | {verdict} |")
     return lines
