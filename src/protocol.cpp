@@ -399,7 +399,13 @@ struct StageRunner {
     sim.physics.damping = 0.0;
     std::vector<Vec3> force = p.force, torque = p.torque; // at the start of the step
     for (std::int64_t k = 0; k < n; ++k) {
+      const std::int64_t builds = sim.state.neighbors.builds;
       step_block(1, name, stage_steps);
+      if (sim.state.neighbors.builds != builds) { // a build may have renewed the particle order:
+        force = p.force;                          // the copies above are by index, so start anew
+        torque = p.torque;
+        continue;
+      }
       double stiffness = 0.0, inertia = 0.0; // v·K·v Δt, v·M·v [serial sums: any thread count]
       for (std::size_t i = 0; i < p.size(); ++i) {
         if (p.motion[i] != Motion::free || force_free(p, i)) continue;
