@@ -129,13 +129,28 @@ def acoustic_branch(disp):
 DISPERSION_K_MAX = {"P": 2 * math.pi * 2.0e3, "S": 2 * math.pi * 3.0e3}  # [1/m]
 
 
+def running_median3(v):
+    """Tukey's running median of 3, with his end-point rule y₀ = median(x₀, y₁, 3y₁ − 2y₂): a
+    single outlying point is replaced, a straight or smoothly curved run is left as it is."""
+    if len(v) < 3:
+        return list(v)
+    med = lambda a, b, c: sorted((a, b, c))[1]
+    y = [v[0]] + [med(v[i - 1], v[i], v[i + 1]) for i in range(1, len(v) - 1)] + [v[-1]]
+    y[0] = med(v[0], y[1], 3 * y[1] - 2 * y[2])
+    y[-1] = med(v[-1], y[-2], 3 * y[-2] - 2 * y[-3])
+    return y
+
+
 def max_dispersion(disp, v0, k_max=math.inf):
-    """max(1 − v(k)/v⁰) over the acoustic branch below k_max (None without a branch)."""
+    """max(1 − v(k)/v⁰) over the acoustic branch below k_max (None without a branch), of the
+    branch's running median of 3: where the acoustic branch meets an optical line, one k of the
+    branch follower can sit on the line (0.11 %, 4 transits: 1,341.5 m/s at k/2π = 1,640 m⁻¹
+    between 1,368 and 1,367 m/s), and a single such point is not the packing's dispersion."""
     k, v = acoustic_branch(disp)
     v = [x for kk, x in zip(k, v) if kk < k_max]
     if not v or not finite(v0):
         return None
-    return max(1.0 - x / v0 for x in v)
+    return max(1.0 - x / v0 for x in running_median3(v))
 
 
 def verdict_value(paper, ours, spread=None):

@@ -56,6 +56,13 @@ state_probes:
     relax: {unbalanced_force: 1.0e-9, damping: 0.7, max_steps: 1000000}
     static: *static5000
 
+# The run-length check of the 4-transit cut: the 0.11 % state's 11 × RV P and S impulses at
+# granwave's default 8 transits, no static probes (≈ 4 min CPU; docs/paper_reproduction.md,
+# "Run length").
+run_length_reference:
+  sizes: [1000]
+  states: [state_b1_e0.0011]
+
 # The column-length and signal study at ε_a = 0.11 % (one unit per column length and
 # polarisation, its signals sharing the column's no-signal controls). Where to cut (issue 18):
 # the nine signals on 11 × and 22 × RV, three (impulse, the 0.38 MHz cosine, the 0.38 MHz sine)

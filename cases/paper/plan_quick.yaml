@@ -33,6 +33,13 @@ state_probes:
     - {name: p_impulse_11, copies: 11, signal: {shape: impulse, polarisation: P}, analyses: [dispersion, vdos]}
     - {name: s_impulse_11, copies: 11, signal: {shape: impulse, polarisation: S}, analyses: [dispersion, vdos]}
 
+# The run-length check of the 4-transit cut: the 0.11 % state's 11 × RV P and S impulses at
+# granwave's default 8 transits, no static probes (≈ 4 min CPU; docs/paper_reproduction.md,
+# "Run length").
+run_length_reference:
+  sizes: [1000]
+  states: [state_b1_e0.0011]
+
 # The column study at 0.11 %: 11 × RV P and S, 22 × RV P (cut: 22 × RV S, 1,000 s CPU of the
 # ≈ 1 h measured under load, is left to the full plan), three signals each; S(k, ω) of the cosine
 # and sine on 11 × RV only (their time domain on both; the impulse gets both domains).

@@ -13,15 +13,14 @@ docs/paper_reproduction.md (cases/paper/findings.py).
 
 Usage: reproduce.py --plan PLAN.yaml --granwave BUILD/app/granwave [--record FILE]
                     [--only KIND[,KIND]] [--match TEXT] [--list] [--budget SECONDS]
-                    [--nice N] [--no-docs]
-Kinds: rv, path, state, static, length, column, gap. Exit 0 done (or budget reached), 1 a unit failed,
+                    [--jobs N] [--nice N] [--no-docs]
+Kinds: rv, path, state, static, length, column, gap, reference. Exit 0 done (or budget reached), 1 a unit failed,
 2 bad input.
 """
 import argparse
 import csv
 import math
 import os
-import resource
 import subprocess
 import sys
 import time
@@ -40,7 +39,7 @@ SIGNALS = {  # name → signal keys of a probe case (SCIENCE §6); frequencies i
 # Weights: rv, path, gap N; state N^(4/3); length, column N_RV² N^(4/3) (particles × run length)
 # per time- plus frequency-domain run pair of a P wave (column_weight).
 PRIOR_RATE = {"rv": 0.027, "path": 0.030, "state": 0.0214, "static": 2.0e-3, "length": 8.6e-5,
-              "column": 8.6e-5, "gap": 0.03}
+              "column": 8.6e-5, "gap": 0.03, "reference": 0.0235}
 # Run lengths in units of the column's L/v (probes/probe_state.cpp planned_runs): time domain
 # 1.2 L/v, frequency domain 8 L/v; an S wave is ≈ 1.6 × slower than a P wave at these states
 # (v_p/v_s = 1,403/894 m/s at 0.11 %), so its runs are 1.6 × longer.
@@ -233,6 +232,31 @@ def build_units(plan_file: Path, plan: dict, granwave: str, record: Path):
                                   [granwave, "probe", str(case_file), "--out", str(d), "--resume"],
                                   [d / "summary.csv"], [sz["path_out"] / f"{st}.h5"],
                                   weight, text, case_file, size=n, copies=11 if dyn else 0))
+    # run_length_reference: the state's impulses at granwave's default S(k, ω) run length
+    # (8 L/v, no `duration`) and without static probes, beside the plan's shorter runs
+    # (findings.py, "Run length", reads out/paper/n<N>/reference_8transits/<state>/).
+    rl = plan.get("run_length_reference")
+    if rl:
+        for n in rl.get("sizes", []):
+            sz = size_of("run_length_reference.sizes", n)
+            block = next((sp for sp in sp_blocks if n in sp.get("sizes", []) and sp.get("dynamic")),
+                         None)
+            if block is None:
+                fail(plan_file, "run_length_reference.sizes", n,
+                     "no state_probes block with dynamic probes at this size")
+            for st in rl.get("states", []):
+                if st not in sz["stems"]:
+                    fail(plan_file, "run_length_reference.states", st,
+                         f"not a checkpoint of {sz['path_case']}")
+                d = out / f"n{n}" / "reference_8transits" / st
+                case_file = out / "cases" / f"n{n}_reference_8transits_{st}.yaml"
+                text = probe_case(f"paper_n{n}_reference_8transits_{st}", sz["path_case"],
+                                  sz["path_out"] / f"{st}.h5", block["relax"], block["dynamic"])
+                units.append(Unit("reference", f"n{n} {st} 11×RV P/S at 8 transits",
+                                  [granwave, "probe", str(case_file), "--out", str(d), "--resume"],
+                                  [d / "summary.csv"], [sz["path_out"] / f"{st}.h5"],
+                                  n ** (4 / 3) * cache_factor(11 * n), text, case_file, size=n,
+                                  copies=11))
     lc = plan.get("length_check")
     if lc:
         for n in lc.get("sizes", []):
@@ -357,19 +381,32 @@ def hours(seconds):
     return f"{seconds / 3600:.2f} h" if seconds >= 3600 else f"{seconds / 60:.1f} min"
 
 
-def run_unit(u: Unit, out: Path, costs: Path):
+def log_file(u: Unit, out: Path):
+    return out / "logs" / (u.label.replace(" ", "_").replace("×", "x").replace("/", "") + ".log")
+
+
+def start_unit(u: Unit, out: Path):
+    """Starts a unit's child process (argument vector, one thread); returns (Popen, log)."""
     if u.case_text is not None:
         write_atomically(u.case_file, u.case_text)
-    log = out / "logs" / (u.label.replace(" ", "_").replace("×", "x").replace("/", "") + ".log")
+    log = log_file(u, out)
     log.parent.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, OMP_NUM_THREADS="1")
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t0 = time.monotonic()
     with log.open("w") as f:
-        rc = subprocess.run(u.argv, stdout=f, stderr=subprocess.STDOUT, env=env, cwd=REPO).returncode
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    wall = time.monotonic() - t0
+        proc = subprocess.Popen(u.argv, stdout=f, stderr=subprocess.STDOUT, env=env, cwd=REPO)
+    return proc, log
+
+
+def wait_any(running):
+    """Waits for one of the running units; returns (unit, rc, cpu, wall, log). The CPU time is
+    that child's own (wait4), so it stays right with several units running at once."""
+    pid, status, usage = os.wait4(-1, 0)
+    u, proc, log, t0 = running.pop(pid)
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    return u, proc.returncode, usage.ru_utime + usage.ru_stime, time.monotonic() - t0, log
+
+
+def record_cost(costs: Path, u: Unit, cpu, wall, rc):
     new = not costs.is_file()
     with costs.open("a", newline="") as f:
         w = csv.writer(f)
@@ -377,7 +414,51 @@ def run_unit(u: Unit, out: Path, costs: Path):
             w.writerow(["kind", "label", "size", "copies", "weight", "cpu_s", "wall_s", "rc"])
         w.writerow([u.kind, u.label, u.size, u.copies, f"{u.weight:.6g}", f"{cpu:.2f}",
                     f"{wall:.2f}", rc])
-    return rc, cpu, wall, log
+
+
+def run_units(todo, out: Path, costs: Path, jobs=1, budget=0.0):
+    """Runs the unfinished units of `todo`, up to `jobs` at once, each as soon as its inputs
+    exist; starts none after `budget` wall seconds (0: no limit). Returns the failed labels."""
+    start = time.monotonic()
+    failed, running, index = [], {}, {id(u): k for k, u in enumerate(todo, 1)}
+    pending = [u for u in todo if not u.finished()]
+    budget_said = False
+    while pending or running:
+        # Start what is ready, in plan order, up to --jobs at once; a unit whose inputs another
+        # running unit is still making waits for it.
+        over_budget = budget and time.monotonic() - start > budget
+        if over_budget and pending and not budget_said:
+            print(f"budget of {budget:.0f} s reached: starting no more units; run the same "
+                  f"command to resume", flush=True)
+            budget_said = True
+        for u in list(pending):
+            if over_budget or len(running) >= jobs:
+                break
+            if not u.ready():
+                continue
+            pending.remove(u)
+            proc, log = start_unit(u, out)
+            running[proc.pid] = (u, proc, log, time.monotonic())
+            print(f"[{index[id(u)]}/{len(todo)}] {u.label}: running ({' '.join(u.argv[1:3])} …; "
+                  f"progress in {log})", flush=True)
+        if not running:
+            if not over_budget:
+                for u in pending:  # nothing runs that could make their inputs
+                    missing = [str(f) for f in u.needs if not f.is_file()]
+                    print(f"[{index[id(u)]}/{len(todo)}] {u.label}: skipped, needs "
+                          f"{', '.join(missing)}")
+            break
+        u, rc, cpu, wall, log = wait_any(running)
+        record_cost(costs, u, cpu, wall, rc)
+        rates = read_costs(costs)
+        finished = sum(v.finished() for v in todo)
+        status = "done" if rc == 0 and u.finished() else f"FAILED (exit {rc}, log {log})"
+        if status != "done":
+            failed.append(u.label)
+        print(f"[{index[id(u)]}/{len(todo)}] {u.label}: {status} in {cpu:.0f} s CPU, {wall:.0f} s "
+              f"wall; {finished}/{len(todo)} finished, ETA {hours(eta(todo, rates))} CPU",
+              flush=True)
+    return failed
 
 
 def main(argv):
@@ -390,6 +471,8 @@ def main(argv):
     ap.add_argument("--list", action="store_true", help="list the units and the ETA, run nothing")
     ap.add_argument("--budget", type=float, default=0.0,
                     help="stop starting units after this many wall seconds (0: no limit)")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="units run at once (each one thread; default 1)")
     ap.add_argument("--nice", type=int, default=10, help="niceness increment of the study")
     ap.add_argument("--no-docs", action="store_true", help="do not regenerate the findings table")
     a = ap.parse_args(argv)
@@ -402,7 +485,8 @@ def main(argv):
         if not isinstance(plan, dict):
             raise BadInput(f"{plan_file}: expected a map of plan keys")
         unknown = set(plan) - {"name", "out", "record", "sizes", "state_probes", "length_check",
-                               "column_study", "calibration_gap", "frequency_domain"}
+                               "column_study", "calibration_gap", "frequency_domain",
+                               "run_length_reference"}
         if unknown:
             fail(plan_file, sorted(unknown)[0], None, "unknown key")
         record = Path(a.record or plan.get("record", ""))
@@ -410,6 +494,8 @@ def main(argv):
         if not os.access(granwave, os.X_OK):
             raise BadInput(f"--granwave: {granwave} is not an executable")
         out, units, skipped = build_units(plan_file, plan, granwave, record)
+        if a.jobs < 1:
+            raise BadInput(f"--jobs: value {a.jobs}: must be ≥ 1")
         only = [k for k in a.only.split(",") if k]
         for k in only:
             if k not in PRIOR_RATE:
@@ -438,29 +524,7 @@ def main(argv):
             est = u.weight * rates.get(u.kind, PRIOR_RATE[u.kind])
             print(f"  [{state:5}] {u.kind:6} {u.label:45} ~{hours(est)} CPU")
         return 0
-    start = time.monotonic()
-    failed = []
-    for k, u in enumerate(todo, 1):
-        if u.finished():
-            continue
-        if not u.ready():
-            missing = [str(f) for f in u.needs if not f.is_file()]
-            print(f"[{k}/{len(todo)}] {u.label}: skipped, needs {', '.join(missing)}")
-            continue
-        if a.budget and time.monotonic() - start > a.budget:
-            print(f"budget of {a.budget:.0f} s reached: stopping; run the same command to resume")
-            break
-        log = out / "logs" / (u.label.replace(" ", "_").replace("×", "x").replace("/", "") + ".log")
-        print(f"[{k}/{len(todo)}] {u.label}: running ({' '.join(u.argv[1:3])} …; progress in "
-              f"{log})", flush=True)
-        rc, cpu, wall, log = run_unit(u, out, costs)
-        rates = read_costs(costs)
-        finished = sum(v.finished() for v in todo)
-        status = "done" if rc == 0 and u.finished() else f"FAILED (exit {rc}, log {log})"
-        if status != "done":
-            failed.append(u.label)
-        print(f"[{k}/{len(todo)}] {u.label}: {status} in {cpu:.0f} s CPU, {wall:.0f} s wall; "
-              f"{finished}/{len(todo)} finished, ETA {hours(eta(todo, rates))} CPU", flush=True)
+    failed = run_units(todo, out, costs, a.jobs, a.budget)
     if not a.no_docs:
         subprocess.run(["/usr/bin/python3", str(REPO / "cases" / "paper" / "findings.py"),
                         "--out", str(out), "--record", str(record)], cwd=REPO)

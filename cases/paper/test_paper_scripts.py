@@ -2,15 +2,21 @@
 """ctest paper_scripts: the driver and the findings generator without running any DEM.
 
 - reproduce.py: a plan with an unknown key exits 2 with one line naming the file and the key;
-  --list on the quick plan lists its 13 units (1 RV, 1 path, 8 states, 3 column units: 11 × RV
-  P and S, 22 × RV P, each with its three signals) and exits 0; the full plan's --list ETA with
+  --list on the quick plan lists its 14 units (1 RV, 1 path, 8 states, 3 column units: 11 × RV
+  P and S, 22 × RV P, each with its three signals; the 8-transit run-length reference) and exits 0; the full plan's --list ETA with
   the driver's priors (a fresh clone) is ≤ 8 h; the quick plan's 22 × RV P unit holds its three
   signals, the impulse split into time and frequency domain (4 transits).
+- reproduce.run_units with fake units (python child processes): with --jobs 2 two independent
+  units run at once (each waits for the other's start file; run one at a time the first would
+  time out and fail), a unit starts only after the unit making its input has finished, a unit
+  whose input was not made is skipped, and the CPU recorded per unit is that child's own (a
+  unit burning ≈ 0.3 s CPU beside one sleeping).
 - findings.py on a synthetic output tree (two first-loading states at 1,000 spheres whose
   acoustic branches have max(1 − v/v⁰) of exactly 6.5 % / 4.5 % (P) and 20 % / 13 % (S), static
   velocities 0.9 × v⁰): finding 4 at 1,000 spheres is "Reproduced", finding 3 "Reproduced" with
   the ratio 0.900, and every 5,000-sphere column "Not run"; with the first state's P value
-  moved to 9 % (38 % off) finding 4 is "Not reproduced".
+  moved to 9 % (38 % off) finding 4 is "Not reproduced". Each synthetic branch has one point 8 %
+  below its neighbours (an acoustic point on an optical line), which the measure must ignore.
 """
 import os
 import subprocess
@@ -50,6 +56,9 @@ def state(out, stem, branch, e, dp, ds, v0p=1000.0, v0s=600.0):
         # Acoustic branch: v falls linearly in k to (1 − dmax) v⁰; an optical point (branch 1)
         # far below must not count.
         rows = [[0, n, 1000.0 * n, v0 * (1 - dmax * n / 10)] for n in range(1, 11)]
+        # One acoustic point on an optical line (8 % below its neighbours): the running median
+        # of 3 must drop it, or finding 4 at 4.5 % would read ≈ 12 %.
+        rows[4][3] *= 0.92
         rows.append([1, 3, 3000.0, 0.1 * v0])
         write_csv(d / stem / f"{probe}_dispersion.csv",
                   ["branch [1]", "mode [1]", "k [1/m]", "phase_velocity [m/s]"], rows)
@@ -68,9 +77,9 @@ with tempfile.TemporaryDirectory() as tmp:
              "/bin/true", "--list", "--no-docs"])
     check(r.returncode == 0, f"--list exit {r.returncode}: {r.stderr}")
     listed = [l for l in r.stdout.splitlines() if l.startswith("  [")]
-    check(len(listed) == 13, f"quick plan: {len(listed)} units, expected 13")
+    check(len(listed) == 14, f"quick plan: {len(listed)} units, expected 14")
     kinds = [l.split("]")[1].split()[0] for l in listed]
-    check(kinds.count("state") == 8 and kinds.count("column") == 3,
+    check(kinds.count("state") == 8 and kinds.count("column") == 3 and kinds.count("reference") == 1,
           f"quick plan kinds {kinds}")
 
     # The quick plan's 22 × RV P unit: three signals in one case (shared controls); the impulse
@@ -96,6 +105,49 @@ with tempfile.TemporaryDirectory() as tmp:
               f"frequency-domain probe {fd}")
         check("duration" not in dyn.get("p_impulse_22", {"duration": 1}),
               "the time-domain probe keeps granwave's run length")
+    ref = [u for u in units if u.kind == "reference"]
+    check(len(ref) == 1 and all("duration" not in d for d in
+                                yaml.safe_load(ref[0].case_text)["dynamic"]) and
+          "static" not in yaml.safe_load(ref[0].case_text),
+          "the run-length reference runs the impulses at granwave's default length, no static")
+
+    # The scheduler, with units whose child processes only touch files.
+    sched = tmp / "sched"
+    sched.mkdir()
+    def fake(name, wait_for=None, burn=False, make=True):
+        code = ("import sys, time, pathlib\n"
+                "d = pathlib.Path(sys.argv[1]); (d / (sys.argv[2] + '.start')).touch()\n"
+                "if sys.argv[3] != '-':\n"
+                "    t = time.monotonic()\n"
+                "    while not (d / (sys.argv[3] + '.start')).exists():\n"
+                "        if time.monotonic() - t > 20: sys.exit(3)\n"
+                "        time.sleep(0.01)\n"
+                "if sys.argv[4] == 'burn':\n"
+                "    t = time.process_time()\n"
+                "    while time.process_time() - t < 0.3: pass\n"
+                "if sys.argv[5] == 'make': (d / (sys.argv[2] + '.done')).touch()\n")
+        (sched / "fake.py").write_text(code)
+        return ["/usr/bin/python3", str(sched / "fake.py"), str(sched), name, wait_for or "-",
+                "burn" if burn else "idle", "make" if make else "none"]
+    U = lambda name, argv, needs=(): rep.Unit("fake", name, argv, [sched / f"{name}.done"],
+                                              [sched / f"{n}.done" for n in needs], 1.0)
+    rep.PRIOR_RATE["fake"] = 1.0
+    todo = [U("a", fake("a", wait_for="b", burn=True)), U("b", fake("b", wait_for="a")),
+            U("c", fake("c"), needs=["a", "b"]), U("d", fake("d", make=False)),
+            U("e", fake("e"), needs=["d"])]
+    costs = sched / "costs.csv"
+    failed = rep.run_units(todo, sched, costs, jobs=2)
+    check(failed == ["d"], f"scheduler: failed units {failed}, expected ['d'] (it makes no output)")
+    for name in "abc":
+        check((sched / f"{name}.done").is_file(), f"scheduler: unit {name} did not finish")
+    check(not (sched / "e.start").exists(), "scheduler: unit e ran without its input")
+    check((sched / "c.start").stat().st_mtime_ns >= max(
+        (sched / f"{n}.done").stat().st_mtime_ns for n in "ab"), "scheduler: c started before its inputs")
+    import csv as _csv
+    cpu = {r["label"]: float(r["cpu_s"]) for r in _csv.DictReader(costs.open())}
+    # a burns 0.3 s of its own CPU; b only polls and sleeps (python start-up ≈ 0.02–0.1 s).
+    check(cpu.get("a", 0) >= 0.3 and cpu.get("b", 1) < cpu.get("a", 0) - 0.15,
+          f"scheduler: per-unit CPU {cpu}")
 
     # The full plan priced with the priors only: an empty output root (no costs.csv).
     full = tmp / "plan_full.yaml"
