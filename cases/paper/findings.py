@@ -239,6 +239,51 @@ def finding_dip(o: Outputs, n):
     return res or None
 
 
+# A jump of the time-domain speed: a receiver's speed off the median of the three before it by
+# more than this (peak picking scatters by a few per cent along a column).
+JUMP = 0.10
+
+
+def far_end_check(o: Outputs, n):
+    """Where the impulse's v(L) jumps on its longest column, against where a front at v⁰
+    reflected by the held far layer (at L = N_RV × RV height from the source) reaches a receiver
+    before the direct peak: (2L − x)/v⁰ < t_peak(x), t_peak the measured travel time."""
+    res = {}
+    for pol in ("P", "S"):
+        for c in (44, 33, 22, 11):
+            r = o.column(n, pol, "impulse", c)
+            if r and r["travel"]:
+                break
+        else:
+            continue
+        h, v0 = r["summary"].get("rv_height"), r["summary"].get(f"{r['name']}_v0")
+        if not (finite(h) and finite(v0)):
+            continue
+        pts = sorted((q["distance"], q["travel_time"], q["velocity"]) for q in r["travel"]
+                     if finite(q.get("velocity")) and finite(q.get("travel_time")))
+        length = c * h
+        jump = next((x for k, (x, _, v) in enumerate(pts) if k >= 3 and
+                     abs(v / sorted(q[2] for q in pts[k - 3:k])[1] - 1) > JUMP), None)
+        overtaken = next((x for x, t, _ in pts if (2 * length - x) / v0 < t), None)
+        res[pol] = {"copies": c, "rv": h, "length": length, "jump": jump, "overtaken": overtaken}
+    return res or None
+
+
+def far_end_text(o: Outputs):
+    parts = []
+    for n in SIZES:
+        for pol, f in (far_end_check(o, n) or {}).items():
+            rvs = lambda x: f"{(f['length'] - x) / f['rv']:.1f} RVs before the far end"
+            jump = (f"jumps (> {JUMP:.0%} off the median of the three receivers before) at "
+                    f"{f['jump'] * 1e3:.2f} mm ({rvs(f['jump'])})" if f["jump"] is not None
+                    else f"has no jump > {JUMP:.0%}")
+            over = (f"from {f['overtaken'] * 1e3:.2f} mm on ({rvs(f['overtaken'])})"
+                    if f["overtaken"] is not None else "nowhere")
+            parts.append(f"{n:,} spheres, {pol}, {f['copies']}×RV: v(L) {jump}; the reflected "
+                         f"front at v⁰ arrives before the direct peak {over}")
+    return "; ".join(parts)
+
+
 def finding_static_below_dynamic(rows):
     ratios = {"P": [], "S": []}
     for r in rows:
@@ -917,10 +962,13 @@ def main():
     w("")
     w("## Figures (paper figure numbers)")
     w("")
+    far = far_end_text(o)
     w("Reading them: the impulse's time-domain speed (Fig. 8) is the peak-to-peak speed of its "
-      "slow high-k content, so it lies far below v⁰ and rises along the column; its jumps two to "
-      "three RVs before the far end are most likely the reflection from the held far layer "
-      "overtaking the pulse's peak (the last RV is not drawn). Dispersion curves (Figs. 10, 14, "
+      "slow high-k content, so it lies far below v⁰ and rises along the column. Near the far end "
+      "the front of the pulse, reflected by the held far layer, comes back before the slow peak "
+      "has arrived, and the peak picking can take it" +
+      (f" (checked on the outputs: {far})" if far else " (not checked: no impulse column run)") +
+      "; the last RV is not drawn. Dispersion curves (Figs. 10, 14, "
       "16) beyond the dotted line (finding 4's k range) and k d̄ ≈ 1 follow crowded lines and "
       "are not a property of the packing.")
     w("")
