@@ -242,12 +242,16 @@ def finding_dip(o: Outputs, n):
 # A jump of the time-domain speed: a receiver's speed off the median of the three before it by
 # more than this (peak picking scatters by a few per cent along a column).
 JUMP = 0.10
+# The picked arrival is the reflection when the travel times match its front's to this (the
+# front runs at v⁰, the reflected peak a little slower).
+REFLECTION_MATCH = 0.05
 
 
 def far_end_check(o: Outputs, n):
-    """Where the impulse's v(L) jumps on its longest column, against where a front at v⁰
-    reflected by the held far layer (at L = N_RV × RV height from the source) reaches a receiver
-    before the direct peak: (2L − x)/v⁰ < t_peak(x), t_peak the measured travel time."""
+    """Where the impulse's v(L) jumps in the far half of its longest column, and how well the
+    travel times from there on match the pulse reflected by the held far layer, its front
+    arriving at (2L − x)/v⁰ (L = N_RV × RV height from the source): the median of
+    |t/((2L − x)/v⁰) − 1| over those receivers."""
     res = {}
     for pol in ("P", "S"):
         for c in (44, 33, 22, 11):
@@ -262,10 +266,17 @@ def far_end_check(o: Outputs, n):
         pts = sorted((q["distance"], q["travel_time"], q["velocity"]) for q in r["travel"]
                      if finite(q.get("velocity")) and finite(q.get("travel_time")))
         length = c * h
-        jump = next((x for k, (x, _, v) in enumerate(pts) if k >= 3 and
-                     abs(v / sorted(q[2] for q in pts[k - 3:k])[1] - 1) > JUMP), None)
-        overtaken = next((x for x, t, _ in pts if (2 * length - x) / v0 < t), None)
-        res[pol] = {"copies": c, "rv": h, "length": length, "jump": jump, "overtaken": overtaken}
+        # The near half has its own peak-picking artefacts (finding 2's near-source speeds).
+        k0 = next((k for k, q in enumerate(pts) if q[0] > 0.5 * length), len(pts))
+        jump = next((k for k in range(max(k0, 3), len(pts)) if
+                     abs(pts[k][2] / sorted(q[2] for q in pts[k - 3:k])[1] - 1) > JUMP), None)
+        match = None
+        if jump is not None:
+            rel = sorted(abs(t / ((2 * length - x) / v0) - 1) for x, t, _ in pts[jump:])
+            match = rel[len(rel) // 2]
+        res[pol] = {"copies": c, "rv": h, "length": length,
+                    "jump": pts[jump][0] if jump is not None else None, "match": match,
+                    "receivers": len(pts) - jump if jump is not None else 0}
     return res or None
 
 
@@ -273,14 +284,17 @@ def far_end_text(o: Outputs):
     parts = []
     for n in SIZES:
         for pol, f in (far_end_check(o, n) or {}).items():
-            rvs = lambda x: f"{(f['length'] - x) / f['rv']:.1f} RVs before the far end"
-            jump = (f"jumps (> {JUMP:.0%} off the median of the three receivers before) at "
-                    f"{f['jump'] * 1e3:.2f} mm ({rvs(f['jump'])})" if f["jump"] is not None
-                    else f"has no jump > {JUMP:.0%}")
-            over = (f"from {f['overtaken'] * 1e3:.2f} mm on ({rvs(f['overtaken'])})"
-                    if f["overtaken"] is not None else "nowhere")
-            parts.append(f"{n:,} spheres, {pol}, {f['copies']}×RV: v(L) {jump}; the reflected "
-                         f"front at v⁰ arrives before the direct peak {over}")
+            if f["jump"] is None:
+                parts.append(f"{n:,} spheres, {pol}, {f['copies']}×RV: no jump > {JUMP:.0%} in "
+                             f"the far half")
+                continue
+            parts.append(
+                f"{n:,} spheres, {pol}, {f['copies']}×RV: v(L) jumps at {f['jump'] * 1e3:.2f} mm "
+                f"({(f['length'] - f['jump']) / f['rv']:.1f} RVs before the far end), and the "
+                f"travel times of the {f['receivers']} receivers from there on match the reflected "
+                f"front's (2L − x)/v⁰ to a median {pct(f['match'])}: " +
+                ("the picked arrival is the reflection" if f["match"] <= REFLECTION_MATCH else
+                 "the jump is not the reflection"))
     return "; ".join(parts)
 
 
@@ -965,9 +979,9 @@ def main():
     far = far_end_text(o)
     w("Reading them: the impulse's time-domain speed (Fig. 8) is the peak-to-peak speed of its "
       "slow high-k content, so it lies far below v⁰ and rises along the column. Near the far end "
-      "the front of the pulse, reflected by the held far layer, comes back before the slow peak "
-      "has arrived, and the peak picking can take it" +
-      (f" (checked on the outputs: {far})" if far else " (not checked: no impulse column run)") +
+      "the peak picking takes the pulse reflected by the held far layer instead of the direct "
+      "one" + (f" (checked on the outputs: {far})" if far else
+               " (not checked: no impulse column run)") +
       "; the last RV is not drawn. Dispersion curves (Figs. 10, 14, "
       "16) beyond the dotted line (finding 4's k range) and k d̄ ≈ 1 follow crowded lines and "
       "are not a property of the packing.")

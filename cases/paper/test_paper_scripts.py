@@ -17,8 +17,9 @@
   the ratio 0.900, and every 5,000-sphere column "Not run"; with the first state's P value
   moved to 9 % (38 % off) finding 4 is "Not reproduced". Each synthetic branch has one point 8 %
   below its neighbours (an acoustic point on an optical line), which the measure must ignore.
-- findings.far_end_check: on a synthetic impulse column it finds the jump of v(L) and the first
-  receiver the reflected front reaches before the direct peak, both as computed by hand.
+- findings.far_end_check: on a synthetic impulse column whose far receivers pick the reflection
+  from the held far layer it finds the jump of v(L) and a perfect match of their travel times
+  with the reflected front's (2L − x)/v⁰; on a smooth profile it finds no jump.
 """
 import os
 import subprocess
@@ -188,23 +189,29 @@ with tempfile.TemporaryDirectory() as tmp:
           "finding 4 with P 9 % → 4.5 % should not reproduce")
 
     # far_end_check on a synthetic 11 × RV P impulse (h = 1 mm, L = 11 mm, v⁰ = 1000 m/s): the
-    # direct peak travels at 500 m/s, so the front reflected at L, (2L − x)/v⁰, arrives first
-    # from x > 2L v/(v⁰ + v) = 7.33 mm on; the picked speed jumps by 30 % at 9 mm.
+    # direct peak at 500 m/s up to 8 mm; from 9 mm on the picked arrival is the reflection,
+    # t = (2L − x)/v⁰: at 9 mm t = 13 µs, v = x/t = 692 m/s, +38 % against the 500 m/s before.
     spec = importlib.util.spec_from_file_location("findings", HERE / "findings.py")
     fnd = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(fnd)
     far = tmp / "far"
     col = far / "n1000" / "column" / "p_11_3signals"
     write_csv(col / "summary.csv", ["p_impulse_11_v0 [m/s]", "rv_height [m]"], [[1000.0, 1.0e-3]])
-    travel = [[x * 1e-3, x * 1e-3 / (650.0 if x >= 9 else 500.0), 650.0 if x >= 9 else 500.0]
-              for x in range(1, 11)]
+    t_of = lambda x: x / 500.0 if x < 9e-3 else (22e-3 - x) / 1000.0
+    travel = [[x * 1e-3, t_of(x * 1e-3), x * 1e-3 / t_of(x * 1e-3)] for x in range(1, 11)]
     write_csv(col / "state_b1_e0.0011" / "p_impulse_11_travel.csv",
               ["distance [m]", "travel_time [s]", "velocity [m/s]"], travel)
     f = (fnd.far_end_check(fnd.Outputs(far), 1000) or {}).get("P", {})
     near = lambda a, b: a is not None and abs(a - b) < 1e-9  # one receiver is 1e-3 m
-    check(near(f.get("jump"), 9e-3) and near(f.get("overtaken"), 8e-3),
-          f"far_end_check: jump {f.get('jump')} (expected 9e-3 m), reflection first from "
-          f"{f.get('overtaken')} (expected the first receiver beyond 7.33 mm, 8e-3 m)")
+    check(near(f.get("jump"), 9e-3) and near(f.get("match"), 0.0) and f.get("receivers") == 2,
+          f"far_end_check: jump {f.get('jump')} (expected 9e-3 m), match {f.get('match')} "
+          f"(expected 0), receivers {f.get('receivers')} (expected 2)")
+    # The direct peak all along (no reflection picked): no jump.
+    write_csv(col / "state_b1_e0.0011" / "p_impulse_11_travel.csv",
+              ["distance [m]", "travel_time [s]", "velocity [m/s]"],
+              [[x * 1e-3, x * 1e-3 / 500.0, 500.0] for x in range(1, 11)])
+    f = (fnd.far_end_check(fnd.Outputs(far), 1000) or {}).get("P", {})
+    check(f.get("jump", 1) is None, f"far_end_check: a jump {f.get('jump')} on a smooth profile")
 
 print("paper_scripts: " + ("ok" if not failures else f"{len(failures)} failures"))
 sys.exit(1 if failures else 0)
