@@ -34,12 +34,14 @@ SIGNALS = {  # name → signal keys of a probe case (SCIENCE §6); frequencies i
     **{f"{shape}_{khz}kHz": {"shape": shape, "frequency": khz * 1.0e3}
        for shape in ("cosine", "sine") for khz in (750, 380, 250, 190)},
 }
-# CPU seconds per unit of weight before any unit of a kind was measured (README "Cost": measured
-# on this machine, one thread; replaced by the running mean of costs.csv as units finish).
+# CPU seconds per unit of weight before any unit of a kind was measured (README "Cost": the full
+# study on this machine, 2026-12-23, two units at once on the 2 cores, one thread each; replaced
+# by the running mean of costs.csv as units finish). Under other load the CPU per particle-step
+# rises too (shared L3 and memory bandwidth): ≈ 2.5 × these at load 5–7.
 # Weights: rv, path, gap N; state N^(4/3); length, column N_RV² N^(4/3) (particles × run length)
 # per time- plus frequency-domain run pair of a P wave (column_weight).
-PRIOR_RATE = {"rv": 0.027, "path": 0.030, "state": 0.0214, "static": 2.0e-3, "length": 8.6e-5,
-              "column": 8.6e-5, "gap": 0.03, "reference": 0.0235}
+PRIOR_RATE = {"rv": 0.016, "path": 0.025, "state": 0.0079, "static": 7.3e-4, "length": 4.0e-5,
+              "column": 4.0e-5, "gap": 0.014, "reference": 0.0124}
 # Run lengths in units of the column's L/v (probes/probe_state.cpp planned_runs): time domain
 # 1.2 L/v, frequency domain 8 L/v; an S wave is ≈ 1.6 × slower than a P wave at these states
 # (v_p/v_s = 1,403/894 m/s at 0.11 %), so its runs are 1.6 × longer.
