@@ -426,8 +426,9 @@ def run_units(todo, out: Path, costs: Path, jobs=1, budget=0.0):
     pending = [u for u in todo if not u.finished()]
     budget_said = False
     while pending or running:
-        # Start what is ready, in plan order, up to --jobs at once; a unit whose inputs another
-        # running unit is still making waits for it.
+        # Start what is ready, in plan order, up to --jobs at once; a unit whose input files
+        # another running unit has not written yet waits (a state starts as soon as the path
+        # has written its checkpoint, which granwave writes whole, by rename).
         over_budget = budget and time.monotonic() - start > budget
         if over_budget and pending and not budget_said:
             print(f"budget of {budget:.0f} s reached: starting no more units; run the same "
