@@ -129,12 +129,16 @@ def acoustic_branch(disp):
 DISPERSION_K_MAX = {"P": 2 * math.pi * 2.0e3, "S": 2 * math.pi * 3.0e3}  # [1/m]
 
 
+def median3(a, b, c):
+    return sorted((a, b, c))[1]
+
+
 def running_median3(v):
     """Tukey's running median of 3, with his end-point rule y₀ = median(x₀, y₁, 3y₁ − 2y₂): a
     single outlying point is replaced, a straight or smoothly curved run is left as it is."""
     if len(v) < 3:
         return list(v)
-    med = lambda a, b, c: sorted((a, b, c))[1]
+    med = median3
     y = [v[0]] + [med(v[i - 1], v[i], v[i + 1]) for i in range(1, len(v) - 1)] + [v[-1]]
     y[0] = med(v[0], y[1], 3 * y[1] - 2 * y[2])
     y[-1] = med(v[-1], y[-2], 3 * y[-2] - 2 * y[-3])
@@ -144,8 +148,9 @@ def running_median3(v):
 def max_dispersion(disp, v0, k_max=math.inf):
     """max(1 − v(k)/v⁰) over the acoustic branch below k_max (None without a branch), of the
     branch's running median of 3: where the acoustic branch meets an optical line, one k of the
-    branch follower can sit on the line (0.11 %, 4 transits: 1,341.5 m/s at k/2π = 1,640 m⁻¹
-    between 1,368 and 1,367 m/s), and a single such point is not the packing's dispersion."""
+    branch follower can sit on the line (seen at 0.11 %, 4 transits, on the RV of an earlier
+    sitting: 1,341.5 m/s at k/2π = 1,640 m⁻¹ between 1,368 and 1,367 m/s), and a single such
+    point is not the packing's dispersion."""
     k, v = acoustic_branch(disp)
     v = [x for kk, x in zip(k, v) if kk < k_max]
     if not v or not finite(v0):
@@ -269,7 +274,7 @@ def far_end_check(o: Outputs, n):
         # The near half has its own peak-picking artefacts (finding 2's near-source speeds).
         k0 = next((k for k, q in enumerate(pts) if q[0] > 0.5 * length), len(pts))
         jump = next((k for k in range(max(k0, 3), len(pts)) if
-                     abs(pts[k][2] / sorted(q[2] for q in pts[k - 3:k])[1] - 1) > JUMP), None)
+                     abs(pts[k][2] / median3(*(q[2] for q in pts[k - 3:k])) - 1) > JUMP), None)
         match = None
         if jump is not None:
             rel = sorted(abs(t / ((2 * length - x) / v0) - 1) for x, t, _ in pts[jump:])

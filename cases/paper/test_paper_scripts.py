@@ -3,8 +3,8 @@
 
 - reproduce.py: a plan with an unknown key exits 2 with one line naming the file and the key;
   --list on the quick plan lists its 14 units (1 RV, 1 path, 8 states, 3 column units: 11 × RV
-  P and S, 22 × RV P, each with its three signals; the 8-transit run-length reference) and exits 0; the full plan's --list ETA with
-  the driver's priors (a fresh clone) is ≤ 8 h; the quick plan's 22 × RV P unit holds its three
+  P and S, 22 × RV P, each with its three signals; the 8-transit run-length reference) and
+  exits 0; the full plan's --list ETA with the driver's priors (a fresh clone) is ≤ 8 h; the quick plan's 22 × RV P unit holds its three
   signals, the impulse split into time and frequency domain (4 transits).
 - reproduce.run_units with fake units (python child processes): with --jobs 2 two independent
   units run at once (each waits for the other's start file; run one at a time the first would
