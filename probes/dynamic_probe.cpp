@@ -139,7 +139,7 @@ std::map<Key, bool> touching_keys(const State& s, const std::vector<Vec3>& start
   for (std::size_t c = 0; c < s.contacts.size(); ++c) {
     if (!(s.contacts.overlap[c] > 0.0) && !s.neighbors.fixed) continue;
     const Vec3 f =
-        h_inv * (s.contacts.branch[c] - (start[s.contacts.j[c]] - start[s.contacts.i[c]]));
+        h_inv * (contact_branch(s, c) - (start[s.contacts.j[c]] - start[s.contacts.i[c]]));
     keys[{s.contacts.i[c], s.contacts.j[c], static_cast<int>(std::lround(f.x())),
           static_cast<int>(std::lround(f.y())), static_cast<int>(std::lround(f.z()))}] = true;
   }

@@ -167,12 +167,13 @@ TEST(DynamicProbe, CosineTimeOfFlightMatchesPlaneChainSpeed) {
   // Plane-chain stiffness from the contacts as evaluated (all equal in the perfect crystal).
   double kn = 0.0, kt = 0.0, f0 = 0.0, r = 0.0;
   long count = 0;
+  const ContactElastic elastic = contact_elastic(col, s.rv.physics.law);
   for (std::size_t c = 0; c < col.contacts.size(); ++c)
     if (col.contacts.touching(c)) {
-      kn += col.contacts.normal_stiffness[c];
-      kt += col.contacts.tangential_stiffness[c];
+      kn += elastic.normal_stiffness[c];
+      kt += elastic.tangential_stiffness[c];
       f0 += col.contacts.normal_force[c];
-      r += col.contacts.branch[c].norm();
+      r += contact_branch(col, c).norm();
       ++count;
     }
   kn /= count, kt /= count, f0 /= count, r /= count;
@@ -238,12 +239,13 @@ ref::SphereLattice column_lattice(const ColumnSetup& s) {
   const State& col = s.column;
   ref::LatticeSprings springs;
   long count = 0;
+  const ContactElastic elastic = contact_elastic(col, s.rv.physics.law);
   for (std::size_t c = 0; c < col.contacts.size(); ++c)
     if (col.contacts.touching(c)) {
-      springs.normal_stiffness += col.contacts.normal_stiffness[c];
-      springs.tangential_stiffness += col.contacts.tangential_stiffness[c];
+      springs.normal_stiffness += elastic.normal_stiffness[c];
+      springs.tangential_stiffness += elastic.tangential_stiffness[c];
       springs.normal_force += col.contacts.normal_force[c];
-      springs.lever_arm += 0.5 * col.contacts.branch[c].norm();
+      springs.lever_arm += 0.5 * contact_branch(col, c).norm();
       ++count;
     }
   springs.normal_stiffness /= count;

@@ -166,13 +166,11 @@ State small_state() {
   c.push_back_key(0, 1, IVec3::Zero());
   c.push_back_key(1, 2, IVec3::Zero());
   c.push_back_key(0, 3, IVec3(0, 0, -1));
-  c.branch.set(0, x[1] - x[0]);
   c.normal.set(0, (x[1] - x[0]).normalized());
   c.normal_force[0] = 1.25;
-  c.branch.set(1, x[2] - x[1]); // apart: normal stays zero
+  // apart: normal stays zero
   c.normal_force[1] = 0.0;
   const Vec3 d2 = x[3] - s.cell.h.col(2) - x[0];
-  c.branch.set(2, d2);
   c.normal.set(2, d2.normalized());
   c.normal_force[2] = -0.5; // a bonded pair in tension: the magnitude is drawn
   return s;

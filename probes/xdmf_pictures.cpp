@@ -192,7 +192,7 @@ std::size_t write_force_chains(const fs::path& stem, const State& state) {
   for (std::size_t k = 0; k < c.size(); ++k) {
     if (!c.touching(k)) continue;
     const Vec3 a = p.position[static_cast<std::size_t>(c.i[k])];
-    const Vec3 b = a + c.branch[k];
+    const Vec3 b = a + contact_branch(state, k);
     for (const Vec3& x : {a, b})
       for (int d = 0; d < 3; ++d)
         points.push_back(x[d]);

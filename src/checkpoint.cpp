@@ -163,14 +163,20 @@ void write_state(hid_t file, const State& state, const CheckpointMeta& meta) {
   write_array(file, "/contacts/twisting_moment", c.twisting_moment, "N*m");
   write_vectors(file, "/contacts/normal", c.normal.to_vectors(), "1");
   write_array(file, "/contacts/overlap", c.overlap, "m");
-  write_vectors(file, "/contacts/branch", c.branch.to_vectors(), "m");
-  write_vectors(file, "/contacts/force", c.force.to_vectors(), "N");
-  write_vectors(file, "/contacts/torque_i", c.torque_i.to_vectors(), "N*m");
-  write_vectors(file, "/contacts/torque_j", c.torque_j.to_vectors(), "N*m");
   write_array(file, "/contacts/normal_force", c.normal_force, "N");
-  write_array(file, "/contacts/normal_stiffness", c.normal_stiffness, "N/m");
-  write_array(file, "/contacts/tangential_stiffness", c.tangential_stiffness, "N/m");
-  write_array(file, "/contacts/potential_energy", c.potential_energy, "J");
+  // For readers of the file (Love–Weber stress, pictures): derived from the fields above and the
+  // positions, as the step computes them; never read back.
+  std::vector<Vec3> branch(c.size()), force(c.size()), torque_i(c.size()), torque_j(c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    branch[k] = contact_branch(state, k);
+    force[k] = c.force(k);
+    torque_i[k] = contact_torque_i(state, k);
+    torque_j[k] = contact_torque_j(state, k);
+  }
+  write_vectors(file, "/contacts/branch", branch, "m");
+  write_vectors(file, "/contacts/force", force, "N");
+  write_vectors(file, "/contacts/torque_i", torque_i, "N*m");
+  write_vectors(file, "/contacts/torque_j", torque_j, "N*m");
 
   create_group(file, "/cell");
   write_matrix(file, "/cell/h", state.cell.h, "m");
@@ -346,14 +352,7 @@ State read_state(hid_t file) {
   c.twisting_moment = read_array<double>(file, "/contacts/twisting_moment");
   c.normal.assign(read_vectors<Vec3>(file, "/contacts/normal"));
   c.overlap = read_array<double>(file, "/contacts/overlap");
-  c.branch.assign(read_vectors<Vec3>(file, "/contacts/branch"));
-  c.force.assign(read_vectors<Vec3>(file, "/contacts/force"));
-  c.torque_i.assign(read_vectors<Vec3>(file, "/contacts/torque_i"));
-  c.torque_j.assign(read_vectors<Vec3>(file, "/contacts/torque_j"));
   c.normal_force = read_array<double>(file, "/contacts/normal_force");
-  c.normal_stiffness = read_array<double>(file, "/contacts/normal_stiffness");
-  c.tangential_stiffness = read_array<double>(file, "/contacts/tangential_stiffness");
-  c.potential_energy = read_array<double>(file, "/contacts/potential_energy");
 
   state.cell.h = read_matrix(file, "/cell/h");
   state.cell.velocity_gradient = read_matrix(file, "/cell/velocity_gradient");
@@ -386,9 +385,7 @@ void check_consistent(const State& state) {
   const std::size_t m = c.size();
   for (const std::size_t size :
        {c.j.size(), c.shift.size(), c.shear_force.size(), c.rolling_moment.size(),
-        c.twisting_moment.size(), c.normal.size(), c.overlap.size(), c.branch.size(),
-        c.force.size(), c.torque_i.size(), c.torque_j.size(), c.normal_force.size(),
-        c.normal_stiffness.size(), c.tangential_stiffness.size(), c.potential_energy.size()}) {
+        c.twisting_moment.size(), c.normal.size(), c.overlap.size(), c.normal_force.size()}) {
     if (size != m) throw Hdf5Error("contact arrays have different lengths");
   }
   const auto valid = [n](std::int32_t index) {

@@ -175,14 +175,7 @@ void validate_state(const State& state, const std::string& source, const StateLi
   contact_length("/contacts/twisting_moment", c.twisting_moment.size());
   contact_length("/contacts/normal", c.normal.size());
   contact_length("/contacts/overlap", c.overlap.size());
-  contact_length("/contacts/branch", c.branch.size());
-  contact_length("/contacts/force", c.force.size());
-  contact_length("/contacts/torque_i", c.torque_i.size());
-  contact_length("/contacts/torque_j", c.torque_j.size());
   contact_length("/contacts/normal_force", c.normal_force.size());
-  contact_length("/contacts/normal_stiffness", c.normal_stiffness.size());
-  contact_length("/contacts/tangential_stiffness", c.tangential_stiffness.size());
-  contact_length("/contacts/potential_energy", c.potential_energy.size());
   if (m > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 2))
     check.fail_count("/contacts/i", m, "more contacts than the 32-bit gather index can encode");
   // In double: a huge skin over a narrow cell gives a bound beyond int (found by the fuzzer).
@@ -212,14 +205,7 @@ void validate_state(const State& state, const std::string& source, const StateLi
   check.finite_all("/contacts/twisting_moment", c.twisting_moment, "N*m");
   check.finite_all("/contacts/normal", c.normal, "1");
   check.finite_all("/contacts/overlap", c.overlap, "m");
-  check.finite_all("/contacts/branch", c.branch, "m");
-  check.finite_all("/contacts/force", c.force, "N");
-  check.finite_all("/contacts/torque_i", c.torque_i, "N*m");
-  check.finite_all("/contacts/torque_j", c.torque_j, "N*m");
   check.finite_all("/contacts/normal_force", c.normal_force, "N");
-  check.finite_all("/contacts/normal_stiffness", c.normal_stiffness, "N/m");
-  check.finite_all("/contacts/tangential_stiffness", c.tangential_stiffness, "N/m");
-  check.finite_all("/contacts/potential_energy", c.potential_energy, "J");
 
   // The per-particle gather index (CSR), which the force gather dereferences unchecked.
   check.length("/neighbors/offset", nl.offset.size(), n + 1, "number of particles + 1");

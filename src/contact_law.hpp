@@ -355,6 +355,22 @@ struct ContactLaw {
     twisting.evaluate(g, h, r);
     return r;
   }
+
+  // k_n, k_t and U of a contact whose history h the step has already updated (g: the overlap,
+  // radii and contact radius of that step, zero increments): the parts evaluated without the
+  // caps (h meets them already) and without damping, which are the operations and so the bits
+  // the step computed them with. The normal force returned is the spring's alone.
+  ContactResponse at_rest(const ContactGeometry& g, const ContactHistory& h) const {
+    ContactResponse r{};
+    normal.evaluate(g, r);
+    const double spring_force = r.normal_force;
+    r.normal_force = std::numeric_limits<double>::infinity(); // no Coulomb or rolling cap
+    tangential.evaluate(g, h, r);
+    rolling.evaluate(g, h, r);
+    twisting.evaluate(g, h, r);
+    r.normal_force = spring_force;
+    return r;
+  }
 };
 
 namespace detail {

@@ -16,14 +16,7 @@ void ContactList::resize(std::size_t n) {
   twisting_moment.resize(n, 0.0);
   normal.resize(n);
   overlap.resize(n, 0.0);
-  branch.resize(n);
-  force.resize(n);
-  torque_i.resize(n);
-  torque_j.resize(n);
   normal_force.resize(n, 0.0);
-  normal_stiffness.resize(n, 0.0);
-  tangential_stiffness.resize(n, 0.0);
-  potential_energy.resize(n, 0.0);
 }
 
 void ContactList::push_back_key(std::int32_t ii, std::int32_t jj, const IVec3& s) {
@@ -46,11 +39,6 @@ void ContactList::flip(std::size_t c) {
   shear_force.set(c, -shear_force[c]);
   rolling_moment.set(c, -rolling_moment[c]);
   normal.set(c, -normal[c]);
-  branch.set(c, -branch[c]);
-  force.set(c, -force[c]);
-  const Vec3 t = torque_i[c];
-  torque_i.set(c, torque_j[c]);
-  torque_j.set(c, t);
 }
 
 void ContactList::copy_state(std::size_t to, const ContactList& source, std::size_t from) {
@@ -59,14 +47,7 @@ void ContactList::copy_state(std::size_t to, const ContactList& source, std::siz
   twisting_moment[to] = source.twisting_moment[from];
   normal.set(to, source.normal[from]);
   overlap[to] = source.overlap[from];
-  branch.set(to, source.branch[from]);
-  force.set(to, source.force[from]);
-  torque_i.set(to, source.torque_i[from]);
-  torque_j.set(to, source.torque_j[from]);
   normal_force[to] = source.normal_force[from];
-  normal_stiffness[to] = source.normal_stiffness[from];
-  tangential_stiffness[to] = source.tangential_stiffness[from];
-  potential_energy[to] = source.potential_energy[from];
 }
 
 } // namespace granwave

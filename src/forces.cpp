@@ -46,29 +46,15 @@ struct ContactColumns {
   double* __restrict mrx, * __restrict mry, * __restrict mrz; // M_r [N·m], history in and out
   double* __restrict mt;                                      // M_t [N·m], history in and out
   double* __restrict overlap;                                 // δ [m], ≤ 0 apart
-  double* __restrict bx, * __restrict by, * __restrict bz;    // branch d [m]
-  double* __restrict fx, * __restrict fy, * __restrict fz;    // total force on j [N]
-  double* __restrict tix, * __restrict tiy, * __restrict tiz; // torque on i [N·m]
-  double* __restrict tjx, * __restrict tjy, * __restrict tjz; // torque on j [N·m]
-  double* __restrict fn, * __restrict kn, * __restrict kt, * __restrict u;
+  double* __restrict fn;                                      // F_n [N]
 };
 
 ContactColumns columns_at(ContactList& c, std::ptrdiff_t k) {
   const auto at = [k](std::vector<double>& v) { return v.data() + k; };
-  return {at(c.normal.x),         at(c.normal.y),
-          at(c.normal.z),         at(c.shear_force.x),
-          at(c.shear_force.y),    at(c.shear_force.z),
-          at(c.rolling_moment.x), at(c.rolling_moment.y),
-          at(c.rolling_moment.z), at(c.twisting_moment),
-          at(c.overlap),          at(c.branch.x),
-          at(c.branch.y),         at(c.branch.z),
-          at(c.force.x),          at(c.force.y),
-          at(c.force.z),          at(c.torque_i.x),
-          at(c.torque_i.y),       at(c.torque_i.z),
-          at(c.torque_j.x),       at(c.torque_j.y),
-          at(c.torque_j.z),       at(c.normal_force),
-          at(c.normal_stiffness), at(c.tangential_stiffness),
-          at(c.potential_energy)};
+  return {at(c.normal.x),         at(c.normal.y),         at(c.normal.z),
+          at(c.shear_force.x),    at(c.shear_force.y),    at(c.shear_force.z),
+          at(c.rolling_moment.x), at(c.rolling_moment.y), at(c.rolling_moment.z),
+          at(c.twisting_moment),  at(c.overlap),          at(c.normal_force)};
 }
 
 template <class Law>
@@ -206,47 +192,22 @@ GRANWAVE_HOT_LOOP void evaluate_block(std::ptrdiff_t count, const Law& law_param
     g.twisting_increment = dt * spin_normal;
 
     const ContactResponse r = law.respond(g, history);
-    const Triple fs = r.history.shear_force;
-    const Triple force = r.normal_force * n + fs;
-    Triple moment{0.0, 0.0, 0.0};
-    if constexpr (Law::has_rolling) moment = r.history.rolling_moment;
-    if constexpr (Law::has_twisting) moment = moment + r.history.twisting_moment * n;
-    Triple torque_i = -1.0 * moment;
-    Triple torque_j = moment;
-    if constexpr (Law::has_tangential) {
-      const Triple arm_cross = cross(n, fs);
-      torque_i = torque_i - lever_i * arm_cross;
-      torque_j = torque_j - lever_j * arm_cross;
-    }
 
+    // The force and torques follow from these (ContactList::force, torque_on): the gather
+    // computes them, so the step writes 12 numbers per contact instead of 27.
     const auto keep = [touching](double x) { return touching ? x : 0.0; };
     c.overlap[l] = overlap;
-    c.bx[l] = d.x;
-    c.by[l] = d.y;
-    c.bz[l] = d.z;
     c.nx[l] = keep(n.x);
     c.ny[l] = keep(n.y);
     c.nz[l] = keep(n.z);
-    c.fsx[l] = keep(fs.x);
-    c.fsy[l] = keep(fs.y);
-    c.fsz[l] = keep(fs.z);
+    c.fsx[l] = keep(r.history.shear_force.x);
+    c.fsy[l] = keep(r.history.shear_force.y);
+    c.fsz[l] = keep(r.history.shear_force.z);
     c.mrx[l] = keep(r.history.rolling_moment.x);
     c.mry[l] = keep(r.history.rolling_moment.y);
     c.mrz[l] = keep(r.history.rolling_moment.z);
     c.mt[l] = keep(r.history.twisting_moment);
-    c.fx[l] = keep(force.x);
-    c.fy[l] = keep(force.y);
-    c.fz[l] = keep(force.z);
-    c.tix[l] = keep(torque_i.x);
-    c.tiy[l] = keep(torque_i.y);
-    c.tiz[l] = keep(torque_i.z);
-    c.tjx[l] = keep(torque_j.x);
-    c.tjy[l] = keep(torque_j.y);
-    c.tjz[l] = keep(torque_j.z);
     c.fn[l] = keep(r.normal_force);
-    c.kn[l] = keep(r.normal_stiffness);
-    c.kt[l] = keep(r.tangential_stiffness);
-    c.u[l] = keep(r.potential_energy);
   }
 }
 
@@ -278,35 +239,37 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
 }
 
 // Force and torque sums of particles [begin, end) over their contacts, in the gather index's
-// fixed order.
+// fixed order. Each contact's force and torque are derived here from its stored normal force,
+// normal, history and overlap (ContactList::force, torque_on, the functions the outputs use).
+template <bool WithMoments>
 GRANWAVE_HOT_LOOP void gather_range(std::ptrdiff_t begin, std::ptrdiff_t end, Particles& p,
                                     const ContactList& c, const NeighborList& nl) {
   for (std::ptrdiff_t k = begin; k < end; ++k) {
+    const double radius = p.radius[k];
     Vec3 f = Vec3::Zero();
     Vec3 t = Vec3::Zero();
     for (std::int32_t e = nl.offset[k]; e < nl.offset[k + 1]; ++e) {
       // Branch-free on the side (i or j), which is random from entry to entry: ±F is exact.
       const std::int32_t code = nl.contact_of[e];
       const std::int32_t contact = code >> 1;
-      const bool is_j = code & 1;
-      const double sign = is_j ? 1.0 : -1.0;
-      f += sign * Vec3(c.force.x[contact], c.force.y[contact], c.force.z[contact]);
-      const Vec3Array& torque = is_j ? c.torque_j : c.torque_i;
-      t += Vec3(torque.x[contact], torque.y[contact], torque.z[contact]);
+      const double side = (code & 1) ? 1.0 : -1.0;
+      f += side * c.force(contact);
+      t += c.torque_on<WithMoments>(contact, side, radius);
     }
     p.force[k] = f;
     p.torque[k] = t;
   }
 }
 
-void gather(State& state) {
+template <bool WithMoments> void gather(State& state) {
   Particles& p = state.particles;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel if (n >= parallel_threshold)
   {
     const std::ptrdiff_t threads = omp_get_num_threads();
     const std::ptrdiff_t rank = omp_get_thread_num();
-    gather_range(n * rank / threads, n * (rank + 1) / threads, p, state.contacts, state.neighbors);
+    gather_range<WithMoments>(n * rank / threads, n * (rank + 1) / threads, p, state.contacts,
+                              state.neighbors);
   }
 }
 
@@ -325,15 +288,14 @@ void evaluate(State& state, const Physics& physics, double dt) {
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
         // Without a tangential part the kinematics change nothing: one kernel for both.
+        constexpr auto ratcheting = ShearKinematics::ratcheting_free;
         if constexpr (Law::has_tangential)
-          if (ratcheting_free) {
-            evaluate_contacts<Law, ShearKinematics::ratcheting_free>(state, law, dt, deforming);
-            return;
-          }
-        evaluate_contacts<Law, ShearKinematics::contact_point>(state, law, dt, deforming);
+          if (ratcheting_free) evaluate_contacts<Law, ratcheting>(state, law, dt, deforming);
+        if (!Law::has_tangential || !ratcheting_free)
+          evaluate_contacts<Law, ShearKinematics::contact_point>(state, law, dt, deforming);
+        gather<Law::has_rolling || Law::has_twisting>(state);
       },
       physics.law);
-  gather(state);
   if (!state.walls.empty()) add_wall_forces(state, physics, dt);
 }
 
@@ -341,6 +303,41 @@ void evaluate(State& state, const Physics& physics, double dt) {
 
 void compute_forces(State& state, const Physics& physics) {
   evaluate(state, physics, physics.time_step);
+}
+
+ContactElastic contact_elastic(const State& state, const ContactLawVariant& law) {
+  const Particles& p = state.particles;
+  const ContactList& c = state.contacts;
+  const bool bonded = state.neighbors.fixed;
+  ContactElastic out;
+  out.normal_stiffness.assign(c.size(), 0.0);
+  out.tangential_stiffness.assign(c.size(), 0.0);
+  out.potential_energy.assign(c.size(), 0.0);
+  std::visit(
+      [&](const auto& l) {
+        for (std::size_t k = 0; k < c.size(); ++k) {
+          if (!(c.overlap[k] > 0.0 || bonded)) continue; // apart: the step kept zeros
+          // The geometry as evaluate_block builds it (the same operations).
+          const double ri = p.radius[c.i[k]];
+          const double rj = p.radius[c.j[k]];
+          ContactGeometry g{};
+          g.normal = {c.normal.x[k], c.normal.y[k], c.normal.z[k]};
+          g.overlap = c.overlap[k];
+          g.radius_i = ri;
+          g.radius_j = rj;
+          g.contact_radius = std::sqrt(ri * rj / (ri + rj) * g.overlap);
+          const ContactHistory h{
+              {c.shear_force.x[k], c.shear_force.y[k], c.shear_force.z[k]},
+              {c.rolling_moment.x[k], c.rolling_moment.y[k], c.rolling_moment.z[k]},
+              c.twisting_moment[k]};
+          const ContactResponse r = l.at_rest(g, h);
+          out.normal_stiffness[k] = r.normal_stiffness;
+          out.tangential_stiffness[k] = r.tangential_stiffness;
+          out.potential_energy[k] = r.potential_energy;
+        }
+      },
+      law);
+  return out;
 }
 
 void prepare(State& state, const Physics& physics) {

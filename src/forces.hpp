@@ -5,6 +5,8 @@
 #include "physics.hpp"
 #include "state.hpp"
 
+#include <vector>
+
 namespace granwave {
 
 // Evaluates every contact of the Verlet list and gathers F, τ per particle (fixed order).
@@ -17,5 +19,15 @@ void compute_forces(State& state, const Physics& physics);
 // Builds the neighbour list if needed and evaluates forces without advancing contact history
 // (a zero-length increment), so that a velocity Verlet run can start.
 void prepare(State& state, const Physics& physics);
+
+// k_n, k_t and U of every contact, as its last force evaluation computed them (the contact list
+// stores neither: ContactLaw::at_rest recomputes them from the stored overlap and history);
+// 0 for a pair apart.
+struct ContactElastic {
+  std::vector<double> normal_stiffness;     // k_n [N/m], tangent dF_n/dδ
+  std::vector<double> tangential_stiffness; // k_t [N/m]
+  std::vector<double> potential_energy;     // U [J], the elastic energy stored in the contact
+};
+ContactElastic contact_elastic(const State& state, const ContactLawVariant& law);
 
 } // namespace granwave

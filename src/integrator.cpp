@@ -93,7 +93,17 @@ double drift(State& s, double dt) {
     for (Wall& w : s.walls)
       w.point += dt * w.velocity;
   }
+  // The cell's work −V σ:L Δt enters only the guard's energy budget, so it is sampled every
+  // cell_work_interval steps (rectangle rule) instead of paying a serial contact sum per step.
+  // Taken before the particles move: the branch vectors are those of the current positions.
   const bool deforming = !L.isZero(0.0);
+  double cell_work = 0.0;
+  if (deforming && s.step % cell_work_interval == 0) {
+    Mat3 moment = Mat3::Zero(); // Σ_c f_c ⊗ d_c = V σ
+    for (std::size_t c = 0; c < s.contacts.size(); ++c)
+      if (s.contacts.overlap[c] > 0.0) moment += outer(s.contacts.force(c), contact_branch(s, c));
+    cell_work = -(moment.cwiseProduct(L)).sum() * dt * static_cast<double>(cell_work_interval);
+  }
   if (deforming) {
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
     for (std::ptrdiff_t k = 0; k < n; ++k)
@@ -103,18 +113,7 @@ double drift(State& s, double dt) {
     for (std::ptrdiff_t k = 0; k < n; ++k)
       p.position[k] += dt * p.velocity[k];
   }
-  double cell_work = 0.0;
-  if (deforming) {
-    // The cell's work −V σ:L Δt enters only the guard's energy budget, so it is sampled every
-    // cell_work_interval steps (rectangle rule) instead of paying a serial contact sum per step.
-    if (s.step % cell_work_interval == 0) {
-      Mat3 moment = Mat3::Zero(); // Σ_c f_c ⊗ d_c = V σ
-      for (std::size_t c = 0; c < s.contacts.size(); ++c)
-        if (s.contacts.overlap[c] > 0.0) moment += outer(s.contacts.force[c], s.contacts.branch[c]);
-      cell_work = -(moment.cwiseProduct(L)).sum() * dt * static_cast<double>(cell_work_interval);
-    }
-    s.cell.advance(dt);
-  }
+  if (deforming) s.cell.advance(dt);
   return kinematic_work + cell_work;
 }
 
@@ -156,14 +155,15 @@ void advance(State& state, const Physics& physics) {
   state.thread_tuner.end_step(state.neighbors.builds != builds);
 }
 
-EnergyBudget energy(const State& state) {
+EnergyBudget energy(const State& state, const Physics& physics) {
   const Particles& p = state.particles;
   EnergyBudget e;
   for (std::size_t k = 0; k < p.size(); ++k)
     e.kinetic += 0.5 * p.mass[k] * p.velocity[k].squaredNorm() +
                  0.5 * p.inertia[k] * p.angular_velocity[k].squaredNorm();
+  const std::vector<double> u = contact_elastic(state, physics.law).potential_energy;
   for (std::size_t c = 0; c < state.contacts.size(); ++c)
-    if (state.contacts.overlap[c] > 0.0) e.potential += state.contacts.potential_energy[c];
+    if (state.contacts.overlap[c] > 0.0) e.potential += u[c];
   for (const double u : state.wall_contacts.potential_energy)
     e.potential += u;
   return e;
@@ -180,7 +180,7 @@ void StabilityGuard::check(const State& state, const Physics& physics) {
       throw StabilityError(msg.str());
     }
   }
-  const EnergyBudget e = energy(state);
+  const EnergyBudget e = energy(state, physics);
   // Finite velocities can still square to an infinite kinetic energy (|v| ~ 1e200 m/s): the
   // growth test below cannot see that (inf > k · inf is false), so it is caught here.
   if (!std::isfinite(e.kinetic) || !std::isfinite(e.potential)) {

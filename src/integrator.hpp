@@ -31,7 +31,7 @@ struct EnergyBudget {
   double potential = 0.0; // elastic energy stored in contacts [J]
   double total() const { return kinetic + potential; }
 };
-EnergyBudget energy(const State& state);
+EnergyBudget energy(const State& state, const Physics& physics);
 
 // Stops a run that has gone unstable: non-finite state, or kinetic energy growing beyond
 // `energy_growth` × (initial energy + work done on the particles), which an undriven stable

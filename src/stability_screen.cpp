@@ -1,6 +1,7 @@
 // Mechanical-instability screen: dense eigen-solve of the mass-weighted tangent stiffness.
 #include "stability_screen.hpp"
 
+#include "forces.hpp"
 #include "input_error.hpp"
 #include "integrator.hpp"
 
@@ -49,10 +50,11 @@ StabilityScreenResult stability_screen(const State& s, const ContactLawVariant& 
       law);
   Eigen::MatrixXd k = Eigen::MatrixXd::Zero(6 * n, 6 * n);
   const ContactList& c = s.contacts;
+  const ContactElastic elastic = contact_elastic(s, law);
   for (std::size_t q = 0; q < c.size(); ++q) {
     if (c.overlap[q] <= 0.0 && !s.neighbors.fixed) continue; // apart (bonded: a spring at δ ≤ 0)
     const int i = c.i[q], j = c.j[q];
-    const Vec3 d = c.branch[q];
+    const Vec3 d = contact_branch(s, q);
     const double r = d.norm();
     const Vec3 normal = d / r;
     const double li = p.radius[i] - 0.5 * c.overlap[q], lj = p.radius[j] - 0.5 * c.overlap[q];
@@ -72,7 +74,8 @@ StabilityScreenResult stability_screen(const State& s, const ContactLawVariant& 
     stretch.block<3, 3>(0, 0) = -Eigen::Matrix3d::Identity();
     stretch.block<3, 3>(0, 6) = Eigen::Matrix3d::Identity();
     const Eigen::Matrix<double, 12, 12> block =
-        slip.transpose() * (c.normal_stiffness[q] * nn + c.tangential_stiffness[q] * plane) * slip +
+        slip.transpose() *
+            (elastic.normal_stiffness[q] * nn + elastic.tangential_stiffness[q] * plane) * slip +
         turn.transpose() * (twisting * nn + rolling * plane) * turn -
         stretch.transpose() * ((c.normal_force[q] / r) * plane) * stretch;
     const int dof[2] = {i, j};

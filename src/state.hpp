@@ -29,4 +29,21 @@ struct State {
   ThreadTuner thread_tuner;
 };
 
+// The branch vector d = x_j + h·shift − x_i [m] of contact c, as the last force evaluation had it
+// (the same operations): the positions and cell it used are the current ones, since a step
+// evaluates forces after it moves the particles (read it before moving them by hand).
+inline Vec3 contact_branch(const State& s, std::size_t c) {
+  const ContactList& k = s.contacts;
+  return s.particles.position[k.j[c]] + s.cell.h * k.shift[c].cast<double>() -
+         s.particles.position[k.i[c]];
+}
+
+// The contact torques τ_i and τ_j [N·m] of contact c on its two spheres (ContactList::torque_on).
+inline Vec3 contact_torque_i(const State& s, std::size_t c) {
+  return s.contacts.torque_on(c, -1.0, s.particles.radius[s.contacts.i[c]]);
+}
+inline Vec3 contact_torque_j(const State& s, std::size_t c) {
+  return s.contacts.torque_on(c, 1.0, s.particles.radius[s.contacts.j[c]]);
+}
+
 } // namespace granwave

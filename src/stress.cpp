@@ -11,7 +11,7 @@ Mat3 love_weber_stress(const State& s) {
   Mat3 sum = Mat3::Zero();
   const ContactList& c = s.contacts;
   for (std::size_t k = 0; k < c.size(); ++k)
-    if (c.overlap[k] > 0.0) sum += outer(c.force[k], c.branch[k]);
+    if (c.overlap[k] > 0.0) sum += outer(c.force(k), contact_branch(s, k));
   return sum / s.cell.volume();
 }
 
@@ -60,7 +60,7 @@ Measures measure(const State& s) {
     ++degree[c.i[k]];
     ++degree[c.j[k]];
     overlap_sum += c.overlap[k];
-    force_sum += c.force[k].norm();
+    force_sum += c.force(k).norm();
     m.fabric += outer(c.normal[k], c.normal[k]);
   }
   if (m.contacts > 0) {

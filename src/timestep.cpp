@@ -1,6 +1,8 @@
 // Time-step estimates: P-wave, Gershgorin bound and Lanczos on the contact stiffness.
 #include "timestep.hpp"
 
+#include "forces.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -46,12 +48,13 @@ struct ContactStiffness {
   }
 };
 
-ContactStiffness stiffness_of(const State& s, std::size_t c, const MomentStiffness& m) {
+ContactStiffness stiffness_of(const State& s, std::size_t c, const ContactElastic& e,
+                              const MomentStiffness& m) {
   const ContactList& cl = s.contacts;
   const double delta = cl.overlap[c];
   return {cl.normal[c],
-          cl.normal_stiffness[c],
-          cl.tangential_stiffness[c],
+          e.normal_stiffness[c],
+          e.tangential_stiffness[c],
           m.rolling,
           m.twisting,
           s.particles.radius[cl.i[c]] - 0.5 * delta,
@@ -73,11 +76,12 @@ double p_wave_time_step(const Particles& p, double young_modulus) {
 double gershgorin_time_step(const State& s, const ContactLawVariant& law) {
   const Particles& p = s.particles;
   const MomentStiffness m = moment_stiffness(law);
+  const ContactElastic elastic = contact_elastic(s, law);
   std::vector<double> row(6 * p.size(), 0.0);
   for (std::size_t c = 0; c < s.contacts.size(); ++c) {
     if (s.contacts.overlap[c] <= 0.0 && !s.neighbors.fixed)
       continue; // bonded: a spring at δ ≤ 0 too
-    const ContactStiffness k = stiffness_of(s, c, m);
+    const ContactStiffness k = stiffness_of(s, c, elastic, m);
     const int i = s.contacts.i[c];
     const int j = s.contacts.j[c];
     const int dof[2] = {i, j};
@@ -112,12 +116,13 @@ double stiffness_time_step(const State& s, const ContactLawVariant& law, int ite
   const Particles& p = s.particles;
   const std::size_t n = p.size();
   const MomentStiffness m = moment_stiffness(law);
+  const ContactElastic elastic = contact_elastic(s, law);
   std::vector<ContactStiffness> springs;
   std::vector<std::pair<int, int>> ends;
   for (std::size_t c = 0; c < s.contacts.size(); ++c) {
     if (s.contacts.overlap[c] <= 0.0 && !s.neighbors.fixed)
       continue; // bonded: a spring at δ ≤ 0 too
-    springs.push_back(stiffness_of(s, c, m));
+    springs.push_back(stiffness_of(s, c, elastic, m));
     ends.emplace_back(s.contacts.i[c], s.contacts.j[c]);
   }
   if (springs.empty()) return std::numeric_limits<double>::infinity();

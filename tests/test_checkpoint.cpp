@@ -94,14 +94,7 @@ State make_state(std::size_t particles, std::size_t contacts, std::uint64_t seed
     c.twisting_moment.push_back(random());
     c.normal.push_back(random.vec());
     c.overlap.push_back(random());
-    c.branch.push_back(random.vec());
-    c.force.push_back(random.vec());
-    c.torque_i.push_back(random.vec());
-    c.torque_j.push_back(random.vec());
     c.normal_force.push_back(random());
-    c.normal_stiffness.push_back(random());
-    c.tangential_stiffness.push_back(random());
-    c.potential_energy.push_back(random());
   }
   for (int r = 0; r < 3; ++r) {
     for (int col = 0; col < 3; ++col) {
@@ -176,14 +169,7 @@ void expect_bit_identical(const State& a, const State& b) {
   EXPECT_TRUE(same_array(c.twisting_moment, d.twisting_moment));
   EXPECT_TRUE(same_vectors(c.normal, d.normal));
   EXPECT_TRUE(same_array(c.overlap, d.overlap));
-  EXPECT_TRUE(same_vectors(c.branch, d.branch));
-  EXPECT_TRUE(same_vectors(c.force, d.force));
-  EXPECT_TRUE(same_vectors(c.torque_i, d.torque_i));
-  EXPECT_TRUE(same_vectors(c.torque_j, d.torque_j));
   EXPECT_TRUE(same_array(c.normal_force, d.normal_force));
-  EXPECT_TRUE(same_array(c.normal_stiffness, d.normal_stiffness));
-  EXPECT_TRUE(same_array(c.tangential_stiffness, d.tangential_stiffness));
-  EXPECT_TRUE(same_array(c.potential_energy, d.potential_energy));
 
   EXPECT_TRUE(same_bits(a.cell.h, b.cell.h));
   EXPECT_TRUE(same_bits(a.cell.velocity_gradient, b.cell.velocity_gradient));

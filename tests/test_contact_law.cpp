@@ -131,13 +131,13 @@ TYPED_TEST(ContactLawProperties, ZeroForceWithoutOverlap) {
   compute_forces(s, this->physics);
   const ContactList& c = s.contacts;
   EXPECT_LT(c.overlap[0], 0.0);
-  for (const Vec3& v : {c.force[0], c.torque_i[0], c.torque_j[0], c.shear_force[0],
-                        c.rolling_moment[0], c.normal[0], s.particles.force[0],
+  for (const Vec3& v : {c.force(0), contact_torque_i(s, 0), contact_torque_j(s, 0),
+                        c.shear_force[0], c.rolling_moment[0], c.normal[0], s.particles.force[0],
                         s.particles.force[1], s.particles.torque[0], s.particles.torque[1]})
     EXPECT_EQ(v, Vec3::Zero());
   EXPECT_EQ(c.twisting_moment[0], 0.0);
   EXPECT_EQ(c.normal_force[0], 0.0);
-  EXPECT_EQ(c.potential_energy[0], 0.0);
+  EXPECT_EQ(contact_elastic(s, this->physics.law).potential_energy[0], 0.0);
 }
 
 TYPED_TEST(ContactLawProperties, ObjectiveUnderRigidRotation) {
@@ -153,7 +153,6 @@ TYPED_TEST(ContactLawProperties, ObjectiveUnderRigidRotation) {
   b.contacts.shear_force.set(0, q * a.contacts.shear_force[0]);
   b.contacts.rolling_moment.set(0, q * a.contacts.rolling_moment[0]);
   b.contacts.normal.set(0, q * a.contacts.normal[0]);
-  b.contacts.branch.set(0, q * a.contacts.branch[0]);
   // One more step of history in both frames.
   compute_forces(a, this->physics);
   compute_forces(b, this->physics);
@@ -163,18 +162,21 @@ TYPED_TEST(ContactLawProperties, ObjectiveUnderRigidRotation) {
   // |x|/δ ≈ 4e4: ~1e-11 relative; 1e-9 leaves a margin of 100 and still catches any
   // frame-dependent term (which would be O(1)).
   const double tolerance = 1e-9;
-  const double force_scale = ca.force[0].norm();
-  const double torque_scale = std::max(ca.torque_i[0].norm(), ca.torque_j[0].norm()) +
-                              ca.rolling_moment[0].norm() + std::abs(ca.twisting_moment[0]) +
-                              std::numeric_limits<double>::min();
-  EXPECT_LE((cb.force[0] - q * ca.force[0]).norm(), tolerance * force_scale);
+  const double force_scale = ca.force(0).norm();
+  const double torque_scale =
+      std::max(contact_torque_i(a, 0).norm(), contact_torque_j(a, 0).norm()) +
+      ca.rolling_moment[0].norm() + std::abs(ca.twisting_moment[0]) +
+      std::numeric_limits<double>::min();
+  EXPECT_LE((cb.force(0) - q * ca.force(0)).norm(), tolerance * force_scale);
   EXPECT_LE((cb.shear_force[0] - q * ca.shear_force[0]).norm(), tolerance * force_scale);
-  EXPECT_LE((cb.torque_i[0] - q * ca.torque_i[0]).norm(), tolerance * torque_scale);
-  EXPECT_LE((cb.torque_j[0] - q * ca.torque_j[0]).norm(), tolerance * torque_scale);
+  EXPECT_LE((contact_torque_i(b, 0) - q * contact_torque_i(a, 0)).norm(), tolerance * torque_scale);
+  EXPECT_LE((contact_torque_j(b, 0) - q * contact_torque_j(a, 0)).norm(), tolerance * torque_scale);
   EXPECT_LE((cb.rolling_moment[0] - q * ca.rolling_moment[0]).norm(), tolerance * torque_scale);
   EXPECT_LE(std::abs(cb.twisting_moment[0] - ca.twisting_moment[0]), tolerance * torque_scale);
   EXPECT_NEAR(cb.normal_force[0], ca.normal_force[0], tolerance * ca.normal_force[0]);
-  EXPECT_NEAR(cb.potential_energy[0], ca.potential_energy[0], tolerance * ca.potential_energy[0]);
+  EXPECT_NEAR(contact_elastic(b, this->physics.law).potential_energy[0],
+              contact_elastic(a, this->physics.law).potential_energy[0],
+              tolerance * contact_elastic(a, this->physics.law).potential_energy[0]);
 }
 
 TYPED_TEST(ContactLawProperties, NormalForceIsEnergyDerivative) {
@@ -185,7 +187,7 @@ TYPED_TEST(ContactLawProperties, NormalForceIsEnergyDerivative) {
   auto sample = [&](double overlap) {
     State s = make_pair(overlap);
     prepare(s, this->physics);
-    return Sample{s.contacts.overlap[0], s.contacts.potential_energy[0],
+    return Sample{s.contacts.overlap[0], contact_elastic(s, this->physics.law).potential_energy[0],
                   s.contacts.normal_force[0]};
   };
   for (const double overlap : {1e-4 * r_star, base_overlap, 1e-2 * r_star}) {
@@ -257,11 +259,11 @@ TYPED_TEST(ContactLawProperties, StoredEnergyIsThatOfTheCappedSprings) {
     // The reference evaluates the same increment from the history before it.
     const State before = s;
     compute_forces(s, this->physics);
-    const ContactList& c = s.contacts;
     const test::ContactReference r = test::reference_contact(before, 0, this->law, time_step);
     const double u = r.energy;
     // Same closed forms in another order: a few ulp.
-    EXPECT_NEAR(c.potential_energy[0] / u, 1.0, 1e-12) << (at_caps ? "at the caps" : "below");
+    EXPECT_NEAR(contact_elastic(s, this->physics.law).potential_energy[0] / u, 1.0, 1e-12)
+        << (at_caps ? "at the caps" : "below");
   }
 }
 
@@ -298,12 +300,12 @@ TYPED_TEST(ContactLawProperties, HistoryResetWhenThePairSeparates) {
   prepare(fresh, this->physics);
   compute_forces(fresh, this->physics);
   const ContactList& f = fresh.contacts;
-  EXPECT_EQ(c.force[0], f.force[0]);
+  EXPECT_EQ(c.force(0), f.force(0));
   EXPECT_EQ(c.shear_force[0], f.shear_force[0]);
   EXPECT_EQ(c.rolling_moment[0], f.rolling_moment[0]);
   EXPECT_EQ(c.twisting_moment[0], f.twisting_moment[0]);
-  EXPECT_EQ(c.torque_i[0], f.torque_i[0]);
-  EXPECT_EQ(c.torque_j[0], f.torque_j[0]);
+  EXPECT_EQ(contact_torque_i(s, 0), contact_torque_i(fresh, 0));
+  EXPECT_EQ(contact_torque_j(s, 0), contact_torque_j(fresh, 0));
 }
 
 TYPED_TEST(ContactLawProperties, StiffnessesAndEnergyMatchTheFormulas) {
@@ -312,21 +314,51 @@ TYPED_TEST(ContactLawProperties, StiffnessesAndEnergyMatchTheFormulas) {
     prepare(s, this->physics);
     const ContactList& c = s.contacts;
     const double f = c.normal_force[0];
-    const double kn = c.normal_stiffness[0];
-    const double kt = c.tangential_stiffness[0];
+    const double kn = contact_elastic(s, this->physics.law).normal_stiffness[0];
+    const double kt = contact_elastic(s, this->physics.law).tangential_stiffness[0];
     // The part's reference formula (tests/contact_part_references.hpp; Hertz and Mindlin from
     // the verification references) in a different order: a few ulp, hence 1e-12.
     const test::ContactReference r = test::reference_contact(s, 0, this->law, 0.0);
     EXPECT_NEAR(kn / r.normal_stiffness, 1.0, 1e-12);
     EXPECT_NEAR(f / r.normal_force, 1.0, 1e-12);
-    EXPECT_NEAR(c.potential_energy[0] / r.energy, 1.0, 1e-12);
+    EXPECT_NEAR(contact_elastic(s, this->physics.law).potential_energy[0] / r.energy, 1.0, 1e-12);
     if constexpr (TypeParam::has_tangential) {
       EXPECT_NEAR(kt / r.tangential_stiffness, 1.0, 1e-12);
     } else {
       EXPECT_EQ(kt, 0.0);
     }
     // Force along +n on j (repulsive).
-    EXPECT_NEAR((c.force[0] - f * normal0).norm(), 0.0, 1e-12 * f);
+    EXPECT_NEAR((c.force(0) - f * normal0).norm(), 0.0, 1e-12 * f);
+  }
+}
+
+// The contact list stores no k_n, k_t or U: contact_elastic recomputes them with
+// ContactLaw::at_rest from the history the step left. They must be the step's own numbers, bit
+// for bit, below the caps and at them (where the step rescaled the history), with damping on.
+TYPED_TEST(ContactLawProperties, AtRestGivesTheStepsStiffnessesAndEnergyExactly) {
+  for (const double slip : {1e-12, 1e-3}) { // [m]: k_t Δu ≪ tan μ F_n, then ≫ (and rolling)
+    ContactGeometry g{};
+    g.normal = {0.6, 0.0, 0.8};
+    g.overlap = base_overlap;
+    g.radius_i = radius_i;
+    g.radius_j = radius_j;
+    g.contact_radius = std::sqrt(radius_i * radius_j / (radius_i + radius_j) * base_overlap);
+    g.tangential_displacement = {0.8 * slip, 0.3 * slip, -0.6 * slip};
+    g.rolling_increment = {0.3 * slip, 1e3 * slip, -0.2 * slip};
+    g.twisting_increment = 1e2 * slip;
+    g.normal_velocity = 0.05;  // [m/s], approaching
+    g.effective_mass = 1.0e-5; // [kg]
+    const ContactHistory h{{1e-3, 2e-3, -0.75e-3}, {1e-7, -2e-7, 0.0}, 3e-8};
+    const ContactResponse step = this->law.respond(g, h);
+    ContactGeometry rest = g;
+    rest.tangential_displacement = {0.0, 0.0, 0.0};
+    rest.rolling_increment = {0.0, 0.0, 0.0};
+    rest.twisting_increment = 0.0;
+    const ContactResponse again = this->law.at_rest(rest, step.history);
+    EXPECT_EQ(again.normal_stiffness, step.normal_stiffness) << slip;
+    EXPECT_EQ(again.tangential_stiffness, step.tangential_stiffness) << slip;
+    EXPECT_EQ(again.potential_energy, step.potential_energy) << slip;
+    EXPECT_GT(step.potential_energy, 0.0);
   }
 }
 
@@ -388,7 +420,7 @@ TYPED_TEST(ContactLawProperties, FirstIncrementsFollowTheKinematics) {
   Vec3 slip = p.velocity[1] - p.velocity[0] -
               (lever_i * p.angular_velocity[0] + lever_j * p.angular_velocity[1]).cross(n);
   slip -= slip.dot(n) * n;
-  const double kt = c.tangential_stiffness[0];
+  const double kt = contact_elastic(s, this->physics.law).tangential_stiffness[0];
   const Vec3 shear = -kt * time_step * slip;
   const Vec3 rolling = TypeParam::has_rolling
                            ? Vec3(-rolling_stiffness * time_step * (spin - spin.dot(n) * n))
@@ -405,8 +437,8 @@ TYPED_TEST(ContactLawProperties, FirstIncrementsFollowTheKinematics) {
   const Vec3 expected_i = -lever_i * n.cross(c.shear_force[0]) - moment;
   const Vec3 expected_j = -lever_j * n.cross(c.shear_force[0]) + moment;
   const double scale = radius_i * c.shear_force[0].norm() + moment.norm() + 1e-300;
-  EXPECT_LE((c.torque_i[0] - expected_i).norm(), tolerance * scale);
-  EXPECT_LE((c.torque_j[0] - expected_j).norm(), tolerance * scale);
+  EXPECT_LE((contact_torque_i(s, 0) - expected_i).norm(), tolerance * scale);
+  EXPECT_LE((contact_torque_j(s, 0) - expected_j).norm(), tolerance * scale);
   if constexpr (TypeParam::has_tangential) {
     EXPECT_GT(c.shear_force[0].norm(), 0.0);
   }

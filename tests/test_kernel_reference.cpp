@@ -91,6 +91,7 @@ TEST_F(KernelReference, AllLawsMatchTheScalarReferenceToRoundOff) {
               ph.time_step = dt;
               ph.shear_kinematics = kinematic;
               compute_forces(s, ph);
+              const ContactElastic elastic = contact_elastic(s, ph.law);
               for (std::size_t k = 0; k < s.contacts.size(); ++k) {
                 const test::ContactReference r = test::reference_contact(
                     *state_, k, normal, tangential, rolling, twisting, damping, dt, kinematic);
@@ -115,30 +116,31 @@ TEST_F(KernelReference, AllLawsMatchTheScalarReferenceToRoundOff) {
                 EXPECT_NEAR(c.overlap[k], r.overlap, 1e-14 * reach) << k;
                 if (std::abs(r.overlap) < 1e-14 * reach) continue;
                 if (r.overlap <= 0.0) {
-                  EXPECT_EQ(c.force[k], Vec3::Zero());
+                  EXPECT_EQ(c.force(k), Vec3::Zero());
                   EXPECT_EQ(c.shear_force[k], Vec3::Zero());
                   EXPECT_EQ(c.normal[k], Vec3::Zero());
-                  EXPECT_EQ(c.potential_energy[k], 0.0);
+                  EXPECT_EQ(elastic.potential_energy[k], 0.0);
                   continue;
                 }
                 ++touching;
                 if (!std::holds_alternative<NoTangential>(tangential) &&
                     r.shear_force.norm() < (*state_).contacts.shear_force[k].norm() * 0.999)
                   ++capped_shear;
-                EXPECT_TRUE(close(c.force[k], r.force, f_scale)) << k;
+                EXPECT_TRUE(close(c.force(k), r.force, f_scale)) << k;
                 EXPECT_TRUE(close(c.shear_force[k], r.shear_force, f_scale)) << k;
-                EXPECT_TRUE(close(c.torque_i[k], r.torque_i, m_scale)) << k;
-                EXPECT_TRUE(close(c.torque_j[k], r.torque_j, m_scale)) << k;
+                EXPECT_TRUE(close(contact_torque_i(s, k), r.torque_i, m_scale)) << k;
+                EXPECT_TRUE(close(contact_torque_j(s, k), r.torque_j, m_scale)) << k;
                 EXPECT_TRUE(close(c.rolling_moment[k], r.rolling_moment, m_scale)) << k;
                 EXPECT_TRUE(close(c.normal[k], r.normal, 1.0)) << k;
                 EXPECT_NEAR(c.twisting_moment[k], r.twisting_moment, 1e-12 * m_scale) << k;
                 EXPECT_NEAR(c.normal_force[k], r.normal_force, 1e-12 * f_scale) << k;
-                EXPECT_NEAR(c.normal_stiffness[k], r.normal_stiffness, 1e-12 * r.normal_stiffness)
+                EXPECT_NEAR(elastic.normal_stiffness[k], r.normal_stiffness,
+                            1e-12 * r.normal_stiffness)
                     << k;
-                EXPECT_NEAR(c.tangential_stiffness[k], r.tangential_stiffness,
+                EXPECT_NEAR(elastic.tangential_stiffness[k], r.tangential_stiffness,
                             1e-12 * r.tangential_stiffness + 1e-300)
                     << k;
-                EXPECT_NEAR(c.potential_energy[k], r.energy, 1e-12 * r.energy) << k;
+                EXPECT_NEAR(elastic.potential_energy[k], r.energy, 1e-12 * r.energy) << k;
               }
             }
   // The packing really exercises the kernel: many touching pairs, some at the Coulomb cap.

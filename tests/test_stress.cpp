@@ -16,23 +16,26 @@ namespace {
 State hand_built() {
   State s;
   s.cell.h = 1.0e-3 * Mat3::Identity();
-  for (int k = 0; k < 3; ++k)
-    s.particles.add_sphere(Vec3(2.0e-4 * (k + 1), 5.0e-4, 5.0e-4), 1.0e-4, 2500.0);
-  s.contacts.push_back_key(0, 1, IVec3::Zero());
-  s.contacts.push_back_key(1, 2, IVec3::Zero());
+  // Coordinates that differ by exact multiples: the branches below come out exactly.
+  for (const Vec3& x :
+       {Vec3(2.0e-4, 5.0e-4, 1.0e-4), Vec3(2.0e-4, 5.0e-4, 2.0e-4), Vec3(4.0e-4, 5.0e-4, 2.0e-4)})
+    s.particles.add_sphere(x, 1.0e-4, 2500.0);
+  s.contacts.push_back_key(0, 1, IVec3::Zero()); // d = (0, 0, 1e-4) m
+  s.contacts.push_back_key(1, 2, IVec3::Zero()); // d = (2e-4, 0, 0) m
   s.contacts.push_back_key(0, 2, IVec3::Zero());
   ContactList& c = s.contacts;
+  // f = F_n n + F_s [N] on j
   c.overlap[0] = 1.0e-6;
-  c.force.set(0, Vec3(0.0, 0.0, 2.0));     // f [N] on j
-  c.branch.set(0, Vec3(0.0, 0.0, 1.0e-4)); // d [m]
   c.normal.set(0, Vec3(0.0, 0.0, 1.0));
+  c.normal_force[0] = 2.0; // f = (0, 0, 2)
   c.overlap[1] = 3.0e-6;
-  c.force.set(1, Vec3(1.0, 0.0, 0.5));
-  c.branch.set(1, Vec3(2.0e-4, 0.0, 0.0));
   c.normal.set(1, Vec3(1.0, 0.0, 0.0));
-  c.overlap[2] = -1.0e-6; // apart: excluded although it holds a force
-  c.force.set(2, Vec3(7.0, 7.0, 7.0));
-  c.branch.set(2, Vec3(4.0e-4, 0.0, 0.0));
+  c.normal_force[1] = 1.0;
+  c.shear_force.set(1, Vec3(0.0, 0.0, 0.5)); // f = (1, 0, 0.5)
+  c.overlap[2] = -1.0e-6;                    // apart: excluded although it holds a force
+  c.normal.set(2, Vec3(1.0, 0.0, 0.0));
+  c.normal_force[2] = 7.0;
+  c.shear_force.set(2, Vec3(0.0, 7.0, 7.0));
   return s;
 }
 
@@ -95,7 +98,7 @@ TEST(Stress, SkewPartEqualsTheTorqueDensityOnAFrictionalContact) {
   ASSERT_GT(s.contacts.shear_force[0].norm(), 1e-3 * s.contacts.normal_force[0]);
   ASSERT_GT(skew.norm(), 0.0);
   // The same products in another order: a few ulp of |d||F|/V.
-  const double scale = s.contacts.branch[0].norm() * s.contacts.force[0].norm() / s.cell.volume();
+  const double scale = contact_branch(s, 0).norm() * s.contacts.force(0).norm() / s.cell.volume();
   EXPECT_LE((skew - torque).norm(), 1e-13 * scale)
       << skew.transpose() << " vs " << torque.transpose();
 }

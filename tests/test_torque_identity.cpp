@@ -47,14 +47,14 @@ FrictionalPacking frictional_packing() {
 double max_contact_force(const State& s) {
   double m = 0.0;
   for (std::size_t c = 0; c < s.contacts.size(); ++c)
-    m = std::max(m, s.contacts.force[c].norm());
+    m = std::max(m, s.contacts.force(c).norm());
   return m;
 }
 
 double max_contact_torque(const State& s) {
   double m = 0.0;
   for (std::size_t c = 0; c < s.contacts.size(); ++c)
-    m = std::max({m, s.contacts.torque_i[c].norm(), s.contacts.torque_j[c].norm()});
+    m = std::max({m, contact_torque_i(s, c).norm(), contact_torque_j(s, c).norm()});
   return m;
 }
 
@@ -69,7 +69,7 @@ TEST(TorqueIdentity, SkewLoveWeberStressEqualsTorqueDensity) {
   double scale = 0.0;
   for (std::size_t c = 0; c < s.contacts.size(); ++c) {
     if (s.contacts.overlap[c] <= 0.0) continue;
-    scale += s.contacts.force[c].cross(s.contacts.branch[c]).norm();
+    scale += s.contacts.force(c).cross(contact_branch(s, c)).norm();
   }
   scale /= s.cell.volume();
   ASSERT_GT(scale, 0.0);

@@ -64,13 +64,13 @@ TEST(Walls, HertzForceWithTheSphereRadius) {
   // ≈ 5e-12 relative, × 3/2 in F): 1e-10.
   EXPECT_NEAR((s.particles.force[0] - f * normal).norm(), 0.0, 1e-10 * f);
   EXPECT_NEAR(s.particles.torque[0].norm(), 0.0, 1e-10 * f * radius);
-  EXPECT_NEAR(energy(s).potential / ref::hertz_potential_energy(e_star, radius, overlap), 1.0,
+  EXPECT_NEAR(energy(s, ph).potential / ref::hertz_potential_energy(e_star, radius, overlap), 1.0,
               1e-9);
   s.particles.position[0] += 2.0 * overlap * normal;
   compute_forces(s, ph);
   EXPECT_EQ(s.particles.force[0], Vec3::Zero());
   EXPECT_EQ(s.wall_contacts.shear_force[0], Vec3::Zero());
-  EXPECT_EQ(energy(s).potential, 0.0);
+  EXPECT_EQ(energy(s, ph).potential, 0.0);
 }
 
 // A moving wall: it is translated by its velocity, and a sphere sliding on it feels friction

@@ -549,7 +549,7 @@ HertzPacking hertz_packing() {
   h.physics = hertz_physics(e_star, 0.0);
   prepare(h.state, h.physics);
   // Scale the random velocities so that kinetic = potential energy (zero momentum is kept).
-  const EnergyBudget e = energy(h.state);
+  const EnergyBudget e = energy(h.state, h.physics);
   const double scale = std::sqrt(e.potential / e.kinetic);
   for (Vec3& v : h.state.particles.velocity)
     v *= scale;
@@ -561,12 +561,12 @@ PackingRun run_packing(HertzPacking h, double fraction, std::int64_t steps) {
   const auto start = Clock::now();
   h.physics.time_step = fraction * h.critical;
   prepare(h.state, h.physics);
-  const double e0 = energy(h.state).total();
+  const double e0 = energy(h.state, h.physics).total();
   PackingRun r;
   const Particles& p = h.state.particles;
   for (std::int64_t k = 0; k < steps; ++k) {
     advance(h.state, h.physics);
-    const double error = energy(h.state).total() / e0 - 1.0;
+    const double error = energy(h.state, h.physics).total() / e0 - 1.0;
     r.max_energy_error = std::max(r.max_energy_error, std::abs(error));
     r.final_energy_error = error;
     Vec3 momentum = Vec3::Zero();
@@ -609,8 +609,9 @@ CheckResult energy_conservation_check(const CheckOptions& options) {
     // The core's stored U against the closed form (2/5)F δ per contact, summed here: rounding
     // of ~N_c terms (≲ N_c · 1e-16 ≈ 1e-13; measured 1.6e-16); 1e-12, a rounding bound, not 10×
     // this machine's last digit (the SIMD path changes it).
-    rows.push_back(compare_row(name, "potential_energy_formula", "J", energy(h.state).potential, u,
-                               1e-12, seconds_since(start)));
+    rows.push_back(compare_row(name, "potential_energy_formula", "J",
+                               energy(h.state, h.physics).potential, u, 1e-12,
+                               seconds_since(start)));
     // FCC nearest neighbours all touch: 6 contacts per particle.
     rows.push_back(compare_row(name, "touching_contacts", "-", static_cast<double>(touching),
                                6.0 * static_cast<double>(h.state.particles.size()), 0.0,
@@ -738,11 +739,11 @@ std::vector<CheckRow> stability_guard_check(const CheckOptions& options) {
     HertzPacking h = base;
     h.physics.time_step = 1.5 * h.critical;
     prepare(h.state, h.physics);
-    const double e0 = energy(h.state).total();
+    const double e0 = energy(h.state, h.physics).total();
     double growth = 0.0;
     for (int k = 0; k < 400 && growth < 1e6; ++k) {
       advance(h.state, h.physics);
-      const double e = energy(h.state).total();
+      const double e = energy(h.state, h.physics).total();
       if (!std::isfinite(e)) {
         growth = std::numeric_limits<double>::infinity();
         break;
@@ -758,7 +759,7 @@ std::vector<CheckRow> stability_guard_check(const CheckOptions& options) {
     HertzPacking h = base;
     h.physics.time_step = 0.5 * h.critical;
     prepare(h.state, h.physics);
-    const double e0 = energy(h.state).total();
+    const double e0 = energy(h.state, h.physics).total();
     StabilityGuard guard;
     std::int64_t done = 0;
     std::string message;
@@ -775,8 +776,9 @@ std::vector<CheckRow> stability_guard_check(const CheckOptions& options) {
     rows.push_back(r);
     // ωΔt = 1 in the top mode: VV energy error ≲ (ωΔt)²/4 = 0.25 of that mode's share; a
     // stable run stays far below doubling its energy.
-    rows.push_back(band_row(name, "dt_0.5x_energy_ratio", "-", energy(h.state).total() / e0, 0.75,
-                            1.25, seconds_since(start)));
+    rows.push_back(band_row(name, "dt_0.5x_energy_ratio", "-",
+                            energy(h.state, h.physics).total() / e0, 0.75, 1.25,
+                            seconds_since(start)));
   }
   // (c) The 1D Hertz chain, where 2/ω_max is known exactly: the estimators against it, and the
   // guard at 1.01 and 0.99 × the exact value (formulas §6 item 8).

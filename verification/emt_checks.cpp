@@ -44,7 +44,7 @@ std::vector<CheckRow> emt_pressure_identity_check(const CheckOptions& options) {
   long touching = 0;
   for (std::size_t k = 0; k < c.size(); ++k) {
     if (c.overlap[k] <= 0.0) continue;
-    virial += c.force[k].dot(c.branch[k]); // F_c·ℓ_c, ℓ_c = d_c (frictionless: F ∥ d)
+    virial += c.force(k).dot(contact_branch(s, k)); // F_c·ℓ_c, ℓ_c = d_c (frictionless: F ∥ d)
     force_sum += c.normal_force[k];
     max_overlap = std::max(max_overlap, c.overlap[k]);
     ++touching;
@@ -135,8 +135,10 @@ ModuliMatrix affine_moduli_from_core(const State& state, const Physics& physics,
   return c;
 }
 
-ModuliMatrix affine_moduli_from_contacts(const State& state, bool with_prestress) {
+ModuliMatrix affine_moduli_from_contacts(const State& state, const ContactLawVariant& law,
+                                         bool with_prestress) {
   const ContactList& c = state.contacts;
+  const ContactElastic elastic = contact_elastic(state, law);
   const double volume = state.cell.volume();
   const Mat3 sigma = love_weber_stress(state);
   ModuliMatrix out;
@@ -145,18 +147,19 @@ ModuliMatrix affine_moduli_from_contacts(const State& state, bool with_prestress
     Mat3 change = Mat3::Zero(); // Δσ per unit strain
     for (std::size_t k = 0; k < c.size(); ++k) {
       if (c.overlap[k] <= 0.0) continue;
-      const Vec3& d = c.branch[k];
+      const Vec3 d = contact_branch(state, k);
       const double l = d.norm();
       const Vec3 n = d / l;
       const Vec3 w = e * n;
       const double enn = n.dot(w);
       const Vec3 wt = w - enn * n;
-      change -= (c.normal_stiffness[k] * l * l * enn) * outer(n, n) +
-                (c.tangential_stiffness[k] * l * l) * outer(wt, n);
+      change -= (elastic.normal_stiffness[k] * l * l * enn) * outer(n, n) +
+                (elastic.tangential_stiffness[k] * l * l) * outer(wt, n);
       if (with_prestress) {
-        const Vec3 shear = c.force[k] - c.normal_force[k] * n;
+        const Vec3 force = c.force(k);
+        const Vec3 shear = force - c.normal_force[k] * n;
         change += (c.normal_force[k] * l) * outer(wt, n) - (l * shear.dot(wt)) * outer(n, n) +
-                  outer(c.force[k], e * d);
+                  outer(force, e * d);
       }
     }
     change /= volume;
@@ -172,7 +175,7 @@ double linear_strain_amplitude(const State& state, double relative_change, doubl
   const ContactList& c = state.contacts;
   double amplitude = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < c.size(); ++k) {
-    const double l = c.branch[k].norm();
+    const double l = contact_branch(state, k).norm();
     // Touching: |Δδ| ≤ η ℓ must stay below relative_change·δ; open: below half the gap.
     const double allowed =
         c.overlap[k] > 0.0 ? relative_change * c.overlap[k] : -0.5 * c.overlap[k];
@@ -317,8 +320,9 @@ CheckResult emt_packing_check(const CheckOptions& options) {
     const double floor = 1e-9;
     const double strain = linear_strain_amplitude(s, 1e-3, floor);
     const ModuliMatrix core = affine_moduli_from_core(s, packing.simulation.physics, strain);
-    const ModuliMatrix full = affine_moduli_from_contacts(s, true);
-    const ModuliMatrix born = affine_moduli_from_contacts(s, false);
+    const ContactLawVariant& law = packing.simulation.physics.law;
+    const ModuliMatrix full = affine_moduli_from_contacts(s, law, true);
+    const ModuliMatrix born = affine_moduli_from_contacts(s, law, false);
     const double affine_wall = seconds_since(start);
     if (target == 1e6)
       isotropy.points.push_back(
@@ -413,8 +417,8 @@ CheckResult emt_packing_check(const CheckOptions& options) {
           name, "N" + std::to_string(n) + ".seed" + std::to_string(seed) + ".pressure_over_target",
           "-", measure(packing.simulation.state).mean_stress / 1e6, 0.95, 1.05, packing.wall_s));
       const auto start = std::chrono::steady_clock::now();
-      samples[i].push_back(
-          anisotropy(affine_moduli_from_contacts(packing.simulation.state, false)));
+      samples[i].push_back(anisotropy(affine_moduli_from_contacts(
+          packing.simulation.state, packing.simulation.physics.law, false)));
       size_wall[i] += packing.wall_s + seconds_since(start);
     }
     double mean = 0.0;

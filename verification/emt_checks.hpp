@@ -35,7 +35,8 @@ ModuliMatrix affine_moduli_from_core(const State& state, const Physics& physics,
 // The same moduli summed over the touching contacts (affine_moduli.md): Born term with the
 // contacts' k_n, k_t, and, when with_prestress, the geometric term of F_n, the rotation of the
 // stored F_s, F ⊗ Δd and −σ tr ε.
-ModuliMatrix affine_moduli_from_contacts(const State& state, bool with_prestress);
+ModuliMatrix affine_moduli_from_contacts(const State& state, const ContactLawVariant& law,
+                                         bool with_prestress);
 
 // Largest strain η for which every touching contact changes its overlap by at most
 // `relative_change` of itself and no open Verlet pair closes (|Δd| ≤ η ℓ per unit strain),

@@ -108,7 +108,7 @@ TEST(AffineModuli, BornTermOfFccCrystalEqualsClosedForms) {
   CrystalSpec spec;
   spec.tangential_ratio = 0.8;
   const Crystal crystal = make_crystal(spec);
-  const ModuliMatrix born = affine_moduli_from_contacts(crystal.state, false);
+  const ModuliMatrix born = affine_moduli_from_contacts(crystal.state, crystal.physics.law, false);
   const double kn = spec.normal_stiffness, kt = spec.tangential_ratio * kn;
   const CubicElasticConstants c = fcc_elastic_constants(kn, kt, crystal.cube_edge);
   expect_relative(born(0, 0), c.c11, 1e-12); // σ_xx from ε_xx

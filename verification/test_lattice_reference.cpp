@@ -169,7 +169,7 @@ TEST(LatticeReference, BuiltStatesHoldTheReferenceNeighbours) {
         for (std::size_t k = 0; k < c.size(); ++k) {
           if (!c.touching(k)) continue;
           ++touching;
-          const Vec3 d = c.branch[k];
+          const Vec3 d = contact_branch(sim.state, k);
           double best = 1.0;
           for (const Vec3& h : ref.lattice.half_neighbors)
             best = std::min({best, (d - h).norm(), (d + h).norm()});

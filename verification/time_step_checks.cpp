@@ -68,13 +68,13 @@ double mean_overlap(const State& s) {
   return n > 0 ? sum / static_cast<double>(n) : 0.0;
 }
 
-bool state_finite(const State& s) {
+bool state_finite(const State& s, const Physics& physics) {
   const Particles& p = s.particles;
   for (std::size_t k = 0; k < p.size(); ++k)
     if (!p.position[k].allFinite() || !p.velocity[k].allFinite() ||
         !p.angular_velocity[k].allFinite() || !p.force[k].allFinite())
       return false;
-  const EnergyBudget e = energy(s);
+  const EnergyBudget e = energy(s, physics);
   return std::isfinite(e.kinetic) && std::isfinite(e.potential);
 }
 
@@ -89,11 +89,11 @@ bool grows_tenfold(State s, Physics ph, double time_step, double equilibrium_ene
                    std::int64_t steps) {
   ph.time_step = time_step;
   prepare(s, ph);
-  const double initial = energy(s).total() - equilibrium_energy;
+  const double initial = energy(s, ph).total() - equilibrium_energy;
   for (std::int64_t k = 1; k <= steps; ++k) {
     advance(s, ph);
     if (k % 10 != 0) continue;
-    const double kinetic = energy(s).kinetic;
+    const double kinetic = energy(s, ph).kinetic;
     if (!std::isfinite(kinetic) || kinetic > 10.0 * initial) return true;
   }
   return false;
@@ -159,7 +159,8 @@ DenseSpectrum dense_spectrum(const State& s, const ReferenceSprings& k) {
   const ContactList& c = s.contacts;
   for (std::size_t q = 0; q < c.size(); ++q) {
     const int i = c.i[q], j = c.j[q];
-    const Vec3 d = c.branch[q]; // x_j + image − x_i: the pair's geometry, not its stiffness
+    const Vec3 d =
+        contact_branch(s, q); // x_j + image − x_i: the pair's geometry, not its stiffness
     const double r = d.norm();
     const double overlap = p.radius[i] + p.radius[j] - r;
     if (overlap <= 0.0 && !s.neighbors.fixed) continue;
@@ -238,7 +239,7 @@ GuardedRun run_guarded(State state, const Physics& physics, std::int64_t steps,
     run.message = e.what();
   }
   run.stop_step = state.step - first;
-  run.finite = state_finite(state);
+  run.finite = state_finite(state, physics);
   run.wall_s = seconds_since(start);
   return run;
 }
@@ -341,7 +342,7 @@ CheckResult time_step_threshold_check(const CheckOptions& options) {
     const auto start = Clock::now();
     const std::string q = cs.label + ".";
     prepare(cs.state, cs.physics);
-    const double equilibrium_energy = energy(cs.state).total();
+    const double equilibrium_energy = energy(cs.state, cs.physics).total();
     State perturbed = cs.state;
     perturb_positions(perturbed, cs.perturbation, 20261216);
     prepare(perturbed, cs.physics);
@@ -463,11 +464,11 @@ std::vector<CheckRow> stability_past_limit_check(const CheckOptions&) {
   constexpr double growth = 10.0; // the ×10 of the instability criterion
   for (Case& cs : cases) {
     prepare(cs.state, cs.physics);
-    const double equilibrium_energy = energy(cs.state).total();
+    const double equilibrium_energy = energy(cs.state, cs.physics).total();
     State perturbed = cs.state;
     perturb_positions(perturbed, cs.perturbation, 11);
     prepare(perturbed, cs.physics);
-    const double budget = energy(perturbed).total() - equilibrium_energy;
+    const double budget = energy(perturbed, cs.physics).total() - equilibrium_energy;
     const double critical = dense_spectrum(perturbed, cs.springs).critical_time_step();
     for (const double factor : {1.01, 1.5}) {
       Physics ph = cs.physics;

@@ -421,7 +421,7 @@ std::vector<CheckRow> fcc_elastic_constants_check(const CheckOptions&) {
   converged.note = "7 relaxations to force and torque ratios < 1e-9, at most " +
                    std::to_string(most_steps) + " steps";
   rows.push_back(converged);
-  const ModuliMatrix full = affine_moduli_from_contacts(c.state, true);
+  const ModuliMatrix full = affine_moduli_from_contacts(c.state, c.physics.law, true);
   rows.push_back(
       compare_row(name, "C11_vs_contact_sum_with_prestress", "Pa", c11, full(8, 2), 4e-7, wall));
   rows.push_back(

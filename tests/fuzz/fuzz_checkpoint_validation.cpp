@@ -53,12 +53,9 @@ State base_state(std::size_t n, std::size_t m) {
     c.i.push_back(i);
     c.j.push_back(i + 1);
     c.shift.push_back(IVec3::Zero());
-    for (Vec3Array* a : {&c.shear_force, &c.rolling_moment, &c.normal, &c.branch, &c.force,
-                         &c.torque_i, &c.torque_j})
+    for (Vec3Array* a : {&c.shear_force, &c.rolling_moment, &c.normal})
       a->push_back(Vec3::Zero());
-    for (std::vector<double>* a :
-         {&c.twisting_moment, &c.overlap, &c.normal_force, &c.normal_stiffness,
-          &c.tangential_stiffness, &c.potential_energy})
+    for (std::vector<double>* a : {&c.twisting_moment, &c.overlap, &c.normal_force})
       a->push_back(0.0);
     lists[static_cast<std::size_t>(i)].push_back(static_cast<std::int32_t>(2 * k));
     lists[static_cast<std::size_t>(i) + 1].push_back(static_cast<std::int32_t>(2 * k + 1));
