@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -157,7 +158,10 @@ void write_state(hid_t file, const State& state, const CheckpointMeta& meta) {
   create_group(file, "/contacts");
   write_array(file, "/contacts/i", c.i, "1");
   write_array(file, "/contacts/j", c.j, "1");
-  write_vectors(file, "/contacts/shift", c.shift, "1");
+  std::vector<IVec3> shift(c.size()); // int32 in the file
+  for (std::size_t k = 0; k < c.size(); ++k)
+    shift[k] = c.shift[k].cast<int>();
+  write_vectors(file, "/contacts/shift", shift, "1");
   write_vectors(file, "/contacts/shear_force", c.shear_force.to_vectors(), "N");
   write_vectors(file, "/contacts/rolling_moment", c.rolling_moment.to_vectors(), "N*m");
   write_array(file, "/contacts/twisting_moment", c.twisting_moment, "N*m");
@@ -346,7 +350,17 @@ State read_state(hid_t file) {
   ContactList& c = state.contacts;
   c.i = read_array<std::int32_t>(file, "/contacts/i");
   c.j = read_array<std::int32_t>(file, "/contacts/j");
-  c.shift = read_vectors<IVec3>(file, "/contacts/shift");
+  const std::vector<IVec3> shift = read_vectors<IVec3>(file, "/contacts/shift");
+  c.shift.resize(shift.size());
+  for (std::size_t k = 0; k < shift.size(); ++k) {
+    for (int a = 0; a < 3; ++a)
+      if (shift[k][a] > std::numeric_limits<std::int16_t>::max() ||
+          shift[k][a] < -std::numeric_limits<std::int16_t>::max())
+        throw Hdf5Error("dataset '/contacts/shift' index " + std::to_string(k) + ": value " +
+                        std::to_string(shift[k][a]) + " (component " + std::to_string(a) +
+                        "): beyond the +-32767 images a contact stores");
+    c.shift[k] = narrow_shift(shift[k]);
+  }
   c.shear_force.assign(read_vectors<Vec3>(file, "/contacts/shear_force"));
   c.rolling_moment.assign(read_vectors<Vec3>(file, "/contacts/rolling_moment"));
   c.twisting_moment = read_array<double>(file, "/contacts/twisting_moment");

@@ -236,6 +236,11 @@ void validate_state(const State& state, const std::string& source, const StateLi
         check.fail("/neighbors/contact_of", e, std::to_string(entry),
                    "listed under particle " + std::to_string(q) + " but names particle " +
                        std::to_string(listed));
+      // The one-thread force path adds in contact order: the gather must too (same bits).
+      if (e > static_cast<std::size_t>(nl.offset[q]) && entry <= nl.contact_of[e - 1])
+        check.fail("/neighbors/contact_of", e, std::to_string(entry),
+                   "a particle's entries must ascend (previous " +
+                       std::to_string(nl.contact_of[e - 1]) + ")");
     }
 }
 

@@ -1,6 +1,10 @@
 // Contact list storage helpers.
 #include "contacts.hpp"
 
+#include <limits>
+#include <stdexcept>
+#include <string>
+
 namespace granwave {
 
 void ContactList::clear() {
@@ -10,7 +14,7 @@ void ContactList::clear() {
 void ContactList::resize(std::size_t n) {
   i.resize(n, 0);
   j.resize(n, 0);
-  shift.resize(n, IVec3::Zero());
+  shift.resize(n, ImageShift::Zero());
   shear_force.resize(n);
   rolling_moment.resize(n);
   twisting_moment.resize(n, 0.0);
@@ -20,10 +24,21 @@ void ContactList::resize(std::size_t n) {
 }
 
 void ContactList::push_back_key(std::int32_t ii, std::int32_t jj, const IVec3& s) {
+  const ImageShift stored = narrow_shift(s);
   resize(size() + 1);
   i.back() = ii;
   j.back() = jj;
-  shift.back() = s;
+  shift.back() = stored;
+}
+
+ImageShift narrow_shift(const IVec3& shift) {
+  constexpr int limit = std::numeric_limits<std::int16_t>::max();
+  for (int a = 0; a < 3; ++a)
+    if (shift[a] > limit || shift[a] < -limit)
+      throw std::out_of_range("contact image shift component " + std::to_string(shift[a]) +
+                              " beyond the ±" + std::to_string(limit) +
+                              " a contact stores: the cell is far narrower than a sphere");
+  return shift.cast<std::int16_t>();
 }
 
 bool canonical_pair(std::int32_t i, std::int32_t j, const IVec3& shift) {
@@ -35,7 +50,7 @@ bool canonical_pair(std::int32_t i, std::int32_t j, const IVec3& shift) {
 
 void ContactList::flip(std::size_t c) {
   std::swap(i[c], j[c]);
-  shift[c] = -shift[c];
+  shift[c] = narrow_shift(-IVec3(shift[c].cast<int>()));
   shear_force.set(c, -shear_force[c]);
   rolling_moment.set(c, -rolling_moment[c]);
   normal.set(c, -normal[c]);

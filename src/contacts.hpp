@@ -14,12 +14,18 @@ namespace granwave {
 // The orientation a pair is stored in: i < j, or for a self-image (i == j, through a periodic
 // image) the first non-zero shift component positive.
 bool canonical_pair(std::int32_t i, std::int32_t j, const IVec3& shift);
+inline bool canonical_pair(std::int32_t i, std::int32_t j, const ImageShift& shift) {
+  return canonical_pair(i, j, IVec3(shift.cast<int>()));
+}
+
+// The shift as stored; throws std::out_of_range for a component beyond ±32767.
+ImageShift narrow_shift(const IVec3& shift);
 
 struct ContactList {
   // key
   std::vector<std::int32_t> i;
   std::vector<std::int32_t> j;
-  std::vector<IVec3> shift;
+  std::vector<ImageShift> shift; // the image of j: d = x_j + h·shift − x_i
   // history: survives neighbour-list rebuilds, reset when the pair separates
   Vec3Array shear_force;               // F_s [N], on j from i, in the contact plane
   Vec3Array rolling_moment;            // M_r [N·m], on j from i, in the contact plane

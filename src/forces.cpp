@@ -1,13 +1,15 @@
 // Contact force evaluation: one pair kernel per contact-law type (visited once per evaluation),
-// then a per-particle gather in a fixed order (bit-identical for any thread count).
+// with the force and torque sums per particle in a fixed order (bit-identical for any thread
+// count): each contact's force and torques are computed once, in the vectorised law loop, and
+// added to its spheres as its block is done (evaluate_contacts says how threads share that).
 //
 // The pair kernel works on blocks of contacts in two passes: gather the pair's particle data
 // into plain arrays (one per component), then evaluate the law on all contacts of the block in
 // one branch-free loop the compiler vectorises (one contact per SIMD lane), reading the history
 // from and writing the results into the contact list's component arrays. A contact's result does
-// not depend on its block or lane: the vector and the scalar remainder code perform the same IEEE
-// operations in the same order (the build turns FMA contraction off), and a contact's block and
-// lane do not depend on the thread count.
+// not depend on its block or lane (which depend on the thread count): the vector and the scalar
+// remainder code perform the same IEEE operations in the same order (the build turns FMA
+// contraction off).
 #include "forces.hpp"
 
 #include "neighbor_list.hpp"
@@ -18,9 +20,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <omp.h>
 #include <stdexcept>
 #include <type_traits>
+#include <vector>
 
 namespace granwave {
 namespace {
@@ -47,6 +51,14 @@ struct ContactColumns {
   double* __restrict mt;                                      // M_t [N·m], history in and out
   double* __restrict overlap;                                 // δ [m], ≤ 0 apart
   double* __restrict fn;                                      // F_n [N]
+};
+
+// One block's contact forces and torques for the one-thread path, which adds them to the
+// particles straight from here (L1) instead of summing them again per particle.
+struct alignas(64) ForceBlock {
+  double fx[block_size], fy[block_size], fz[block_size];    // F on j [N]
+  double tix[block_size], tiy[block_size], tiz[block_size]; // τ_i [N·m]
+  double tjx[block_size], tjy[block_size], tjz[block_size]; // τ_j [N·m]
 };
 
 ContactColumns columns_at(ContactList& c, std::ptrdiff_t k) {
@@ -106,10 +118,12 @@ GRANWAVE_HOT_LOOP void load_block(std::ptrdiff_t begin, std::ptrdiff_t count, co
 // results are discarded by selects, never by branches. Bonded contacts (a fixed contact list
 // of linear springs) always count as touching: δ < 0 stretches the spring, F_n < 0 is tension.
 // Kinematics chooses the tangential relative velocity (physics.hpp) at compile time.
+// The block's forces and torques go to `out`, computed from the stored (kept) values with the
+// operations of ContactList::force and torque_on: the bits the gather gets.
 template <class Law, ShearKinematics Kinematics>
 GRANWAVE_HOT_LOOP void evaluate_block(std::ptrdiff_t count, const Law& law_parameters, double dt,
-                                      bool bonded, const ParticleBlock& b,
-                                      const ContactColumns& c) {
+                                      bool bonded, const ParticleBlock& b, const ContactColumns& c,
+                                      ForceBlock& out) {
   // A local copy: the law's parameters read through a reference might alias the contact
   // arrays, and the alias checks that would need are more than the vectoriser accepts.
   const Law law = law_parameters;
@@ -208,9 +222,88 @@ GRANWAVE_HOT_LOOP void evaluate_block(std::ptrdiff_t count, const Law& law_param
     c.mrz[l] = keep(r.history.rolling_moment.z);
     c.mt[l] = keep(r.history.twisting_moment);
     c.fn[l] = keep(r.normal_force);
+    {
+      const Triple nk{keep(n.x), keep(n.y), keep(n.z)};
+      const Triple fs{keep(r.history.shear_force.x), keep(r.history.shear_force.y),
+                      keep(r.history.shear_force.z)};
+      const Triple force = keep(r.normal_force) * nk + fs;
+      const Triple arm = cross(nk, fs);
+      const Triple torque_i_arm = (ri - 0.5 * overlap) * arm;
+      const Triple torque_j_arm = (rj - 0.5 * overlap) * arm;
+      Triple torque_i = -1.0 * torque_i_arm; // −ℓ a, exactly (−ℓ) a
+      Triple torque_j = -1.0 * torque_j_arm;
+      if constexpr (Law::has_rolling || Law::has_twisting) {
+        const Triple mr{keep(r.history.rolling_moment.x), keep(r.history.rolling_moment.y),
+                        keep(r.history.rolling_moment.z)};
+        const Triple moment = mr + keep(r.history.twisting_moment) * nk;
+        torque_i = -1.0 * moment - torque_i_arm;
+        torque_j = moment - torque_j_arm; // 1 · M is M
+      }
+      out.fx[l] = force.x;
+      out.fy[l] = force.y;
+      out.fz[l] = force.z;
+      out.tix[l] = torque_i.x;
+      out.tiy[l] = torque_i.y;
+      out.tiz[l] = torque_i.z;
+      out.tjx[l] = torque_j.x;
+      out.tjy[l] = torque_j.y;
+      out.tjz[l] = torque_j.z;
+    }
   }
 }
 
+// Force and torque sum of particle k over its contacts, in the gather index's order (ascending
+// contacts, i's entry before j's for a self-image), each contact's force and torque derived from
+// its stored fields (ContactList::force, torque_on).
+template <bool WithMoments>
+void gather_particle(std::ptrdiff_t k, Particles& p, const ContactList& c, const NeighborList& nl) {
+  const double radius = p.radius[k];
+  Vec3 f = Vec3::Zero();
+  Vec3 t = Vec3::Zero();
+  for (std::int32_t e = nl.offset[k]; e < nl.offset[k + 1]; ++e) {
+    // Branch-free on the side (i or j), which is random from entry to entry: ±F is exact.
+    const std::int32_t code = nl.contact_of[e];
+    const std::int32_t contact = code >> 1;
+    const double side = (code & 1) ? 1.0 : -1.0;
+    f += side * c.force(contact);
+    t += c.torque_on<WithMoments>(contact, side, radius);
+  }
+  p.force[k] = f;
+  p.torque[k] = t;
+}
+
+// Adds the block's contact forces and torques to its spheres, in contact order (i's before j's):
+// all of them when Alone (one thread), else only to the spheres this thread adds to.
+template <bool Alone>
+inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& f,
+                      const ContactList& c, Particles& p, const std::vector<std::uint8_t>& added,
+                      std::ptrdiff_t first, std::ptrdiff_t last) {
+  const auto adds = [&](std::int32_t k) {
+    return Alone || (k >= first && k < last && added[static_cast<std::size_t>(k)]);
+  };
+  for (std::ptrdiff_t l = 0; l < n; ++l) {
+    const Vec3 force(f.fx[l], f.fy[l], f.fz[l]);
+    const std::int32_t i = c.i[block + l];
+    const std::int32_t j = c.j[block + l];
+    if (adds(i)) {
+      p.force[i] += -1.0 * force;
+      p.torque[i] += Vec3(f.tix[l], f.tiy[l], f.tiz[l]);
+    }
+    if (adds(j)) {
+      p.force[j] += 1.0 * force;
+      p.torque[j] += Vec3(f.tjx[l], f.tjy[l], f.tjz[l]);
+    }
+  }
+}
+
+// The law on every contact, and each particle's force and torque sums, in one pass. Each thread
+// takes a contiguous range of particles and the contacts listed under them (the list is sorted
+// by i): it evaluates its contacts block by block, each contact's force and torques computed
+// once in the vectorised law loop, and adds them to both spheres when the sphere is its own and
+// has all its contacts in its range (most of them: the spatial order keeps neighbours close).
+// Such a sphere gets its contacts added in ascending order from zero, which is what the gather
+// of the others does after the barrier: the same operations, so the same bits for any number of
+// threads (one thread has no others).
 template <class Law, bool Deforming, ShearKinematics Kinematics>
 void evaluate_contacts(State& state, const Law& law, double dt) {
   // Hertz and Mindlin have no law for a stretched contact (√δ of a negative overlap).
@@ -219,57 +312,70 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
     throw std::invalid_argument(
         "a fixed (bonded) contact list needs linear normal and tangential springs: Hertz and "
         "Mindlin contacts cannot carry tension");
-  const Particles& p = state.particles;
+  constexpr bool with_moments = Law::has_rolling || Law::has_twisting;
+  Particles& p = state.particles;
   ContactList& c = state.contacts;
+  const NeighborList& nl = state.neighbors;
   const Mat3 h = state.cell.h;
   const Mat3 L = state.cell.velocity_gradient;
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(c.size());
-  const std::ptrdiff_t blocks = (count + block_size - 1) / block_size;
-#pragma omp parallel if (count >= parallel_threshold)
+  const std::ptrdiff_t particles = static_cast<std::ptrdiff_t>(p.size());
+  const bool team = count >= parallel_threshold && omp_get_max_threads() > 1 && !omp_in_parallel();
+  // 1: the sphere's sums are added as its contacts are evaluated; 0: gathered after the barrier.
+  std::vector<std::uint8_t> added(team ? p.size() : 0);
+#pragma omp parallel if (team)
   {
     ParticleBlock b; // per thread, on its stack: stays in L1
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t block = 0; block < blocks; ++block) {
-      const std::ptrdiff_t begin = block * block_size;
-      const std::ptrdiff_t n = std::min(block_size, count - begin);
-      load_block<Law, Deforming>(begin, n, p, c, h, L, b);
-      evaluate_block<Law, Kinematics>(n, law, dt, bonded, b, columns_at(c, begin));
-    }
-  }
-}
-
-// Force and torque sums of particles [begin, end) over their contacts, in the gather index's
-// fixed order. Each contact's force and torque are derived here from its stored normal force,
-// normal, history and overlap (ContactList::force, torque_on, the functions the outputs use).
-template <bool WithMoments>
-GRANWAVE_HOT_LOOP void gather_range(std::ptrdiff_t begin, std::ptrdiff_t end, Particles& p,
-                                    const ContactList& c, const NeighborList& nl) {
-  for (std::ptrdiff_t k = begin; k < end; ++k) {
-    const double radius = p.radius[k];
-    Vec3 f = Vec3::Zero();
-    Vec3 t = Vec3::Zero();
-    for (std::int32_t e = nl.offset[k]; e < nl.offset[k + 1]; ++e) {
-      // Branch-free on the side (i or j), which is random from entry to entry: ±F is exact.
-      const std::int32_t code = nl.contact_of[e];
-      const std::int32_t contact = code >> 1;
-      const double side = (code & 1) ? 1.0 : -1.0;
-      f += side * c.force(contact);
-      t += c.torque_on<WithMoments>(contact, side, radius);
-    }
-    p.force[k] = f;
-    p.torque[k] = t;
-  }
-}
-
-template <bool WithMoments> void gather(State& state) {
-  Particles& p = state.particles;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel if (n >= parallel_threshold)
-  {
+    ForceBlock f;
     const std::ptrdiff_t threads = omp_get_num_threads();
     const std::ptrdiff_t rank = omp_get_thread_num();
-    gather_range<WithMoments>(n * rank / threads, n * (rank + 1) / threads, p, state.contacts,
-                              state.neighbors);
+    const std::ptrdiff_t first = particles * rank / threads;
+    const std::ptrdiff_t last = particles * (rank + 1) / threads;
+    // The contacts listed under particles [first, last) when the list is sorted by i; otherwise
+    // (a bonded list as given) monotone split points still cover every contact once, and more
+    // spheres are gathered.
+    const auto split = [&](std::ptrdiff_t t) {
+      if (t == threads) return count;
+      std::ptrdiff_t at = 0;
+      for (std::ptrdiff_t s = 1; s <= t; ++s) {
+        const std::ptrdiff_t particle = particles * s / threads;
+        const auto below = [particle](std::int32_t i) { return i < particle; };
+        at = std::max(at, static_cast<std::ptrdiff_t>(
+                              std::partition_point(c.i.begin(), c.i.end(), below) - c.i.begin()));
+      }
+      return at;
+    };
+    const std::ptrdiff_t begin = split(rank);
+    const std::ptrdiff_t end = split(rank + 1);
+    const bool alone = threads == 1;
+    // A sphere's gather entries ascend (checkpoint_validation checks it): its first and last
+    // entry bound its contacts.
+    if (alone) {
+      std::fill(p.force.begin(), p.force.end(), Vec3::Zero());
+      std::fill(p.torque.begin(), p.torque.end(), Vec3::Zero());
+    }
+    for (std::ptrdiff_t k = first; k < last && !alone; ++k) {
+      const std::int32_t e0 = nl.offset[k], e1 = nl.offset[k + 1];
+      const bool own =
+          e0 == e1 || ((nl.contact_of[e0] >> 1) >= begin && (nl.contact_of[e1 - 1] >> 1) < end);
+      added[k] = own;
+      if (own) {
+        p.force[k] = Vec3::Zero();
+        p.torque[k] = Vec3::Zero();
+      }
+    }
+    for (std::ptrdiff_t block = begin; block < end; block += block_size) {
+      const std::ptrdiff_t n = std::min(block_size, end - block);
+      load_block<Law, Deforming>(block, n, p, c, h, L, b);
+      evaluate_block<Law, Kinematics>(n, law, dt, bonded, b, columns_at(c, block), f);
+      if (alone)
+        add_block<true>(block, n, f, c, p, added, first, last);
+      else
+        add_block<false>(block, n, f, c, p, added, first, last);
+    }
+#pragma omp barrier
+    for (std::ptrdiff_t k = first; k < last && !alone; ++k)
+      if (!added[k]) gather_particle<with_moments>(k, p, c, nl);
   }
 }
 
@@ -293,7 +399,6 @@ void evaluate(State& state, const Physics& physics, double dt) {
           if (ratcheting_free) evaluate_contacts<Law, ratcheting>(state, law, dt, deforming);
         if (!Law::has_tangential || !ratcheting_free)
           evaluate_contacts<Law, ShearKinematics::contact_point>(state, law, dt, deforming);
-        gather<Law::has_rolling || Law::has_twisting>(state);
       },
       physics.law);
   if (!state.walls.empty()) add_wall_forces(state, physics, dt);

@@ -236,7 +236,7 @@ void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
   old_keys.reserve(old_count);
   for (std::size_t c = 0; c < old_count; ++c) {
     if (!contacts.touching(c)) continue;
-    const IVec3 s = contacts.shift[c] + jump[contacts.j[c]] - jump[contacts.i[c]];
+    const IVec3 s = contacts.shift[c].cast<int>() + jump[contacts.j[c]] - jump[contacts.i[c]];
     old_keys.emplace_back(key_of(contacts.i[c], contacts.j[c], s), c);
   }
   std::sort(old_keys.begin(), old_keys.end());
@@ -246,7 +246,7 @@ void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
   for (std::size_t c = 0; c < pairs.size(); ++c) {
     fresh.i[c] = pairs[c].i;
     fresh.j[c] = pairs[c].j;
-    fresh.shift[c] = pairs[c].shift;
+    fresh.shift[c] = narrow_shift(pairs[c].shift);
     const Key k = key_of(pairs[c].i, pairs[c].j, pairs[c].shift);
     auto it = std::lower_bound(old_keys.begin(), old_keys.end(), std::make_pair(k, std::size_t{0}));
     if (it != old_keys.end() && it->first == k) {

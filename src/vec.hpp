@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace granwave {
@@ -11,6 +12,9 @@ namespace granwave {
 using Vec3 = Eigen::Vector3d;  // a 3-vector in SI units of its field
 using Mat3 = Eigen::Matrix3d;  // a 3x3 tensor
 using IVec3 = Eigen::Vector3i; // an integer lattice shift (periodic image)
+// A contact's image shift as stored (6 bytes): a neighbour search reaches a few images, and
+// ±32767 would need a cell 16,000 times narrower than a sphere (contacts.hpp narrows, checked).
+using ImageShift = Eigen::Matrix<std::int16_t, 3, 1>;
 
 inline Mat3 outer(const Vec3& a, const Vec3& b) {
   return a * b.transpose();

@@ -88,7 +88,8 @@ State make_state(std::size_t particles, std::size_t contacts, std::uint64_t seed
   for (std::size_t k = 0; k < contacts; ++k) {
     c.i.push_back(random.index(n));
     c.j.push_back(random.index(n));
-    c.shift.emplace_back(static_cast<int>(k % 3) - 1, -2 * static_cast<int>(k), 1 << 30);
+    c.shift.push_back(
+        narrow_shift(IVec3(static_cast<int>(k % 3) - 1, -2 * static_cast<int>(k), 32767)));
     c.shear_force.push_back(random.vec());
     c.rolling_moment.push_back(random.vec());
     c.twisting_moment.push_back(random());
@@ -331,6 +332,45 @@ TEST_F(CheckpointTest, CheckpointWithTheRemovedDissipatedEnergyStillLoads) {
     H5Sclose(space);
   });
   expect_bit_identical(state, read_checkpoint(file));
+}
+
+TEST_F(CheckpointTest, CheckpointWithStoredContactOutputsStillLoads) {
+  // Checkpoints written before the contact list stopped storing k_n, k_t and U hold them as
+  // datasets: they are not read (the values follow from the stored state) and the file loads.
+  const State state = make_state(3, 2, 5);
+  const fs::path file = write_old_checkpoint(state, [](hid_t h5) {
+    for (const char* name : {"/contacts/normal_stiffness", "/contacts/tangential_stiffness",
+                             "/contacts/potential_energy"}) {
+      const hsize_t size = 2;
+      const hid_t space = H5Screate_simple(1, &size, nullptr);
+      const hid_t set =
+          H5Dcreate2(h5, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      const double values[2] = {1.0, 2.0};
+      EXPECT_GE(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values), 0);
+      H5Dclose(set);
+      H5Sclose(space);
+    }
+  });
+  expect_bit_identical(state, read_checkpoint(file));
+}
+
+TEST_F(CheckpointTest, ImageShiftBeyondWhatAContactStoresIsInputError) {
+  // The file holds shifts as int32, a contact as int16: a component beyond ±32767 is refused
+  // by name, never wrapped.
+  const fs::path file = write_old_checkpoint(make_state(4, 2, 9), [](hid_t h5) {
+    const hid_t set = H5Dopen2(h5, "/contacts/shift", H5P_DEFAULT);
+    const std::int32_t values[6] = {0, 0, 1, 0, 40000, 0};
+    EXPECT_GE(H5Dwrite(set, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, values), 0);
+    H5Dclose(set);
+  });
+  try {
+    read_checkpoint(file);
+    FAIL() << "no exception";
+  } catch (const InputError& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find("'/contacts/shift' index 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("40000"), std::string::npos) << what;
+  }
 }
 
 TEST_F(CheckpointTest, CheckpointWithoutIdsLoadsInPackingOrder) {

@@ -88,8 +88,8 @@ TEST(CheckpointValidation, ContactKeysAndShiftsAreCaught) {
   expect_rejected([](State& s) { s.contacts.j[1] = 4; }, {"/contacts/j", "index 1", "4"});
   expect_rejected([](State& s) { std::swap(s.contacts.i[0], s.contacts.j[0]); },
                   {"/contacts/j", "i = 1 <= j"});
-  expect_rejected([](State& s) { s.contacts.shift[0] = IVec3(0, 1 << 30, 0); },
-                  {"/contacts/shift", "1073741824"});
+  expect_rejected([](State& s) { s.contacts.shift[0] = ImageShift(0, 30000, 0); },
+                  {"/contacts/shift", "30000"});
   expect_rejected([](State& s) { s.contacts.j[0] = s.contacts.i[0]; },
                   {"/contacts/shift", "non-zero image shift"});
   expect_rejected([](State& s) { s.contacts.overlap.pop_back(); },
@@ -163,6 +163,28 @@ TEST(StabilityGuard, SeesAnInfiniteKineticEnergy) {
   s.particles.velocity[1] = Vec3::Zero();
   StabilityGuard fresh;
   EXPECT_NO_THROW(fresh.check(s, physics));
+}
+
+// Both force paths add a particle's contacts in ascending order (forces.cpp): a gather index
+// listing them otherwise would make the results depend on the thread count.
+TEST(CheckpointValidation, GatherEntriesOutOfOrderAreRejected) {
+  State s = valid_state();
+  s.particles.position[2] = Vec3(4.8, 1, 1); // now (0, 1) and (1, 2): particle 1 has two entries
+  rebuild(s.neighbors, s.particles, s.cell, s.contacts);
+  const NeighborList& nl = s.neighbors;
+  std::size_t middle = 0; // the sphere with two contacts (wherever an order put it)
+  while (middle < 4 && nl.offset[middle + 1] - nl.offset[middle] != 2)
+    ++middle;
+  ASSERT_LT(middle, 4u);
+  EXPECT_NO_THROW(validate_state(s, "checkpoint 'x.h5'"));
+  std::swap(s.neighbors.contact_of[nl.offset[middle]],
+            s.neighbors.contact_of[nl.offset[middle] + 1]);
+  try {
+    validate_state(s, "checkpoint 'x.h5'");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("entries must ascend"), std::string::npos) << e.what();
+  }
 }
 
 } // namespace

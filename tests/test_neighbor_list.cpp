@@ -162,7 +162,7 @@ TEST(NeighborList, SpatialOrderRelabelsWithoutChangingTheDynamics) {
     if (!ordered.contacts.touching(c)) continue;
     int i = b.id[static_cast<std::size_t>(ordered.contacts.i[c])];
     int j = b.id[static_cast<std::size_t>(ordered.contacts.j[c])];
-    IVec3 s = ordered.contacts.shift[c];
+    IVec3 s = ordered.contacts.shift[c].cast<int>();
     double sign = 1.0;
     if (!canonical_pair(i, j, s)) {
       std::swap(i, j);
@@ -217,6 +217,17 @@ TEST(NeighborList, SpatialOrderResumesBitIdentically) {
   EXPECT_TRUE(same(r.particles.position, s.particles.position));
   EXPECT_TRUE(same(r.particles.angular_velocity, s.particles.angular_velocity));
   EXPECT_EQ(r.contacts.shear_force, s.contacts.shear_force);
+}
+
+// A contact stores its image shift in 16 bits: exactly within ±32767, refused beyond (a cell that
+// narrow would be a malformed input, not a rounding).
+TEST(ContactList, ImageShiftIsStoredExactlyOrRefused) {
+  const IVec3 widest(-32767, 0, 32767);
+  EXPECT_EQ(IVec3(narrow_shift(widest).cast<int>()), widest);
+  EXPECT_THROW(narrow_shift(IVec3(0, 32768, 0)), std::out_of_range);
+  EXPECT_THROW(narrow_shift(IVec3(-40000, 0, 0)), std::out_of_range);
+  ContactList c;
+  EXPECT_THROW(c.push_back_key(0, 1, IVec3(1 << 20, 0, 0)), std::out_of_range);
 }
 
 } // namespace

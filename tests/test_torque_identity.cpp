@@ -119,7 +119,8 @@ TEST(TorqueIdentity, LatticeShiftOfSomeParticlesKeepsHistoryThroughRebuild) {
     b.particles.position[k] += b.cell.image_offset(jump[k]);
   }
   for (std::size_t c = 0; c < b.contacts.size(); ++c)
-    b.contacts.shift[c] += jump[b.contacts.i[c]] - jump[b.contacts.j[c]];
+    b.contacts.shift[c] = narrow_shift(b.contacts.shift[c].cast<int>() + jump[b.contacts.i[c]] -
+                                       jump[b.contacts.j[c]]);
   rebuild(a.neighbors, a.particles, a.cell, a.contacts);
   rebuild(b.neighbors, b.particles, b.cell, b.contacts);
   ASSERT_EQ(a.contacts.size(), b.contacts.size());

@@ -52,7 +52,7 @@ State base_state(std::size_t n, std::size_t m) {
     const auto i = static_cast<std::int32_t>(k % (n - 1));
     c.i.push_back(i);
     c.j.push_back(i + 1);
-    c.shift.push_back(IVec3::Zero());
+    c.shift.push_back(ImageShift::Zero());
     for (Vec3Array* a : {&c.shear_force, &c.rolling_moment, &c.normal})
       a->push_back(Vec3::Zero());
     for (std::vector<double>* a : {&c.twisting_moment, &c.overlap, &c.normal_force})
@@ -128,7 +128,8 @@ void damage(State& s, std::uint8_t field, std::uint32_t index, std::uint64_t raw
     damage_entry(c.j, index, i32);
     break;
   case 11:
-    if (!c.shift.empty()) c.shift[index % c.shift.size()][index % 3] = i32;
+    if (!c.shift.empty())
+      c.shift[index % c.shift.size()][index % 3] = static_cast<std::int16_t>(i32);
     break;
   case 12:
     damage_entry(nl.offset, index, i32);
