@@ -348,12 +348,12 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
     const std::ptrdiff_t begin = split(rank);
     const std::ptrdiff_t end = split(rank + 1);
     const bool alone = threads == 1;
-    // A sphere's gather entries ascend (checkpoint_validation checks it): its first and last
-    // entry bound its contacts.
     if (alone) {
       std::fill(p.force.begin(), p.force.end(), Vec3::Zero());
       std::fill(p.torque.begin(), p.torque.end(), Vec3::Zero());
     }
+    // A sphere's gather entries ascend (checkpoint_validation checks it): its first and last
+    // entry bound its contacts.
     for (std::ptrdiff_t k = first; k < last && !alone; ++k) {
       const std::int32_t e0 = nl.offset[k], e1 = nl.offset[k + 1];
       const bool own =
