@@ -323,30 +323,42 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
   const bool team = count >= parallel_threshold && omp_get_max_threads() > 1 && !omp_in_parallel();
   // 1: the sphere's sums are added as its contacts are evaluated; 0: gathered after the barrier.
   std::vector<std::uint8_t> added(team ? p.size() : 0);
+  // Per thread, its spheres to gather; after the barrier every thread takes an equal share.
+  std::vector<std::vector<std::int32_t>> to_gather(team ? omp_get_max_threads() : 1);
 #pragma omp parallel if (team)
   {
     ParticleBlock b; // per thread, on its stack: stays in L1
     ForceBlock f;
     const std::ptrdiff_t threads = omp_get_num_threads();
     const std::ptrdiff_t rank = omp_get_thread_num();
-    const std::ptrdiff_t first = particles * rank / threads;
-    const std::ptrdiff_t last = particles * (rank + 1) / threads;
-    // The contacts listed under particles [first, last) when the list is sorted by i; otherwise
-    // (a bonded list as given) monotone split points still cover every contact once, and more
-    // spheres are gathered.
-    const auto split = [&](std::ptrdiff_t t) {
-      if (t == threads) return count;
+    // Equal shares of contacts: thread t takes the spheres from the i of contact count·t/T on,
+    // and the contacts listed under them (those with i ≥ that sphere, the list being sorted by
+    // i). For a list not sorted by i (a bonded list as given) the split points are made
+    // monotone, so the ranges still cover every sphere and contact once, and more spheres are
+    // gathered.
+    const auto first_sphere = [&](std::ptrdiff_t t) {
+      if (t == threads) return particles;
       std::ptrdiff_t at = 0;
-      for (std::ptrdiff_t s = 1; s <= t; ++s) {
-        const std::ptrdiff_t particle = particles * s / threads;
-        const auto below = [particle](std::int32_t i) { return i < particle; };
-        at = std::max(at, static_cast<std::ptrdiff_t>(
-                              std::partition_point(c.i.begin(), c.i.end(), below) - c.i.begin()));
-      }
+      for (std::ptrdiff_t s = 1; s <= t; ++s)
+        at = std::max<std::ptrdiff_t>(at, c.i[static_cast<std::size_t>(count * s / threads)]);
       return at;
     };
-    const std::ptrdiff_t begin = split(rank);
-    const std::ptrdiff_t end = split(rank + 1);
+    const std::ptrdiff_t first = first_sphere(rank);
+    const std::ptrdiff_t last = first_sphere(rank + 1);
+    const auto first_contact = [&](std::ptrdiff_t sphere) {
+      const auto below = [sphere](std::int32_t i) { return i < sphere; };
+      return static_cast<std::ptrdiff_t>(std::partition_point(c.i.begin(), c.i.end(), below) -
+                                         c.i.begin());
+    };
+    const auto contact_split = [&](std::ptrdiff_t t) {
+      if (t == threads) return count;
+      std::ptrdiff_t at = 0;
+      for (std::ptrdiff_t s = 1; s <= t; ++s)
+        at = std::max(at, first_contact(first_sphere(s)));
+      return at;
+    };
+    const std::ptrdiff_t begin = contact_split(rank);
+    const std::ptrdiff_t end = contact_split(rank + 1);
     const bool alone = threads == 1;
     if (alone) {
       std::fill(p.force.begin(), p.force.end(), Vec3::Zero());
@@ -362,6 +374,8 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
       if (own) {
         p.force[k] = Vec3::Zero();
         p.torque[k] = Vec3::Zero();
+      } else {
+        to_gather[rank].push_back(static_cast<std::int32_t>(k));
       }
     }
     for (std::ptrdiff_t block = begin; block < end; block += block_size) {
@@ -374,8 +388,19 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
         add_block<false>(block, n, f, c, p, added, first, last);
     }
 #pragma omp barrier
-    for (std::ptrdiff_t k = first; k < last && !alone; ++k)
-      if (!added[k]) gather_particle<with_moments>(k, p, c, nl);
+    // Any thread may sum any of these spheres (it writes only that sphere's sums): equal shares
+    // of the threads' lists, concatenated.
+    std::size_t total = 0;
+    for (std::ptrdiff_t t = 0; t < threads && !alone; ++t)
+      total += to_gather[t].size();
+    const std::size_t from = total * rank / threads, to = total * (rank + 1) / threads;
+    std::size_t offset = 0;
+    for (std::ptrdiff_t t = 0; t < threads && !alone; ++t) {
+      const std::vector<std::int32_t>& list = to_gather[t];
+      for (std::size_t q = std::max(from, offset); q < std::min(to, offset + list.size()); ++q)
+        gather_particle<with_moments>(list[q - offset], p, c, nl);
+      offset += list.size();
+    }
   }
 }
 

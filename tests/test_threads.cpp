@@ -1,15 +1,25 @@
 // Results are bit-identical for any OpenMP thread count, on a system large enough that every
 // parallel loop of the step really runs in parallel (above parallel_threshold).
 #include "src/integrator.hpp"
+#include "src/neighbor_list.hpp"
 #include "src/packing.hpp"
 
+#include <algorithm>
 #include <gtest/gtest.h>
+#include <numeric>
 #include <omp.h>
+#include <random>
 
 namespace granwave {
 namespace {
 
-TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
+// 2,000 spheres compressed by the cell: contacts form and slide.
+struct Compressed {
+  State state;
+  Physics physics;
+};
+
+Compressed compressed_packing() {
   GeneratePacking g;
   g.count = 2000;
   g.diameter.distribution = "uniform";
@@ -17,14 +27,15 @@ TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
   g.diameter.max = 80e-6;
   g.solid_fraction = 0.45;
   const Packing packing = generate_loose_packing(g, 5);
-  State start;
+  Compressed out;
+  State& start = out.state;
   start.cell = packing.cell;
   for (std::size_t k = 0; k < packing.radius.size(); ++k)
     start.particles.add_sphere(packing.position[k], packing.radius[k], 2500.0);
   start.neighbors.skin = 4e-6;
   start.neighbors.spatial_order = true; // as `granwave run`
   const double e = 70e9, nu = 0.2, shear = e / (2 * (1 + nu));
-  Physics ph;
+  Physics& ph = out.physics;
   ph.law = compose_contact_law(HertzNormal{e / (2 * (1 - nu * nu))},
                                MindlinTangential{shear / (2 * (2 - nu)), 0.4},
                                ElasticPlasticRolling{5e-6, 0.4}, ElasticTwisting{5e-6});
@@ -32,6 +43,13 @@ TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
   ph.time_step = 1e-9;
   start.cell.velocity_gradient = -2e4 * Mat3::Identity(); // compress: contacts form and slide
   prepare(start, ph);
+  return out;
+}
+
+TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
+  const Compressed packing = compressed_packing();
+  const State& start = packing.state;
+  const Physics& ph = packing.physics;
 
   const int threads = omp_get_max_threads();
   State one = start;
@@ -73,6 +91,55 @@ TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(one.cell.h, two.cell.h);
   EXPECT_EQ(one.boundary_work, two.boundary_work);
   EXPECT_EQ(two.thread_tuner.steps_team, 400); // the team really ran
+}
+
+// The force sums do not rely on the list being sorted by i (a bonded list is as given): on a
+// list in random order, one thread and two give the same bits, and every sphere gets each of its
+// contacts once, in its gather index's order (the reference adds ContactList::force and
+// torque_on of the stored fields in that order: what both paths must have added).
+TEST(Threads, ForceSumsOnAListInRandomOrder) {
+  Compressed packing = compressed_packing();
+  State& s = packing.state;
+  for (int k = 0; k < 50; ++k)
+    advance(s, packing.physics); // histories build up
+  const ContactList sorted = s.contacts;
+  std::vector<std::size_t> order(sorted.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(7));
+  ContactList shuffled;
+  for (const std::size_t c : order) {
+    shuffled.push_back_key(sorted.i[c], sorted.j[c], sorted.shift[c].cast<int>());
+    shuffled.copy_state(shuffled.size() - 1, sorted, c);
+  }
+  s.contacts = shuffled;
+  rebuild_gather_index(s.neighbors, s.particles.size(), s.contacts);
+  ASSERT_GE(s.contacts.size(), static_cast<std::size_t>(parallel_threshold));
+
+  const int threads = omp_get_max_threads();
+  State one = s, two = s;
+  omp_set_num_threads(1);
+  compute_forces(one, packing.physics);
+  omp_set_num_threads(2);
+  compute_forces(two, packing.physics);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(one.particles.force, two.particles.force);
+  EXPECT_EQ(one.particles.torque, two.particles.torque);
+  EXPECT_EQ(one.contacts.shear_force, two.contacts.shear_force);
+  EXPECT_EQ(one.contacts.normal, two.contacts.normal);
+  for (const State* x : {&one, &two}) {
+    const NeighborList& nl = x->neighbors;
+    for (std::size_t k = 0; k < x->particles.size(); ++k) {
+      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+      for (std::int32_t e = nl.offset[k]; e < nl.offset[k + 1]; ++e) {
+        const std::int32_t contact = nl.contact_of[e] >> 1;
+        const double side = (nl.contact_of[e] & 1) ? 1.0 : -1.0;
+        f += side * x->contacts.force(contact);
+        t += x->contacts.torque_on(contact, side, x->particles.radius[k]);
+      }
+      ASSERT_EQ(x->particles.force[k], f) << k;
+      ASSERT_EQ(x->particles.torque[k], t) << k;
+    }
+  }
 }
 
 } // namespace
