@@ -1,5 +1,5 @@
 // Google Benchmark on the cached bench packing (run `granwave bench` once to make it, else it
-// is made here): the contact kernel alone (force evaluation + gather), and the whole step.
+// is made here): the contact kernel alone (force evaluation and sums), and the whole step.
 #include "app/bench_packing.hpp"
 #include "src/integrator.hpp"
 

@@ -1,5 +1,5 @@
-// Contact forces of a State (forces.cpp): the contact law on every listed pair, then F, τ
-// gathered per particle in a fixed order (bit-identical for any thread count).
+// Contact forces of a State (forces.cpp): the contact law on every listed pair, and F, τ summed
+// per particle in a fixed order (bit-identical for any thread count).
 #pragma once
 
 #include "physics.hpp"
@@ -9,7 +9,7 @@
 
 namespace granwave {
 
-// Evaluates every contact of the Verlet list and gathers F, τ per particle (fixed order).
+// Evaluates every contact of the Verlet list and sums F, τ per particle (fixed order).
 // Uses particle velocities as the ones that moved positions over the last step of length
 // `physics.time_step`; call prepare() after changing a State by hand. Throws
 // std::invalid_argument for a fixed (bonded) contact list under a law that cannot carry
