@@ -297,13 +297,13 @@ inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& 
 }
 
 // The law on every contact, and each particle's force and torque sums, in one pass. Each thread
-// takes a contiguous range of particles and the contacts listed under them (the list is sorted
-// by i): it evaluates its contacts block by block, each contact's force and torques computed
-// once in the vectorised law loop, and adds them to both spheres when the sphere is its own and
-// has all its contacts in its range (most of them: the spatial order keeps neighbours close).
-// Such a sphere gets its contacts added in ascending order from zero, which is what the gather
-// of the others does after the barrier: the same operations, so the same bits for any number of
-// threads (one thread has no others).
+// takes a contiguous range of spheres and the contacts listed under them (the list is sorted by
+// i), an equal share of the contacts: it evaluates them block by block, each contact's force
+// and torques computed once in the vectorised law loop, and adds them to both spheres when the
+// sphere is its own and has all its contacts in its range (most of them: the spatial order keeps
+// neighbours close). Such a sphere gets its contacts added in ascending order from zero, which
+// is what the gather of the others does after the barrier: the same operations, so the same
+// bits for any number of threads (one thread has no others).
 template <class Law, bool Deforming, ShearKinematics Kinematics>
 void evaluate_contacts(State& state, const Law& law, double dt) {
   // Hertz and Mindlin have no law for a stretched contact (√δ of a negative overlap).
