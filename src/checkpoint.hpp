@@ -31,10 +31,12 @@ std::string scene_fingerprint(const std::string& scene_text);
 //   /particles/{radius,mass,inertia}                                     N double
 //   /particles/motion                                                    N uint8 (Motion)
 //   /contacts/{i,j}                                                      C int32
-//   /contacts/shift                                                      C×3 int32
-//   /contacts/{shear_force,rolling_moment,normal,branch,force,torque_i,torque_j}  C×3 double
-//   /contacts/{twisting_moment,overlap,normal_force,normal_stiffness,
-//              tangential_stiffness,potential_energy}                    C double
+//   /contacts/shift                                                      C×3 int32 (|s| ≤ 32767)
+//   /contacts/{shear_force,rolling_moment,normal}                        C×3 double
+//   /contacts/{twisting_moment,overlap,normal_force}                     C double
+//   /contacts/{branch,force,torque_i,torque_j}                           C×3 double, derived
+//     from the above and the positions for readers of the file; not read back (older files
+//     also hold normal_stiffness, tangential_stiffness, potential_energy: not read either)
 //   /cell/{h,velocity_gradient}                                          3×3 double, row-major
 //   /neighbors/{skin,max_radius} double, /neighbors/{builds} int64, /neighbors/fixed uint8,
 //   /neighbors/reference_position M×3, /neighbors/reference_h 3×3, /neighbors/{offset,contact_of}
