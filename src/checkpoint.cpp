@@ -170,12 +170,18 @@ void write_state(hid_t file, const State& state, const CheckpointMeta& meta) {
   write_array(file, "/contacts/normal_force", c.normal_force, "N");
   // For readers of the file (Love–Weber stress, pictures): derived from the fields above and the
   // positions, as the step computes them; never read back.
+  // A key naming no particle (a state the reader will refuse) gets NaN where particles enter.
   std::vector<Vec3> branch(c.size()), force(c.size()), torque_i(c.size()), torque_j(c.size());
+  const auto names_particle = [&](std::int32_t index) {
+    return index >= 0 && static_cast<std::size_t>(index) < p.size();
+  };
+  const Vec3 unknown = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   for (std::size_t k = 0; k < c.size(); ++k) {
-    branch[k] = contact_branch(state, k);
+    const bool keyed = names_particle(c.i[k]) && names_particle(c.j[k]);
+    branch[k] = keyed ? contact_branch(state, k) : unknown;
     force[k] = c.force(k);
-    torque_i[k] = contact_torque_i(state, k);
-    torque_j[k] = contact_torque_j(state, k);
+    torque_i[k] = keyed ? contact_torque_i(state, k) : unknown;
+    torque_j[k] = keyed ? contact_torque_j(state, k) : unknown;
   }
   write_vectors(file, "/contacts/branch", branch, "m");
   write_vectors(file, "/contacts/force", force, "N");
