@@ -359,13 +359,11 @@ State read_state(hid_t file) {
   const std::vector<IVec3> shift = read_vectors<IVec3>(file, "/contacts/shift");
   c.shift.resize(shift.size());
   for (std::size_t k = 0; k < shift.size(); ++k) {
-    for (int a = 0; a < 3; ++a)
-      if (shift[k][a] > std::numeric_limits<std::int16_t>::max() ||
-          shift[k][a] < -std::numeric_limits<std::int16_t>::max())
-        throw Hdf5Error("dataset '/contacts/shift' index " + std::to_string(k) + ": value " +
-                        std::to_string(shift[k][a]) + " (component " + std::to_string(a) +
-                        "): beyond the +-32767 images a contact stores");
-    c.shift[k] = narrow_shift(shift[k]);
+    try {
+      c.shift[k] = narrow_shift(shift[k]);
+    } catch (const std::out_of_range& e) {
+      throw Hdf5Error("dataset '/contacts/shift' index " + std::to_string(k) + ": " + e.what());
+    }
   }
   c.shear_force.assign(read_vectors<Vec3>(file, "/contacts/shear_force"));
   c.rolling_moment.assign(read_vectors<Vec3>(file, "/contacts/rolling_moment"));

@@ -35,9 +35,9 @@ ImageShift narrow_shift(const IVec3& shift) {
   constexpr int limit = std::numeric_limits<std::int16_t>::max();
   for (int a = 0; a < 3; ++a)
     if (shift[a] > limit || shift[a] < -limit)
-      throw std::out_of_range("contact image shift component " + std::to_string(shift[a]) +
-                              " beyond the ±" + std::to_string(limit) +
-                              " a contact stores: the cell is far narrower than a sphere");
+      throw std::out_of_range("value " + std::to_string(shift[a]) + " (component " +
+                              std::to_string(a) + "): an image shift beyond the +-" +
+                              std::to_string(limit) + " a contact stores");
   return shift.cast<std::int16_t>();
 }
 
