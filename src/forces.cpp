@@ -252,37 +252,32 @@ GRANWAVE_HOT_LOOP void evaluate_block(std::ptrdiff_t count, const Law& law_param
   }
 }
 
-// Numbers per contact in the scratch of the threaded sums: F on j, τ_i, τ_j.
-constexpr std::ptrdiff_t scratch_stride = 9;
-
 // Force and torque sum of particle k over its contacts, in the gather index's order (ascending
-// contacts, i's entry before j's for a self-image), from the contacts' forces and torques the
-// law loop left in `scratch`: ±F and τ_i or τ_j, the terms and order add_block would have used.
-void gather_particle(std::ptrdiff_t k, Particles& p, const NeighborList& nl,
-                     const double* scratch) {
+// contacts, i's entry before j's for a self-image), each contact's force and torque derived from
+// its stored fields (ContactList::force, torque_on).
+template <bool WithMoments>
+void gather_particle(std::ptrdiff_t k, Particles& p, const ContactList& c, const NeighborList& nl) {
+  const double radius = p.radius[k];
   Vec3 f = Vec3::Zero();
   Vec3 t = Vec3::Zero();
   for (std::int32_t e = nl.offset[k]; e < nl.offset[k + 1]; ++e) {
     // Branch-free on the side (i or j), which is random from entry to entry: ±F is exact.
     const std::int32_t code = nl.contact_of[e];
-    const double* s = scratch + scratch_stride * (code >> 1);
-    const bool on_j = (code & 1) != 0;
-    const double side = on_j ? 1.0 : -1.0;
-    const double* torque = on_j ? s + 6 : s + 3;
-    f += side * Vec3(s[0], s[1], s[2]);
-    t += Vec3(torque[0], torque[1], torque[2]);
+    const std::int32_t contact = code >> 1;
+    const double side = (code & 1) ? 1.0 : -1.0;
+    f += side * c.force(contact);
+    t += c.torque_on<WithMoments>(contact, side, radius);
   }
   p.force[k] = f;
   p.torque[k] = t;
 }
 
 // Adds the block's contact forces and torques to its spheres, in contact order (i's before j's):
-// all of them when Alone (one thread), else only to the spheres this thread adds to; a contact
-// with a sphere summed after the barrier leaves its force and torques in `scratch`.
+// all of them when Alone (one thread), else only to the spheres this thread adds to.
 template <bool Alone>
 inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& f,
                       const ContactList& c, Particles& p, const std::vector<std::uint8_t>& added,
-                      std::ptrdiff_t first, std::ptrdiff_t last, double* scratch) {
+                      std::ptrdiff_t first, std::ptrdiff_t last) {
   const auto adds = [&](std::int32_t k) {
     return Alone || (k >= first && k < last && added[static_cast<std::size_t>(k)]);
   };
@@ -290,29 +285,13 @@ inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& 
     const Vec3 force(f.fx[l], f.fy[l], f.fz[l]);
     const std::int32_t i = c.i[block + l];
     const std::int32_t j = c.j[block + l];
-    const bool adds_i = adds(i);
-    const bool adds_j = adds(j);
-    if (adds_i) {
+    if (adds(i)) {
       p.force[i] += -1.0 * force;
       p.torque[i] += Vec3(f.tix[l], f.tiy[l], f.tiz[l]);
     }
-    if (adds_j) {
+    if (adds(j)) {
       p.force[j] += 1.0 * force;
       p.torque[j] += Vec3(f.tjx[l], f.tjy[l], f.tjz[l]);
-    }
-    if constexpr (!Alone) {
-      if (!adds_i || !adds_j) {
-        double* s = scratch + scratch_stride * (block + l);
-        s[0] = f.fx[l];
-        s[1] = f.fy[l];
-        s[2] = f.fz[l];
-        s[3] = f.tix[l];
-        s[4] = f.tiy[l];
-        s[5] = f.tiz[l];
-        s[6] = f.tjx[l];
-        s[7] = f.tjy[l];
-        s[8] = f.tjz[l];
-      }
     }
   }
 }
@@ -323,10 +302,8 @@ inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& 
 // and torques computed once in the vectorised law loop, and adds them to both spheres when the
 // sphere is its own and has all its contacts in its range (most of them: the spatial order keeps
 // neighbours close). Such a sphere gets its contacts added in ascending order from zero, which
-// is what the gather of the others does after the barrier, from the forces and torques the loop
-// left in the scratch for their contacts (reading them back costs less than recomputing them
-// from the contact list's fields): the same terms in the same order, so the same bits for any
-// number of threads (one thread has no others).
+// is what the gather of the others does after the barrier: the same operations, so the same
+// bits for any number of threads (one thread has no others).
 template <class Law, bool Deforming, ShearKinematics Kinematics>
 void evaluate_contacts(State& state, const Law& law, double dt) {
   // Hertz and Mindlin have no law for a stretched contact (√δ of a negative overlap).
@@ -335,6 +312,7 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
     throw std::invalid_argument(
         "a fixed (bonded) contact list needs linear normal and tangential springs: Hertz and "
         "Mindlin contacts cannot carry tension");
+  constexpr bool with_moments = Law::has_rolling || Law::has_twisting;
   Particles& p = state.particles;
   ContactList& c = state.contacts;
   const NeighborList& nl = state.neighbors;
@@ -347,10 +325,6 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
   std::vector<std::uint8_t> added(team ? p.size() : 0);
   // Per thread, its spheres to gather; after the barrier every thread takes an equal share.
   std::vector<std::vector<std::int32_t>> to_gather(team ? omp_get_max_threads() : 1);
-  // Only entries of contacts with a gathered sphere are written and read: no initialisation.
-  if (team && state.force_scratch.size() < static_cast<std::size_t>(scratch_stride * count))
-    state.force_scratch.resize(static_cast<std::size_t>(scratch_stride * count));
-  double* const scratch = state.force_scratch.data();
 #pragma omp parallel if (team)
   {
     ParticleBlock b; // per thread, on its stack: stays in L1
@@ -409,9 +383,9 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
       load_block<Law, Deforming>(block, n, p, c, h, L, b);
       evaluate_block<Law, Kinematics>(n, law, dt, bonded, b, columns_at(c, block), f);
       if (alone)
-        add_block<true>(block, n, f, c, p, added, first, last, scratch);
+        add_block<true>(block, n, f, c, p, added, first, last);
       else
-        add_block<false>(block, n, f, c, p, added, first, last, scratch);
+        add_block<false>(block, n, f, c, p, added, first, last);
     }
 #pragma omp barrier
     // Any thread may sum any of these spheres (it writes only that sphere's sums): equal shares
@@ -424,7 +398,7 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
     for (std::ptrdiff_t t = 0; t < threads && !alone; ++t) {
       const std::vector<std::int32_t>& list = to_gather[t];
       for (std::size_t q = std::max(from, offset); q < std::min(to, offset + list.size()); ++q)
-        gather_particle(list[q - offset], p, nl, scratch);
+        gather_particle<with_moments>(list[q - offset], p, c, nl);
       offset += list.size();
     }
   }

@@ -27,10 +27,6 @@ struct State {
                               // kinematic particles (stability guard's energy balance)
   // Team size of each step (not part of the dynamics: results do not depend on it).
   ThreadTuner thread_tuner;
-  // Scratch of the threaded force sums (forces.cpp): per contact, F on j, τ_i and τ_j as the law
-  // loop computed them, written only for contacts of spheres summed after the barrier [N, N·m].
-  // Not part of the dynamics; kept between steps so that it is not allocated at every step.
-  std::vector<double> force_scratch;
 };
 
 // The branch vector d = x_j + h·shift − x_i [m] of contact c, as the last force evaluation had it
