@@ -37,8 +37,10 @@ std::string json_string(const std::string& s) {
 // this bench, e.g. --quick has no 1,024,000): one thread ≥ 1.4e7 particle-steps/s at 2,000 and
 // 16,000 (native build); 2 threads ≥ 1.6× one at 16,000 (quiet machine); default threads at
 // most 1.2× the wall time of one (busy machine); 1,024,000 at most 1.3× the cost per
-// particle-step of 16,000; ≤ 650 bytes per particle; each stage kind ≥ 0.8× `run`.
-std::string targets_json(const std::vector<BenchRun>& runs) {
+// particle-step of 16,000; ≤ 650 bytes per particle; each stage kind ≥ 0.8× `run`; the
+// relaxation ≥ 2× less CPU with p and q within 1e-3 (the relaxation's time step against the
+// scene's, on the same state).
+std::string targets_json(const std::vector<BenchRun>& runs, const RelaxationTiming& relaxation) {
   const auto rate = [&](const std::string& what, std::size_t n, const std::string& threads,
                         const std::string& cell) {
     for (const BenchRun& r : runs)
@@ -77,6 +79,10 @@ std::string targets_json(const std::vector<BenchRun>& runs) {
   };
   for (const char* kind : {"compress", "relax", "strain_path"})
     entry(std::string(kind).append("_over_run"), stage_rate(kind) / stage_rate("run"), 0.8, false);
+  entry("relaxation_cpu_cut", relaxation.cpu_scene_s / relaxation.cpu_larger_s, 2.0, false);
+  entry("relaxation_stress_change",
+        relaxation.converged ? std::max(relaxation.p_change, relaxation.q_change) : std::nan(""),
+        1e-3, true);
   std::string out(1, '{'); // (not "{" + …: GCC 12 -Wrestrict false positive)
   out += js.str();
   out += '}';
@@ -95,7 +101,9 @@ int bench_command(const std::vector<std::string>& args) {
            "2x2x2 copy, cell fixed and deforming, on 1 and 2 threads and with the default\n"
            "team (chosen per step by timing); then its 4x4x4 and 8x8x8 copies (128,000 and\n"
            "1,024,000 spheres, about 1 GB) for a few steps, to show the cost per particle-step\n"
-           "stays flat; then the compress, relax, strain_path and run stages on 2,000 spheres.\n"
+           "stays flat; then the compress, relax, strain_path and run stages on 2,000 spheres,\n"
+           "and a relaxation after a strain increment at the scene's time step and at\n"
+           "relax_step_fraction 0.5 (CPU, steps, how far apart p and q end).\n"
            "The packing is made once (about a minute) and cached in out/bench.\n"
            "The JSON ends with `targets`: each speed target's value, target and whether it\n"
            "is met.\n"
@@ -150,11 +158,20 @@ int bench_command(const std::vector<std::string>& args) {
         report(time_run(sim, threads, false, copies == 4 ? 40 : 10));
     }
   }
-  // The protocol's stages on 2,000 spheres, one thread: their throughput against `run`'s.
+  // The protocol's stages on 2,000 spheres, one thread: their throughput against `run`'s; and
+  // the relaxation at the two time steps.
+  RelaxationTiming relaxation;
   {
     const Simulation sim = bench_simulation(cache, 1, std::cout);
     for (const char* kind : {"run", "compress", "relax", "strain_path"})
       report(time_stage(sim, kind, steps));
+    relaxation = time_relaxation(sim);
+    std::cout << "relaxation after an axial increment of 1e-4 to 1e-5, 1 thread: "
+              << relaxation.steps_scene << " steps, " << relaxation.cpu_scene_s
+              << " s CPU at the scene's step; " << relaxation.steps_larger << " steps, "
+              << relaxation.cpu_larger_s << " s CPU at relax_step_fraction 0.5 (p "
+              << relaxation.p_change << ", q " << relaxation.q_change << " relative apart)"
+              << (relaxation.converged ? "" : "; NOT converged") << "\n";
   }
   const std::string json_file = o.value("--json");
   if (!json_file.empty()) {
@@ -184,7 +201,13 @@ int bench_command(const std::vector<std::string>& args) {
          << ", \"ns_per_particle_step\": " << r.ns_per_particle_step
          << ", \"bytes_per_particle\": " << r.bytes_per_particle << "}";
     }
-    js << "], \"targets\": " << targets_json(runs) << "}\n";
+    js << "], \"relaxation\": {\"cpu_scene_step_s\": " << relaxation.cpu_scene_s
+       << ", \"cpu_relax_step_fraction_0.5_s\": " << relaxation.cpu_larger_s
+       << ", \"steps_scene_step\": " << relaxation.steps_scene
+       << ", \"steps_relax_step_fraction_0.5\": " << relaxation.steps_larger
+       << ", \"p_change\": " << relaxation.p_change << ", \"q_change\": " << relaxation.q_change
+       << ", \"converged\": " << (relaxation.converged ? "true" : "false") << "}";
+    js << ", \"targets\": " << targets_json(runs, relaxation) << "}\n";
     write_text_atomic(json_file, js.str());
     std::cout << "wrote " << json_file << "\n";
   }

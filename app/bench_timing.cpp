@@ -6,6 +6,7 @@
 #include "src/stress.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <omp.h>
 #include <sstream>
 
@@ -131,6 +132,47 @@ BenchRun time_stage(const Simulation& base, const std::string& kind, std::int64_
           1e9 * wall / (n * static_cast<double>(taken)),
           state_bytes_per_particle(sim.state),
           0.0};
+}
+
+RelaxationTiming time_relaxation(const Simulation& base) {
+  const int default_threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  struct End {
+    double cpu;
+    std::int64_t steps;
+    bool converged;
+    Measures measures;
+  };
+  const auto relax = [&](double fraction) {
+    Simulation sim = base;
+    sim.state.thread_tuner.adaptive = false;
+    Scene scene = bench_scene();
+    RunStage strain; // the increment: 200 steps at the straining damping of a path
+    strain.steps = 200;
+    strain.damping = 0.2;
+    strain.velocity_gradient(2, 2) = -1e-4 / (200.0 * sim.physics.time_step);
+    scene.stages.emplace_back(std::in_place_type<RunStage>, strain);
+    RelaxStage r;
+    r.unbalanced_force = 1e-5;
+    r.damping = 0.9;
+    r.step_fraction = fraction;
+    scene.stages.emplace_back(std::in_place_type<RelaxStage>, r);
+    std::ostringstream quiet;
+    const std::vector<StageResult> results = run_protocol(scene, sim, 0, {}, quiet);
+    return End{results.at(1).cpu_seconds, results.at(1).steps, results.at(1).converged,
+               measure(sim.state)};
+  };
+  const End scene_step = relax(0.0);
+  const End larger = relax(0.5);
+  omp_set_num_threads(default_threads);
+  const auto change = [](double a, double b) { return std::abs(a - b) / std::abs(a); };
+  return {scene_step.cpu,
+          larger.cpu,
+          scene_step.steps,
+          larger.steps,
+          change(scene_step.measures.mean_stress, larger.measures.mean_stress),
+          change(scene_step.measures.deviatoric_stress, larger.measures.deviatoric_stress),
+          scene_step.converged && larger.converged};
 }
 
 } // namespace granwave::app

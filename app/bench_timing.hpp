@@ -44,4 +44,16 @@ BenchRun time_run(const Simulation& base, int threads, bool deforming, std::int6
 // made to run about `steps` steps (its stop criterion out of reach), on one thread.
 BenchRun time_stage(const Simulation& base, const std::string& kind, std::int64_t steps);
 
+// The relaxation after an axial strain increment of 1e-4 (about a glass-bead strain path's), to
+// an unbalanced ratio of 1e-5 with λ 0.9, on one thread: at the scene's time step and with
+// relax_step_fraction 0.5 (cases/README.md), from the same strained state.
+struct RelaxationTiming {
+  double cpu_scene_s = 0.0;  // CPU of the relaxation at the scene's Δt [s]
+  double cpu_larger_s = 0.0; // the same with relax_step_fraction 0.5 [s]
+  std::int64_t steps_scene = 0, steps_larger = 0;
+  double p_change = 0.0, q_change = 0.0; // |Δp|/p, |Δq|/q of the two end states [-]
+  bool converged = false;                // both met the criterion
+};
+RelaxationTiming time_relaxation(const Simulation& base);
+
 } // namespace granwave::app

@@ -41,7 +41,8 @@ bool plain_name(const std::string& s) {
 
 RelaxSettings parse_relax(const YamlReader& r, const YAML::Node& n, const std::string& key,
                           RelaxSettings out) {
-  r.check_keys(n, key, {"unbalanced_force", "damping", "max_steps", "check_every"});
+  r.check_keys(n, key,
+               {"unbalanced_force", "damping", "max_steps", "check_every", "step_fraction"});
   if (const YAML::Node v = n["unbalanced_force"]; v.IsDefined())
     out.unbalanced_force = r.positive(v, key + ".unbalanced_force");
   if (const YAML::Node v = n["damping"]; v.IsDefined()) {
@@ -53,6 +54,8 @@ RelaxSettings parse_relax(const YamlReader& r, const YAML::Node& n, const std::s
     out.max_steps = r.positive_integer(v, key + ".max_steps");
   if (const YAML::Node v = n["check_every"]; v.IsDefined())
     out.check_every = r.positive_integer(v, key + ".check_every");
+  if (const YAML::Node v = n["step_fraction"]; v.IsDefined())
+    out.step_fraction = r.in_range(v, key + ".step_fraction", 0.0, 1.0, false, "(0, 1)");
   return out;
 }
 

@@ -3,6 +3,7 @@
 
 #include "src/integrator.hpp"
 #include "src/stress.hpp"
+#include "src/timestep.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -152,6 +153,9 @@ RelaxOutcome relax(State& state, const Physics& physics, const RelaxSettings& se
       break;
     }
     if (out.steps >= settings.max_steps) break;
+    if (settings.step_fraction > 0.0)
+      damped.time_step =
+          relaxation_time_step(state, physics.law, physics.time_step, settings.step_fraction);
     for (std::int64_t k = 0; k < every; ++k)
       advance(state, damped);
     out.steps += every;

@@ -34,6 +34,9 @@ struct RelaxSettings {
   std::int64_t max_steps = 200000;
   std::int64_t check_every = 50;
   std::int64_t strain_steps = 10; // steps over which the affine increment is applied
+  // Δt of the relaxation as a fraction of 2/ω_max of the state at each check, where that exceeds
+  // the physics' Δt (key step_fraction; src/scene.hpp, relax_step_fraction); 0: off [-].
+  double step_fraction = 0.0;
 };
 
 struct RelaxOutcome {

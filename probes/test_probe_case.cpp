@@ -43,7 +43,7 @@ TEST_F(ProbeCaseFile, FullCase) {
   const ProbeCase c = load_probe_case(write(
       head +
       "threads: 2\n"
-      "relax: {unbalanced_force: 1.0e-8}\n"
+      "relax: {unbalanced_force: 1.0e-8, step_fraction: 0.5}\n"
       "static:\n"
       "  modes: [axial_zz, shear_yz]\n"
       "  magnitudes: {from: 1.0e-8, to: 1.0e-4, per_decade: 4}\n"
@@ -60,7 +60,9 @@ TEST_F(ProbeCaseFile, FullCase) {
   EXPECT_EQ(c.checkpoints.size(), 1u);
   EXPECT_EQ(c.threads, 2);
   EXPECT_DOUBLE_EQ(c.base_relax.unbalanced_force, 1e-8);
+  EXPECT_EQ(c.base_relax.step_fraction, 0.5);
   ASSERT_TRUE(c.static_probes.has_value());
+  EXPECT_EQ(c.static_probes->relax.step_fraction, 0.0); // off unless asked
   EXPECT_EQ(c.static_probes->modes,
             (std::vector<StrainMode>{StrainMode::axial_zz, StrainMode::shear_yz}));
   EXPECT_EQ(c.static_probes->magnitudes.size(), 17u); // 4 decades × 4 + 1
@@ -91,6 +93,9 @@ TEST_F(ProbeCaseFile, BadInputNamesFileKeyAndValue) {
   const std::string file = (dir / "probes.yaml").string();
   std::string e = error_of(head + "colour: red\n" + one_probe);
   EXPECT_NE(e.find(file + ": key 'colour': unknown key"), std::string::npos) << e;
+  e = error_of(head + "relax: {step_fraction: 1.5}\n" + one_probe);
+  EXPECT_NE(e.find("key 'relax.step_fraction'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'1.5'"), std::string::npos) << e;
   e = error_of(head +
                "dynamic:\n  - {name: p, copies: 0, signal: {shape: impulse}, analyses: [vdos]}\n");
   EXPECT_NE(e.find("key 'dynamic[0].copies': must be > 0, got '0'"), std::string::npos) << e;

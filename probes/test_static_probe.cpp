@@ -201,6 +201,44 @@ TEST(StaticProbe, RelaxWaitsForTheTorques) {
   EXPECT_LT(shear, 1e-8 * l.f0);
 }
 
+// The same turned lattice relaxed with step_fraction 0.5: the lattice's Δt is 0.2 × 2/ω_max, so
+// the relaxation steps at 2.5× it and takes fewer steps to the same criterion, with the turn
+// undone as well; the physics' Δt is the caller's afterwards.
+TEST(StaticProbe, LargerRelaxationStepUndoesTheTurnInFewerSteps) {
+  const auto turned = [] {
+    Lattice l = simple_cubic(3, 0.6);
+    const double theta = 0.5 * l.f0 / (l.kt * l.a);
+    std::fill(l.state.particles.motion.begin(), l.state.particles.motion.end(), Motion::kinematic);
+    std::fill(l.state.particles.angular_velocity.begin(), l.state.particles.angular_velocity.end(),
+              Vec3(0.0, theta / (10 * l.physics.time_step), 0.0));
+    for (int k = 0; k < 10; ++k)
+      advance(l.state, l.physics);
+    std::fill(l.state.particles.motion.begin(), l.state.particles.motion.end(), Motion::free);
+    std::fill(l.state.particles.angular_velocity.begin(), l.state.particles.angular_velocity.end(),
+              Vec3::Zero());
+    prepare(l.state, l.physics);
+    return l;
+  };
+  RelaxSettings settings;
+  settings.unbalanced_force = 1e-9;
+  settings.max_steps = 20000;
+  Lattice scene = turned();
+  const RelaxOutcome at_scene_step = relax(scene.state, scene.physics, settings);
+  Lattice larger = turned();
+  const double scene_step = larger.physics.time_step;
+  settings.step_fraction = 0.5;
+  const RelaxOutcome at_larger_step = relax(larger.state, larger.physics, settings);
+  EXPECT_EQ(larger.physics.time_step, scene_step);
+  ASSERT_TRUE(at_scene_step.converged);
+  ASSERT_TRUE(at_larger_step.converged);
+  EXPECT_LT(at_larger_step.unbalanced_torque_ratio, 1e-9);
+  EXPECT_LT(at_larger_step.steps, at_scene_step.steps);
+  double shear = 0.0;
+  for (std::size_t k = 0; k < larger.state.contacts.size(); ++k)
+    shear = std::max(shear, larger.state.contacts.shear_force[k].norm());
+  EXPECT_LT(shear, 1e-8 * larger.f0);
+}
+
 TEST(StaticProbe, LogSpacing) {
   const auto xi = log_spaced(1e-8, 1e-4, 4);
   ASSERT_EQ(xi.size(), 17u);

@@ -3,6 +3,7 @@
 #include "protocol.hpp"
 
 #include "integrator.hpp"
+#include "timestep.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -87,6 +88,39 @@ struct RelaxSettings {
   std::int64_t check_every = 100; // steps between checks [-]
   RelaxMethod method = RelaxMethod::cundall;
   double adaptive_below = 3.0e-4; // adaptive: viscous damping once both ratios are below [-]
+  double step_fraction = 0.0;     // Δt as a fraction of 2/ω_max at each block (0: the scene's)
+};
+
+// A relaxation's time step (key relax_step_fraction; timestep.hpp, relaxation_time_step). The
+// scene's time step and the guard's own check of it come back when the relaxation ends, by
+// whichever way.
+class RelaxTimeStep {
+public:
+  RelaxTimeStep(Physics& physics, StabilityGuard& guard)
+      : physics_(physics), guard_(guard), scene_step_(physics.time_step),
+        checked_(guard.check_time_step) {}
+  RelaxTimeStep(const RelaxTimeStep&) = delete;
+  RelaxTimeStep& operator=(const RelaxTimeStep&) = delete;
+  ~RelaxTimeStep() { restore(); }
+  // Where the relaxation's Δt exceeds the scene's, the guard skips its time step check, which
+  // that estimate has just made with a margin of 1/fraction. Else the scene's Δt and the
+  // guard's check, as without the key.
+  void scale(const State& state, double fraction) const {
+    const double larger = relaxation_time_step(state, physics_.law, scene_step_, fraction);
+    if (larger == scene_step_) return restore();
+    physics_.time_step = larger;
+    guard_.check_time_step = false;
+  }
+
+private:
+  void restore() const {
+    physics_.time_step = scene_step_;
+    guard_.check_time_step = checked_;
+  }
+  Physics& physics_;
+  StabilityGuard& guard_;
+  double scene_step_;
+  bool checked_;
 };
 
 struct StageRunner {
@@ -354,8 +388,8 @@ struct StageRunner {
       r.steps = resume_from->steps;
       resume_from.reset();
     }
-    const RelaxSettings settings{st.unbalanced_force, st.max_steps, st.check_every, st.method,
-                                 st.adaptive_below};
+    const RelaxSettings settings{st.unbalanced_force, st.max_steps,      st.check_every,
+                                 st.method,           st.adaptive_below, st.step_fraction};
     r.converged = relax(settings, "relax", r, progress, "", true);
     return r;
   }
@@ -365,9 +399,12 @@ struct StageRunner {
   // Each block's damping is chosen from the measures at its start alone, and the viscous blocks
   // keep nothing from one block to the next: a relax stage stopped between blocks and resumed
   // continues bit-identically.
+  // With a step fraction, each block's Δt is taken from the state at its start alone, as its
+  // damping is: the block's time step check is that estimate itself, so the guard skips its own.
   bool relax(const RelaxSettings& st, const std::string& name, StageResult& r, Progress& progress,
              const std::string& detail = "", bool resumable = false) {
     const std::int64_t start = resumable ? 0 : r.steps;
+    const RelaxTimeStep time_step(sim.physics, guard);
     while (true) {
       stop_point(resumable ? std::optional<StageProgress>(StageProgress{r.steps, 0, 0, true})
                            : std::nullopt);
@@ -375,6 +412,7 @@ struct StageRunner {
       progress.maybe_print(sim.state, r.steps, m, false, detail);
       if (m.contacts > 0 && is_balanced(m, st.ratio)) return true;
       if (r.steps - start >= st.max_steps) return false;
+      if (st.step_fraction > 0.0) time_step.scale(sim.state, st.step_fraction);
       if (st.method == RelaxMethod::adaptive && m.contacts > 0 && is_balanced(m, st.adaptive_below))
         viscous_block(st.check_every, name, r.steps);
       else
@@ -479,7 +517,7 @@ struct StageRunner {
       sim.physics.damping = st.relaxing_damping;
       sim.state.cell.velocity_gradient.setZero();
       const RelaxSettings settings{st.unbalanced_force, st.max_relax_steps, st.check_every,
-                                   st.relax_method, st.adaptive_below};
+                                   st.relax_method,     st.adaptive_below,  st.relax_step_fraction};
       if (!relax(settings, "strain_path", r, progress, detail(q))) {
         r.converged = false;
         log << "[strain_path] warning: increment " << q << " not relaxed below "

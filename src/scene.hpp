@@ -126,10 +126,19 @@ struct CompressStage {
 //            keep coasting, as local damping leaves them.
 enum class RelaxMethod { cundall, adaptive };
 
+// Key `relax_step_fraction` of the relax and strain_path stages: the relaxation steps at this
+// fraction of the stiffness-based critical time step 2/ω_max (timestep.hpp, Lanczos stopped
+// after 30 iterations), taken anew from the state at every check of the criterion and used
+// where it exceeds the scene's time step; 0: the scene's time step throughout. A relaxation's
+// trajectory is not what is recorded, only its end state: the slowest mode, which sets the
+// relaxing steps, takes a number of steps inversely proportional to Δt, and the p_wave step of
+// the glass-bead cases is ~13× below 2/ω_max (cases/README.md).
+
 struct RelaxStage {
   double unbalanced_force = 1.0e-5;          // stop when the ratio falls below [-]
   RelaxMethod method = RelaxMethod::cundall; // key relax_method
   double adaptive_below = 3.0e-4;            // adaptive: the ratio where it switches [-]
+  double step_fraction = 0.0;                // key relax_step_fraction (0: off) [-]
   std::optional<double> damping;             // λ during the stage [-]
   std::int64_t max_steps = 1000000;
   std::int64_t check_every = 100; // steps between checks of the criterion [-]
@@ -167,6 +176,7 @@ struct StrainPathStage {
   double relaxing_damping = 0.9;      // λ while relaxing [-]
   RelaxMethod relax_method = RelaxMethod::cundall; // how each increment relaxes
   double adaptive_below = 3.0e-4;         // relax_method adaptive: the ratio where it switches [-]
+  double relax_step_fraction = 0.0;       // relaxing Δt / 2/ω_max (0: the scene's Δt) [-]
   double unbalanced_force = 1.0e-5;       // relax each increment below this ratio [-]
   std::int64_t max_relax_steps = 1000000; // per increment [-]
   std::int64_t check_every = 100;         // steps between relaxation checks [-]

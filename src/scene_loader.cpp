@@ -407,6 +407,13 @@ std::pair<RelaxMethod, double> relax_method(const Parser& p, const YAML::Node& n
   return {method, below};
 }
 
+// Key relax_step_fraction of the relax and strain_path stages (src/scene.hpp).
+double relax_step_fraction(const Parser& p, const YAML::Node& n, const std::string& k) {
+  if (const YAML::Node v = n["relax_step_fraction"]; v.IsDefined())
+    return p.in_range(v, k + ".relax_step_fraction", 0.0, 1.0, false, "(0, 1)");
+  return 0.0;
+}
+
 // Equal sub-increments of at most `increment` between turning points (both ends included).
 std::vector<double> path_from_turning_points(const std::vector<double>& turning, double increment) {
   std::vector<double> out{turning.front()};
@@ -433,7 +440,7 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
                {"stage", "turning_points", "increment", "strain_file", "compare_file",
                 "strain_rate", "straining_damping", "relaxing_damping", "unbalanced_force",
                 "max_relax_steps", "checkpoints", "checkpoint_every", "check_every", "relax_method",
-                "adaptive_below"},
+                "adaptive_below", "relax_step_fraction"},
                context);
   StrainPathStage st;
   const YAML::Node tp = n["turning_points"];
@@ -498,6 +505,7 @@ StrainPathStage parse_strain_path(const Parser& p, const YAML::Node& n, const st
   if (const YAML::Node v = n["max_relax_steps"]; v.IsDefined())
     st.max_relax_steps = p.positive_integer(v, k + ".max_relax_steps");
   std::tie(st.relax_method, st.adaptive_below) = relax_method(p, n, k);
+  st.relax_step_fraction = relax_step_fraction(p, n, k);
   if (const YAML::Node v = n["check_every"]; v.IsDefined())
     st.check_every = p.positive_integer(v, k + ".check_every");
 
@@ -587,10 +595,11 @@ Stage parse_stage(const Parser& p, const YAML::Node& n, const std::string& k,
   if (type == "relax") {
     p.check_keys(n, k,
                  {"stage", "unbalanced_force", "damping", "max_steps", "check_every",
-                  "relax_method", "adaptive_below"},
+                  "relax_method", "adaptive_below", "relax_step_fraction"},
                  context);
     RelaxStage r;
     std::tie(r.method, r.adaptive_below) = relax_method(p, n, k);
+    r.step_fraction = relax_step_fraction(p, n, k);
     if (const YAML::Node v = n["check_every"]; v.IsDefined())
       r.check_every = p.positive_integer(v, k + ".check_every");
     if (const YAML::Node v = n["unbalanced_force"]; v.IsDefined())

@@ -225,6 +225,14 @@ double stiffness_time_step(const State& s, const ContactLawVariant& law, int ite
   return top > 0.0 ? 2.0 / std::sqrt(top) : std::numeric_limits<double>::infinity();
 }
 
+double relaxation_time_step(const State& state, const ContactLawVariant& law, double scene_step,
+                            double fraction) {
+  const double larger = fraction * stiffness_time_step(state, law, 30);
+  if (!std::isfinite(larger) || larger <= scene_step) return scene_step;
+  constexpr double quantum = 32.0;
+  return std::max(scene_step, scene_step * std::floor(quantum * larger / scene_step) / quantum);
+}
+
 double critical_time_step(const State& state, const ContactLawVariant& law, double time_step) {
   const double bound = gershgorin_time_step(state, law);
   if (bound >= time_step) return bound;

@@ -24,6 +24,15 @@ double gershgorin_time_step(const State& state, const ContactLawVariant& law);
 // out (O(δ/R), verification_formulas §0). Kinematic particles are held.
 double stiffness_time_step(const State& state, const ContactLawVariant& law, int iterations = 200);
 
+// The time step of a relaxation (relax_step_fraction, src/scene.hpp): `fraction` × 2/ω_max of
+// `state` where that exceeds `scene_step`, else `scene_step` [s]. The estimate is Lanczos
+// stopped after 30 iterations: its θ + residual lies above the converged ω_max², so the step
+// errs small, and it costs a few steps where the converged one costs ~40 (1,000-sphere
+// glass-bead RV). Rounded down to a multiple of scene_step/32, so that the last bits of the
+// estimate, which differ between builds (FMA contraction), do not reach the trajectory.
+double relaxation_time_step(const State& state, const ContactLawVariant& law, double scene_step,
+                            double fraction);
+
 // Stiffness-based critical value used by the guard: the Gershgorin bound when it already
 // exceeds `time_step`, else the power-iteration value.
 double critical_time_step(const State& state, const ContactLawVariant& law, double time_step);

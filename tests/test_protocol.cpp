@@ -6,6 +6,7 @@
 #include "src/build_state.hpp"
 #include "src/protocol.hpp"
 #include "src/scene.hpp"
+#include "src/timestep.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -284,15 +285,95 @@ TEST(Relaxation, AdaptiveMatchesCundallOnAPathInFewerSteps) {
   EXPECT_LT(adaptive_steps, damped_steps);
 }
 
+// relax_step_fraction against the scene's time step on the same packing and path: the recorded
+// p and q agree within issue 17's 1e-3, every row meets the criterion, the straining is the
+// same (equal steps, the same h_zz to the bit: the scene's Δt is back after every relaxation)
+// and the relaxation takes fewer steps; the scene's time step is the simulation's afterwards.
+TEST(Relaxation, LargerStepMatchesTheSceneStepOnAPathInFewerSteps) {
+  const auto run = [](const std::string& name, const std::string& keys) {
+    const Scene s = load_scene(write_case("relax_step_" + name + ".yaml", head + R"(stages:
+  - stage: strain_path
+    turning_points: [0.0, 0.002, 0.001]
+    increment: 5.0e-4
+    strain_rate: 1.0e3
+    unbalanced_force: 1.0e-5
+)" + keys));
+    Simulation sim = compressed();
+    const double scene_step = sim.physics.time_step;
+    std::vector<Measures> rows;
+    std::vector<double> heights;
+    ProtocolObserver obs;
+    obs.on_row = [&](const std::string&, const State& st, const Measures& m, const PathPoint&) {
+      rows.push_back(m);
+      heights.push_back(st.cell.h(2, 2));
+    };
+    std::ostringstream log;
+    const auto results = run_protocol(s, sim, 0, obs, log);
+    EXPECT_TRUE(results.at(0).converged) << log.str();
+    EXPECT_EQ(sim.physics.time_step, scene_step);
+    return std::tuple{rows, heights, results.at(0).steps, log.str()};
+  };
+  const auto [scene, scene_heights, scene_steps, scene_log] = run("scene", "");
+  const auto [larger, larger_heights, larger_steps, larger_log] =
+      run("larger", "    relax_step_fraction: 0.5\n");
+  ASSERT_EQ(scene.size(), 7u);
+  ASSERT_EQ(larger.size(), scene.size());
+  for (std::size_t q = 0; q < scene.size(); ++q) {
+    EXPECT_EQ(larger_heights[q], scene_heights[q]) << q;
+    EXPECT_TRUE(is_balanced(larger[q], 1e-5)) << q << ": " << larger[q].unbalanced_force_ratio;
+    // 1e-3: issue 17's bound; the spread of the damped relaxation itself is of that order (see
+    // AdaptiveMatchesCundallOnAPathInFewerSteps). Measured here: p within 5e-5, q 3e-4.
+    EXPECT_NEAR(larger[q].mean_stress, scene[q].mean_stress, 1e-3 * scene[q].mean_stress) << q;
+    EXPECT_NEAR(larger[q].deviatoric_stress, scene[q].deviatoric_stress,
+                1e-3 * scene[q].deviatoric_stress)
+        << q;
+  }
+  const auto straining = [](const std::string& log) {
+    const auto end = log.find(" steps straining");
+    if (end == std::string::npos) return std::string();
+    const auto begin = log.rfind(' ', end - 1) + 1;
+    return log.substr(begin, end - begin);
+  };
+  EXPECT_FALSE(straining(scene_log).empty()) << scene_log;
+  EXPECT_EQ(straining(larger_log), straining(scene_log));
+  // The p_wave step is ~13× below 2/ω_max on such packings: half of it is > 5× the scene's.
+  EXPECT_LT(2 * larger_steps, scene_steps);
+}
+
+// Stopped early, the Lanczos estimate's θ + residual stays above the converged ω_max², so the
+// 30-iteration step of relax_step_fraction is below the converged 2/ω_max, on the dense packing.
+TEST(Relaxation, EarlyStoppedStiffnessEstimateIsOnTheSafeSide) {
+  const Simulation& sim = compressed();
+  const double converged = stiffness_time_step(sim.state, sim.physics.law);
+  ASSERT_TRUE(std::isfinite(converged));
+  for (const int iterations : {5, 10, 20, 30, 60})
+    EXPECT_LE(stiffness_time_step(sim.state, sim.physics.law, iterations), converged) << iterations;
+  // The relaxation's step: a multiple of the scene's step/32 within one such quantum below
+  // fraction × the converged estimate, or the scene's step where that is larger.
+  const double scene = sim.physics.time_step;
+  const double step = relaxation_time_step(sim.state, sim.physics.law, scene, 0.5);
+  EXPECT_LE(step, 0.5 * converged);
+  EXPECT_GT(step, 0.5 * converged - scene / 32.0);
+  EXPECT_NEAR(32.0 * step / scene, std::round(32.0 * step / scene), 1e-9);
+  EXPECT_EQ(relaxation_time_step(sim.state, sim.physics.law, 0.6 * converged, 0.5),
+            0.6 * converged);
+  // And not far below it, or the relaxation would gain little (measured: 0.98 of it after 5
+  // iterations, 1.0 after 20).
+  EXPECT_GT(stiffness_time_step(sim.state, sim.physics.law, 30), 0.5 * converged);
+}
+
 // A relax stage with relax_method adaptive, stopped between every few blocks and resumed from
 // where it stood (the State and the stage's progress, as granwave run saves them), ends in the
 // same bits as the uninterrupted stage, and meets its criterion. The run stage before it leaves
 // the packing well above adaptive_below, so both kinds of block are crossed.
-TEST(Relaxation, AdaptiveRelaxStageResumesBitIdentically) {
+// With relax_step_fraction, each block's time step is the state's too: the same holds.
+class RelaxStageResume : public testing::TestWithParam<std::string> {};
+
+TEST_P(RelaxStageResume, ResumesBitIdentically) {
   const Scene s = load_scene(write_case("relax_resume.yaml", head + R"(stages:
   - {stage: run, steps: 300, damping: 0.2, velocity_gradient: [[0, 0, 0], [0, 0, 0], [0, 0, -2.0e3]]}
   - {stage: relax, unbalanced_force: 1.0e-6, damping: 0.9, max_steps: 100000, check_every: 50,
-     relax_method: adaptive}
+     )" + GetParam() + R"(}
 )"));
   std::ostringstream log;
   Simulation straight = compressed();
@@ -310,7 +391,7 @@ TEST(Relaxation, AdaptiveRelaxStageResumesBitIdentically) {
   Simulation resumed = compressed();
   int calls = 0, stops = 0;
   ProtocolObserver obs;
-  obs.stop_requested = [&] { return ++calls % 7 == 0; };
+  obs.stop_requested = [&] { return ++calls % 3 == 0; };
   std::size_t stage = 0;
   StageProgress progress;
   while (true) {
@@ -334,6 +415,11 @@ TEST(Relaxation, AdaptiveRelaxStageResumesBitIdentically) {
     ASSERT_EQ(a.angular_velocity[k], b.angular_velocity[k]) << k;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Relaxation, RelaxStageResume,
+                         testing::Values("relax_method: adaptive",
+                                         "relax_method: adaptive, relax_step_fraction: 0.5",
+                                         "relax_step_fraction: 0.5"));
 
 } // namespace
 } // namespace granwave

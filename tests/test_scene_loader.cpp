@@ -56,7 +56,7 @@ neighbors: {skin: 4.0e-6}
 guard: {check_every: 50, energy_growth: 100}
 stages:
   - {stage: compress, target_stress: [5e6, 5e6, 6e6], strain_rate: 0.5, tolerance: 0.01, unbalanced_force: 1e-3, damping: 0.2, max_steps: 200000, target_shear_stress: [1e3, -2e3, 0]}
-  - {stage: relax, unbalanced_force: 1e-5, damping: 0.9, max_steps: 1e5, relax_method: adaptive, adaptive_below: 2e-4}
+  - {stage: relax, unbalanced_force: 1e-5, damping: 0.9, max_steps: 1e5, relax_method: adaptive, adaptive_below: 2e-4, relax_step_fraction: 0.5}
   - {stage: run, steps: 1000, velocity_gradient: [[0,0,0],[0,0,2.0],[0,0,-1.0]], damping: 0.0}
   - {stage: checkpoint, name: final}
 output: {every: 1000, snapshots: xdmf}
@@ -124,6 +124,7 @@ TEST(LoadScene, FullCase) {
   EXPECT_EQ(x.max_steps, 100000);
   EXPECT_EQ(x.method, RelaxMethod::adaptive);
   EXPECT_EQ(x.adaptive_below, 2e-4);
+  EXPECT_EQ(x.step_fraction, 0.5);
   const auto& u = std::get<RunStage>(s.stages[2]);
   EXPECT_EQ(u.steps, 1000);
   EXPECT_EQ(u.velocity_gradient(2, 2), -1.0); // rows of the YAML are rows of L
@@ -581,6 +582,13 @@ const std::vector<ErrorCase> error_cases = {
     {"adaptive_below_without_adaptive",
      {{"stages", "[{stage: relax, adaptive_below: 1e-4}]"}},
      {"key 'stages[0].adaptive_below'", "only valid with relax_method: adaptive"}},
+    {"relax_step_fraction_out_of_range",
+     {{"stages", "[{stage: relax, relax_step_fraction: 1}]"}},
+     {"key 'stages[0].relax_step_fraction'", "'1'"}},
+    {"relax_step_fraction_not_positive",
+     {{"stages", "[{stage: strain_path, turning_points: [0, 0.01], increment: 0.005, "
+                 "relax_step_fraction: 0}]"}},
+     {"key 'stages[0].relax_step_fraction'", "'0'"}},
     {"adaptive_below_out_of_range",
      {{"stages", "[{stage: relax, relax_method: adaptive, adaptive_below: 2}]"}},
      {"key 'stages[0].adaptive_below'", "'2'"}},

@@ -23,6 +23,7 @@ stages:
     strain_rate: 1.0e3               # |ε̇_zz| while straining [1/s]
     straining_damping: 0.2
     relaxing_damping: 0.9
+    relax_step_fraction: 0.5         # relaxing Δt [-] × 2/ω_max (~6× the scene's; cases/README.md)
     unbalanced_force: 1.0e-5
     max_relax_steps: 200000
     checkpoint_every: 4
