@@ -241,19 +241,24 @@ TEST(FrictionTuning, UnreachableTargetIsOneLineError) {
   }
 }
 
+// Load, unload: seven relaxed rows on the compressed packing; `keys` are added to the stage.
+Scene short_path(const std::string& name, const std::string& keys) {
+  return load_scene(write_case(name + ".yaml", head + R"(stages:
+  - stage: strain_path
+    turning_points: [0.0, 0.002, 0.001]
+    increment: 5.0e-4
+    strain_rate: 1.0e3
+    unbalanced_force: 1.0e-5
+)" + keys));
+}
+
 // relax_method adaptive against the damped relaxation (cundall) on the same packing and path: the
 // recorded p and q of every row agree, every row meets the one criterion (force and torque
 // ratios below the stage's 1e-5), and the relaxation takes fewer steps. Both methods strain
 // alike (the straining steps are the same), so the step difference is the relaxation's.
 TEST(Relaxation, AdaptiveMatchesCundallOnAPathInFewerSteps) {
   const auto run = [](const std::string& method) {
-    const Scene s = load_scene(write_case("relax_" + method + ".yaml", head + R"(stages:
-  - stage: strain_path
-    turning_points: [0.0, 0.002, 0.001]
-    increment: 5.0e-4
-    strain_rate: 1.0e3
-    unbalanced_force: 1.0e-5
-    relax_method: )" + method + "\n"));
+    const Scene s = short_path("relax_" + method, "    relax_method: " + method + "\n");
     Simulation sim = compressed();
     std::vector<Measures> rows;
     ProtocolObserver obs;
@@ -291,13 +296,7 @@ TEST(Relaxation, AdaptiveMatchesCundallOnAPathInFewerSteps) {
 // and the relaxation takes fewer steps; the scene's time step is the simulation's afterwards.
 TEST(Relaxation, LargerStepMatchesTheSceneStepOnAPathInFewerSteps) {
   const auto run = [](const std::string& name, const std::string& keys) {
-    const Scene s = load_scene(write_case("relax_step_" + name + ".yaml", head + R"(stages:
-  - stage: strain_path
-    turning_points: [0.0, 0.002, 0.001]
-    increment: 5.0e-4
-    strain_rate: 1.0e3
-    unbalanced_force: 1.0e-5
-)" + keys));
+    const Scene s = short_path("relax_step_" + name, keys);
     Simulation sim = compressed();
     const double scene_step = sim.physics.time_step;
     std::vector<Measures> rows;
