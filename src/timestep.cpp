@@ -61,6 +61,51 @@ ContactStiffness stiffness_of(const State& s, std::size_t c, const ContactElasti
           s.particles.radius[cl.j[c]] - 0.5 * delta};
 }
 
+// M^{-1/2} K M^{-1/2} of the touching contacts on mass-weighted coordinates x = (√m u, √I θ):
+// K the tangent stiffness of the header's stiffness_time_step; kinematic particles are held
+// (their rows and columns are zero).
+struct WeightedStiffness {
+  std::vector<ContactStiffness> springs;
+  std::vector<std::pair<int, int>> ends;
+  std::vector<double> su, st; // 1/√m, 1/√I; 0 for a held particle
+
+  WeightedStiffness(const State& s, const ContactLawVariant& law)
+      : su(s.particles.size()), st(s.particles.size()) {
+    const Particles& p = s.particles;
+    const MomentStiffness m = moment_stiffness(law);
+    const ContactElastic elastic = contact_elastic(s, law);
+    for (std::size_t c = 0; c < s.contacts.size(); ++c) {
+      if (s.contacts.overlap[c] <= 0.0 && !s.neighbors.fixed)
+        continue; // bonded: a spring at δ ≤ 0 too
+      springs.push_back(stiffness_of(s, c, elastic, m));
+      ends.emplace_back(s.contacts.i[c], s.contacts.j[c]);
+    }
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const bool held = p.motion[k] == Motion::kinematic;
+      su[k] = held ? 0.0 : 1.0 / std::sqrt(p.mass[k]);
+      st[k] = held ? 0.0 : 1.0 / std::sqrt(p.inertia[k]);
+    }
+  }
+
+  // (au, at) = M^{-1/2} K M^{-1/2} (u, t).
+  void apply(const std::vector<Vec3>& u, const std::vector<Vec3>& t, std::vector<Vec3>& au,
+             std::vector<Vec3>& at) const {
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      au[k].setZero();
+      at[k].setZero();
+    }
+    for (std::size_t c = 0; c < springs.size(); ++c) {
+      const auto [i, j] = ends[c];
+      Vec3 fi, gi, fj, gj;
+      springs[c].apply(su[i] * u[i], st[i] * t[i], su[j] * u[j], st[j] * t[j], fi, gi, fj, gj);
+      au[i] += su[i] * fi;
+      at[i] += st[i] * gi;
+      au[j] += su[j] * fj;
+      at[j] += st[j] * gj;
+    }
+  }
+};
+
 } // namespace
 
 double p_wave_time_step(const Particles& p, double young_modulus) {
@@ -82,27 +127,40 @@ double gershgorin_time_step(const State& s, const ContactLawVariant& law) {
     if (s.contacts.overlap[c] <= 0.0 && !s.neighbors.fixed)
       continue; // bonded: a spring at δ ≤ 0 too
     const ContactStiffness k = stiffness_of(s, c, elastic, m);
-    const int i = s.contacts.i[c];
-    const int j = s.contacts.j[c];
-    const int dof[2] = {i, j};
-    double scale[12];
-    for (int b = 0; b < 2; ++b) {
-      for (int a = 0; a < 3; ++a) {
-        scale[6 * b + a] = 1.0 / std::sqrt(p.mass[dof[b]]);
-        scale[6 * b + 3 + a] = 1.0 / std::sqrt(p.inertia[dof[b]]);
-      }
+    // The contact's 12×12 block in closed form (ContactStiffness): with P = n nᵀ, Q = I − P,
+    // N = [n]×, K_t = k_n P + k_t Q, K_r = k_tw P + k_r Q, and K_t N = N K_t = k_t N, N² = −Q,
+    //   ∂f_a/∂u_b = ±K_t,  ∂f_a/∂θ_b = ∓ℓ_b k_t N,  ∂g_a/∂u_b = ±ℓ_a k_t N,
+    //   ∂g_a/∂θ_a = ℓ_a² k_t Q + K_r,  ∂g_i/∂θ_j = ∂g_j/∂θ_i = ℓ_i ℓ_j k_t Q − K_r.
+    // Each row's absolute sum, per component r, from the rows of these 3×3 blocks.
+    const Vec3& n = k.n;
+    const double l[2] = {k.li, k.lj};
+    const int ends[2] = {s.contacts.i[c], s.contacts.j[c]};
+    double su[2], st[2]; // 1/√m, 1/√I of the two ends; 0 held, as in WeightedStiffness
+    for (int e = 0; e < 2; ++e) {
+      const bool held = p.motion[ends[e]] == Motion::kinematic;
+      su[e] = held ? 0.0 : 1.0 / std::sqrt(p.mass[ends[e]]);
+      st[e] = held ? 0.0 : 1.0 / std::sqrt(p.inertia[ends[e]]);
     }
-    // Columns of the 12×12 block from unit vectors.
-    for (int col = 0; col < 12; ++col) {
-      Vec3 x[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-      x[col / 3][col % 3] = 1.0;
-      Vec3 y[4];
-      k.apply(x[0], x[1], x[2], x[3], y[0], y[1], y[2], y[3]);
-      for (int r = 0; r < 12; ++r) {
-        const double v = std::abs(y[r / 3][r % 3]) * scale[r] * scale[col];
-        const int particle = dof[r / 6];
-        if (p.motion[particle] == Motion::kinematic) continue;
-        row[6 * particle + r % 6] += v;
+    const double su_sum = su[0] + su[1];
+    const double lever = st[0] * l[0] + st[1] * l[1];
+    for (int r = 0; r < 3; ++r) {
+      double translational = 0.0, skew = 0.0, same[2] = {0.0, 0.0}, cross = 0.0;
+      for (int b = 0; b < 3; ++b) {
+        const double pp = n[r] * n[b];
+        const double qq = (r == b ? 1.0 : 0.0) - pp;
+        translational += std::abs(k.kn * pp + k.kt * qq);
+        const double moment = k.ktw * pp + k.kr * qq;
+        for (int e = 0; e < 2; ++e)
+          same[e] += std::abs(l[e] * l[e] * k.kt * qq + moment);
+        cross += std::abs(l[0] * l[1] * k.kt * qq - moment);
+      }
+      // |N| row r: the two components of n other than n_r.
+      skew = std::abs(n[(r + 1) % 3]) + std::abs(n[(r + 2) % 3]);
+      for (int e = 0; e < 2; ++e) {
+        const std::size_t at = 6 * static_cast<std::size_t>(ends[e]);
+        row[at + r] += su[e] * (su_sum * translational + k.kt * lever * skew);
+        row[at + 3 + r] +=
+            st[e] * (su_sum * l[e] * k.kt * skew + st[e] * same[e] + st[1 - e] * cross);
       }
     }
   }
@@ -113,58 +171,29 @@ double gershgorin_time_step(const State& s, const ContactLawVariant& law) {
 }
 
 double stiffness_time_step(const State& s, const ContactLawVariant& law, int iterations) {
-  const Particles& p = s.particles;
-  const std::size_t n = p.size();
-  const MomentStiffness m = moment_stiffness(law);
-  const ContactElastic elastic = contact_elastic(s, law);
-  std::vector<ContactStiffness> springs;
-  std::vector<std::pair<int, int>> ends;
-  for (std::size_t c = 0; c < s.contacts.size(); ++c) {
-    if (s.contacts.overlap[c] <= 0.0 && !s.neighbors.fixed)
-      continue; // bonded: a spring at δ ≤ 0 too
-    springs.push_back(stiffness_of(s, c, elastic, m));
-    ends.emplace_back(s.contacts.i[c], s.contacts.j[c]);
-  }
-  if (springs.empty()) return std::numeric_limits<double>::infinity();
-  // x holds mass-weighted coordinates (√m u, √I θ); kinematic particles are held (x = 0).
+  const std::size_t n = s.particles.size();
+  const WeightedStiffness k(s, law);
+  if (k.springs.empty()) return std::numeric_limits<double>::infinity();
   std::vector<Vec3> xu(n), xt(n), yu(n), yt(n);
-  std::vector<double> su(n), st(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const bool held = p.motion[k] == Motion::kinematic;
-    su[k] = held ? 0.0 : 1.0 / std::sqrt(p.mass[k]);
-    st[k] = held ? 0.0 : 1.0 / std::sqrt(p.inertia[k]);
+  for (std::size_t q = 0; q < n; ++q) {
     // Deterministic start vector with components on every mode.
-    const double a = 0.7548776662466927 * static_cast<double>(k + 1);
-    xu[k] = Vec3(std::sin(a), std::cos(1.3 * a), std::sin(2.1 * a + 0.5)) * su[k];
-    xt[k] = Vec3(std::cos(0.9 * a), std::sin(1.7 * a + 0.3), std::cos(2.9 * a)) * st[k];
+    const double a = 0.7548776662466927 * static_cast<double>(q + 1);
+    xu[q] = Vec3(std::sin(a), std::cos(1.3 * a), std::sin(2.1 * a + 0.5)) * k.su[q];
+    xt[q] = Vec3(std::cos(0.9 * a), std::sin(1.7 * a + 0.3), std::cos(2.9 * a)) * k.st[q];
   }
   auto normalise = [&](std::vector<Vec3>& u, std::vector<Vec3>& t) {
     double norm2 = 0.0;
-    for (std::size_t k = 0; k < n; ++k)
-      norm2 += u[k].squaredNorm() + t[k].squaredNorm();
+    for (std::size_t q = 0; q < n; ++q)
+      norm2 += u[q].squaredNorm() + t[q].squaredNorm();
     const double inv = norm2 > 0.0 ? 1.0 / std::sqrt(norm2) : 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-      u[k] *= inv;
-      t[k] *= inv;
+    for (std::size_t q = 0; q < n; ++q) {
+      u[q] *= inv;
+      t[q] *= inv;
     }
   };
   normalise(xu, xt);
-  auto apply = [&](const std::vector<Vec3>& u, const std::vector<Vec3>& t, std::vector<Vec3>& au,
-                   std::vector<Vec3>& at) {
-    for (std::size_t k = 0; k < n; ++k) {
-      au[k].setZero();
-      at[k].setZero();
-    }
-    for (std::size_t c = 0; c < springs.size(); ++c) {
-      const auto [i, j] = ends[c];
-      Vec3 fi, gi, fj, gj;
-      springs[c].apply(su[i] * u[i], st[i] * t[i], su[j] * u[j], st[j] * t[j], fi, gi, fj, gj);
-      au[i] += su[i] * fi;
-      at[i] += st[i] * gi;
-      au[j] += su[j] * fj;
-      at[j] += st[j] * gj;
-    }
-  };
+  const auto apply = [&](const std::vector<Vec3>& u, const std::vector<Vec3>& t,
+                         std::vector<Vec3>& au, std::vector<Vec3>& at) { k.apply(u, t, au, at); };
   auto dot = [&](const std::vector<Vec3>& au, const std::vector<Vec3>& at,
                  const std::vector<Vec3>& bu, const std::vector<Vec3>& bt) {
     double sum = 0.0;
@@ -223,6 +252,26 @@ double stiffness_time_step(const State& s, const ContactLawVariant& law, int ite
   const double lambda = theta;
   const double top = lambda + residual;
   return top > 0.0 ? 2.0 / std::sqrt(top) : std::numeric_limits<double>::infinity();
+}
+
+Eigen::MatrixXd mass_weighted_stiffness(const State& s, const ContactLawVariant& law) {
+  const std::size_t n = s.particles.size();
+  const WeightedStiffness k(s, law);
+  Eigen::MatrixXd d =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(6 * n), static_cast<Eigen::Index>(6 * n));
+  std::vector<Vec3> u(n, Vec3::Zero()), t(n, Vec3::Zero()), au(n), at(n);
+  for (std::size_t col = 0; col < 6 * n; ++col) {
+    Vec3& unit = col % 6 < 3 ? u[col / 6] : t[col / 6];
+    unit[static_cast<Eigen::Index>(col % 3)] = 1.0;
+    k.apply(u, t, au, at);
+    unit.setZero();
+    for (std::size_t q = 0; q < n; ++q)
+      for (int a = 0; a < 3; ++a) {
+        d(static_cast<Eigen::Index>(6 * q + a), static_cast<Eigen::Index>(col)) = au[q][a];
+        d(static_cast<Eigen::Index>(6 * q + 3 + a), static_cast<Eigen::Index>(col)) = at[q][a];
+      }
+  }
+  return d;
 }
 
 double relaxation_time_step(const State& state, const ContactLawVariant& law, double scene_step,

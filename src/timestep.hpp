@@ -6,13 +6,16 @@
 #include "contact_law.hpp"
 #include "state.hpp"
 
+#include <Eigen/Dense>
+
 namespace granwave {
 
 // YADE's PWaveTimeStep: min_i R_i √(ρ_i/E), with ρ_i from each particle's mass and radius [s].
 double p_wave_time_step(const Particles& particles, double young_modulus);
 
-// Lower bound of 2/ω_max from Gershgorin's theorem on M^{-1/2} K M^{-1/2} [s] (cheap, safe);
-// infinity when no contact carries stiffness.
+// Lower bound of 2/ω_max from Gershgorin's theorem on M^{-1/2} K M^{-1/2} [s] (cheap, safe):
+// each contact's 12×12 block's absolute row sums, in closed form, added per particle (at least
+// the matrix's own absolute row sums); infinity when no contact carries stiffness.
 double gershgorin_time_step(const State& state, const ContactLawVariant& law);
 
 // 2/ω_max with ω_max² estimated as θ + ‖Ky − θy‖ after Lanczos on M^{-1/2} K M^{-1/2} (θ the
@@ -32,6 +35,10 @@ double stiffness_time_step(const State& state, const ContactLawVariant& law, int
 // estimate, which differ between builds (FMA contraction), do not reach the trajectory.
 double relaxation_time_step(const State& state, const ContactLawVariant& law, double scene_step,
                             double fraction);
+
+// The matrix of stiffness_time_step, dense, on the 6N coordinates (√m u, √I θ) of each particle
+// in turn: for checks on small systems (6N × 6N doubles).
+Eigen::MatrixXd mass_weighted_stiffness(const State& state, const ContactLawVariant& law);
 
 // Stiffness-based critical value used by the guard: the Gershgorin bound when it already
 // exceeds `time_step`, else the power-iteration value.

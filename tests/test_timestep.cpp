@@ -4,6 +4,7 @@
 #include "src/integrator.hpp"
 #include "src/timestep.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <limits>
@@ -23,10 +24,10 @@ double sphere_mass(double r, double rho) {
 // stiffness, so the pair's only non-zero mode is the normal one).
 State spring_pair(double ri, double rhoi, double rj, double rhoj) {
   State s;
-  s.cell.h = 1.0 * Mat3::Identity();
+  s.cell.h = 1.0e-2 * Mat3::Identity(); // a few cell-list bins (a 1 m cell took seconds)
   const Vec3 n = Vec3(1.0, 2.0, 2.0) / 3.0;
-  s.particles.add_sphere(Vec3::Constant(0.5), ri, rhoi);
-  s.particles.add_sphere(Vec3::Constant(0.5) + (ri + rj - 1.0e-3 * ri) * n, rj, rhoj);
+  s.particles.add_sphere(Vec3::Constant(5.0e-3), ri, rhoi);
+  s.particles.add_sphere(Vec3::Constant(5.0e-3) + (ri + rj - 1.0e-3 * ri) * n, rj, rhoj);
   s.neighbors.skin = 0.1 * ri;
   return s;
 }
@@ -85,6 +86,68 @@ TEST(TimeStep, NoTouchingContactMeansNoStiffnessLimit) {
   prepare(s, ph);
   EXPECT_EQ(stiffness_time_step(s, ph.law), std::numeric_limits<double>::infinity());
   EXPECT_EQ(gershgorin_time_step(s, ph.law), std::numeric_limits<double>::infinity());
+}
+
+// The full law (Hertz, Mindlin, rolling, twisting): the dense M^{-1/2} K M^{-1/2} of a few
+// touching spheres, column by column from the contacts' generalised forces, is the reference.
+Physics full_physics() {
+  Physics ph;
+  ph.law = compose_contact_law(HertzNormal{1.0e9}, MindlinTangential{4.0e8, 0.4},
+                               ElasticPlasticRolling{2.0e-3, 0.3}, ElasticTwisting{1.0e-3});
+  return ph;
+}
+
+double largest_row_sum(const Eigen::MatrixXd& d) {
+  return d.cwiseAbs().rowwise().sum().maxCoeff();
+}
+
+double largest_eigenvalue(const Eigen::MatrixXd& d) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(d, Eigen::EigenvaluesOnly)
+      .eigenvalues()
+      .maxCoeff();
+}
+
+// One contact: its block is the whole matrix, so the closed-form Gershgorin bound is the dense
+// matrix's largest absolute row sum (rounding: 1e-12), free or with one sphere held (its rows
+// and columns out of both); Lanczos
+// gives 2/√λ_max of the dense matrix (residual 1e-10 θ: 1e-9).
+TEST(TimeStep, GershgorinOfOneFullContactIsItsMatrixRowSum) {
+  for (const bool held : {false, true}) {
+    State s = spring_pair(1.0e-3, 2500.0, 0.7e-3, 7800.0);
+    if (held) s.particles.motion[0] = Motion::kinematic;
+    const Physics ph = full_physics();
+    prepare(s, ph);
+    ASSERT_EQ(s.contacts.size(), 1u);
+    const Eigen::MatrixXd d = mass_weighted_stiffness(s, ph.law);
+    EXPECT_LT((d - d.transpose()).cwiseAbs().maxCoeff(), 1e-12 * d.cwiseAbs().maxCoeff());
+    EXPECT_NEAR(gershgorin_time_step(s, ph.law) / (2.0 / std::sqrt(largest_row_sum(d))), 1.0, 1e-12)
+        << held;
+    EXPECT_NEAR(stiffness_time_step(s, ph.law) / (2.0 / std::sqrt(largest_eigenvalue(d))), 1.0,
+                1e-9)
+        << held;
+  }
+}
+
+// Eight spheres on the corners of a cube, twelve contacts: the per-contact sums bound the dense
+// row sums (triangle inequality), which bound λ_max; and they stay within 2× of them here.
+TEST(TimeStep, GershgorinOfAClusterBoundsItsMatrix) {
+  State s;
+  s.cell.h = 1.0e-2 * Mat3::Identity();
+  const double r = 1.0e-3, spacing = 2.0 * r * (1.0 - 1.0e-3);
+  for (int k = 0; k < 8; ++k)
+    s.particles.add_sphere(Vec3::Constant(2.0e-3) + spacing * Vec3(k & 1, (k >> 1) & 1, k >> 2),
+                           r * (1.0 + 1.0e-4 * k), 2500.0);
+  s.neighbors.skin = 0.1 * r;
+  const Physics ph = full_physics();
+  prepare(s, ph);
+  ASSERT_EQ(s.contacts.size(), 12u);
+  const Eigen::MatrixXd d = mass_weighted_stiffness(s, ph.law);
+  const double bound = gershgorin_time_step(s, ph.law);
+  const double rows = 2.0 / std::sqrt(largest_row_sum(d));
+  EXPECT_LE(bound, rows * (1.0 + 1e-12));
+  EXPECT_GE(bound, 0.5 * rows);
+  EXPECT_LE(rows, 2.0 / std::sqrt(largest_eigenvalue(d)) * (1.0 + 1e-12));
+  EXPECT_NEAR(stiffness_time_step(s, ph.law) / (2.0 / std::sqrt(largest_eigenvalue(d))), 1.0, 1e-9);
 }
 
 } // namespace
