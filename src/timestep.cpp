@@ -276,6 +276,8 @@ Eigen::MatrixXd mass_weighted_stiffness(const State& s, const ContactLawVariant&
 
 double relaxation_time_step(const State& state, const ContactLawVariant& law, double scene_step,
                             double fraction) {
+  // The estimate counts sphere–sphere contacts, not a wall's: with walls, the scene's step.
+  if (!state.walls.empty()) return scene_step;
   const double larger = fraction * stiffness_time_step(state, law, 30);
   if (!std::isfinite(larger) || larger <= scene_step) return scene_step;
   constexpr double quantum = 32.0;

@@ -28,7 +28,8 @@ double gershgorin_time_step(const State& state, const ContactLawVariant& law);
 double stiffness_time_step(const State& state, const ContactLawVariant& law, int iterations = 200);
 
 // The time step of a relaxation (relax_step_fraction, src/scene.hpp): `fraction` × 2/ω_max of
-// `state` where that exceeds `scene_step`, else `scene_step` [s]. The estimate is Lanczos
+// `state` where that exceeds `scene_step`, else `scene_step` [s]; `scene_step` too in a scene
+// with walls, whose contacts the estimate leaves out. The estimate is Lanczos
 // stopped after 30 iterations: its θ + residual lies above the converged ω_max², so the step
 // errs small, and it costs a few steps where the converged one costs ~40 (1,000-sphere
 // glass-bead RV). Rounded down to a multiple of scene_step/32, so that the last bits of the

@@ -356,6 +356,10 @@ TEST(Relaxation, EarlyStoppedStiffnessEstimateIsOnTheSafeSide) {
   EXPECT_NEAR(32.0 * step / scene, std::round(32.0 * step / scene), 1e-9);
   EXPECT_EQ(relaxation_time_step(sim.state, sim.physics.law, 0.6 * converged, 0.5),
             0.6 * converged);
+  // With a wall the scene's step: the estimate has no wall contacts.
+  State walled = sim.state;
+  walled.walls.push_back(Wall{});
+  EXPECT_EQ(relaxation_time_step(walled, sim.physics.law, scene, 0.5), scene);
   // And not far below it, or the relaxation would gain little (measured: 0.98 of it after 5
   // iterations, 1.0 after 20).
   EXPECT_GT(stiffness_time_step(sim.state, sim.physics.law, 30), 0.5 * converged);
