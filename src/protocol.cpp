@@ -105,7 +105,7 @@ public:
   // Where the relaxation's Δt exceeds the scene's, the guard skips its time step check, which
   // that estimate has just made with a margin of 1/fraction. Else the scene's Δt and the
   // guard's check, as without the key.
-  void scale(const State& state, double fraction) const {
+  void scale(const State& state, double fraction) {
     const double larger = relaxation_time_step(state, physics_.law, scene_step_, fraction);
     if (larger == scene_step_) return restore();
     physics_.time_step = larger;
@@ -113,7 +113,7 @@ public:
   }
 
 private:
-  void restore() const {
+  void restore() {
     physics_.time_step = scene_step_;
     guard_.check_time_step = checked_;
   }
@@ -404,7 +404,7 @@ struct StageRunner {
   bool relax(const RelaxSettings& st, const std::string& name, StageResult& r, Progress& progress,
              const std::string& detail = "", bool resumable = false) {
     const std::int64_t start = resumable ? 0 : r.steps;
-    const RelaxTimeStep time_step(sim.physics, guard);
+    RelaxTimeStep time_step(sim.physics, guard);
     while (true) {
       stop_point(resumable ? std::optional<StageProgress>(StageProgress{r.steps, 0, 0, true})
                            : std::nullopt);
