@@ -25,22 +25,24 @@ void BM_ContactKernel(benchmark::State& bench) {
 }
 BENCHMARK(BM_ContactKernel)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
-// One velocity-Verlet step with Cundall damping, fixed cell (kick, drift, rebuild check,
-// forces, kick): what `granwave bench` times, here for profiling one configuration. Arguments:
-// threads, copies of the packing per axis (1: 2,000 spheres, 2: 16,000).
+// Velocity-Verlet steps with Cundall damping, fixed cell, ten per iteration (advance_steps, as
+// a stage runs them between two looks at the state): what `granwave bench` times, here for
+// profiling one configuration. Arguments: threads, copies of the packing per axis (1: 2,000
+// spheres, 2: 16,000, 8: 1,024,000).
 void BM_Step(benchmark::State& bench) {
   granwave::Simulation sim =
       granwave::app::bench_simulation("out/bench", static_cast<int>(bench.range(1)), std::cerr);
   omp_set_num_threads(static_cast<int>(bench.range(0)));
+  constexpr std::int64_t steps = 10;
   for (auto _ : bench) {
-    granwave::advance(sim.state, sim.physics);
+    granwave::advance_steps(sim.state, sim.physics, steps);
     benchmark::DoNotOptimize(sim.state.particles.position.data());
   }
   bench.counters["particle_steps_per_s"] =
-      benchmark::Counter(static_cast<double>(sim.state.particles.size()),
+      benchmark::Counter(static_cast<double>(steps * sim.state.particles.size()),
                          benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_Step)->Args({1, 1})->Args({2, 1})->Args({1, 2})->Args({2, 2})->Unit(
+BENCHMARK(BM_Step)->Args({1, 1})->Args({2, 1})->Args({1, 2})->Args({2, 2})->Args({1, 8})->Unit(
     benchmark::kMicrosecond);
 
 } // namespace

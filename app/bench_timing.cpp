@@ -60,8 +60,7 @@ BenchRun time_run(const Simulation& base, int threads, bool deforming, std::int6
   advance(sim.state, sim.physics); // warm caches
   const ThreadTuner before = sim.state.thread_tuner;
   const auto start = std::chrono::steady_clock::now();
-  for (std::int64_t k = 0; k < steps; ++k)
-    advance(sim.state, sim.physics);
+  advance_steps(sim.state, sim.physics, steps); // as a stage between two looks at the state
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const int max_threads = omp_get_max_threads();

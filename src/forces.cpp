@@ -15,6 +15,7 @@
 #include "neighbor_list.hpp"
 #include "parallel.hpp"
 #include "simd_dispatch.hpp"
+#include "sphere_update.hpp"
 #include "walls.hpp"
 
 #include <algorithm>
@@ -30,6 +31,7 @@ namespace granwave {
 namespace {
 
 constexpr std::ptrdiff_t block_size = 64;
+constexpr std::ptrdiff_t update_batch = 256;
 
 // The pair's particle data of one block of contacts, gathered from the particle arrays (random
 // access), one array per component.
@@ -296,7 +298,8 @@ inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& 
   }
 }
 
-// The law on every contact, and each particle's force and torque sums, in one pass. Each thread
+// The law on every contact, and each particle's force and torque sums, in one pass (and, for
+// advance_steps, the integrator's update of each sphere once its sums are complete). Each thread
 // takes a contiguous range of spheres and the contacts listed under them (the list is sorted by
 // i), an equal share of the contacts: it evaluates them block by block, each contact's force
 // and torques computed once in the vectorised law loop, and adds them to both spheres when the
@@ -305,7 +308,8 @@ inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& 
 // is what the gather of the others does after the barrier: the same operations, so the same
 // bits for any number of threads (one thread has no others).
 template <class Law, bool Deforming, ShearKinematics Kinematics>
-void evaluate_contacts(State& state, const Law& law, double dt) {
+void evaluate_contacts(State& state, const Law& law, double dt, const SphereUpdate* update,
+                       bool sums_zeroed) {
   // Hertz and Mindlin have no law for a stretched contact (√δ of a negative overlap).
   const bool bonded = state.neighbors.fixed;
   if (bonded && !Law::carries_tension)
@@ -360,7 +364,7 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
     const std::ptrdiff_t begin = contact_split(rank);
     const std::ptrdiff_t end = contact_split(rank + 1);
     const bool alone = threads == 1;
-    if (alone) {
+    if (alone && !sums_zeroed) {
       std::fill(p.force.begin(), p.force.end(), Vec3::Zero());
       std::fill(p.torque.begin(), p.torque.end(), Vec3::Zero());
     }
@@ -372,12 +376,26 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
           e0 == e1 || ((nl.contact_of[e0] >> 1) >= begin && (nl.contact_of[e1 - 1] >> 1) < end);
       added[k] = own;
       if (own) {
-        p.force[k] = Vec3::Zero();
-        p.torque[k] = Vec3::Zero();
+        if (!sums_zeroed) {
+          p.force[k] = Vec3::Zero();
+          p.torque[k] = Vec3::Zero();
+        }
       } else {
         to_gather[rank].push_back(static_cast<std::int32_t>(k));
       }
     }
+    // One thread updates each sphere as soon as its sums are complete: once the blocks have
+    // passed its own contacts (those under it as i; those under it as j have smaller i). In
+    // batches of update_batch spheres: the update loop is vectorised across spheres (short
+    // batches would run its scalar remainder), and a batch is still in L2. A team updates after
+    // the gather instead: during the sweep, the other thread reads the positions and
+    // velocities next to this thread's spheres, in the same cache lines.
+    std::ptrdiff_t updated = 0;
+    const auto update_below = [&](std::ptrdiff_t sphere, std::ptrdiff_t batch) {
+      if (!update || !alone || sphere - updated < batch || sphere <= updated) return;
+      update_spheres(p, *update, updated, sphere);
+      updated = sphere;
+    };
     for (std::ptrdiff_t block = begin; block < end; block += block_size) {
       const std::ptrdiff_t n = std::min(block_size, end - block);
       load_block<Law, Deforming>(block, n, p, c, h, L, b);
@@ -386,7 +404,9 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
         add_block<true>(block, n, f, c, p, added, first, last);
       else
         add_block<false>(block, n, f, c, p, added, first, last);
+      if (block + n < end) update_below(c.i[block + n], update_batch);
     }
+    update_below(last, 1);
 #pragma omp barrier
     // Any thread may sum any of these spheres (it writes only that sphere's sums): equal shares
     // of the threads' lists, concatenated.
@@ -401,18 +421,26 @@ void evaluate_contacts(State& state, const Law& law, double dt) {
         gather_particle<with_moments>(list[q - offset], p, c, nl);
       offset += list.size();
     }
+    if (update && !alone) {
+#pragma omp barrier
+      update_spheres(p, *update, particles * rank / threads, particles * (rank + 1) / threads);
+    }
   }
 }
 
 template <class Law, ShearKinematics Kinematics>
-void evaluate_contacts(State& state, const Law& law, double dt, bool deforming) {
+void evaluate_contacts(State& state, const Law& law, double dt, bool deforming,
+                       const SphereUpdate* update, bool sums_zeroed) {
   if (deforming)
-    evaluate_contacts<Law, true, Kinematics>(state, law, dt);
+    evaluate_contacts<Law, true, Kinematics>(state, law, dt, update, sums_zeroed);
   else
-    evaluate_contacts<Law, false, Kinematics>(state, law, dt);
+    evaluate_contacts<Law, false, Kinematics>(state, law, dt, update, sums_zeroed);
 }
 
-void evaluate(State& state, const Physics& physics, double dt) {
+void evaluate(State& state, const Physics& physics, double dt, const SphereUpdate* update = nullptr,
+              bool sums_zeroed = false) {
+  if (update && (!state.walls.empty() || state.neighbors.fixed))
+    throw std::logic_error("the fused sphere update needs a list sorted by i and no walls");
   const bool deforming = !state.cell.velocity_gradient.isZero(0.0);
   const bool ratcheting_free = physics.shear_kinematics == ShearKinematics::ratcheting_free;
   std::visit(
@@ -421,9 +449,11 @@ void evaluate(State& state, const Physics& physics, double dt) {
         // Without a tangential part the kinematics change nothing: one kernel for both.
         constexpr auto ratcheting = ShearKinematics::ratcheting_free;
         if constexpr (Law::has_tangential)
-          if (ratcheting_free) evaluate_contacts<Law, ratcheting>(state, law, dt, deforming);
+          if (ratcheting_free)
+            evaluate_contacts<Law, ratcheting>(state, law, dt, deforming, update, sums_zeroed);
         if (!Law::has_tangential || !ratcheting_free)
-          evaluate_contacts<Law, ShearKinematics::contact_point>(state, law, dt, deforming);
+          evaluate_contacts<Law, ShearKinematics::contact_point>(state, law, dt, deforming, update,
+                                                                 sums_zeroed);
       },
       physics.law);
   if (!state.walls.empty()) add_wall_forces(state, physics, dt);
@@ -433,6 +463,11 @@ void evaluate(State& state, const Physics& physics, double dt) {
 
 void compute_forces(State& state, const Physics& physics) {
   evaluate(state, physics, physics.time_step);
+}
+
+void compute_forces(State& state, const Physics& physics, const SphereUpdate& update,
+                    bool sums_zeroed) {
+  evaluate(state, physics, physics.time_step, &update, sums_zeroed);
 }
 
 ContactElastic contact_elastic(const State& state, const ContactLawVariant& law) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "physics.hpp"
+#include "sphere_update.hpp"
 #include "state.hpp"
 
 #include <vector>
@@ -15,6 +16,12 @@ namespace granwave {
 // std::invalid_argument for a fixed (bonded) contact list under a law that cannot carry
 // tension.
 void compute_forces(State& state, const Physics& physics);
+
+// compute_forces, with `update` applied to every sphere as soon as its sums are complete
+// (advance_steps' fused step). sums_zeroed: every force and torque is 0 on entry, as the last
+// fused update left them. Needs a contact list sorted by i and no walls (std::logic_error).
+void compute_forces(State& state, const Physics& physics, const SphereUpdate& update,
+                    bool sums_zeroed);
 
 // Builds the neighbour list if needed and evaluates forces without advancing contact history
 // (a zero-length increment), so that a velocity Verlet run can start.

@@ -2,12 +2,16 @@
 #include "integrator.hpp"
 
 #include "simd_dispatch.hpp"
+#include "sphere_update.hpp"
 #include "timestep.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <omp.h>
 #include <sstream>
+#include <type_traits>
 
 namespace granwave {
 namespace {
@@ -77,6 +81,101 @@ void kick(Particles& p, double dt, double lambda) {
   else
     kick<false>(p, dt, lambda);
 }
+
+// The fused update of spheres (sphere_update.hpp): kick_range's operations for the kick that
+// ends the step, then for the next step's kick, then drift's, per sphere in that order.
+template <bool EndKick, bool Next, bool Damped, bool Deforming>
+GRANWAVE_HOT_LOOP [[gnu::noinline]] void
+update_range(std::ptrdiff_t begin, std::ptrdiff_t end, const SphereUpdate& u, double* __restrict x,
+             double* __restrict v, double* __restrict w, double* __restrict f, double* __restrict t,
+             const double* __restrict mass, const double* __restrict inertia,
+             const Motion* __restrict motion) {
+  const double lambda = u.damping;
+  const double end_kick = u.end_kick;
+  const double next_kick = u.next_kick;
+  const double dt = u.drift;
+  const Mat3 L = u.velocity_gradient;
+  for (std::ptrdiff_t k = begin; k < end; ++k) {
+    const bool free = motion[k] == Motion::free;
+    const double m = mass[k]; // loaded for every sphere: a load under the select stays scalar
+    const double i = inertia[k];
+    const std::ptrdiff_t a = 3 * k;
+    if constexpr (EndKick) {
+      const double dv = free ? end_kick / m : 0.0;
+      const double dw = free ? end_kick / i : 0.0;
+      v[a] += dv * damped<Damped>(f[a], v[a], lambda);
+      v[a + 1] += dv * damped<Damped>(f[a + 1], v[a + 1], lambda);
+      v[a + 2] += dv * damped<Damped>(f[a + 2], v[a + 2], lambda);
+      w[a] += dw * damped<Damped>(t[a], w[a], lambda);
+      w[a + 1] += dw * damped<Damped>(t[a + 1], w[a + 1], lambda);
+      w[a + 2] += dw * damped<Damped>(t[a + 2], w[a + 2], lambda);
+    }
+    if constexpr (Next) {
+      const double dv = free ? next_kick / m : 0.0;
+      const double dw = free ? next_kick / i : 0.0;
+      v[a] += dv * damped<Damped>(f[a], v[a], lambda);
+      v[a + 1] += dv * damped<Damped>(f[a + 1], v[a + 1], lambda);
+      v[a + 2] += dv * damped<Damped>(f[a + 2], v[a + 2], lambda);
+      w[a] += dw * damped<Damped>(t[a], w[a], lambda);
+      w[a + 1] += dw * damped<Damped>(t[a + 1], w[a + 1], lambda);
+      w[a + 2] += dw * damped<Damped>(t[a + 2], w[a + 2], lambda);
+      if constexpr (Deforming) {
+        // drift's Eigen expression, for its operations
+        Vec3 position(x[a], x[a + 1], x[a + 2]);
+        const Vec3 velocity(v[a], v[a + 1], v[a + 2]);
+        position += dt * (velocity + L * position);
+        x[a] = position.x();
+        x[a + 1] = position.y();
+        x[a + 2] = position.z();
+      } else {
+        x[a] += dt * v[a];
+        x[a + 1] += dt * v[a + 1];
+        x[a + 2] += dt * v[a + 2];
+      }
+      // The next evaluation adds to zero sums, as compute_forces does after its fill.
+      f[a] = f[a + 1] = f[a + 2] = 0.0;
+      t[a] = t[a + 1] = t[a + 2] = 0.0;
+    }
+  }
+}
+
+} // namespace
+
+void update_spheres(Particles& p, const SphereUpdate& u, std::ptrdiff_t begin, std::ptrdiff_t end) {
+  const auto run = [&](auto end_kick, auto next, auto damped, auto deforming) {
+    update_range<decltype(end_kick)::value, decltype(next)::value, decltype(damped)::value,
+                 decltype(deforming)::value>(
+        begin, end, u, p.position.data()->data(), p.velocity.data()->data(),
+        p.angular_velocity.data()->data(), p.force.data()->data(), p.torque.data()->data(),
+        p.mass.data(), p.inertia.data(), p.motion.data());
+  };
+  using Yes = std::true_type;
+  using No = std::false_type;
+  const auto on_deforming = [&](auto e, auto n, auto d) {
+    if (decltype(n)::value && u.deforming)
+      run(e, n, d, Yes{});
+    else
+      run(e, n, d, No{});
+  };
+  const auto on_damped = [&](auto e, auto n) {
+    if (u.damping > 0.0)
+      on_deforming(e, n, Yes{});
+    else
+      on_deforming(e, n, No{});
+  };
+  const auto on_next = [&](auto e) {
+    if (u.next_kick != 0.0)
+      on_damped(e, Yes{});
+    else
+      on_damped(e, No{});
+  };
+  if (u.end_kick != 0.0)
+    on_next(Yes{});
+  else
+    on_next(No{});
+}
+
+namespace {
 
 // x += dt (v + L x), h += dt L h; returns the work done on the particles by the cell
 // (−V σ:L dt, σ compression positive) and by kinematic particles over the step.
@@ -155,6 +254,62 @@ void advance(State& state, const Physics& physics) {
   state.thread_tuner.end_step(state.neighbors.builds != builds);
 }
 
+// The fused step needs the contact list sorted by i (the force evaluation completes the spheres
+// in index order) and a drift with no work to add up (kinematic particles and walls).
+bool fused_step_applies(const State& state) {
+  const Particles& p = state.particles;
+  return !state.neighbors.fixed && state.walls.empty() &&
+         std::none_of(p.motion.begin(), p.motion.end(),
+                      [](Motion m) { return m == Motion::kinematic; });
+}
+
+void advance_steps(State& state, const Physics& physics, std::int64_t n) {
+  if (n <= 1 || !fused_step_applies(state)) {
+    for (std::int64_t s = 0; s < n; ++s)
+      advance(state, physics);
+    return;
+  }
+  const double dt = physics.time_step;
+  const bool verlet = physics.scheme == IntegratorScheme::velocity_verlet;
+  const double first_kick = verlet ? 0.5 * dt : dt;
+  SphereUpdate update;
+  update.end_kick = verlet ? 0.5 * dt : 0.0;
+  update.drift = dt;
+  update.damping = physics.damping;
+  update.velocity_gradient = state.cell.velocity_gradient;
+  update.deforming = !update.velocity_gradient.isZero(0.0);
+  Particles& p = state.particles;
+  const int max_threads = omp_get_max_threads();
+  bool begun = false; // the step's kick and drift are done (fused into the last evaluation)
+  for (std::int64_t s = 0; s < n; ++s) {
+    const int team = state.thread_tuner.begin_step(max_threads, p.size());
+    if (team != max_threads) omp_set_num_threads(team);
+    const std::int64_t builds = state.neighbors.builds;
+    if (!begun) {
+      kick(p, first_kick, physics.damping);
+      state.boundary_work += drift(state, dt);
+      if (needs_rebuild(state.neighbors, p, state.cell))
+        rebuild(state.neighbors, p, state.cell, state.contacts);
+    }
+    // The next step is fused unless it is past the end or samples the cell's work (drift).
+    const bool fuse_next =
+        s + 1 < n && !(update.deforming && (state.step + 1) % cell_work_interval == 0);
+    update.next_kick = fuse_next ? first_kick : 0.0;
+    compute_forces(state, physics, update, begun);
+    state.time += dt;
+    ++state.step;
+    if (fuse_next) {
+      state.boundary_work += 0.0; // drift's sum without kinematic particles and cell work
+      if (update.deforming) state.cell.advance(dt);
+      if (needs_rebuild(state.neighbors, p, state.cell))
+        rebuild(state.neighbors, p, state.cell, state.contacts);
+    }
+    begun = fuse_next;
+    if (team != max_threads) omp_set_num_threads(max_threads);
+    state.thread_tuner.end_step(state.neighbors.builds != builds);
+  }
+}
+
 EnergyBudget energy(const State& state, const Physics& physics) {
   const Particles& p = state.particles;
   EnergyBudget e;
@@ -211,10 +366,16 @@ void StabilityGuard::check(const State& state, const Physics& physics) {
   }
 }
 
+std::int64_t steps_to_multiple(std::int64_t step, std::int64_t every) {
+  return every > 0 ? every - step % every : std::numeric_limits<std::int64_t>::max();
+}
+
 void run_steps(State& state, const Physics& physics, std::int64_t n, StabilityGuard& guard) {
-  for (std::int64_t s = 0; s < n; ++s) {
+  for (std::int64_t s = 0; s < n;) {
     if (guard.check_every > 0 && state.step % guard.check_every == 0) guard.check(state, physics);
-    advance(state, physics);
+    const std::int64_t block = std::min(n - s, steps_to_multiple(state.step, guard.check_every));
+    advance_steps(state, physics, block);
+    s += block;
   }
 }
 

@@ -145,13 +145,18 @@ struct StageRunner {
   }
 
   void step_block(std::int64_t n, const std::string& name, std::int64_t& stage_steps) {
-    for (std::int64_t k = 0; k < n; ++k) {
+    const std::int64_t every = periodic_rows ? scene.output.every : 0;
+    for (std::int64_t k = 0; k < n;) {
       if (guard.check_every > 0 && sim.state.step % guard.check_every == 0)
         guard.check(sim.state, sim.physics);
-      advance(sim.state, sim.physics);
-      ++stage_steps;
-      if (periodic_rows && scene.output.every > 0 && sim.state.step % scene.output.every == 0)
-        emit_row(name);
+      // Up to the next guard check or row: nothing looks at the state in between.
+      const std::int64_t block =
+          std::min({n - k, steps_to_multiple(sim.state.step, guard.check_every),
+                    steps_to_multiple(sim.state.step, every)});
+      advance_steps(sim.state, sim.physics, block);
+      k += block;
+      stage_steps += block;
+      if (every > 0 && sim.state.step % every == 0) emit_row(name);
     }
   }
 

@@ -55,6 +55,7 @@ granwave_test(test_xdmf_pictures unit ${CMAKE_SOURCE_DIR}/probes/test_xdmf_pictu
 target_include_directories(test_xdmf_pictures PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(test_xdmf_pictures PRIVATE granwave_pictures ${HDF5_C_LIBRARIES})
 granwave_test(test_threads unit test_threads.cpp)
+granwave_test(test_fused_step unit test_fused_step.cpp)
 granwave_test(test_kernel_reference unit test_kernel_reference.cpp)
 granwave_test(test_child_process unit test_child_process.cpp)
 target_link_libraries(test_child_process PRIVATE granwave_app_child_process)

@@ -1,0 +1,174 @@
+// advance_steps fuses each step's end and the next step's start into the force evaluation
+// (sphere_update.hpp). It must give the bits of advance() called step by step: the same
+// operations per sphere in the same order, whatever the segment lengths, the scheme, the cell's
+// motion, the neighbour-list rebuilds and the thread count.
+#include "src/integrator.hpp"
+#include "src/packing.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+#include <vector>
+
+namespace granwave {
+namespace {
+
+struct Case {
+  State state;
+  Physics physics;
+};
+
+// 2,000 spheres (above parallel_threshold, so a team really splits the work), compressed by
+// the cell until about half the listed pairs touch (made once: the variants start from it).
+const Case& dense_packing() {
+  static const Case dense = [] {
+    GeneratePacking g;
+    g.count = 2000;
+    g.diameter.distribution = "uniform";
+    g.diameter.min = 40e-6;
+    g.diameter.max = 80e-6;
+    g.solid_fraction = 0.45;
+    const Packing packing = generate_loose_packing(g, 11);
+    Case out;
+    State& s = out.state;
+    s.cell = packing.cell;
+    for (std::size_t k = 0; k < packing.radius.size(); ++k)
+      s.particles.add_sphere(packing.position[k], packing.radius[k], 2500.0);
+    s.neighbors.skin = 4e-6;
+    s.neighbors.spatial_order = true;
+    const double e = 70e9, nu = 0.2, shear = e / (2 * (1 + nu));
+    Physics& ph = out.physics;
+    ph.law = compose_contact_law(HertzNormal{e / (2 * (1 - nu * nu))},
+                                 MindlinTangential{shear / (2 * (2 - nu)), 0.4},
+                                 ElasticPlasticRolling{5e-6, 0.4}, ElasticTwisting{5e-6});
+    ph.damping = 0.2;
+    ph.time_step = 1e-9;
+    s.cell.velocity_gradient = -1e5 * Mat3::Identity();
+    prepare(s, ph);
+    for (int k = 0; k < 800; ++k)
+      advance(s, ph);
+    return out;
+  }();
+  return dense;
+}
+
+// The dense packing, still compressed by the cell or in a fixed one, under the variant's model.
+Case compressed(bool deforming, double damping, IntegratorScheme scheme) {
+  Case out = dense_packing();
+  out.physics.damping = damping;
+  out.physics.scheme = scheme;
+  if (deforming)
+    out.state.cell.velocity_gradient = -2e4 * Mat3::Identity();
+  else
+    out.state.cell.velocity_gradient.setZero();
+  prepare(out.state, out.physics);
+  out.state.thread_tuner.adaptive = false;
+  return out;
+}
+
+void expect_same_bits(const State& a, const State& b) {
+  EXPECT_EQ(a.particles.position, b.particles.position);
+  EXPECT_EQ(a.particles.velocity, b.particles.velocity);
+  EXPECT_EQ(a.particles.angular_velocity, b.particles.angular_velocity);
+  EXPECT_EQ(a.particles.force, b.particles.force);
+  EXPECT_EQ(a.particles.torque, b.particles.torque);
+  EXPECT_EQ(a.particles.id, b.particles.id);
+  const ContactList& x = a.contacts;
+  const ContactList& y = b.contacts;
+  EXPECT_EQ(x.i, y.i);
+  EXPECT_EQ(x.j, y.j);
+  EXPECT_EQ(x.normal, y.normal);
+  EXPECT_EQ(x.shear_force, y.shear_force);
+  EXPECT_EQ(x.rolling_moment, y.rolling_moment);
+  EXPECT_EQ(x.twisting_moment, y.twisting_moment);
+  EXPECT_EQ(x.overlap, y.overlap);
+  EXPECT_EQ(x.normal_force, y.normal_force);
+  EXPECT_EQ(a.cell.h, b.cell.h);
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.boundary_work, b.boundary_work);
+  EXPECT_EQ(a.neighbors.builds, b.neighbors.builds);
+}
+
+struct Variant {
+  bool deforming;
+  double damping;
+  IntegratorScheme scheme;
+  int threads;
+};
+
+class FusedStep : public ::testing::TestWithParam<Variant> {};
+
+TEST_P(FusedStep, SameBitsAsStepByStep) {
+  const Variant v = GetParam();
+  const Case c = compressed(v.deforming, v.damping, v.scheme);
+  ASSERT_TRUE(fused_step_applies(c.state));
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(v.threads);
+  State stepped = c.state;
+  State fused = c.state;
+  // Segments of every length class: 1 (not fused), 2, odd ones across the cell-work samples
+  // (every 16th step), and long ones across neighbour-list rebuilds.
+  const std::vector<std::int64_t> segments = {1, 2, 37, 5, 120, 16, 250};
+  std::int64_t total = 0;
+  for (const std::int64_t n : segments) {
+    advance_steps(fused, c.physics, n);
+    for (std::int64_t k = 0; k < n; ++k)
+      advance(stepped, c.physics);
+    total += n;
+  }
+  omp_set_num_threads(threads);
+  EXPECT_EQ(fused.step, c.state.step + total);
+  // The comparison means something: contacts touch, and the list was rebuilt in the run.
+  long touching = 0;
+  for (std::size_t k = 0; k < fused.contacts.size(); ++k)
+    touching += fused.contacts.overlap[k] > 0.0;
+  EXPECT_GT(touching, 1000);
+  if (v.deforming) {
+    EXPECT_GT(fused.neighbors.builds, c.state.neighbors.builds);
+  }
+  expect_same_bits(stepped, fused);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Variants, FusedStep,
+    ::testing::Values(Variant{true, 0.2, IntegratorScheme::velocity_verlet, 1},
+                      Variant{true, 0.2, IntegratorScheme::velocity_verlet, 2},
+                      Variant{false, 0.0, IntegratorScheme::velocity_verlet, 1},
+                      Variant{false, 0.0, IntegratorScheme::velocity_verlet, 2},
+                      Variant{true, 0.0, IntegratorScheme::leapfrog, 1},
+                      Variant{true, 0.2, IntegratorScheme::leapfrog, 2}));
+
+// Fused one thread against fused two: the team updates its spheres after the gather, one
+// thread during the sweep; the bits must not see it.
+TEST(FusedStep, SameBitsForOneAndTwoThreads) {
+  const Case c = compressed(true, 0.2, IntegratorScheme::velocity_verlet);
+  const int threads = omp_get_max_threads();
+  State one = c.state;
+  State two = c.state;
+  omp_set_num_threads(1);
+  advance_steps(one, c.physics, 300);
+  omp_set_num_threads(2);
+  advance_steps(two, c.physics, 300);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(two.thread_tuner.steps_team - c.state.thread_tuner.steps_team, 300);
+  expect_same_bits(one, two);
+}
+
+// Kinematic particles make the drift add up their work: such a state takes the step-by-step
+// path (and still the same bits).
+TEST(FusedStep, KinematicParticlesTakeTheStepByStepPath) {
+  Case c = compressed(true, 0.2, IntegratorScheme::velocity_verlet);
+  c.state.particles.motion[17] = Motion::kinematic;
+  c.state.particles.velocity[17] = Vec3(1e-3, 0.0, 0.0);
+  EXPECT_FALSE(fused_step_applies(c.state));
+  State stepped = c.state;
+  State fused = c.state;
+  advance_steps(fused, c.physics, 50);
+  for (int k = 0; k < 50; ++k)
+    advance(stepped, c.physics);
+  expect_same_bits(stepped, fused);
+  EXPECT_NE(fused.boundary_work, c.state.boundary_work);
+}
+
+} // namespace
+} // namespace granwave
