@@ -32,6 +32,7 @@ namespace {
 
 constexpr std::ptrdiff_t block_size = 64;
 constexpr std::ptrdiff_t update_batch = 256;
+constexpr std::ptrdiff_t prefetch_blocks = 2; // how far ahead the j spheres are prefetched
 
 // The pair's particle data of one block of contacts, gathered from the particle arrays (random
 // access), one array per component.
@@ -398,6 +399,23 @@ void evaluate_contacts(State& state, const Law& law, double dt, const SphereUpda
     };
     for (std::ptrdiff_t block = begin; block < end; block += block_size) {
       const std::ptrdiff_t n = std::min(block_size, end - block);
+      // The j spheres' data of the block prefetch_blocks ahead, fetched into L2 (the i spheres
+      // come in order, and the hardware prefetcher has them). Beyond the caches, the loads of
+      // the j spheres were what the step waited for: at 1,024,000 spheres with every j moved
+      // to within 8 places of its i (the spatial order puts 68 % within 64, 4.5 % beyond
+      // 32,768), the step ran 1.5× faster; these prefetches give 1.2× of it (docs/results.md).
+      // In cache (16,000 spheres) they cost nothing measurable. Written here, in the loop:
+      // GCC dropped them from a helper function.
+      for (std::ptrdiff_t k = block + prefetch_blocks * block_size;
+           k < std::min(block + (prefetch_blocks + 1) * block_size, end); ++k) {
+        const std::int32_t j = c.j[k];
+        __builtin_prefetch(&p.position[j], 0, 2);
+        __builtin_prefetch(&p.velocity[j], 0, 2);
+        __builtin_prefetch(&p.angular_velocity[j], 0, 2);
+        __builtin_prefetch(&p.radius[j], 0, 2);
+        __builtin_prefetch(&p.force[j], 1, 2); // the sums are added to: fetched for writing
+        __builtin_prefetch(&p.torque[j], 1, 2);
+      }
       load_block<Law, Deforming>(block, n, p, c, h, L, b);
       evaluate_block<Law, Kinematics>(n, law, dt, bonded, b, columns_at(c, block), f);
       if (alone)
