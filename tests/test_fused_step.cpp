@@ -3,7 +3,7 @@
 // operations per sphere in the same order, whatever the segment lengths, the scheme, the cell's
 // motion, the neighbour-list rebuilds and the thread count.
 #include "src/integrator.hpp"
-#include "src/packing.hpp"
+#include "tests/compressed_packing.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -12,40 +12,16 @@
 namespace granwave {
 namespace {
 
-struct Case {
-  State state;
-  Physics physics;
-};
+using Case = CompressedPacking;
 
-// 2,000 spheres (above parallel_threshold, so a team really splits the work), compressed by
-// the cell until about half the listed pairs touch (made once: the variants start from it).
+// The compressed packing, stepped until about half the listed pairs touch (made once: the
+// variants start from it).
 const Case& dense_packing() {
   static const Case dense = [] {
-    GeneratePacking g;
-    g.count = 2000;
-    g.diameter.distribution = "uniform";
-    g.diameter.min = 40e-6;
-    g.diameter.max = 80e-6;
-    g.solid_fraction = 0.45;
-    const Packing packing = generate_loose_packing(g, 11);
-    Case out;
-    State& s = out.state;
-    s.cell = packing.cell;
-    for (std::size_t k = 0; k < packing.radius.size(); ++k)
-      s.particles.add_sphere(packing.position[k], packing.radius[k], 2500.0);
-    s.neighbors.skin = 4e-6;
-    s.neighbors.spatial_order = true;
-    const double e = 70e9, nu = 0.2, shear = e / (2 * (1 + nu));
-    Physics& ph = out.physics;
-    ph.law = compose_contact_law(HertzNormal{e / (2 * (1 - nu * nu))},
-                                 MindlinTangential{shear / (2 * (2 - nu)), 0.4},
-                                 ElasticPlasticRolling{5e-6, 0.4}, ElasticTwisting{5e-6});
-    ph.damping = 0.2;
-    ph.time_step = 1e-9;
-    s.cell.velocity_gradient = -1e5 * Mat3::Identity();
-    prepare(s, ph);
+    Case out = compressed_packing(11);
+    out.state.cell.velocity_gradient = -1e5 * Mat3::Identity();
     for (int k = 0; k < 800; ++k)
-      advance(s, ph);
+      advance(out.state, out.physics);
     return out;
   }();
   return dense;

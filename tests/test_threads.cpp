@@ -3,6 +3,7 @@
 #include "src/integrator.hpp"
 #include "src/neighbor_list.hpp"
 #include "src/packing.hpp"
+#include "tests/compressed_packing.hpp"
 
 #include <algorithm>
 #include <gtest/gtest.h>
@@ -13,38 +14,7 @@
 namespace granwave {
 namespace {
 
-// 2,000 spheres compressed by the cell: contacts form and slide.
-struct Compressed {
-  State state;
-  Physics physics;
-};
-
-Compressed compressed_packing() {
-  GeneratePacking g;
-  g.count = 2000;
-  g.diameter.distribution = "uniform";
-  g.diameter.min = 40e-6;
-  g.diameter.max = 80e-6;
-  g.solid_fraction = 0.45;
-  const Packing packing = generate_loose_packing(g, 5);
-  Compressed out;
-  State& start = out.state;
-  start.cell = packing.cell;
-  for (std::size_t k = 0; k < packing.radius.size(); ++k)
-    start.particles.add_sphere(packing.position[k], packing.radius[k], 2500.0);
-  start.neighbors.skin = 4e-6;
-  start.neighbors.spatial_order = true; // as `granwave run`
-  const double e = 70e9, nu = 0.2, shear = e / (2 * (1 + nu));
-  Physics& ph = out.physics;
-  ph.law = compose_contact_law(HertzNormal{e / (2 * (1 - nu * nu))},
-                               MindlinTangential{shear / (2 * (2 - nu)), 0.4},
-                               ElasticPlasticRolling{5e-6, 0.4}, ElasticTwisting{5e-6});
-  ph.damping = 0.2;
-  ph.time_step = 1e-9;
-  start.cell.velocity_gradient = -2e4 * Mat3::Identity(); // compress: contacts form and slide
-  prepare(start, ph);
-  return out;
-}
+using Compressed = CompressedPacking;
 
 TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
   const Compressed packing = compressed_packing();
