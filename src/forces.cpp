@@ -459,6 +459,8 @@ void evaluate(State& state, const Physics& physics, double dt, const SphereUpdat
               bool sums_zeroed = false) {
   if (update && (!state.walls.empty() || state.neighbors.fixed))
     throw std::logic_error("the fused sphere update needs a list sorted by i and no walls");
+  // Nothing to apply (a leapfrog step that ends a segment): no passes over the spheres.
+  if (update && update->end_kick == 0.0 && update->next_kick == 0.0) update = nullptr;
   const bool deforming = !state.cell.velocity_gradient.isZero(0.0);
   const bool ratcheting_free = physics.shear_kinematics == ShearKinematics::ratcheting_free;
   std::visit(
