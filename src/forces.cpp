@@ -31,8 +31,6 @@ namespace granwave {
 namespace {
 
 constexpr std::ptrdiff_t block_size = 64;
-constexpr std::ptrdiff_t update_batch = 256;
-constexpr std::ptrdiff_t prefetch_blocks = 2; // how far ahead the j spheres are prefetched
 
 // The pair's particle data of one block of contacts, gathered from the particle arrays (random
 // access), one array per component.
@@ -300,13 +298,13 @@ inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& 
 }
 
 // The law on every contact, and each particle's force and torque sums, in one pass (and, for
-// advance_steps, the integrator's update of each sphere once its sums are complete). Each thread
-// takes a contiguous range of spheres and the contacts listed under them (the list is sorted by
-// i), an equal share of the contacts: it evaluates them block by block, each contact's force
-// and torques computed once in the vectorised law loop, and adds them to both spheres when the
-// sphere is its own and has all its contacts in its range (most of them: the spatial order keeps
-// neighbours close). Such a sphere gets its contacts added in ascending order from zero, which
-// is what the gather of the others does after the barrier: the same operations, so the same
+// advance_steps, the integrator's update of every sphere once all sums are complete). Each
+// thread takes a contiguous range of spheres and the contacts listed under them as j (the list
+// is sorted by j), an equal share of the contacts: it evaluates them block by block, each contact's
+// force and torques computed once in the vectorised law loop, and adds them to both spheres when
+// the sphere is its own and has all its contacts in its range (most of them: the spatial order
+// keeps neighbours close). Such a sphere gets its contacts added in ascending order from zero,
+// which is what the gather of the others does after the barrier: the same operations, so the same
 // bits for any number of threads (one thread has no others).
 template <class Law, bool Deforming, ShearKinematics Kinematics>
 void evaluate_contacts(State& state, const Law& law, double dt, const SphereUpdate* update,
@@ -336,24 +334,24 @@ void evaluate_contacts(State& state, const Law& law, double dt, const SphereUpda
     ForceBlock f;
     const std::ptrdiff_t threads = omp_get_num_threads();
     const std::ptrdiff_t rank = omp_get_thread_num();
-    // Equal shares of contacts: thread t takes the spheres from the i of contact count·t/T on,
-    // and the contacts listed under them (those with i ≥ that sphere, the list being sorted by
-    // i). For a list not sorted by i (a bonded list as given) the split points are made
-    // monotone, so the ranges still cover every sphere and contact once, and more spheres are
-    // gathered.
+    // Equal shares of contacts: thread t takes the spheres from the j of contact count·t/T on,
+    // and the contacts listed under them (those with j ≥ that sphere, the list being sorted by
+    // j). For a list not sorted by j (a bonded list as given, a checkpoint of an older order)
+    // the split points are made monotone, so the ranges still cover every sphere and contact
+    // once, and more spheres are gathered.
     const auto first_sphere = [&](std::ptrdiff_t t) {
       if (t == threads) return particles;
       std::ptrdiff_t at = 0;
       for (std::ptrdiff_t s = 1; s <= t; ++s)
-        at = std::max<std::ptrdiff_t>(at, c.i[static_cast<std::size_t>(count * s / threads)]);
+        at = std::max<std::ptrdiff_t>(at, c.j[static_cast<std::size_t>(count * s / threads)]);
       return at;
     };
     const std::ptrdiff_t first = first_sphere(rank);
     const std::ptrdiff_t last = first_sphere(rank + 1);
     const auto first_contact = [&](std::ptrdiff_t sphere) {
-      const auto below = [sphere](std::int32_t i) { return i < sphere; };
-      return static_cast<std::ptrdiff_t>(std::partition_point(c.i.begin(), c.i.end(), below) -
-                                         c.i.begin());
+      const auto below = [sphere](std::int32_t j) { return j < sphere; };
+      return static_cast<std::ptrdiff_t>(std::partition_point(c.j.begin(), c.j.end(), below) -
+                                         c.j.begin());
     };
     const auto contact_split = [&](std::ptrdiff_t t) {
       if (t == threads) return count;
@@ -385,46 +383,19 @@ void evaluate_contacts(State& state, const Law& law, double dt, const SphereUpda
         to_gather[rank].push_back(static_cast<std::int32_t>(k));
       }
     }
-    // One thread updates each sphere as soon as its sums are complete: once the blocks have
-    // passed its own contacts (those under it as i; those under it as j have smaller i). In
-    // batches of update_batch spheres: the update loop is vectorised across spheres (short
-    // batches would run its scalar remainder), and a batch is still in L2. A team updates after
-    // the gather instead: during the sweep, the other thread reads the positions and
-    // velocities next to this thread's spheres, in the same cache lines.
-    std::ptrdiff_t updated = 0;
-    const auto update_below = [&](std::ptrdiff_t sphere, std::ptrdiff_t batch) {
-      if (!update || !alone || sphere - updated < batch || sphere <= updated) return;
-      update_spheres(p, *update, updated, sphere);
-      updated = sphere;
-    };
     for (std::ptrdiff_t block = begin; block < end; block += block_size) {
       const std::ptrdiff_t n = std::min(block_size, end - block);
-      // The j spheres' data of the block prefetch_blocks ahead, fetched into L2 (the i spheres
-      // come in order, and the hardware prefetcher has them). Beyond the caches, the loads of
-      // the j spheres were what the step waited for: at 1,024,000 spheres with every j moved
-      // to within 8 places of its i (the spatial order puts 68 % within 64, 4.5 % beyond
-      // 32,768), the step ran 1.5× faster; these prefetches give 1.2× of it (docs/results.md).
-      // In cache (16,000 spheres) they cost nothing measurable. Written here, in the loop:
-      // GCC dropped them from a helper function.
-      for (std::ptrdiff_t k = block + prefetch_blocks * block_size;
-           k < std::min(block + (prefetch_blocks + 1) * block_size, end); ++k) {
-        const std::int32_t j = c.j[k];
-        __builtin_prefetch(&p.position[j], 0, 2);
-        __builtin_prefetch(&p.velocity[j], 0, 2);
-        __builtin_prefetch(&p.angular_velocity[j], 0, 2);
-        __builtin_prefetch(&p.radius[j], 0, 2);
-        __builtin_prefetch(&p.force[j], 1, 2); // the sums are added to: fetched for writing
-        __builtin_prefetch(&p.torque[j], 1, 2);
-      }
       load_block<Law, Deforming>(block, n, p, c, h, L, b);
       evaluate_block<Law, Kinematics>(n, law, dt, bonded, b, columns_at(c, block), f);
       if (alone)
         add_block<true>(block, n, f, c, p, added, first, last);
       else
         add_block<false>(block, n, f, c, p, added, first, last);
-      if (block + n < end) update_below(c.i[block + n], update_batch);
     }
-    update_below(last, 1);
+    // One thread updates the spheres after the sweep, in one pass. Updating them in batches
+    // during the sweep, as each one's sums completed, ran 3 % slower (docs/results.md), and the
+    // order by j completes a sphere's sums only once its last contact as i has passed.
+    if (update && alone) update_spheres(p, *update, 0, particles);
 #pragma omp barrier
     // Any thread may sum any of these spheres (it writes only that sphere's sums): equal shares
     // of the threads' lists, concatenated.
@@ -457,8 +428,9 @@ void evaluate_contacts(State& state, const Law& law, double dt, bool deforming,
 
 void evaluate(State& state, const Physics& physics, double dt, const SphereUpdate* update = nullptr,
               bool sums_zeroed = false) {
-  if (update && (!state.walls.empty() || state.neighbors.fixed))
-    throw std::logic_error("the fused sphere update needs a list sorted by i and no walls");
+  // Wall forces are added after the sweep: the update would come before them.
+  if (update && !state.walls.empty())
+    throw std::logic_error("the fused sphere update needs a state without walls");
   // Nothing to apply (a leapfrog step that ends a segment): no passes over the spheres.
   if (update && update->end_kick == 0.0 && update->next_kick == 0.0) update = nullptr;
   const bool deforming = !state.cell.velocity_gradient.isZero(0.0);

@@ -17,9 +17,9 @@ namespace granwave {
 // tension.
 void compute_forces(State& state, const Physics& physics);
 
-// compute_forces, with `update` applied to every sphere as soon as its sums are complete
+// compute_forces, with `update` applied to every sphere once the sums are complete
 // (advance_steps' fused step). sums_zeroed: every force and torque is 0 on entry, as the last
-// fused update left them. Needs a contact list sorted by i and no walls (std::logic_error).
+// fused update left them. Needs a state without walls (std::logic_error).
 void compute_forces(State& state, const Physics& physics, const SphereUpdate& update,
                     bool sums_zeroed);
 

@@ -254,13 +254,11 @@ void advance(State& state, const Physics& physics) {
   state.thread_tuner.end_step(state.neighbors.builds != builds);
 }
 
-// The fused step needs the contact list sorted by i (the force evaluation completes the spheres
-// in index order) and a drift with no work to add up (kinematic particles and walls).
+// The fused step needs a drift with no work to add up (kinematic particles and walls).
 bool fused_step_applies(const State& state) {
   const Particles& p = state.particles;
-  return !state.neighbors.fixed && state.walls.empty() &&
-         std::none_of(p.motion.begin(), p.motion.end(),
-                      [](Motion m) { return m == Motion::kinematic; });
+  return state.walls.empty() && std::none_of(p.motion.begin(), p.motion.end(),
+                                             [](Motion m) { return m == Motion::kinematic; });
 }
 
 void advance_steps(State& state, const Physics& physics, std::int64_t n) {

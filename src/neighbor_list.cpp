@@ -23,8 +23,12 @@ struct Candidate {
   IVec3 shift;
 };
 
+// The list's order: by j, then i (< j), then shift. The force evaluation sweeps the contacts in
+// this order, so each contact's other sphere i lies behind the sweep, touched as a j moments
+// before, mostly still in cache; sorted by i, the j spheres lay ahead of it, not yet loaded
+// (docs/results.md: 1.08× at 16,000 and 1,024,000 spheres).
 bool less_candidate(const Candidate& a, const Candidate& b) {
-  return key_of(a.i, a.j, a.shift) < key_of(b.i, b.j, b.shift);
+  return key_of(a.j, a.i, a.shift) < key_of(b.j, b.i, b.shift);
 }
 
 // All images, for cells too small for a 3×3×3 cell stencil.

@@ -40,7 +40,7 @@ bool needs_rebuild(const NeighborList& list, const Particles& particles, const P
 // contacts' keys remapped, particle ids kept), rebuilds the candidate pairs
 // (|d| < R_i + R_j + skin), carries the history of pairs already in `contacts` over (keys
 // remapped by the wrap and the order) and rebuilds the gather index. Pairs are sorted by
-// (i, j, shift).
+// (j, i, shift), with i ≤ j (canonical_pair).
 void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
              ContactList& contacts);
 

@@ -3,8 +3,10 @@
 // operations per sphere in the same order, whatever the segment lengths, the scheme, the cell's
 // motion, the neighbour-list rebuilds and the thread count.
 #include "src/integrator.hpp"
+#include "src/neighbor_list.hpp"
 #include "tests/compressed_packing.hpp"
 
+#include <cmath>
 #include <gtest/gtest.h>
 #include <omp.h>
 #include <vector>
@@ -114,8 +116,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Variant{true, 0.0, IntegratorScheme::leapfrog, 1},
                       Variant{true, 0.2, IntegratorScheme::leapfrog, 2}));
 
-// Fused one thread against fused two: the team updates its spheres after the gather, one
-// thread during the sweep; the bits must not see it.
+// Fused one thread against fused two: the team updates its spheres after the gather, each thread
+// half of them, one thread all of them after its sweep; the bits must not see it.
 TEST(FusedStep, SameBitsForOneAndTwoThreads) {
   const Case c = compressed(true, 0.2, IntegratorScheme::velocity_verlet);
   const int threads = omp_get_max_threads();
@@ -144,6 +146,47 @@ TEST(FusedStep, KinematicParticlesTakeTheStepByStepPath) {
     advance(stepped, c.physics);
   expect_same_bits(stepped, fused);
   EXPECT_NE(fused.boundary_work, c.state.boundary_work);
+}
+
+// A fixed (bonded) list, given in an order that is neither by i nor by j: the fused step updates
+// the spheres after the sweep, so it needs no order, and gives the step-by-step bits.
+TEST(FusedStep, FixedListInAnyOrder) {
+  constexpr int count = 40;
+  constexpr double radius = 1e-3; // R [m]
+  State s;
+  s.cell.h = 100.0 * radius * Mat3::Identity();
+  for (int k = 0; k < count; ++k) {
+    s.particles.add_sphere(Vec3((2 * k + 1) * radius, 50.0 * radius, 50.0 * radius), radius,
+                           2500.0);
+    // Transverse and axial velocities of a few mm/s, varying along the chain [m/s].
+    s.particles.velocity[k] = 1e-3 * Vec3(std::sin(k), std::cos(3.0 * k), std::sin(7.0 * k));
+  }
+  // Chain links (k, k+1) listed from the far end back, every other one first.
+  for (int parity = 0; parity < 2; ++parity)
+    for (int k = count - 2 - parity; k >= 0; k -= 2)
+      s.contacts.push_back_key(k, k + 1, IVec3::Zero());
+  s.neighbors.fixed = true;
+  rebuild_gather_index(s.neighbors, s.particles.size(), s.contacts);
+  Physics physics;
+  physics.law = ContactLaw<LinearNormal, LinearTangential, NoRolling, NoTwisting>{
+      {1e6}, {5e5}, {}, {}}; // k_n, k_t [N/m]
+  physics.time_step = 2e-6;  // [s]: ωΔt ≈ 0.9 for ω = √(2k_n/m), below Verlet's limit 2
+  physics.damping = 0.2;
+  prepare(s, physics);
+  s.thread_tuner.adaptive = false;
+  ASSERT_TRUE(fused_step_applies(s));
+  State stepped = s;
+  State fused = s;
+  for (const std::int64_t n : {3, 40, 157}) {
+    advance_steps(fused, physics, n);
+    for (std::int64_t k = 0; k < n; ++k)
+      advance(stepped, physics);
+  }
+  // The comparison means something: the chain moved (about 1e-7 m in 4e-4 s at mm/s) and its
+  // springs carry force.
+  EXPECT_GT((fused.particles.position[5] - s.particles.position[5]).norm(), 1e-5 * radius);
+  EXPECT_NE(fused.contacts.normal_force[7], 0.0);
+  expect_same_bits(stepped, fused);
 }
 
 } // namespace

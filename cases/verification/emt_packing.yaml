@@ -42,7 +42,9 @@ stages:
     tolerance: 0.005                 # relative stress error [-]
     unbalanced_force: 1.0e-4         # servo stop ratio [-]: near equilibrium, so the relax stage keeps P
     damping: 0.7                     # λ [-]
-    max_steps: 400000                # [-]
+    max_steps: 1000000               # [-]: a cap, not a budget. The 100-sphere packing at 0.1 MPa
+                                     # (seed 100) stopped after 266,000 or 490,000 steps, with the
+                                     # force sums in another order: round-off moves the servo's path
   - stage: relax
     unbalanced_force: 1.0e-5         # [-]
     damping: 0.9                     # λ [-]
