@@ -49,18 +49,19 @@ if(GRANWAVE_MPI)
   endif()
 endif()
 
-# Version and git hash for provenance (granwave --version, output attributes).
-set(GRANWAVE_GIT_HASH "unknown")
-if(GIT_FOUND AND EXISTS "${CMAKE_SOURCE_DIR}/.git")
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                  OUTPUT_VARIABLE GRANWAVE_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE
-                  ERROR_QUIET)
-  if(NOT GRANWAVE_GIT_HASH)
-    set(GRANWAVE_GIT_HASH "unknown")
-  endif()
-endif()
-configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granwave_version.hpp @ONLY)
+# Version and git hash for provenance (granwave --version, output attributes): written at
+# configure time and again at every build (cmake/write_version.cmake), so the hash follows HEAD.
+set(GRANWAVE_VERSION_ARGS
+    -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DINPUT=${CMAKE_SOURCE_DIR}/src/version.hpp.in
+    -DOUTPUT=${CMAKE_BINARY_DIR}/generated/granwave_version.hpp
+    -DPROJECT_VERSION=${PROJECT_VERSION} -DGIT_EXECUTABLE=${GIT_EXECUTABLE})
+execute_process(COMMAND ${CMAKE_COMMAND} ${GRANWAVE_VERSION_ARGS} -P
+                        ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake)
+add_custom_target(granwave_version
+                  COMMAND ${CMAKE_COMMAND} ${GRANWAVE_VERSION_ARGS} -P
+                          ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+                  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/granwave_version.hpp
+                  COMMENT "provenance header (git commit)" VERBATIM)
 
 enable_testing()
 
@@ -70,3 +71,11 @@ add_subdirectory(calibration)
 add_subdirectory(verification)
 add_subdirectory(app)
 add_subdirectory(tests)
+
+# The targets whose sources include granwave_version.hpp.
+foreach(target granwave granwave-mpi granwave_app_bench_packing granwave_propagation
+               granwave_verification)
+  if(TARGET ${target})
+    add_dependencies(${target} granwave_version)
+  endif()
+endforeach()
