@@ -1,8 +1,9 @@
-// The fused step (integrator.cpp, advance_steps): what the integrator does to a sphere as soon as
-// the force evaluation has completed its force and torque sums, while the sphere's data are still
-// in cache. Over many steps this is the kick that ends a step, then the next step's kick and
-// drift, with the sums zeroed for the next evaluation: the same operations, in the same order
-// for each sphere, as the separate passes of advance(), so the same bits.
+// The fused step (integrator.cpp, advance_steps): what the integrator does to a sphere once the
+// force evaluation has completed the force and torque sums, within that evaluation (one
+// pass over the spheres instead of the separate passes of advance()). Over many steps this is the
+// kick that ends a step, then the next step's kick and drift, with the sums zeroed for the next
+// evaluation: the same operations, in the same order for each sphere, as the separate passes of
+// advance(), so the same bits.
 #pragma once
 
 #include "particles.hpp"
