@@ -15,6 +15,7 @@
 #include "src/simd_dispatch.hpp"
 #include "src/stress.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,6 +34,14 @@ std::string json_string(const std::string& s) {
   return "\"" + s + "\"";
 }
 
+// NaN for none; the mean of the middle two for an even count.
+double median(std::vector<double> values) {
+  if (values.empty()) return std::nan("");
+  std::sort(values.begin(), values.end());
+  const std::size_t m = values.size() / 2;
+  return values.size() % 2 ? values[m] : 0.5 * (values[m - 1] + values[m]);
+}
+
 // The speed issue's targets, each as {"value", "target", "met"} (null where its runs are not in
 // this bench, e.g. --quick has no 1,024,000): one thread ≥ 1.4e7 particle-steps/s at 2,000 and
 // 16,000 (native build); 2 threads ≥ 1.6× one at 16,000 (quiet machine); default threads at
@@ -41,12 +50,15 @@ std::string json_string(const std::string& s) {
 // relaxation ≥ 2× less CPU with p and q within 1e-3 (the relaxation's time step against the
 // scene's, on the same state).
 std::string targets_json(const std::vector<BenchRun>& runs, const RelaxationTiming& relaxation) {
+  // The median over the rounds of a setting (the 1-thread, default and 2-thread rows alternate,
+  // so a load that comes and goes shifts all three alike).
   const auto rate = [&](const std::string& what, std::size_t n, const std::string& threads,
                         const std::string& cell) {
+    std::vector<double> rates;
     for (const BenchRun& r : runs)
       if (r.what == what && r.n_particles == n && r.threads == threads && r.cell == cell)
-        return r.particle_steps_per_s;
-    return std::nan("");
+        rates.push_back(r.particle_steps_per_s);
+    return median(rates);
   };
   std::ostringstream js;
   js.precision(6);
@@ -92,10 +104,11 @@ std::string targets_json(const std::vector<BenchRun>& runs, const RelaxationTimi
 } // namespace
 
 int bench_command(const std::vector<std::string>& args) {
-  const Options o = parse_options("bench", args, {"--json", "--steps"}, {"--help", "--quick"});
+  const Options o =
+      parse_options("bench", args, {"--json", "--steps", "--rounds"}, {"--help", "--quick"});
   if (o.has("--help")) {
     std::cout
-        << "usage: granwave bench [--json FILE] [--steps N] [--quick]\n\n"
+        << "usage: granwave bench [--json FILE] [--steps N] [--rounds N] [--quick]\n\n"
            "Times DEM steps (full model: Hertz, Mindlin, Coulomb, rolling, twisting, Cundall\n"
            "damping 0.2) on the glass-bead packing at 5 MPa (2,000 spheres, Z about 6) and its\n"
            "2x2x2 copy, cell fixed and deforming, on 1 and 2 threads and with the default\n"
@@ -107,11 +120,14 @@ int bench_command(const std::vector<std::string>& args) {
            "The packing is made once (about a minute) and cached in out/bench.\n"
            "The JSON ends with `targets`: each speed target's value, target and whether it\n"
            "is met.\n"
-           "--quick: fewer steps, no 128k/1M runs.\n";
+           "--rounds N: rounds of the fixed-cell 1-thread, default and 2-thread timings, in\n"
+           "turn (default 5; the targets take each setting's median).\n"
+           "--quick: fewer steps, one round, no 128k/1M runs.\n";
     return 0;
   }
   const bool quick = o.has("--quick");
   const std::int64_t steps = o.integer("--steps", quick ? 200 : 2000, 1);
+  const int rounds = static_cast<int>(o.integer("--rounds", quick ? 1 : 5, 1));
   const fs::path cache = "out/bench";
   double load[3] = {0.0, 0.0, 0.0};
   if (getloadavg(load, 3) < 0) load[0] = load[1] = load[2] = -1.0;
@@ -120,13 +136,14 @@ int bench_command(const std::vector<std::string>& args) {
               build_flavour(), dispatched_isa(), omp_get_max_threads(), load[0], load[1], load[2]);
   std::vector<BenchRun> runs;
   std::vector<PackingFacts> packings;
-  std::printf("%12s %10s %8s %10s %8s %10s %16s %12s %12s %6s\n", "what", "particles", "threads",
-              "cell", "steps", "wall_s", "particle_steps/s", "ns/p-step", "bytes/p", "team");
+  std::printf("%12s %10s %8s %10s %5s %8s %10s %16s %12s %12s %6s\n", "what", "particles",
+              "threads", "cell", "round", "steps", "wall_s", "particle_steps/s", "ns/p-step",
+              "bytes/p", "team");
   const auto report = [&](const BenchRun& r) {
-    std::printf("%12s %10zu %8s %10s %8lld %10.3f %16.4g %12.1f %12.0f %6.2f\n", r.what.c_str(),
-                r.n_particles, r.threads.c_str(), r.cell.c_str(), static_cast<long long>(r.steps),
-                r.wall_s, r.particle_steps_per_s, r.ns_per_particle_step, r.bytes_per_particle,
-                r.team_share);
+    std::printf("%12s %10zu %8s %10s %5d %8lld %10.3f %16.4g %12.1f %12.0f %6.2f\n", r.what.c_str(),
+                r.n_particles, r.threads.c_str(), r.cell.c_str(), r.round,
+                static_cast<long long>(r.steps), r.wall_s, r.particle_steps_per_s,
+                r.ns_per_particle_step, r.bytes_per_particle, r.team_share);
     std::fflush(stdout);
     runs.push_back(r);
   };
@@ -145,9 +162,13 @@ int bench_command(const std::vector<std::string>& args) {
     // The default right after one thread, before the forced team: on a busy machine the row
     // after a 2-thread run came out 1.2–1.5× slower on one thread (median of 5, `stress -c 2`),
     // an after-effect of that run, not of the default's own choice (its team share was 0).
+    // The fixed cell runs `rounds` rounds of the three, and the targets take each one's median:
+    // on a loaded machine one timing of each, a second apart, gave default over one thread
+    // anywhere from 0.76 to 1.39 at the same team share (0), the load's spread, not the step's.
     for (bool deforming : {false, true})
-      for (int threads : {1, 0, 2})
-        report(time_run(sim, threads, deforming, n_steps));
+      for (int round = 0; round < (deforming ? 1 : rounds); ++round)
+        for (int threads : {1, 0, 2})
+          report(time_run(sim, threads, deforming, n_steps, round));
   }
   // Linearity in N: 128,000 and 1,024,000 spheres (4³ and 8³ copies), a few steps each.
   if (!quick) {
@@ -196,8 +217,9 @@ int bench_command(const std::vector<std::string>& args) {
       js << (k ? ", " : "") << "{\"what\": " << json_string(r.what)
          << ", \"n_particles\": " << r.n_particles << ", \"threads\": " << json_string(r.threads)
          << ", \"max_threads\": " << r.max_threads << ", \"team_share\": " << r.team_share
-         << ", \"cell\": " << json_string(r.cell) << ", \"steps\": " << r.steps
-         << ", \"wall_s\": " << r.wall_s << ", \"particle_steps_per_s\": " << r.particle_steps_per_s
+         << ", \"cell\": " << json_string(r.cell) << ", \"round\": " << r.round
+         << ", \"steps\": " << r.steps << ", \"wall_s\": " << r.wall_s
+         << ", \"particle_steps_per_s\": " << r.particle_steps_per_s
          << ", \"ns_per_particle_step\": " << r.ns_per_particle_step
          << ", \"bytes_per_particle\": " << r.bytes_per_particle << "}";
     }

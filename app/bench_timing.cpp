@@ -45,7 +45,8 @@ PackingFacts facts_of(const State& s) {
           m.mean_stress};
 }
 
-BenchRun time_run(const Simulation& base, int threads, bool deforming, std::int64_t steps) {
+BenchRun time_run(const Simulation& base, int threads, bool deforming, std::int64_t steps,
+                  int round) {
   Simulation sim = base;
   const int default_threads = omp_get_max_threads();
   if (threads > 0) {
@@ -78,7 +79,8 @@ BenchRun time_run(const Simulation& base, int threads, bool deforming, std::int6
           n * static_cast<double>(steps) / wall,
           1e9 * wall / (n * static_cast<double>(steps)),
           state_bytes_per_particle(sim.state),
-          max_threads > 1 ? team_steps / static_cast<double>(steps) : 0.0};
+          max_threads > 1 ? team_steps / static_cast<double>(steps) : 0.0,
+          round};
 }
 
 BenchRun time_stage(const Simulation& base, const std::string& kind, std::int64_t steps) {

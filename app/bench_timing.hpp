@@ -21,6 +21,7 @@ struct BenchRun {
   double ns_per_particle_step;
   double bytes_per_particle;
   double team_share; // share of the steps run on the full team [-]
+  int round = 0;     // which of the bench's rounds of this setting
 };
 
 struct PackingFacts {
@@ -38,7 +39,8 @@ PackingFacts facts_of(const State& s);
 
 // `threads` 0: the default (the tuner picks 1 or the OpenMP maximum per step). `deforming`: a
 // slow oedometric compression, the deformation of the stress-path stages.
-BenchRun time_run(const Simulation& base, int threads, bool deforming, std::int64_t steps);
+BenchRun time_run(const Simulation& base, int threads, bool deforming, std::int64_t steps,
+                  int round = 0);
 
 // One stage of the protocol ("compress", "relax", "strain_path" or "run") on the bench state,
 // made to run about `steps` steps (its stop criterion out of reach), on one thread.
