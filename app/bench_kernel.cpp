@@ -16,7 +16,7 @@ void BM_ContactKernel(benchmark::State& bench) {
   omp_set_num_threads(static_cast<int>(bench.range(0)));
   for (auto _ : bench) {
     granwave::compute_forces(sim.state, sim.physics);
-    benchmark::DoNotOptimize(sim.state.particles.force.data());
+    benchmark::DoNotOptimize(sim.state.particles.spheres.data());
   }
   bench.counters["contacts"] = static_cast<double>(sim.state.contacts.size());
   bench.counters["particles_per_s"] =
@@ -36,7 +36,7 @@ void BM_Step(benchmark::State& bench) {
   constexpr std::int64_t steps = 10;
   for (auto _ : bench) {
     granwave::advance_steps(sim.state, sim.physics, steps);
-    benchmark::DoNotOptimize(sim.state.particles.position.data());
+    benchmark::DoNotOptimize(sim.state.particles.spheres.data());
   }
   bench.counters["particle_steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps * sim.state.particles.size()),

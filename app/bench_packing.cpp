@@ -89,8 +89,8 @@ Packing make_bench_packing(const Scene& scene, std::ostream& log, std::string& p
   const Measures m = measure(sim.state);
   Packing p;
   p.cell = sim.state.cell;
-  p.position = sim.state.particles.position;
-  p.radius = sim.state.particles.radius;
+  p.position = sim.state.particles.position.to_vector();
+  p.radius = sim.state.particles.radius.to_vector();
   std::ostringstream js;
   js.precision(10);
   js << "{\"what\": \"granwave bench packing: the glass-bead parameters (cases/glass_beads/rv.yaml)"

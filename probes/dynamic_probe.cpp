@@ -194,7 +194,7 @@ DynamicProbeResult dynamic_probe(const State& column, const Physics& physics,
   const auto layers = static_cast<std::size_t>(std::floor(height / w));
   if (settings.record_layers) r.layers = LayerVelocityRecorder(p, 0.0, w, layers);
   if (settings.max_mode > 0) r.modes.emplace(p, height, settings.max_mode);
-  const std::vector<Vec3> start = s.particles.position;
+  const std::vector<Vec3> start = s.particles.position.to_vector();
   const auto before = touching_keys(s, start);
   const Vec3 dir = sig.direction.normalized();
   // The source is back at r0 with zero velocity from this time on (impulse: up one step, back

@@ -169,7 +169,7 @@ SpatialModeRecorder::SpatialModeRecorder(const Particles& particles, double leng
   z_.reserve(particles.size());
   for (const Vec3& x : particles.position)
     z_.push_back(x.z());
-  radius_ = particles.radius;
+  radius_ = particles.radius.to_vector();
   surface_speed_.resize(particles.size());
   for (int n = 1; n <= max_mode; ++n)
     wavenumber.push_back(2.0 * pi * n / length);
@@ -177,8 +177,8 @@ SpatialModeRecorder::SpatialModeRecorder(const Particles& particles, double leng
 }
 
 void SpatialModeRecorder::record(const State& state) {
-  samples.push_back((*transform_)(state.particles.velocity));
-  const std::vector<Vec3>& spin = state.particles.angular_velocity;
+  samples.push_back((*transform_)(state.particles.velocity.to_vector()));
+  const auto& spin = state.particles.angular_velocity;
   for (std::size_t i = 0; i < spin.size(); ++i)
     surface_speed_[i] = radius_[i] * spin[i];
   spin_samples.push_back((*transform_)(surface_speed_));

@@ -45,7 +45,7 @@ void write_dataset(hid_t location, const std::string& name, const std::vector<T>
               "write dataset " + name);
 }
 
-std::vector<float> flat(const std::vector<Vec3>& values) {
+template <class Vectors> std::vector<float> flat(const Vectors& values) {
   std::vector<float> out;
   out.reserve(3 * values.size());
   for (const Vec3& v : values)

@@ -139,12 +139,12 @@ void write_state(hid_t file, const State& state, const CheckpointMeta& meta) {
 
   const Particles& p = state.particles;
   create_group(file, "/particles");
-  write_vectors(file, "/particles/position", p.position, "m");
-  write_vectors(file, "/particles/velocity", p.velocity, "m/s");
-  write_vectors(file, "/particles/angular_velocity", p.angular_velocity, "rad/s");
-  write_vectors(file, "/particles/force", p.force, "N");
-  write_vectors(file, "/particles/torque", p.torque, "N*m");
-  write_array(file, "/particles/radius", p.radius, "m");
+  write_vectors(file, "/particles/position", p.position.to_vector(), "m");
+  write_vectors(file, "/particles/velocity", p.velocity.to_vector(), "m/s");
+  write_vectors(file, "/particles/angular_velocity", p.angular_velocity.to_vector(), "rad/s");
+  write_vectors(file, "/particles/force", p.force.to_vector(), "N");
+  write_vectors(file, "/particles/torque", p.torque.to_vector(), "N*m");
+  write_array(file, "/particles/radius", p.radius.to_vector(), "m");
   write_array(file, "/particles/mass", p.mass, "kg");
   write_array(file, "/particles/inertia", p.inertia, "kg*m^2");
   std::vector<std::uint8_t> motion(p.motion.size());
@@ -328,12 +328,22 @@ State read_state(hid_t file) {
   // Older checkpoints also hold /dissipated_energy (never accumulated, removed): not read.
 
   Particles& p = state.particles;
-  p.position = read_vectors<Vec3>(file, "/particles/position");
-  p.velocity = read_vectors<Vec3>(file, "/particles/velocity");
-  p.angular_velocity = read_vectors<Vec3>(file, "/particles/angular_velocity");
-  p.force = read_vectors<Vec3>(file, "/particles/force");
-  p.torque = read_vectors<Vec3>(file, "/particles/torque");
-  p.radius = read_array<double>(file, "/particles/radius");
+  // The record fields take one value per sphere: the position's length sets the count.
+  const std::vector<Vec3> position = read_vectors<Vec3>(file, "/particles/position");
+  p.resize(position.size());
+  const auto read_field = [&](auto& field, const std::string& dataset, const auto& values) {
+    if (values.size() != position.size())
+      throw Hdf5Error("dataset '" + dataset + "': length " + std::to_string(values.size()) +
+                      ": expected " + std::to_string(position.size()) + " (one per particle)");
+    field = values;
+  };
+  read_field(p.position, "/particles/position", position);
+  read_field(p.velocity, "/particles/velocity", read_vectors<Vec3>(file, "/particles/velocity"));
+  read_field(p.angular_velocity, "/particles/angular_velocity",
+             read_vectors<Vec3>(file, "/particles/angular_velocity"));
+  read_field(p.force, "/particles/force", read_vectors<Vec3>(file, "/particles/force"));
+  read_field(p.torque, "/particles/torque", read_vectors<Vec3>(file, "/particles/torque"));
+  read_field(p.radius, "/particles/radius", read_array<double>(file, "/particles/radius"));
   p.mass = read_array<double>(file, "/particles/mass");
   p.inertia = read_array<double>(file, "/particles/inertia");
   const std::vector<std::uint8_t> motion = read_array<std::uint8_t>(file, "/particles/motion");

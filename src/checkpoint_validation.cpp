@@ -50,8 +50,8 @@ public:
     for (std::size_t k = 0; k < values.size(); ++k)
       finite(dataset, k, values[k], unit);
   }
-  void positive(const std::string& dataset, const std::vector<double>& values,
-                const char* unit) const {
+  template <class Values>
+  void positive(const std::string& dataset, const Values& values, const char* unit) const {
     for (std::size_t k = 0; k < values.size(); ++k)
       if (!(std::isfinite(values[k]) && values[k] > 0.0))
         fail(dataset, k, exact(values[k]) + " " + unit, "must be finite and > 0");
@@ -135,7 +135,7 @@ void validate_state(const State& state, const std::string& source, const StateLi
                  "below " + exact(limits.min_width_over_max_radius) + " x the largest radius " +
                      exact(max_radius) + " m");
   const Mat3 inverse = h.inverse();
-  const auto fractional_in_bound = [&](const std::string& dataset, const std::vector<Vec3>& x) {
+  const auto fractional_in_bound = [&](const std::string& dataset, const auto& x) {
     for (std::size_t k = 0; k < x.size(); ++k) {
       const double s = (inverse * x[k]).cwiseAbs().maxCoeff();
       if (!(s <= limits.max_fractional_coordinate))

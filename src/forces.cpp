@@ -307,8 +307,8 @@ inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& 
 // which is what the gather of the others does after the barrier: the same operations, so the same
 // bits for any number of threads (one thread has no others).
 template <class Law, bool Deforming, ShearKinematics Kinematics>
-void evaluate_contacts(State& state, const Law& law, double dt, const SphereUpdate* update,
-                       bool sums_zeroed) {
+double evaluate_contacts(State& state, const Law& law, double dt, const SphereUpdate* update,
+                         bool sums_zeroed) {
   // Hertz and Mindlin have no law for a stretched contact (√δ of a negative overlap).
   const bool bonded = state.neighbors.fixed;
   if (bonded && !Law::carries_tension)
@@ -328,6 +328,8 @@ void evaluate_contacts(State& state, const Law& law, double dt, const SphereUpda
   std::vector<std::uint8_t> added(team ? p.size() : 0);
   // Per thread, its spheres to gather; after the barrier every thread takes an equal share.
   std::vector<std::vector<std::int32_t>> to_gather(team ? omp_get_max_threads() : 1);
+  // Per thread, its spheres' max |v|² from the update (a maximum: exact in any order).
+  std::vector<double> max_v2(team ? omp_get_max_threads() : 1, 0.0);
 #pragma omp parallel if (team)
   {
     ParticleBlock b; // per thread, on its stack: stays in L1
@@ -395,7 +397,7 @@ void evaluate_contacts(State& state, const Law& law, double dt, const SphereUpda
     // One thread updates the spheres after the sweep, in one pass. Updating them in batches
     // during the sweep, as each one's sums completed, ran 3 % slower (docs/results.md), and the
     // order by j completes a sphere's sums only once its last contact as i has passed.
-    if (update && alone) update_spheres(p, *update, 0, particles);
+    if (update && alone) max_v2[0] = update_spheres(p, *update, 0, particles);
 #pragma omp barrier
     // Any thread may sum any of these spheres (it writes only that sphere's sums): equal shares
     // of the threads' lists, concatenated.
@@ -412,22 +414,26 @@ void evaluate_contacts(State& state, const Law& law, double dt, const SphereUpda
     }
     if (update && !alone) {
 #pragma omp barrier
-      update_spheres(p, *update, particles * rank / threads, particles * (rank + 1) / threads);
+      max_v2[rank] =
+          update_spheres(p, *update, particles * rank / threads, particles * (rank + 1) / threads);
     }
   }
+  double largest = 0.0; // a NaN (a diverged sphere) stays: the bound it gives forces a check
+  for (const double v : max_v2)
+    if (!std::isnan(largest) && !(v <= largest)) largest = v;
+  return largest;
 }
 
 template <class Law, ShearKinematics Kinematics>
-void evaluate_contacts(State& state, const Law& law, double dt, bool deforming,
-                       const SphereUpdate* update, bool sums_zeroed) {
-  if (deforming)
-    evaluate_contacts<Law, true, Kinematics>(state, law, dt, update, sums_zeroed);
-  else
-    evaluate_contacts<Law, false, Kinematics>(state, law, dt, update, sums_zeroed);
+double evaluate_contacts(State& state, const Law& law, double dt, bool deforming,
+                         const SphereUpdate* update, bool sums_zeroed) {
+  return deforming ? evaluate_contacts<Law, true, Kinematics>(state, law, dt, update, sums_zeroed)
+                   : evaluate_contacts<Law, false, Kinematics>(state, law, dt, update, sums_zeroed);
 }
 
-void evaluate(State& state, const Physics& physics, double dt, const SphereUpdate* update = nullptr,
-              bool sums_zeroed = false) {
+// Returns the update's max |v|² (update_spheres; 0 without an update).
+double evaluate(State& state, const Physics& physics, double dt,
+                const SphereUpdate* update = nullptr, bool sums_zeroed = false) {
   // Wall forces are added after the sweep: the update would come before them.
   if (update && !state.walls.empty())
     throw std::logic_error("the fused sphere update needs a state without walls");
@@ -435,6 +441,7 @@ void evaluate(State& state, const Physics& physics, double dt, const SphereUpdat
   if (update && update->end_kick == 0.0 && update->next_kick == 0.0) update = nullptr;
   const bool deforming = !state.cell.velocity_gradient.isZero(0.0);
   const bool ratcheting_free = physics.shear_kinematics == ShearKinematics::ratcheting_free;
+  double max_v2 = 0.0;
   std::visit(
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
@@ -442,13 +449,15 @@ void evaluate(State& state, const Physics& physics, double dt, const SphereUpdat
         constexpr auto ratcheting = ShearKinematics::ratcheting_free;
         if constexpr (Law::has_tangential)
           if (ratcheting_free)
-            evaluate_contacts<Law, ratcheting>(state, law, dt, deforming, update, sums_zeroed);
+            max_v2 =
+                evaluate_contacts<Law, ratcheting>(state, law, dt, deforming, update, sums_zeroed);
         if (!Law::has_tangential || !ratcheting_free)
-          evaluate_contacts<Law, ShearKinematics::contact_point>(state, law, dt, deforming, update,
-                                                                 sums_zeroed);
+          max_v2 = evaluate_contacts<Law, ShearKinematics::contact_point>(state, law, dt, deforming,
+                                                                          update, sums_zeroed);
       },
       physics.law);
   if (!state.walls.empty()) add_wall_forces(state, physics, dt);
+  return max_v2;
 }
 
 } // namespace
@@ -457,9 +466,9 @@ void compute_forces(State& state, const Physics& physics) {
   evaluate(state, physics, physics.time_step);
 }
 
-void compute_forces(State& state, const Physics& physics, const SphereUpdate& update,
-                    bool sums_zeroed) {
-  evaluate(state, physics, physics.time_step, &update, sums_zeroed);
+double compute_forces(State& state, const Physics& physics, const SphereUpdate& update,
+                      bool sums_zeroed) {
+  return evaluate(state, physics, physics.time_step, &update, sums_zeroed);
 }
 
 ContactElastic contact_elastic(const State& state, const ContactLawVariant& law) {

@@ -19,9 +19,10 @@ void compute_forces(State& state, const Physics& physics);
 
 // compute_forces, with `update` applied to every sphere once the sums are complete
 // (advance_steps' fused step). sums_zeroed: every force and torque is 0 on entry, as the last
-// fused update left them. Needs a state without walls (std::logic_error).
-void compute_forces(State& state, const Physics& physics, const SphereUpdate& update,
-                    bool sums_zeroed);
+// fused update left them. Needs a state without walls (std::logic_error). Returns the spheres'
+// max |v|² after the update [m²/s²] (update_spheres).
+double compute_forces(State& state, const Physics& physics, const SphereUpdate& update,
+                      bool sums_zeroed);
 
 // Builds the neighbour list if needed and evaluates forces without advancing contact history
 // (a zero-length increment), so that a velocity Verlet run can start.

@@ -6,6 +6,7 @@
 #include "timestep.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -32,45 +33,42 @@ template <bool Damped> inline double damped(double force, double velocity, doubl
 
 // v += dt·a for free particles k in [begin, end), with Cundall local damping
 // F_a ← F_a − λ sign(v_a)|F_a| on the fluctuation velocity when Damped (SCIENCE §2). Plain
-// doubles (x, y, z of particle k at 3k..3k+2), restrict-qualified parameters (no run-time alias
-// checks, which the loop otherwise fails and runs scalar) and selects instead of branches: the
-// compiler vectorises the loop across particles. Not inlined: inlined into the OpenMP region,
-// the parameters lose their restrict qualification.
+// doubles (sphere k's record at record_doubles·k, particles.hpp), restrict-qualified parameters
+// and selects instead of branches. Not inlined: inlined into the OpenMP region, the parameters
+// lose their restrict qualification.
 template <bool Damped>
 GRANWAVE_HOT_LOOP [[gnu::noinline]] void
-kick_range(std::ptrdiff_t begin, std::ptrdiff_t end, double dt, double lambda, double* __restrict v,
-           double* __restrict w, const double* __restrict f, const double* __restrict t,
-           const double* __restrict mass, const double* __restrict inertia,
-           const Motion* __restrict motion) {
+kick_range(std::ptrdiff_t begin, std::ptrdiff_t end, double dt, double lambda,
+           double* __restrict spheres, const double* __restrict mass,
+           const double* __restrict inertia, const Motion* __restrict motion) {
   for (std::ptrdiff_t k = begin; k < end; ++k) {
     // Kinematic particles get a zero increment (their velocities stay as prescribed).
     const bool free = motion[k] == Motion::free;
     const double dv = free ? dt / mass[k] : 0.0;
     const double dw = free ? dt / inertia[k] : 0.0;
-    // The three components written out (no inner loop, no lambda capturing the pointers), so
-    // the loop over k is the one the compiler vectorises.
-    const std::ptrdiff_t a = 3 * k;
-    v[a] += dv * damped<Damped>(f[a], v[a], lambda);
-    v[a + 1] += dv * damped<Damped>(f[a + 1], v[a + 1], lambda);
-    v[a + 2] += dv * damped<Damped>(f[a + 2], v[a + 2], lambda);
-    w[a] += dw * damped<Damped>(t[a], w[a], lambda);
-    w[a + 1] += dw * damped<Damped>(t[a + 1], w[a + 1], lambda);
-    w[a + 2] += dw * damped<Damped>(t[a + 2], w[a + 2], lambda);
+    double* const s = spheres + record_doubles * k;
+    double* const v = s + velocity_at;
+    double* const w = s + angular_velocity_at;
+    const double* const f = s + force_at;
+    const double* const t = s + torque_at;
+    v[0] += dv * damped<Damped>(f[0], v[0], lambda);
+    v[1] += dv * damped<Damped>(f[1], v[1], lambda);
+    v[2] += dv * damped<Damped>(f[2], v[2], lambda);
+    w[0] += dw * damped<Damped>(t[0], w[0], lambda);
+    w[1] += dw * damped<Damped>(t[1], w[1], lambda);
+    w[2] += dw * damped<Damped>(t[2], w[2], lambda);
   }
 }
 
 template <bool Damped> void kick(Particles& p, double dt, double lambda) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  double* v = p.velocity.data()->data();
-  double* w = p.angular_velocity.data()->data();
-  const double* f = p.force.data()->data();
-  const double* t = p.torque.data()->data();
+  double* spheres = p.sphere_doubles();
   // Each thread a contiguous range (each particle's update is independent of the others).
 #pragma omp parallel if (n >= parallel_threshold)
   {
     const std::ptrdiff_t threads = omp_get_num_threads();
     const std::ptrdiff_t rank = omp_get_thread_num();
-    kick_range<Damped>(n * rank / threads, n * (rank + 1) / threads, dt, lambda, v, w, f, t,
+    kick_range<Damped>(n * rank / threads, n * (rank + 1) / threads, dt, lambda, spheres,
                        p.mass.data(), p.inertia.data(), p.motion.data());
   }
 }
@@ -85,11 +83,14 @@ void kick(Particles& p, double dt, double lambda) {
 // The fused update of spheres (sphere_update.hpp): kick_range's operations for the kick that
 // ends the step, then for the next step's kick, then drift's, per sphere in that order.
 template <bool EndKick, bool Next, bool Damped, bool Deforming>
-GRANWAVE_HOT_LOOP [[gnu::noinline]] void
-update_range(std::ptrdiff_t begin, std::ptrdiff_t end, const SphereUpdate& u, double* __restrict x,
-             double* __restrict v, double* __restrict w, double* __restrict f, double* __restrict t,
-             const double* __restrict mass, const double* __restrict inertia,
-             const Motion* __restrict motion) {
+GRANWAVE_HOT_LOOP [[gnu::noinline]] double
+update_range(std::ptrdiff_t begin, std::ptrdiff_t end, const SphereUpdate& u,
+             double* __restrict spheres, const double* __restrict mass,
+             const double* __restrict inertia, const Motion* __restrict motion) {
+  // max |v|² as the largest bit pattern: non-negative doubles order as their bits do, and an
+  // integer maximum vectorises where a floating-point one does not (without -ffast-math the
+  // update ran scalar, 1.5× slower). A NaN's bits exceed infinity's: it gives a NaN bound.
+  std::int64_t max_v2_bits = 0;
   const double lambda = u.damping;
   const double end_kick = u.end_kick;
   const double next_kick = u.next_kick;
@@ -99,80 +100,75 @@ update_range(std::ptrdiff_t begin, std::ptrdiff_t end, const SphereUpdate& u, do
     const bool free = motion[k] == Motion::free;
     const double m = mass[k]; // loaded for every sphere: a load under the select stays scalar
     const double i = inertia[k];
-    const std::ptrdiff_t a = 3 * k;
+    double* const s = spheres + record_doubles * k;
+    double* const x = s + position_at;
+    double* const v = s + velocity_at;
+    double* const w = s + angular_velocity_at;
+    double* const f = s + force_at;
+    double* const t = s + torque_at;
     if constexpr (EndKick) {
       const double dv = free ? end_kick / m : 0.0;
       const double dw = free ? end_kick / i : 0.0;
-      v[a] += dv * damped<Damped>(f[a], v[a], lambda);
-      v[a + 1] += dv * damped<Damped>(f[a + 1], v[a + 1], lambda);
-      v[a + 2] += dv * damped<Damped>(f[a + 2], v[a + 2], lambda);
-      w[a] += dw * damped<Damped>(t[a], w[a], lambda);
-      w[a + 1] += dw * damped<Damped>(t[a + 1], w[a + 1], lambda);
-      w[a + 2] += dw * damped<Damped>(t[a + 2], w[a + 2], lambda);
+      v[0] += dv * damped<Damped>(f[0], v[0], lambda);
+      v[1] += dv * damped<Damped>(f[1], v[1], lambda);
+      v[2] += dv * damped<Damped>(f[2], v[2], lambda);
+      w[0] += dw * damped<Damped>(t[0], w[0], lambda);
+      w[1] += dw * damped<Damped>(t[1], w[1], lambda);
+      w[2] += dw * damped<Damped>(t[2], w[2], lambda);
     }
     if constexpr (Next) {
       const double dv = free ? next_kick / m : 0.0;
       const double dw = free ? next_kick / i : 0.0;
-      v[a] += dv * damped<Damped>(f[a], v[a], lambda);
-      v[a + 1] += dv * damped<Damped>(f[a + 1], v[a + 1], lambda);
-      v[a + 2] += dv * damped<Damped>(f[a + 2], v[a + 2], lambda);
-      w[a] += dw * damped<Damped>(t[a], w[a], lambda);
-      w[a + 1] += dw * damped<Damped>(t[a + 1], w[a + 1], lambda);
-      w[a + 2] += dw * damped<Damped>(t[a + 2], w[a + 2], lambda);
+      v[0] += dv * damped<Damped>(f[0], v[0], lambda);
+      v[1] += dv * damped<Damped>(f[1], v[1], lambda);
+      v[2] += dv * damped<Damped>(f[2], v[2], lambda);
+      w[0] += dw * damped<Damped>(t[0], w[0], lambda);
+      w[1] += dw * damped<Damped>(t[1], w[1], lambda);
+      w[2] += dw * damped<Damped>(t[2], w[2], lambda);
       if constexpr (Deforming) {
         // drift's Eigen expression, for its operations
-        Vec3 position(x[a], x[a + 1], x[a + 2]);
-        const Vec3 velocity(v[a], v[a + 1], v[a + 2]);
+        Vec3 position(x[0], x[1], x[2]);
+        const Vec3 velocity(v[0], v[1], v[2]);
         position += dt * (velocity + L * position);
-        x[a] = position.x();
-        x[a + 1] = position.y();
-        x[a + 2] = position.z();
+        x[0] = position.x();
+        x[1] = position.y();
+        x[2] = position.z();
       } else {
-        x[a] += dt * v[a];
-        x[a + 1] += dt * v[a + 1];
-        x[a + 2] += dt * v[a + 2];
+        x[0] += dt * v[0];
+        x[1] += dt * v[1];
+        x[2] += dt * v[2];
       }
       // The next evaluation adds to zero sums, as compute_forces does after its fill.
-      f[a] = f[a + 1] = f[a + 2] = 0.0;
-      t[a] = t[a + 1] = t[a + 2] = 0.0;
+      f[0] = f[1] = f[2] = 0.0;
+      t[0] = t[1] = t[2] = 0.0;
+      max_v2_bits = std::max(max_v2_bits,
+                             std::bit_cast<std::int64_t>(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
     }
   }
+  return std::bit_cast<double>(max_v2_bits);
 }
 
 } // namespace
 
-void update_spheres(Particles& p, const SphereUpdate& u, std::ptrdiff_t begin, std::ptrdiff_t end) {
+double update_spheres(Particles& p, const SphereUpdate& u, std::ptrdiff_t begin,
+                      std::ptrdiff_t end) {
   const auto run = [&](auto end_kick, auto next, auto damped, auto deforming) {
-    update_range<decltype(end_kick)::value, decltype(next)::value, decltype(damped)::value,
-                 decltype(deforming)::value>(
-        begin, end, u, p.position.data()->data(), p.velocity.data()->data(),
-        p.angular_velocity.data()->data(), p.force.data()->data(), p.torque.data()->data(),
-        p.mass.data(), p.inertia.data(), p.motion.data());
+    return update_range<decltype(end_kick)::value, decltype(next)::value, decltype(damped)::value,
+                        decltype(deforming)::value>(
+        begin, end, u, p.sphere_doubles(), p.mass.data(), p.inertia.data(), p.motion.data());
   };
   using Yes = std::true_type;
   using No = std::false_type;
   const auto on_deforming = [&](auto e, auto n, auto d) {
-    if (decltype(n)::value && u.deforming)
-      run(e, n, d, Yes{});
-    else
-      run(e, n, d, No{});
+    return decltype(n)::value && u.deforming ? run(e, n, d, Yes{}) : run(e, n, d, No{});
   };
   const auto on_damped = [&](auto e, auto n) {
-    if (u.damping > 0.0)
-      on_deforming(e, n, Yes{});
-    else
-      on_deforming(e, n, No{});
+    return u.damping > 0.0 ? on_deforming(e, n, Yes{}) : on_deforming(e, n, No{});
   };
   const auto on_next = [&](auto e) {
-    if (u.next_kick != 0.0)
-      on_damped(e, Yes{});
-    else
-      on_damped(e, No{});
+    return u.next_kick != 0.0 ? on_damped(e, Yes{}) : on_damped(e, No{});
   };
-  if (u.end_kick != 0.0)
-    on_next(Yes{});
-  else
-    on_next(No{});
+  return u.end_kick != 0.0 ? on_next(Yes{}) : on_next(No{});
 }
 
 namespace {
@@ -261,6 +257,39 @@ bool fused_step_applies(const State& state) {
                                              [](Motion m) { return m == Motion::kinematic; });
 }
 
+namespace {
+
+// An upper bound B on the particles' displacement |u| = |x − F x_ref| since the list's last build
+// (neighbor_list.hpp), carried across the fused steps so that the check's pass over the spheres
+// runs only where the bound cannot rule a build out. The drift x' = x + Δt (v + L x) with
+// F' = (I + Δt L) F gives u' = (I + Δt L) u + Δt v, so |u'| ≤ (1 + Δt ‖L‖) |u| + Δt max|v|.
+// The pass is skipped while the check's reach from B stays below 0.9 of the skin: the build
+// decisions, hence the bits, are those of a check at every step (tests/test_fused_step.cpp), the
+// 10 % margin covering the round-off of the positions and of h many times over.
+class DisplacementBound {
+public:
+  void unknown() { bound_ = std::numeric_limits<double>::infinity(); }
+  void drifted(double dt, double max_speed, double gradient_norm) {
+    bound_ = (1.0 + dt * gradient_norm) * bound_ + dt * max_speed;
+  }
+  void built() { bound_ = 0.0; } // u = 0 at the new reference
+  bool needs_rebuild(const NeighborList& list, const Particles& p, const PeriodicCell& cell) {
+    if (list.fixed) return false;
+    if (list.reference_position.size() == p.size() &&
+        skin_reach(list, cell, bound_) < 0.9 * list.skin)
+      return false;
+    double max_u2 = 0.0;
+    const bool rebuild = granwave::needs_rebuild(list, p, cell, &max_u2);
+    bound_ = std::sqrt(max_u2);
+    return rebuild;
+  }
+
+private:
+  double bound_ = std::numeric_limits<double>::infinity();
+};
+
+} // namespace
+
 void advance_steps(State& state, const Physics& physics, std::int64_t n) {
   if (n <= 1 || !fused_step_applies(state)) {
     for (std::int64_t s = 0; s < n; ++s)
@@ -279,6 +308,7 @@ void advance_steps(State& state, const Physics& physics, std::int64_t n) {
   Particles& p = state.particles;
   const int max_threads = omp_get_max_threads();
   bool begun = false; // the step's kick and drift are done (fused into the last evaluation)
+  DisplacementBound moved;
   for (std::int64_t s = 0; s < n; ++s) {
     const int team = state.thread_tuner.begin_step(max_threads, p.size());
     if (team != max_threads) omp_set_num_threads(team);
@@ -286,21 +316,27 @@ void advance_steps(State& state, const Physics& physics, std::int64_t n) {
     if (!begun) {
       kick(p, first_kick, physics.damping);
       state.boundary_work += drift(state, dt);
-      if (needs_rebuild(state.neighbors, p, state.cell))
+      moved.unknown();
+      if (moved.needs_rebuild(state.neighbors, p, state.cell)) {
         rebuild(state.neighbors, p, state.cell, state.contacts);
+        moved.built();
+      }
     }
     // The next step is fused unless it is past the end or samples the cell's work (drift).
     const bool fuse_next =
         s + 1 < n && !(update.deforming && (state.step + 1) % cell_work_interval == 0);
     update.next_kick = fuse_next ? first_kick : 0.0;
-    compute_forces(state, physics, update, begun);
+    const double max_v2 = compute_forces(state, physics, update, begun);
     state.time += dt;
     ++state.step;
     if (fuse_next) {
       state.boundary_work += 0.0; // drift's sum without kinematic particles and cell work
       if (update.deforming) state.cell.advance(dt);
-      if (needs_rebuild(state.neighbors, p, state.cell))
+      moved.drifted(dt, std::sqrt(max_v2), update.velocity_gradient.norm());
+      if (moved.needs_rebuild(state.neighbors, p, state.cell)) {
         rebuild(state.neighbors, p, state.cell, state.contacts);
+        moved.built();
+      }
     }
     begun = fuse_next;
     if (team != max_threads) omp_set_num_threads(max_threads);

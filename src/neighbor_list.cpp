@@ -160,20 +160,27 @@ void reorder(const std::vector<std::int32_t>& new_to_old, Particles& particles,
 
 } // namespace
 
-bool needs_rebuild(const NeighborList& list, const Particles& particles, const PeriodicCell& cell) {
+double skin_reach(const NeighborList& list, const PeriodicCell& cell, double max_u) {
+  const Mat3 affine = cell.h * list.reference_h.inverse();
+  const double distortion = (affine - Mat3::Identity()).norm(); // Frobenius ≥ spectral norm
+  return 2.0 * max_u + distortion * (2.0 * list.max_radius + list.skin);
+}
+
+bool needs_rebuild(const NeighborList& list, const Particles& particles, const PeriodicCell& cell,
+                   double* max_u2_out) {
+  if (max_u2_out) *max_u2_out = 0.0;
   if (list.fixed) return false;
   const std::size_t n = particles.size();
   if (list.reference_position.size() != n) return true;
   const Mat3 affine = cell.h * list.reference_h.inverse();
-  const double distortion = (affine - Mat3::Identity()).norm(); // Frobenius ≥ spectral norm
   double max_u2 = 0.0; // a maximum is exact in any order: the same for any thread count
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static) reduction(max : max_u2) if (count >= parallel_threshold)
   for (std::ptrdiff_t k = 0; k < count; ++k)
     max_u2 = std::max(max_u2,
                       (particles.position[k] - affine * list.reference_position[k]).squaredNorm());
-  const double reach = 2.0 * std::sqrt(max_u2) + distortion * (2.0 * list.max_radius + list.skin);
-  return reach >= list.skin;
+  if (max_u2_out) *max_u2_out = max_u2;
+  return skin_reach(list, cell, std::sqrt(max_u2)) >= list.skin;
 }
 
 void rebuild_gather_index(NeighborList& list, std::size_t particle_count,
@@ -259,7 +266,7 @@ void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
   }
   contacts = std::move(fresh);
 
-  list.reference_position = particles.position;
+  list.reference_position = particles.position.to_vector();
   list.reference_h = cell.h;
   list.max_radius = rmax;
   ++list.builds;

@@ -33,8 +33,14 @@ struct NeighborList {
   bool spatial_order = false;
 };
 
-// True when the list may miss a contact at the current configuration.
-bool needs_rebuild(const NeighborList& list, const Particles& particles, const PeriodicCell& cell);
+// True when the list may miss a contact at the current configuration. max_u2, if given, gets
+// max|u|² over the particles [m²] (0 where the reference does not hold them all).
+bool needs_rebuild(const NeighborList& list, const Particles& particles, const PeriodicCell& cell,
+                   double* max_u2 = nullptr);
+
+// The check's reach 2 max|u| + ‖F − I‖ (2 R_max + skin) for a given max|u| [m]: a build is due
+// when it reaches the skin.
+double skin_reach(const NeighborList& list, const PeriodicCell& cell, double max_u);
 
 // Wraps particles into the cell, puts them in the spatial order when list.spatial_order (the
 // contacts' keys remapped, particle ids kept), rebuilds the candidate pairs

@@ -1,4 +1,4 @@
-// Particle arrays: construction helpers.
+// Particle records and arrays: construction and reordering.
 #include "particles.hpp"
 
 #include <numbers>
@@ -8,12 +8,7 @@ namespace granwave {
 
 void Particles::add_sphere(const Vec3& x, double r, double rho) {
   const double m = rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  position.push_back(x);
-  velocity.push_back(Vec3::Zero());
-  angular_velocity.push_back(Vec3::Zero());
-  force.push_back(Vec3::Zero());
-  torque.push_back(Vec3::Zero());
-  radius.push_back(r);
+  spheres.push_back({x, r, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   mass.push_back(m);
   inertia.push_back(0.4 * m * r * r);
   motion.push_back(Motion::free);
@@ -21,12 +16,7 @@ void Particles::add_sphere(const Vec3& x, double r, double rho) {
 }
 
 void Particles::resize(std::size_t n) {
-  position.resize(n, Vec3::Zero());
-  velocity.resize(n, Vec3::Zero());
-  angular_velocity.resize(n, Vec3::Zero());
-  force.resize(n, Vec3::Zero());
-  torque.resize(n, Vec3::Zero());
-  radius.resize(n, 0.0);
+  spheres.resize(n, {Vec3::Zero(), 0.0, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   mass.resize(n, 0.0);
   inertia.resize(n, 0.0);
   motion.resize(n, Motion::free);
@@ -48,12 +38,7 @@ template <class T> void permute_array(std::vector<T>& a, const std::vector<std::
 } // namespace
 
 void Particles::permute(const std::vector<std::int32_t>& new_to_old) {
-  permute_array(position, new_to_old);
-  permute_array(velocity, new_to_old);
-  permute_array(angular_velocity, new_to_old);
-  permute_array(force, new_to_old);
-  permute_array(torque, new_to_old);
-  permute_array(radius, new_to_old);
+  permute_array(spheres, new_to_old);
   permute_array(mass, new_to_old);
   permute_array(inertia, new_to_old);
   permute_array(motion, new_to_old);

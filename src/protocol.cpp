@@ -440,13 +440,14 @@ struct StageRunner {
     const double dt = sim.physics.time_step;
     const double lambda = sim.physics.damping;
     sim.physics.damping = 0.0;
-    std::vector<Vec3> force = p.force, torque = p.torque; // at the start of the step
+    // at the start of the step
+    std::vector<Vec3> force = p.force.to_vector(), torque = p.torque.to_vector();
     for (std::int64_t k = 0; k < n; ++k) {
       const std::int64_t builds = sim.state.neighbors.builds;
       step_block(1, name, stage_steps);
       if (sim.state.neighbors.builds != builds) { // a build may have renewed the particle order:
-        force = p.force;                          // the copies above are by index, so start anew
-        torque = p.torque;
+        force = p.force.to_vector();              // the copies above are by index, so start anew
+        torque = p.torque.to_vector();
         continue;
       }
       double stiffness = 0.0, inertia = 0.0; // v·K·v Δt, v·M·v [serial sums: any thread count]

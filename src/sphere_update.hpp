@@ -25,8 +25,10 @@ struct SphereUpdate {
   bool deforming = false;                // L ≠ 0
 };
 
-// Applies `update` to spheres [begin, end).
-void update_spheres(Particles& p, const SphereUpdate& update, std::ptrdiff_t begin,
-                    std::ptrdiff_t end);
+// Applies `update` to spheres [begin, end). Returns their max |v|² [m²/s²] with next_kick (the
+// velocities of the next step's drift, which bound how far the spheres move: advance_steps skips
+// the neighbour list's check while that bound rules a build out), else 0.
+double update_spheres(Particles& p, const SphereUpdate& update, std::ptrdiff_t begin,
+                      std::ptrdiff_t end);
 
 } // namespace granwave

@@ -72,12 +72,14 @@ State make_state(std::size_t particles, std::size_t contacts, std::uint64_t seed
   State s;
   Particles& p = s.particles;
   for (std::size_t k = 0; k < particles; ++k) {
-    p.position.push_back(random.vec());
-    p.velocity.push_back(random.vec());
-    p.angular_velocity.push_back(random.vec());
-    p.force.push_back(random.vec());
-    p.torque.push_back(random.vec());
-    p.radius.push_back(random());
+    SphereRecord sphere;
+    sphere.position = random.vec();
+    sphere.velocity = random.vec();
+    sphere.angular_velocity = random.vec();
+    sphere.force = random.vec();
+    sphere.torque = random.vec();
+    sphere.radius = random();
+    p.spheres.push_back(sphere);
     p.mass.push_back(random());
     p.inertia.push_back(random());
     p.motion.push_back(k % 3 == 1 ? Motion::kinematic : Motion::free);
@@ -150,12 +152,12 @@ template <class T> bool same_array(const std::vector<T>& a, const std::vector<T>
 
 void expect_bit_identical(const State& a, const State& b) {
   const Particles &p = a.particles, &q = b.particles;
-  EXPECT_TRUE(same_vectors(p.position, q.position));
-  EXPECT_TRUE(same_vectors(p.velocity, q.velocity));
-  EXPECT_TRUE(same_vectors(p.angular_velocity, q.angular_velocity));
-  EXPECT_TRUE(same_vectors(p.force, q.force));
-  EXPECT_TRUE(same_vectors(p.torque, q.torque));
-  EXPECT_TRUE(same_array(p.radius, q.radius));
+  EXPECT_TRUE(same_vectors(p.position.to_vector(), q.position.to_vector()));
+  EXPECT_TRUE(same_vectors(p.velocity.to_vector(), q.velocity.to_vector()));
+  EXPECT_TRUE(same_vectors(p.angular_velocity.to_vector(), q.angular_velocity.to_vector()));
+  EXPECT_TRUE(same_vectors(p.force.to_vector(), q.force.to_vector()));
+  EXPECT_TRUE(same_vectors(p.torque.to_vector(), q.torque.to_vector()));
+  EXPECT_TRUE(same_array(p.radius.to_vector(), q.radius.to_vector()));
   EXPECT_TRUE(same_array(p.mass, q.mass));
   EXPECT_TRUE(same_array(p.inertia, q.inertia));
   EXPECT_TRUE(same_array(p.motion, q.motion));

@@ -24,12 +24,7 @@ State valid_state() {
   // Pairs (0, 1) at |d| = 1.9 m and (2, 3) at 2.1 m: both within 2 R + skin = 2.2 m.
   const Vec3 x[] = {{1, 1, 1}, {2.9, 1, 1}, {5, 5, 5}, {5, 5, 7.1}};
   for (const Vec3& v : x) {
-    p.position.push_back(v);
-    p.velocity.push_back({0.1, 0, 0});
-    p.angular_velocity.push_back({0, 0, 1});
-    p.force.push_back(Vec3::Zero());
-    p.torque.push_back(Vec3::Zero());
-    p.radius.push_back(1.0);
+    p.spheres.push_back({v, 1.0, {0.1, 0, 0}, {0, 0, 1}, Vec3::Zero(), Vec3::Zero()});
     p.mass.push_back(2.0);
     p.inertia.push_back(0.8);
     p.motion.push_back(Motion::free);

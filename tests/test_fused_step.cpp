@@ -9,6 +9,7 @@
 #include <cmath>
 #include <gtest/gtest.h>
 #include <omp.h>
+#include <random>
 #include <vector>
 
 namespace granwave {
@@ -130,6 +131,37 @@ TEST(FusedStep, SameBitsForOneAndTwoThreads) {
   omp_set_num_threads(threads);
   EXPECT_EQ(two.thread_tuner.steps_team - c.state.thread_tuner.steps_team, 300);
   expect_same_bits(one, two);
+}
+
+// The fused step checks the neighbour list only where its displacement bound cannot rule a
+// build out (integrator.cpp, DisplacementBound); the builds must come at the steps a check at
+// every step finds. Fast spheres in a fixed cell, where nothing else forces builds: each moves
+// about a fiftieth of the skin per step (random directions), so builds come every few tens of
+// steps and the bound's skips lie between them. Undamped and damped, one and two threads.
+TEST(FusedStep, BuildsOfFastSpheresComeAtTheSameSteps) {
+  for (const double damping : {0.0, 0.2})
+    for (const int team : {1, 2}) {
+      Case c = compressed(false, damping, IntegratorScheme::velocity_verlet);
+      std::mt19937_64 engine(7);
+      std::normal_distribution<double> normal;
+      const double speed = c.state.neighbors.skin / (50.0 * c.physics.time_step); // [m/s]
+      for (std::size_t k = 0; k < c.state.particles.size(); ++k)
+        c.state.particles.velocity[k] =
+            speed * Vec3(normal(engine), normal(engine), normal(engine)).normalized();
+      const int threads = omp_get_max_threads();
+      omp_set_num_threads(team);
+      State stepped = c.state;
+      State fused = c.state;
+      for (const std::int64_t n : {150, 7, 143}) {
+        advance_steps(fused, c.physics, n);
+        for (std::int64_t k = 0; k < n; ++k)
+          advance(stepped, c.physics);
+      }
+      omp_set_num_threads(threads);
+      // At most every 25 steps for a sphere moving straight at that speed: at least 4 in 300.
+      EXPECT_GE(fused.neighbors.builds - c.state.neighbors.builds, 4);
+      expect_same_bits(stepped, fused);
+    }
 }
 
 // Kinematic particles make the drift add up their work: such a state takes the step-by-step

@@ -211,7 +211,8 @@ TEST(NeighborList, SpatialOrderResumesBitIdentically) {
   }
   ASSERT_GT(s.neighbors.builds, builds); // the order was renewed after the restart
   EXPECT_EQ(r.particles.id, s.particles.id);
-  const auto same = [](const std::vector<Vec3>& x, const std::vector<Vec3>& y) {
+  const auto same = [](const auto& field_x, const auto& field_y) {
+    const std::vector<Vec3> x = field_x.to_vector(), y = field_y.to_vector();
     return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(Vec3)) == 0;
   };
   EXPECT_TRUE(same(r.particles.position, s.particles.position));

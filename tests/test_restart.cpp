@@ -14,6 +14,11 @@ template <class T> bool same_bits(const std::vector<T>& a, const std::vector<T>&
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
+template <class T, T SphereRecord::*Member>
+bool same_bits(const SphereField<T, Member>& a, const SphereField<T, Member>& b) {
+  return same_bits(a.to_vector(), b.to_vector());
+}
+
 bool same_bits(const Vec3Array& a, const Vec3Array& b) {
   return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z);
 }

@@ -276,8 +276,8 @@ ObliqueResult run_oblique(State& s, double e_star, double g_star, double frictio
                                NoRolling{}, NoTwisting{});
   ph.time_step = contact_time / steps_per_contact;
   prepare(s, ph);
-  const std::vector<Vec3> v0 = s.particles.velocity;
-  const std::vector<Vec3> w0 = s.particles.angular_velocity;
+  const std::vector<Vec3> v0 = s.particles.velocity.to_vector();
+  const std::vector<Vec3> w0 = s.particles.angular_velocity.to_vector();
   const ImpactRecord r = run_impact(s, ph, friction_coefficient,
                                     static_cast<std::int64_t>(4.0 * steps_per_contact) + 10);
   impact_times(r); // throws unless the impact started apart and separated

@@ -398,7 +398,7 @@ std::vector<CheckRow> unstable_lattice_check(const CheckOptions&) {
     const auto steps = static_cast<std::int64_t>(std::ceil(3.4 / (rate * c.physics.time_step)));
     std::vector<double> a{project()};
     double max_displacement = 0.0;
-    const std::vector<Vec3> sites = p.position;
+    const std::vector<Vec3> sites = p.position.to_vector();
     for (std::int64_t k = 0; k < steps; ++k) {
       advance(c.state, c.physics);
       a.push_back(project());

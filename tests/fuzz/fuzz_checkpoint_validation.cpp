@@ -35,12 +35,8 @@ State base_state(std::size_t n, std::size_t m) {
   s.cell.h = side * Mat3::Identity();
   Particles& p = s.particles;
   for (std::size_t k = 0; k < n; ++k) {
-    p.position.push_back({2.0 * static_cast<double>(k) + 1.0, 1.0, 1.0});
-    p.velocity.push_back(Vec3::Zero());
-    p.angular_velocity.push_back(Vec3::Zero());
-    p.force.push_back(Vec3::Zero());
-    p.torque.push_back(Vec3::Zero());
-    p.radius.push_back(1.0);
+    p.spheres.push_back({{2.0 * static_cast<double>(k) + 1.0, 1.0, 1.0}, 1.0, Vec3::Zero(),
+                         Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
     p.mass.push_back(1.0);
     p.inertia.push_back(0.4);
     p.motion.push_back(Motion::free);
@@ -63,7 +59,7 @@ State base_state(std::size_t n, std::size_t m) {
   NeighborList& nl = s.neighbors;
   nl.skin = 0.1;
   nl.max_radius = 1.0;
-  nl.reference_position = p.position;
+  nl.reference_position = p.position.to_vector();
   nl.reference_h = s.cell.h;
   nl.offset.push_back(0);
   for (const auto& l : lists) {
@@ -73,11 +69,11 @@ State base_state(std::size_t n, std::size_t m) {
   return s;
 }
 
-template <class T> void damage_entry(std::vector<T>& v, std::uint32_t index, T value) {
+template <class Values, class T> void damage_entry(Values& v, std::uint32_t index, T value) {
   if (!v.empty()) v[index % v.size()] = value;
 }
 
-void damage_vec(std::vector<Vec3>& v, std::uint32_t index, double value) {
+template <class Vectors> void damage_vec(Vectors& v, std::uint32_t index, double value) {
   if (!v.empty()) v[index % v.size()][index % 3] = value;
 }
 
@@ -181,7 +177,7 @@ void damage(State& s, std::uint8_t field, std::uint32_t index, std::uint64_t raw
     if (index % 2 == 0 && !c.j.empty())
       c.j.pop_back();
     else
-      p.radius.push_back(d);
+      p.mass.push_back(d);
     break;
   }
 }
