@@ -27,9 +27,9 @@ double state_bytes_per_particle(const State& s) {
   const Particles& p = s.particles;
   const ContactList& c = s.contacts;
   const NeighborList& nl = s.neighbors;
-  const double bytes = bytes_of(p.spheres) + bytes_of(p.mass) + bytes_of(p.inertia) + bytes_of(p.motion) +
-                       bytes_of(p.id) + bytes_of(c.i) + bytes_of(c.j) + bytes_of(c.shift) +
-                       bytes_of(c.shear_force) + bytes_of(c.rolling_moment) +
+  const double bytes = bytes_of(p.spheres) + bytes_of(p.mass) + bytes_of(p.inertia) +
+                       bytes_of(p.motion) + bytes_of(p.id) + bytes_of(c.i) + bytes_of(c.j) +
+                       bytes_of(c.shift) + bytes_of(c.shear_force) + bytes_of(c.rolling_moment) +
                        bytes_of(c.twisting_moment) + bytes_of(c.normal) + bytes_of(c.overlap) +
                        bytes_of(c.normal_force) + bytes_of(nl.reference_position) +
                        bytes_of(nl.offset) + bytes_of(nl.contact_of);

@@ -35,8 +35,12 @@ State base_state(std::size_t n, std::size_t m) {
   s.cell.h = side * Mat3::Identity();
   Particles& p = s.particles;
   for (std::size_t k = 0; k < n; ++k) {
-    p.spheres.push_back({{2.0 * static_cast<double>(k) + 1.0, 1.0, 1.0}, 1.0, Vec3::Zero(),
-                         Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    p.spheres.push_back({{2.0 * static_cast<double>(k) + 1.0, 1.0, 1.0},
+                         1.0,
+                         Vec3::Zero(),
+                         Vec3::Zero(),
+                         Vec3::Zero(),
+                         Vec3::Zero()});
     p.mass.push_back(1.0);
     p.inertia.push_back(0.4);
     p.motion.push_back(Motion::free);
