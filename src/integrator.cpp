@@ -31,6 +31,22 @@ template <bool Damped> inline double damped(double force, double velocity, doubl
     return force;
 }
 
+// One sphere's kick on its record's doubles s: v += dv·F, ω += dw·τ, each component damped.
+// The three components written out (no inner loop), so the loop over spheres is the one the
+// compiler vectorises.
+template <bool Damped> inline void kick_sphere(double* s, double dv, double dw, double lambda) {
+  double* const v = s + velocity_at;
+  double* const w = s + angular_velocity_at;
+  const double* const f = s + force_at;
+  const double* const t = s + torque_at;
+  v[0] += dv * damped<Damped>(f[0], v[0], lambda);
+  v[1] += dv * damped<Damped>(f[1], v[1], lambda);
+  v[2] += dv * damped<Damped>(f[2], v[2], lambda);
+  w[0] += dw * damped<Damped>(t[0], w[0], lambda);
+  w[1] += dw * damped<Damped>(t[1], w[1], lambda);
+  w[2] += dw * damped<Damped>(t[2], w[2], lambda);
+}
+
 // v += dt·a for free particles k in [begin, end), with Cundall local damping
 // F_a ← F_a − λ sign(v_a)|F_a| on the fluctuation velocity when Damped (SCIENCE §2). Plain
 // doubles (sphere k's record at record_doubles·k, particles.hpp), restrict-qualified parameters
@@ -46,17 +62,7 @@ kick_range(std::ptrdiff_t begin, std::ptrdiff_t end, double dt, double lambda,
     const bool free = motion[k] == Motion::free;
     const double dv = free ? dt / mass[k] : 0.0;
     const double dw = free ? dt / inertia[k] : 0.0;
-    double* const s = spheres + record_doubles * k;
-    double* const v = s + velocity_at;
-    double* const w = s + angular_velocity_at;
-    const double* const f = s + force_at;
-    const double* const t = s + torque_at;
-    v[0] += dv * damped<Damped>(f[0], v[0], lambda);
-    v[1] += dv * damped<Damped>(f[1], v[1], lambda);
-    v[2] += dv * damped<Damped>(f[2], v[2], lambda);
-    w[0] += dw * damped<Damped>(t[0], w[0], lambda);
-    w[1] += dw * damped<Damped>(t[1], w[1], lambda);
-    w[2] += dw * damped<Damped>(t[2], w[2], lambda);
+    kick_sphere<Damped>(spheres + record_doubles * k, dv, dw, lambda);
   }
 }
 
@@ -103,28 +109,17 @@ update_range(std::ptrdiff_t begin, std::ptrdiff_t end, const SphereUpdate& u,
     double* const s = spheres + record_doubles * k;
     double* const x = s + position_at;
     double* const v = s + velocity_at;
-    double* const w = s + angular_velocity_at;
     double* const f = s + force_at;
     double* const t = s + torque_at;
     if constexpr (EndKick) {
       const double dv = free ? end_kick / m : 0.0;
       const double dw = free ? end_kick / i : 0.0;
-      v[0] += dv * damped<Damped>(f[0], v[0], lambda);
-      v[1] += dv * damped<Damped>(f[1], v[1], lambda);
-      v[2] += dv * damped<Damped>(f[2], v[2], lambda);
-      w[0] += dw * damped<Damped>(t[0], w[0], lambda);
-      w[1] += dw * damped<Damped>(t[1], w[1], lambda);
-      w[2] += dw * damped<Damped>(t[2], w[2], lambda);
+      kick_sphere<Damped>(s, dv, dw, lambda);
     }
     if constexpr (Next) {
       const double dv = free ? next_kick / m : 0.0;
       const double dw = free ? next_kick / i : 0.0;
-      v[0] += dv * damped<Damped>(f[0], v[0], lambda);
-      v[1] += dv * damped<Damped>(f[1], v[1], lambda);
-      v[2] += dv * damped<Damped>(f[2], v[2], lambda);
-      w[0] += dw * damped<Damped>(t[0], w[0], lambda);
-      w[1] += dw * damped<Damped>(t[1], w[1], lambda);
-      w[2] += dw * damped<Damped>(t[2], w[2], lambda);
+      kick_sphere<Damped>(s, dv, dw, lambda);
       if constexpr (Deforming) {
         // drift's Eigen expression, for its operations
         Vec3 position(x[0], x[1], x[2]);
