@@ -9,6 +9,7 @@
 #include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <omp.h>
 #include <sstream>
@@ -95,8 +96,9 @@ update_range(std::ptrdiff_t begin, std::ptrdiff_t end, const SphereUpdate& u,
              const double* __restrict inertia, const Motion* __restrict motion) {
   // max |v|² as the largest bit pattern: non-negative doubles order as their bits do, and an
   // integer maximum vectorises where a floating-point one does not (without -ffast-math the
-  // update ran scalar, 1.5× slower). A NaN's bits exceed infinity's: it gives a NaN bound.
-  std::int64_t max_v2_bits = 0;
+  // update ran scalar, 1.5× slower). Unsigned, every NaN's bits (either sign) exceed +∞'s: a
+  // diverged sphere gives a NaN bound, which forces the check.
+  std::uint64_t max_v2_bits = 0;
   const double lambda = u.damping;
   const double end_kick = u.end_kick;
   const double next_kick = u.next_kick;
@@ -137,7 +139,7 @@ update_range(std::ptrdiff_t begin, std::ptrdiff_t end, const SphereUpdate& u,
       f[0] = f[1] = f[2] = 0.0;
       t[0] = t[1] = t[2] = 0.0;
       max_v2_bits = std::max(max_v2_bits,
-                             std::bit_cast<std::int64_t>(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+                             std::bit_cast<std::uint64_t>(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
     }
   }
   return std::bit_cast<double>(max_v2_bits);

@@ -51,6 +51,28 @@ double force_tolerance(double x) {
   return stiffness * 4.0 * 2.2e-16 * x;
 }
 
+// The kick and the fused update address a sphere's fields as doubles at record_doubles·k plus
+// an offset (particles.hpp): the offsets must be where the record's members lie, and a
+// particle's fields must be the ones its field views show.
+TEST(Integrator, RecordOffsetsAreTheMembers) {
+  Particles p;
+  p.add_sphere(Vec3(1, 2, 3), 0.5, 1000.0);
+  p.add_sphere(Vec3(4, 5, 6), 0.25, 1000.0);
+  p.velocity[1] = Vec3(7, 8, 9);
+  p.angular_velocity[1] = Vec3(10, 11, 12);
+  p.force[1] = Vec3(13, 14, 15);
+  p.torque[1] = Vec3(16, 17, 18);
+  const double* s = p.sphere_doubles() + record_doubles;
+  EXPECT_EQ(Vec3(s[position_at], s[position_at + 1], s[position_at + 2]), Vec3(4, 5, 6));
+  EXPECT_EQ(s[radius_at], 0.25);
+  EXPECT_EQ(Vec3(s[velocity_at], s[velocity_at + 1], s[velocity_at + 2]), Vec3(7, 8, 9));
+  EXPECT_EQ(Vec3(s[angular_velocity_at], s[angular_velocity_at + 1], s[angular_velocity_at + 2]),
+            Vec3(10, 11, 12));
+  EXPECT_EQ(Vec3(s[force_at], s[force_at + 1], s[force_at + 2]), Vec3(13, 14, 15));
+  EXPECT_EQ(Vec3(s[torque_at], s[torque_at + 1], s[torque_at + 2]), Vec3(16, 17, 18));
+  EXPECT_EQ(record_doubles * sizeof(double), sizeof(SphereRecord));
+}
+
 TEST(Integrator, VelocityVerletStepMatchesTheHandUpdate) {
   for (const double lambda : {0.0, 0.3}) {
     State s = pair();
