@@ -253,32 +253,20 @@ GRANWAVE_HOT_LOOP void evaluate_block(std::ptrdiff_t count, const Law& law_param
   }
 }
 
-// Force and torque sum of particle k over its contacts, in the gather index's order (ascending
-// contacts, i's entry before j's for a self-image), each contact's force and torque derived from
-// its stored fields (ContactList::force, torque_on).
-template <bool WithMoments>
-void gather_particle(std::ptrdiff_t k, Particles& p, const ContactList& c, const NeighborList& nl) {
-  const double radius = p.radius[k];
-  Vec3 f = Vec3::Zero();
-  Vec3 t = Vec3::Zero();
-  for (std::int32_t e = nl.offset[k]; e < nl.offset[k + 1]; ++e) {
-    // Branch-free on the side (i or j), which is random from entry to entry: ±F is exact.
-    const std::int32_t code = nl.contact_of[e];
-    const std::int32_t contact = code >> 1;
-    const double side = (code & 1) ? 1.0 : -1.0;
-    f += side * c.force(contact);
-    t += c.torque_on<WithMoments>(contact, side, radius);
-  }
-  p.force[k] = f;
-  p.torque[k] = t;
-}
+// A contribution to a sphere's sums that its thread's sweep could not add in order (the sphere
+// has contacts in an earlier thread's share, or is not in its range): −F or F [N], τ [N·m].
+struct Deferred {
+  std::int32_t sphere;
+  double fx, fy, fz, tx, ty, tz;
+};
 
 // Adds the block's contact forces and torques to its spheres, in contact order (i's before j's):
-// all of them when Alone (one thread), else only to the spheres this thread adds to.
+// all of them when Alone (one thread), else to the spheres this thread adds to, deferring the
+// others' contributions in the same order.
 template <bool Alone>
 inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& f,
                       const ContactList& c, Particles& p, const std::vector<std::uint8_t>& added,
-                      std::ptrdiff_t first, std::ptrdiff_t last) {
+                      std::ptrdiff_t first, std::ptrdiff_t last, std::vector<Deferred>& deferred) {
   const auto adds = [&](std::int32_t k) {
     return Alone || (k >= first && k < last && added[static_cast<std::size_t>(k)]);
   };
@@ -286,13 +274,19 @@ inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& 
     const Vec3 force(f.fx[l], f.fy[l], f.fz[l]);
     const std::int32_t i = c.i[block + l];
     const std::int32_t j = c.j[block + l];
+    const Vec3 on_i = -1.0 * force;
     if (adds(i)) {
-      p.force[i] += -1.0 * force;
+      p.force[i] += on_i;
       p.torque[i] += Vec3(f.tix[l], f.tiy[l], f.tiz[l]);
+    } else {
+      deferred.push_back({i, on_i.x(), on_i.y(), on_i.z(), f.tix[l], f.tiy[l], f.tiz[l]});
     }
+    const Vec3 on_j = 1.0 * force;
     if (adds(j)) {
-      p.force[j] += 1.0 * force;
+      p.force[j] += on_j;
       p.torque[j] += Vec3(f.tjx[l], f.tjy[l], f.tjz[l]);
+    } else {
+      deferred.push_back({j, on_j.x(), on_j.y(), on_j.z(), f.tjx[l], f.tjy[l], f.tjz[l]});
     }
   }
 }
@@ -300,12 +294,16 @@ inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& 
 // The law on every contact, and each particle's force and torque sums, in one pass (and, for
 // advance_steps, the integrator's update of every sphere once all sums are complete). Each
 // thread takes a contiguous range of spheres and the contacts listed under them as j (the list
-// is sorted by j), an equal share of the contacts: it evaluates them block by block, each contact's
-// force and torques computed once in the vectorised law loop, and adds them to both spheres when
-// the sphere is its own and has all its contacts in its range (most of them: the spatial order
-// keeps neighbours close). Such a sphere gets its contacts added in ascending order from zero,
-// which is what the gather of the others does after the barrier: the same operations, so the same
-// bits for any number of threads (one thread has no others).
+// is sorted by j), an equal share of the contacts: it evaluates them block by block, each
+// contact's force and torques computed once in the vectorised law loop, and adds them to both
+// spheres when the sphere is in its range and has no contact in an earlier thread's share (in
+// the order by j, every sphere of its range). A contribution to any other sphere (the i of a
+// contact across the split, behind the sweep) is deferred, in sweep order, to a short list.
+// After the barrier each thread adds the deferred contributions to its own spheres, the threads'
+// lists in thread order, and updates them: every sphere's sums are added in ascending contact
+// order from zero, the one-thread path's operations, so the bits are the same for any number of
+// threads. No thread reads another's contact arrays, and a sphere's record moves between cores
+// only where a contact crosses the split.
 template <class Law, bool Deforming, ShearKinematics Kinematics>
 double evaluate_contacts(State& state, const Law& law, double dt, const SphereUpdate* update,
                          bool sums_zeroed) {
@@ -315,7 +313,6 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     throw std::invalid_argument(
         "a fixed (bonded) contact list needs linear normal and tangential springs: Hertz and "
         "Mindlin contacts cannot carry tension");
-  constexpr bool with_moments = Law::has_rolling || Law::has_twisting;
   Particles& p = state.particles;
   ContactList& c = state.contacts;
   const NeighborList& nl = state.neighbors;
@@ -324,10 +321,10 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(c.size());
   const std::ptrdiff_t particles = static_cast<std::ptrdiff_t>(p.size());
   const bool team = count >= parallel_threshold && omp_get_max_threads() > 1 && !omp_in_parallel();
-  // 1: the sphere's sums are added as its contacts are evaluated; 0: gathered after the barrier.
+  // 1: the sphere's sums are added as its contacts are evaluated; 0: all deferred.
   std::vector<std::uint8_t> added(team ? p.size() : 0);
-  // Per thread, its spheres to gather; after the barrier every thread takes an equal share.
-  std::vector<std::vector<std::int32_t>> to_gather(team ? omp_get_max_threads() : 1);
+  // Per thread, the contributions its sweep deferred, in sweep order.
+  std::vector<std::vector<Deferred>> deferred(team ? omp_get_max_threads() : 1);
   // Per thread, its spheres' max |v|² from the update (a maximum: exact in any order).
   std::vector<double> max_v2(team ? omp_get_max_threads() : 1, 0.0);
 #pragma omp parallel if (team)
@@ -340,7 +337,7 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     // and the contacts listed under them (those with j ≥ that sphere, the list being sorted by
     // j). For a list not sorted by j (a bonded list as given, a checkpoint of an older order)
     // the split points are made monotone, so the ranges still cover every sphere and contact
-    // once, and more spheres are gathered.
+    // once, and more contributions are deferred.
     const auto first_sphere = [&](std::ptrdiff_t t) {
       if (t == threads) return particles;
       std::ptrdiff_t at = 0;
@@ -369,53 +366,44 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
       std::fill(p.force.begin(), p.force.end(), Vec3::Zero());
       std::fill(p.torque.begin(), p.torque.end(), Vec3::Zero());
     }
-    // A sphere's gather entries ascend (checkpoint_validation checks it): its first and last
-    // entry bound its contacts.
+    // A sphere's gather entries ascend (checkpoint_validation checks it): its first entry is its
+    // first contact. Only this thread reads the flags of its spheres, so no barrier is needed.
     for (std::ptrdiff_t k = first; k < last && !alone; ++k) {
       const std::int32_t e0 = nl.offset[k], e1 = nl.offset[k + 1];
-      const bool own =
-          e0 == e1 || ((nl.contact_of[e0] >> 1) >= begin && (nl.contact_of[e1 - 1] >> 1) < end);
-      added[k] = own;
-      if (own) {
-        if (!sums_zeroed) {
-          p.force[k] = Vec3::Zero();
-          p.torque[k] = Vec3::Zero();
-        }
-      } else {
-        to_gather[rank].push_back(static_cast<std::int32_t>(k));
+      added[k] = e0 == e1 || (nl.contact_of[e0] >> 1) >= begin;
+      if (!sums_zeroed) {
+        p.force[k] = Vec3::Zero();
+        p.torque[k] = Vec3::Zero();
       }
     }
+    std::vector<Deferred>& later = deferred[rank];
+    if (!alone) later.reserve(static_cast<std::size_t>((end - begin) / 16));
     for (std::ptrdiff_t block = begin; block < end; block += block_size) {
       const std::ptrdiff_t n = std::min(block_size, end - block);
       load_block<Law, Deforming>(block, n, p, c, h, L, b);
       evaluate_block<Law, Kinematics>(n, law, dt, bonded, b, columns_at(c, block), f);
       if (alone)
-        add_block<true>(block, n, f, c, p, added, first, last);
+        add_block<true>(block, n, f, c, p, added, first, last, later);
       else
-        add_block<false>(block, n, f, c, p, added, first, last);
+        add_block<false>(block, n, f, c, p, added, first, last, later);
     }
     // One thread updates the spheres after the sweep, in one pass. Updating them in batches
     // during the sweep, as each one's sums completed, ran 3 % slower (docs/results.md), and the
     // order by j completes a sphere's sums only once its last contact as i has passed.
     if (update && alone) max_v2[0] = update_spheres(p, *update, 0, particles);
+    if (!alone) {
 #pragma omp barrier
-    // Any thread may sum any of these spheres (it writes only that sphere's sums): equal shares
-    // of the threads' lists, concatenated.
-    std::size_t total = 0;
-    for (std::ptrdiff_t t = 0; t < threads && !alone; ++t)
-      total += to_gather[t].size();
-    const std::size_t from = total * rank / threads, to = total * (rank + 1) / threads;
-    std::size_t offset = 0;
-    for (std::ptrdiff_t t = 0; t < threads && !alone; ++t) {
-      const std::vector<std::int32_t>& list = to_gather[t];
-      for (std::size_t q = std::max(from, offset); q < std::min(to, offset + list.size()); ++q)
-        gather_particle<with_moments>(list[q - offset], p, c, nl);
-      offset += list.size();
-    }
-    if (update && !alone) {
-#pragma omp barrier
-      max_v2[rank] =
-          update_spheres(p, *update, particles * rank / threads, particles * (rank + 1) / threads);
+      // The deferred contributions to this thread's spheres, thread by thread: each thread's
+      // contacts come after the earlier threads', so each sphere gets them in ascending order,
+      // after the ones its own sweep added.
+      for (std::ptrdiff_t t = 0; t < threads; ++t)
+        for (const Deferred& d : deferred[t])
+          if (d.sphere >= first && d.sphere < last) {
+            p.force[d.sphere] += Vec3(d.fx, d.fy, d.fz);
+            p.torque[d.sphere] += Vec3(d.tx, d.ty, d.tz);
+          }
+      // This thread's spheres are complete: no other thread touches them until the next step.
+      if (update) max_v2[rank] = update_spheres(p, *update, first, last);
     }
   }
   double largest = 0.0; // a NaN (a diverged sphere) stays: the bound it gives forces a check

@@ -63,9 +63,9 @@ TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(two.thread_tuner.steps_team, 400); // the team really ran
 }
 
-// The force sums do not rely on the list being sorted by i (a bonded list is as given): on a
-// list in random order, one thread and two give the same bits, and every sphere gets each of its
-// contacts once, in its gather index's order (the reference adds ContactList::force and
+// The force sums do not rely on the list being sorted by j (a bonded list is as given): on a
+// list in random order, one, two and three threads give the same bits, and every sphere gets each
+// of its contacts once, in its gather index's order (the reference adds ContactList::force and
 // torque_on of the stored fields in that order: what both paths must have added).
 TEST(Threads, ForceSumsOnAListInRandomOrder) {
   Compressed packing = compressed_packing();
@@ -83,20 +83,30 @@ TEST(Threads, ForceSumsOnAListInRandomOrder) {
   }
   s.contacts = shuffled;
   rebuild_gather_index(s.neighbors, s.particles.size(), s.contacts);
+  // Spheres 3 % larger: most listed pairs touch, so a sphere's sum has many non-zero terms and
+  // adding them in another order would change its bits.
+  for (std::size_t k = 0; k < s.particles.size(); ++k)
+    s.particles.radius[k] *= 1.03;
   ASSERT_GE(s.contacts.size(), static_cast<std::size_t>(parallel_threshold));
 
+  // Three threads as well: a sphere of the first share then gets deferred contributions from
+  // two later shares, which must come in thread order.
   const int threads = omp_get_max_threads();
-  State one = s, two = s;
+  State one = s, two = s, three = s;
   omp_set_num_threads(1);
   compute_forces(one, packing.physics);
   omp_set_num_threads(2);
   compute_forces(two, packing.physics);
+  omp_set_num_threads(3);
+  compute_forces(three, packing.physics);
   omp_set_num_threads(threads);
-  EXPECT_EQ(one.particles.force, two.particles.force);
-  EXPECT_EQ(one.particles.torque, two.particles.torque);
-  EXPECT_EQ(one.contacts.shear_force, two.contacts.shear_force);
-  EXPECT_EQ(one.contacts.normal, two.contacts.normal);
-  for (const State* x : {&one, &two}) {
+  for (const State* x : {&two, &three}) {
+    EXPECT_EQ(one.particles.force, x->particles.force);
+    EXPECT_EQ(one.particles.torque, x->particles.torque);
+    EXPECT_EQ(one.contacts.shear_force, x->contacts.shear_force);
+    EXPECT_EQ(one.contacts.normal, x->contacts.normal);
+  }
+  for (const State* x : {&one, &two, &three}) {
     const NeighborList& nl = x->neighbors;
     for (std::size_t k = 0; k < x->particles.size(); ++k) {
       Vec3 f = Vec3::Zero(), t = Vec3::Zero();
