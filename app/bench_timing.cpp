@@ -32,7 +32,7 @@ double state_bytes_per_particle(const State& s) {
                        bytes_of(c.shift) + bytes_of(c.shear_force) + bytes_of(c.rolling_moment) +
                        bytes_of(c.twisting_moment) + bytes_of(c.normal) + bytes_of(c.overlap) +
                        bytes_of(c.normal_force) + bytes_of(nl.reference_position) +
-                       bytes_of(nl.offset) + bytes_of(nl.contact_of);
+                       bytes_of(nl.offset) + bytes_of(nl.contact_of) + bytes_of(nl.far_contacts);
   return bytes / static_cast<double>(p.size());
 }
 

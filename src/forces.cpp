@@ -378,8 +378,22 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     }
     std::vector<Deferred>& later = deferred[rank];
     if (!alone) later.reserve(static_cast<std::size_t>((end - begin) / 16));
+    // The far partners' i spheres are prefetched a block ahead (lines 0 and 1 of the record; the
+    // second for writing, as the add writes F and τ there): behind the sweep by more than the L2
+    // holds, their loads would wait for L3 or memory. The loop has to stay here: moved into a
+    // helper function, GCC 12 emitted no prefetch at all.
+    const std::vector<std::int32_t>& far = nl.far_contacts;
+    std::size_t next_far = static_cast<std::size_t>(
+        std::lower_bound(far.begin(), far.end(), begin + block_size) - far.begin());
+    const double* records = p.sphere_doubles();
     for (std::ptrdiff_t block = begin; block < end; block += block_size) {
       const std::ptrdiff_t n = std::min(block_size, end - block);
+      const std::ptrdiff_t ahead = std::min(end, block + 2 * block_size);
+      for (; next_far < far.size() && far[next_far] < ahead; ++next_far) {
+        const double* record = records + record_doubles * std::ptrdiff_t{c.i[far[next_far]]};
+        __builtin_prefetch(record, 0, 2);
+        __builtin_prefetch(record + 8, 1, 2);
+      }
       load_block<Law, Deforming>(block, n, p, c, h, L, b);
       evaluate_block<Law, Kinematics>(n, law, dt, bonded, b, columns_at(c, block), f);
       if (alone)

@@ -183,6 +183,15 @@ bool needs_rebuild(const NeighborList& list, const Particles& particles, const P
   return skin_reach(list, cell, std::sqrt(max_u2)) >= list.skin;
 }
 
+void index_far_partners(NeighborList& list, const ContactList& contacts) {
+  list.far_contacts.clear();
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    const std::int64_t apart = std::int64_t{contacts.j[c]} - std::int64_t{contacts.i[c]};
+    if (apart > far_partner_places || apart < -far_partner_places)
+      list.far_contacts.push_back(static_cast<std::int32_t>(c));
+  }
+}
+
 void rebuild_gather_index(NeighborList& list, std::size_t particle_count,
                           const ContactList& contacts) {
   list.offset.assign(particle_count + 1, 0);
@@ -197,6 +206,7 @@ void rebuild_gather_index(NeighborList& list, std::size_t particle_count,
     list.contact_of[fill[contacts.i[c]]++] = static_cast<std::int32_t>(2 * c);
     list.contact_of[fill[contacts.j[c]]++] = static_cast<std::int32_t>(2 * c + 1);
   }
+  index_far_partners(list, contacts);
 }
 
 void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,

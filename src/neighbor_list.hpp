@@ -24,6 +24,10 @@ struct NeighborList {
   // sums are identical for any thread count.
   std::vector<std::int32_t> offset;
   std::vector<std::int32_t> contact_of;
+  // The contacts whose spheres lie more than far_partner_places apart in the particle order,
+  // ascending: the force sweep prefetches their i sphere a block ahead. Derived from the
+  // contacts (rebuild_gather_index, index_far_partners), not stored in checkpoints.
+  std::vector<std::int32_t> far_contacts;
   std::int64_t builds = 0;
   bool fixed = false; // a fixed contact list (bonded verification lattices): never rebuilt
   // Each build first puts the particles in a spatial (Morton, Z-order) order of their cell-list
@@ -50,8 +54,19 @@ double skin_reach(const NeighborList& list, const PeriodicCell& cell, double max
 void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
              ContactList& contacts);
 
-// Rebuilds only the per-particle gather index of `contacts` (after contacts were set directly).
+// Rebuilds only the per-particle gather index and the far-partner list of `contacts` (after
+// contacts were set directly).
 void rebuild_gather_index(NeighborList& list, std::size_t particle_count,
                           const ContactList& contacts);
+
+// A contact's spheres are far partners beyond this many places of the particle order. The step
+// sweeps the contacts in the order of j and reads each i from behind the sweep: the last ~1,600
+// spheres' data (641 bytes each) fit the 1 MB L2, so partners within 1,024 places are still
+// there, and further ones come from L3 or memory (README, Performance: 256, 1,024, 2,048 and
+// 8,192 measured at 16,000 and 1,024,000 spheres).
+inline constexpr std::int32_t far_partner_places = 1024;
+
+// Rebuilds list.far_contacts from the contacts' i and j.
+void index_far_partners(NeighborList& list, const ContactList& contacts);
 
 } // namespace granwave

@@ -220,6 +220,32 @@ TEST(NeighborList, SpatialOrderResumesBitIdentically) {
   EXPECT_EQ(r.contacts.shear_force, s.contacts.shear_force);
 }
 
+// The force sweep prefetches the i spheres of the contacts whose spheres lie far apart in the
+// particle order: that list holds exactly those contacts, ascending, after a build and after a
+// checkpoint is read back (it is derived, not stored).
+TEST(NeighborList, FarPartnersAreTheContactsApartBeyondTheWindow) {
+  State s = random_dense_state(3000, 22.0, 5); // volume fraction ≈ 0.5: ~4 pairs a sphere
+  s.neighbors.spatial_order = true;
+  rebuild(s.neighbors, s.particles, s.cell, s.contacts);
+  const auto far_of = [](const ContactList& c) {
+    std::vector<std::int32_t> out;
+    for (std::size_t k = 0; k < c.size(); ++k)
+      if (std::abs(c.j[k] - c.i[k]) > far_partner_places)
+        out.push_back(static_cast<std::int32_t>(k));
+    return out;
+  };
+  const std::vector<std::int32_t> expected = far_of(s.contacts);
+  // 3,000 spheres in Z-order have partners beyond 1,024 places (across the curve's big blocks
+  // and the periodic faces): the comparison is not between two empty lists.
+  ASSERT_GT(expected.size(), s.contacts.size() / 100);
+  EXPECT_EQ(s.neighbors.far_contacts, expected);
+  const auto file = std::filesystem::temp_directory_path() / "granwave_far_partners_test.h5";
+  write_checkpoint(file, s, {"far_partners_test", "", "", "test", ""});
+  const State r = read_checkpoint(file);
+  std::filesystem::remove(file);
+  EXPECT_EQ(r.neighbors.far_contacts, expected);
+}
+
 // A contact stores its image shift in 16 bits: exactly within ±32767, refused beyond (a cell that
 // narrow would be a malformed input, not a rounding).
 TEST(ContactList, ImageShiftIsStoredExactlyOrRefused) {
