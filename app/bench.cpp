@@ -113,15 +113,17 @@ int bench_command(const std::vector<std::string>& args) {
            "damping 0.2) on the glass-bead packing at 5 MPa (2,000 spheres, Z about 6) and its\n"
            "2x2x2 copy, cell fixed and deforming, on 1 and 2 threads and with the default\n"
            "team (chosen per step by timing); then its 4x4x4 and 8x8x8 copies (128,000 and\n"
-           "1,024,000 spheres, about 1 GB) for a few steps, to show the cost per particle-step\n"
-           "stays flat; then the compress, relax, strain_path and run stages on 2,000 spheres,\n"
+           "1,024,000 spheres, about 1 GB) for a few steps in up to 3 rounds, to show the cost\n"
+           "per particle-step stays flat; then the compress, relax, strain_path and run stages on "
+           "2,000 spheres,\n"
            "and a relaxation after a strain increment at the scene's time step and at\n"
            "relax_step_fraction 0.5 (CPU, steps, how far apart p and q end).\n"
            "The packing is made once (about a minute) and cached in out/bench.\n"
            "The JSON ends with `targets`: each speed target's value, target and whether it\n"
            "is met.\n"
            "--rounds N: rounds of the fixed-cell 1-thread, default and 2-thread timings, in\n"
-           "turn (default 5; the targets take each setting's median).\n"
+           "turn (default 5; the targets take each setting's median); 128k and 1M take\n"
+           "at most 3.\n"
            "--quick: fewer steps, one round, no 128k/1M runs.\n";
     return 0;
   }
@@ -170,13 +172,16 @@ int bench_command(const std::vector<std::string>& args) {
         for (int threads : {1, 0, 2})
           report(time_run(sim, threads, deforming, n_steps, round));
   }
-  // Linearity in N: 128,000 and 1,024,000 spheres (4³ and 8³ copies), a few steps each.
+  // Linearity in N: 128,000 and 1,024,000 spheres (4³ and 8³ copies), a few steps each, in up
+  // to three rounds (the target takes the medians): single 10-step timings of 1,024,000 a
+  // minute apart gave 1.38 and 1.47 times the cost per particle-step of 16,000.
   if (!quick) {
     for (int copies : {4, 8}) {
       const Simulation sim = bench_simulation(cache, copies, std::cout);
       describe(sim);
-      for (int threads : {1, 0})
-        report(time_run(sim, threads, false, copies == 4 ? 40 : 10));
+      for (int round = 0; round < std::min(rounds, 3); ++round)
+        for (int threads : {1, 0})
+          report(time_run(sim, threads, false, copies == 4 ? 40 : 10, round));
     }
   }
   // The protocol's stages on 2,000 spheres, one thread: their throughput against `run`'s; and
