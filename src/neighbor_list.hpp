@@ -62,7 +62,7 @@ void rebuild_gather_index(NeighborList& list, std::size_t particle_count,
 // A contact's spheres are far partners beyond this many places of the particle order. The step
 // sweeps the contacts in the order of j and reads each i from behind the sweep: the last ~1,600
 // spheres' data (641 bytes each) fit the 1 MB L2, so partners within 1,024 places are still
-// there, and further ones come from L3 or memory (README, Performance: 256, 1,024, 2,048 and
+// there, and further ones come from L3 or memory (docs/results.md: 256, 1,024, 2,048 and
 // 8,192 measured at 16,000 and 1,024,000 spheres).
 inline constexpr std::int32_t far_partner_places = 1024;
 
