@@ -117,8 +117,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Variant{true, 0.0, IntegratorScheme::leapfrog, 1},
                       Variant{true, 0.2, IntegratorScheme::leapfrog, 2}));
 
-// Fused one thread against fused two: the team updates its spheres after the gather, each thread
-// half of them, one thread all of them after its sweep; the bits must not see it.
+// Fused one thread against fused two: in the team each thread updates its own spheres once it has
+// added the contributions the other deferred to them, one thread all of them after its sweep; the
+// bits must not see it.
 TEST(FusedStep, SameBitsForOneAndTwoThreads) {
   const Case c = compressed(true, 0.2, IntegratorScheme::velocity_verlet);
   const int threads = omp_get_max_threads();
