@@ -260,34 +260,59 @@ struct Deferred {
   double fx, fy, fz, tx, ty, tz;
 };
 
-// Adds the block's contact forces and torques to its spheres, in contact order (i's before j's):
-// all of them when Alone (one thread), else to the spheres this thread adds to, deferring the
-// others' contributions in the same order.
-template <bool Alone>
+// Which contributions a thread's sweep adds itself: all (one thread); those to the spheres of
+// its range, from `from` to `last` (a team, when each of them has its first contact in the
+// thread's share: always for a list sorted by j); or those to the spheres of its range that are
+// flagged in `added` (a bonded list as given, a checkpoint of an older order).
+enum class Adds { all, range, flagged };
+
+// Adds the block's contact forces and torques to its spheres, in contact order (i's before j's),
+// deferring the contributions this thread does not add, in the same order. The loop has no
+// branch per contact: a contribution this thread does not add goes to a scratch record, and its
+// lane is noted and deferred after the loop. The range test is two compares on registers, so a
+// store's address is known as soon as the sphere's index: a branch per sphere, or a test that
+// loads a flag, made the team's adds take 1.5× as long per contact as one thread's
+// (docs/results.md).
+template <Adds Which>
 inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& f,
                       const ContactList& c, Particles& p, const std::vector<std::uint8_t>& added,
-                      std::ptrdiff_t first, std::ptrdiff_t last, std::vector<Deferred>& deferred) {
-  const auto adds = [&](std::int32_t k) {
-    return Alone || (k >= first && k < last && added[static_cast<std::size_t>(k)]);
+                      std::ptrdiff_t from, std::ptrdiff_t last, std::vector<Deferred>& deferred) {
+  const auto adds = [&](std::int32_t k) -> bool {
+    if constexpr (Which == Adds::all) return true;
+    if constexpr (Which == Adds::range) return (k >= from) & (k < last);
+    return (k >= from) & (k < last) & (added[static_cast<std::size_t>(k)] != 0);
   };
+  SphereRecord* const records = p.spheres.data();
+  SphereRecord scratch{};             // what is written here is never read
+  std::int32_t later[2 * block_size]; // 2 × lane + 0 for an i, + 1 for a j
+  std::ptrdiff_t count = 0;
   for (std::ptrdiff_t l = 0; l < n; ++l) {
     const Vec3 force(f.fx[l], f.fy[l], f.fz[l]);
     const std::int32_t i = c.i[block + l];
     const std::int32_t j = c.j[block + l];
-    const Vec3 on_i = -1.0 * force;
-    if (adds(i)) {
-      p.force[i] += on_i;
-      p.torque[i] += Vec3(f.tix[l], f.tiy[l], f.tiz[l]);
-    } else {
-      deferred.push_back({i, on_i.x(), on_i.y(), on_i.z(), f.tix[l], f.tiy[l], f.tiz[l]});
-    }
-    const Vec3 on_j = 1.0 * force;
-    if (adds(j)) {
-      p.force[j] += on_j;
-      p.torque[j] += Vec3(f.tjx[l], f.tjy[l], f.tjz[l]);
-    } else {
-      deferred.push_back({j, on_j.x(), on_j.y(), on_j.z(), f.tjx[l], f.tjy[l], f.tjz[l]});
-    }
+    const bool to_i = adds(i);
+    SphereRecord& on_i = to_i ? records[i] : scratch;
+    on_i.force += -1.0 * force;
+    on_i.torque += Vec3(f.tix[l], f.tiy[l], f.tiz[l]);
+    later[count] = static_cast<std::int32_t>(2 * l);
+    count += !to_i;
+    const bool to_j = adds(j);
+    SphereRecord& on_j = to_j ? records[j] : scratch;
+    on_j.force += 1.0 * force;
+    on_j.torque += Vec3(f.tjx[l], f.tjy[l], f.tjz[l]);
+    later[count] = static_cast<std::int32_t>(2 * l + 1);
+    count += !to_j;
+  }
+  for (std::ptrdiff_t q = 0; q < count && Which != Adds::all; ++q) {
+    const std::ptrdiff_t l = later[q] >> 1;
+    const double sign = later[q] & 1 ? 1.0 : -1.0;
+    const Vec3 force = sign * Vec3(f.fx[l], f.fy[l], f.fz[l]);
+    if (later[q] & 1)
+      deferred.push_back(
+          {c.j[block + l], force.x(), force.y(), force.z(), f.tjx[l], f.tjy[l], f.tjz[l]});
+    else
+      deferred.push_back(
+          {c.i[block + l], force.x(), force.y(), force.z(), f.tix[l], f.tiy[l], f.tiz[l]});
   }
 }
 
@@ -368,9 +393,13 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     }
     // A sphere's gather entries ascend (checkpoint_validation checks it): its first entry is its
     // first contact. Only this thread reads the flags of its spheres, so no barrier is needed.
+    // In a list sorted by j every sphere of the range has its first contact here (as j, or as i
+    // of a contact with a later j), so the range says which spheres this sweep adds to.
+    bool flags_needed = false;
     for (std::ptrdiff_t k = first; k < last && !alone; ++k) {
       const std::int32_t e0 = nl.offset[k], e1 = nl.offset[k + 1];
       added[k] = e0 == e1 || (nl.contact_of[e0] >> 1) >= begin;
+      flags_needed |= !added[k];
       if (!sums_zeroed) {
         p.force[k] = Vec3::Zero();
         p.torque[k] = Vec3::Zero();
@@ -390,16 +419,22 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
       const std::ptrdiff_t n = std::min(block_size, end - block);
       const std::ptrdiff_t ahead = std::min(end, block + 2 * block_size);
       for (; next_far < far.size() && far[next_far] < ahead; ++next_far) {
-        const double* record = records + record_doubles * std::ptrdiff_t{c.i[far[next_far]]};
+        const std::int32_t i = c.i[far[next_far]];
+        const double* record = records + record_doubles * std::ptrdiff_t{i};
         __builtin_prefetch(record, 0, 2);
-        __builtin_prefetch(record + 8, 1, 2);
+        if (i >= first) // another thread's sphere is only read: its owner keeps the line
+          __builtin_prefetch(record + 8, 1, 2);
+        else
+          __builtin_prefetch(record + 8, 0, 2);
       }
       load_block<Law, Deforming>(block, n, p, c, h, L, b);
       evaluate_block<Law, Kinematics>(n, law, dt, bonded, b, columns_at(c, block), f);
       if (alone)
-        add_block<true>(block, n, f, c, p, added, first, last, later);
+        add_block<Adds::all>(block, n, f, c, p, added, first, last, later);
+      else if (!flags_needed)
+        add_block<Adds::range>(block, n, f, c, p, added, first, last, later);
       else
-        add_block<false>(block, n, f, c, p, added, first, last, later);
+        add_block<Adds::flagged>(block, n, f, c, p, added, first, last, later);
     }
     // One thread updates the spheres after the sweep, in one pass. Updating them in batches
     // during the sweep, as each one's sums completed, ran 3 % slower (docs/results.md), and the
