@@ -415,6 +415,7 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     std::size_t next_far = static_cast<std::size_t>(
         std::lower_bound(far.begin(), far.end(), begin + block_size) - far.begin());
     const double* records = p.sphere_doubles();
+    const bool claims_ahead = rank + 1 < threads;
     for (std::ptrdiff_t block = begin; block < end; block += block_size) {
       const std::ptrdiff_t n = std::min(block_size, end - block);
       const std::ptrdiff_t ahead = std::min(end, block + 2 * block_size);
@@ -427,6 +428,18 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
         else
           __builtin_prefetch(record + 8, 0, 2);
       }
+      // A later thread reads some of this thread's spheres in its sweep, which leaves the lines
+      // shared, and each add to such a sphere then waited for the other core to drop its copy
+      // (stores leave the core in order, so the stores behind it waited too). The spheres the
+      // next block adds to are claimed for writing a block ahead.
+      if (claims_ahead)
+        for (std::ptrdiff_t k = block + block_size; k < std::min(end, block + 2 * block_size);
+             ++k) {
+          const std::int32_t i = c.i[k];
+          if (i >= first)
+            __builtin_prefetch(records + record_doubles * std::ptrdiff_t{i} + 8, 1, 3);
+          __builtin_prefetch(records + record_doubles * std::ptrdiff_t{c.j[k]} + 8, 1, 3);
+        }
       load_block<Law, Deforming>(block, n, p, c, h, L, b);
       evaluate_block<Law, Kinematics>(n, law, dt, bonded, b, columns_at(c, block), f);
       if (alone)
@@ -445,12 +458,26 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
       // The deferred contributions to this thread's spheres, thread by thread: each thread's
       // contacts come after the earlier threads', so each sphere gets them in ascending order,
       // after the ones its own sweep added.
-      for (std::ptrdiff_t t = 0; t < threads; ++t)
-        for (const Deferred& d : deferred[t])
+      // The spheres they go to are spheres another thread has just read: both their lines are
+      // claimed for writing a few entries ahead, for these adds and for the update's.
+      constexpr std::size_t claim_distance = 8;
+      for (std::ptrdiff_t t = 0; t < threads; ++t) {
+        const std::vector<Deferred>& list = deferred[t];
+        for (std::size_t q = 0; q < list.size(); ++q) {
+          if (q + claim_distance < list.size()) {
+            const std::int32_t ahead = list[q + claim_distance].sphere;
+            if (ahead >= first && ahead < last) {
+              __builtin_prefetch(records + record_doubles * std::ptrdiff_t{ahead}, 1, 3);
+              __builtin_prefetch(records + record_doubles * std::ptrdiff_t{ahead} + 8, 1, 3);
+            }
+          }
+          const Deferred& d = list[q];
           if (d.sphere >= first && d.sphere < last) {
             p.force[d.sphere] += Vec3(d.fx, d.fy, d.fz);
             p.torque[d.sphere] += Vec3(d.tx, d.ty, d.tz);
           }
+        }
+      }
       // This thread's spheres are complete: no other thread touches them until the next step.
       if (update) max_v2[rank] = update_spheres(p, *update, first, last);
     }
