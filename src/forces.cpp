@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cpuid.h>
 #include <cstddef>
 #include <cstdint>
 #include <omp.h>
@@ -316,6 +317,61 @@ inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& 
   }
 }
 
+// Claiming a line for writing (PREFETCHW) before a store to it: a store to a line another core
+// has just read waits for that core to drop its copy, and the stores behind it wait too (they
+// leave a core in order). Written as the instruction: without -mprfchw (the x86-64 baseline)
+// GCC turns a write prefetch into a read one, and it drops a call to a function that only
+// prefetches. It runs where the CPU has it.
+bool cpu_claims_lines() {
+  static const bool has = [] {
+    unsigned a = 0, b = 0, c = 0, d = 0;
+    return __get_cpuid(0x80000001u, &a, &b, &c, &d) != 0 && (c & bit_PRFCHW) != 0;
+  }();
+  return has;
+}
+
+inline void claim_line(const double* at) {
+  asm volatile("prefetchw %0" : : "m"(*reinterpret_cast<const char*>(at)));
+}
+
+// Claims the force line of the spheres the contacts [from, to) add to: their j, and their i when
+// it is this thread's (from `first` on; another thread's sphere is only read, and its owner keeps
+// the line).
+inline void claim_spheres(const double* records, const ContactList& c, std::ptrdiff_t from,
+                          std::ptrdiff_t to, std::ptrdiff_t first) {
+  for (std::ptrdiff_t k = from; k < to; ++k) {
+    const std::int32_t i = c.i[k];
+    if (i >= first) claim_line(records + record_doubles * std::ptrdiff_t{i} + 8);
+    claim_line(records + record_doubles * std::ptrdiff_t{c.j[k]} + 8);
+  }
+}
+
+// Adds the contributions the threads deferred to this thread's spheres [first, last), the
+// threads' lists in thread order: each thread's contacts come after the earlier threads', so
+// each sphere gets them in ascending order, after the ones its own sweep added. They go to
+// spheres another thread has just read: with `claim`, both lines of the sphere eight entries
+// ahead are claimed for writing, for these adds and for the update's.
+void add_deferred(Particles& p, const std::vector<std::vector<Deferred>>& deferred,
+                  std::ptrdiff_t first, std::ptrdiff_t last, bool claim) {
+  constexpr std::size_t claim_distance = 8;
+  const double* records = p.sphere_doubles();
+  for (const std::vector<Deferred>& list : deferred)
+    for (std::size_t q = 0; q < list.size(); ++q) {
+      if (claim && q + claim_distance < list.size()) {
+        const std::int32_t ahead = list[q + claim_distance].sphere;
+        if (ahead >= first && ahead < last) {
+          claim_line(records + record_doubles * std::ptrdiff_t{ahead});
+          claim_line(records + record_doubles * std::ptrdiff_t{ahead} + 8);
+        }
+      }
+      const Deferred& d = list[q];
+      if (d.sphere >= first && d.sphere < last) {
+        p.force[d.sphere] += Vec3(d.fx, d.fy, d.fz);
+        p.torque[d.sphere] += Vec3(d.tx, d.ty, d.tz);
+      }
+    }
+}
+
 // The law on every contact, and each particle's force and torque sums, in one pass (and, for
 // advance_steps, the integrator's update of every sphere once all sums are complete). Each
 // thread takes a contiguous range of spheres and the contacts listed under them as j (the list
@@ -415,7 +471,7 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     std::size_t next_far = static_cast<std::size_t>(
         std::lower_bound(far.begin(), far.end(), begin + block_size) - far.begin());
     const double* records = p.sphere_doubles();
-    const bool claims_ahead = rank + 1 < threads;
+    const bool claims_ahead = rank + 1 < threads && cpu_claims_lines();
     for (std::ptrdiff_t block = begin; block < end; block += block_size) {
       const std::ptrdiff_t n = std::min(block_size, end - block);
       const std::ptrdiff_t ahead = std::min(end, block + 2 * block_size);
@@ -428,18 +484,9 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
         else
           __builtin_prefetch(record + 8, 0, 2);
       }
-      // A later thread reads some of this thread's spheres in its sweep, which leaves the lines
-      // shared, and each add to such a sphere then waited for the other core to drop its copy
-      // (stores leave the core in order, so the stores behind it waited too). The spheres the
-      // next block adds to are claimed for writing a block ahead.
+      // A later thread reads some of this thread's spheres in its sweep (see claim_spheres).
       if (claims_ahead)
-        for (std::ptrdiff_t k = block + block_size; k < std::min(end, block + 2 * block_size);
-             ++k) {
-          const std::int32_t i = c.i[k];
-          if (i >= first)
-            __builtin_prefetch(records + record_doubles * std::ptrdiff_t{i} + 8, 1, 3);
-          __builtin_prefetch(records + record_doubles * std::ptrdiff_t{c.j[k]} + 8, 1, 3);
-        }
+        claim_spheres(records, c, block + block_size, std::min(end, block + 2 * block_size), first);
       load_block<Law, Deforming>(block, n, p, c, h, L, b);
       evaluate_block<Law, Kinematics>(n, law, dt, bonded, b, columns_at(c, block), f);
       if (alone)
@@ -455,29 +502,7 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     if (update && alone) max_v2[0] = update_spheres(p, *update, 0, particles);
     if (!alone) {
 #pragma omp barrier
-      // The deferred contributions to this thread's spheres, thread by thread: each thread's
-      // contacts come after the earlier threads', so each sphere gets them in ascending order,
-      // after the ones its own sweep added.
-      // The spheres they go to are spheres another thread has just read: both their lines are
-      // claimed for writing a few entries ahead, for these adds and for the update's.
-      constexpr std::size_t claim_distance = 8;
-      for (std::ptrdiff_t t = 0; t < threads; ++t) {
-        const std::vector<Deferred>& list = deferred[t];
-        for (std::size_t q = 0; q < list.size(); ++q) {
-          if (q + claim_distance < list.size()) {
-            const std::int32_t ahead = list[q + claim_distance].sphere;
-            if (ahead >= first && ahead < last) {
-              __builtin_prefetch(records + record_doubles * std::ptrdiff_t{ahead}, 1, 3);
-              __builtin_prefetch(records + record_doubles * std::ptrdiff_t{ahead} + 8, 1, 3);
-            }
-          }
-          const Deferred& d = list[q];
-          if (d.sphere >= first && d.sphere < last) {
-            p.force[d.sphere] += Vec3(d.fx, d.fy, d.fz);
-            p.torque[d.sphere] += Vec3(d.tx, d.ty, d.tz);
-          }
-        }
-      }
+      add_deferred(p, deferred, first, last, cpu_claims_lines());
       // This thread's spheres are complete: no other thread touches them until the next step.
       if (update) max_v2[rank] = update_spheres(p, *update, first, last);
     }
