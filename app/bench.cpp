@@ -44,11 +44,11 @@ double median(std::vector<double> values) {
 
 // The speed issue's targets, each as {"value", "target", "met"} (null where its runs are not in
 // this bench, e.g. --quick has no 1,024,000): one thread ≥ 1.4e7 particle-steps/s at 2,000 and
-// 16,000 (native build); 2 threads ≥ 1.6× one at 16,000 (quiet machine); default threads at
-// most 1.2× the wall time of one (busy machine); 1,024,000 at most 1.3× the cost per
-// particle-step of 16,000; ≤ 650 bytes per particle; each stage kind ≥ 0.8× `run`; the
-// relaxation ≥ 2× less CPU with p and q within 1e-3 (the relaxation's time step against the
-// scene's, on the same state).
+// 16,000 (native build); 2 threads ≥ 1.6× one at 16,000, and the default team ≥ 1.6× one at
+// 128,000 and 1,024,000 (quiet machine); default threads at most 1.2× the wall time of one (busy
+// machine); 1,024,000 at most 1.3× the cost per particle-step of 16,000; ≤ 650 bytes per
+// particle; each stage kind ≥ 0.8× `run`; the relaxation ≥ 2× less CPU with p and q within 1e-3
+// (the relaxation's time step against the scene's, on the same state).
 std::string targets_json(const std::vector<BenchRun>& runs, const RelaxationTiming& relaxation) {
   // The median over the rounds of a setting (the 1-thread, default and 2-thread rows alternate,
   // so a load that comes and goes shifts all three alike).
@@ -77,6 +77,10 @@ std::string targets_json(const std::vector<BenchRun>& runs, const RelaxationTimi
   entry("one_thread_16000", rate("step", 16000, "1", "fixed"), 1.4e7, false);
   entry("two_threads_speedup_16000",
         rate("step", 16000, "2", "fixed") / rate("step", 16000, "1", "fixed"), 1.6, false);
+  // Beyond 16,000 the bench runs the default team (two threads where they are faster).
+  for (const std::size_t n : {128000, 1024000})
+    entry(std::string("default_speedup_").append(std::to_string(n)),
+          rate("step", n, "default", "fixed") / rate("step", n, "1", "fixed"), 1.6, false);
   for (const std::size_t n : {2000, 16000})
     entry(std::string("default_wall_over_one_thread_").append(std::to_string(n)),
           rate("step", n, "1", "fixed") / rate("step", n, "default", "fixed"), 1.2, true);
