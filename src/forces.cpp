@@ -20,13 +20,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cpuid.h>
 #include <cstddef>
 #include <cstdint>
 #include <omp.h>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
+#if defined(__x86_64__)
+#include <cpuid.h>
+#endif
 
 namespace granwave {
 namespace {
@@ -321,7 +323,8 @@ inline void add_block(std::ptrdiff_t block, std::ptrdiff_t n, const ForceBlock& 
 // has just read waits for that core to drop its copy, and the stores behind it wait too (they
 // leave a core in order). Written as the instruction: without -mprfchw (the x86-64 baseline)
 // GCC turns a write prefetch into a read one, and it drops a call to a function that only
-// prefetches. It runs where the CPU has it.
+// prefetches. It runs where the CPU has it (on x86-64; elsewhere there are no claims).
+#if defined(__x86_64__)
 bool cpu_claims_lines() {
   static const bool has = [] {
     unsigned a = 0, b = 0, c = 0, d = 0;
@@ -333,6 +336,13 @@ bool cpu_claims_lines() {
 inline void claim_line(const double* at) {
   asm volatile("prefetchw %0" : : "m"(*reinterpret_cast<const char*>(at)));
 }
+#else
+constexpr bool cpu_claims_lines() {
+  return false;
+}
+
+inline void claim_line(const double*) {}
+#endif
 
 // Claims the force line of the spheres the contacts [from, to) add to: their j, and their i when
 // it is this thread's (from `first` on; another thread's sphere is only read, and its owner keeps
