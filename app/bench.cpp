@@ -1,9 +1,9 @@
 // `granwave bench`: times the DEM step on the glass-bead packing at 5 MPa (2,000 spheres,
 // porosity ≈ 0.37–0.39, Z ≈ 6; bench_packing.cpp) and its 2×2×2 copy of 16,000, cell fixed and
 // deforming, on 1 thread, on 2 and with the default team (the ThreadTuner's choice); its 4³ and
-// 8³ copies (128,000 and 1,024,000) for a few steps; and each stage kind of the protocol
-// (compress servo, relax, strain path, run) on the 2,000-sphere state. The JSON says what was
-// measured: packing (contacts per particle, porosity), load average, build flavour and the
+// 8³ copies (128,000 and 1,024,000) for a few steps, on the same three; and each stage kind of the
+// protocol (compress servo, relax, strain path, run) on the 2,000-sphere state. The JSON says what
+// was measured: packing (contacts per particle, porosity), load average, build flavour and the
 // instruction set dispatched, thread counts.
 #include "app/bench_packing.hpp"
 #include "app/bench_timing.hpp"
@@ -44,11 +44,11 @@ double median(std::vector<double> values) {
 
 // The speed issue's targets, each as {"value", "target", "met"} (null where its runs are not in
 // this bench, e.g. --quick has no 1,024,000): one thread ≥ 1.4e7 particle-steps/s at 2,000 and
-// 16,000 (native build); 2 threads ≥ 1.6× one at 16,000, and the default team ≥ 1.6× one at
-// 128,000 and 1,024,000 (quiet machine); default threads at most 1.2× the wall time of one (busy
-// machine); 1,024,000 at most 1.3× the cost per particle-step of 16,000; ≤ 650 bytes per
-// particle; each stage kind ≥ 0.8× `run`; the relaxation ≥ 2× less CPU with p and q within 1e-3
-// (the relaxation's time step against the scene's, on the same state).
+// 16,000 (native build); 2 threads ≥ 1.6× one at 16,000, 128,000 and 1,024,000 (quiet
+// machine); default threads at most 1.2× the wall time of one at each size (busy machine);
+// 1,024,000 at most 1.3× the cost per particle-step of 16,000; ≤ 650 bytes per particle; each stage
+// kind ≥ 0.8× `run`; the relaxation ≥ 2× less CPU with p and q within 1e-3 (the relaxation's time
+// step against the scene's, on the same state).
 std::string targets_json(const std::vector<BenchRun>& runs, const RelaxationTiming& relaxation) {
   // The median over the rounds of a setting (the 1-thread, default and 2-thread rows alternate,
   // so a load that comes and goes shifts all three alike).
@@ -75,13 +75,10 @@ std::string targets_json(const std::vector<BenchRun>& runs, const RelaxationTimi
   };
   entry("one_thread_2000", rate("step", 2000, "1", "fixed"), 1.4e7, false);
   entry("one_thread_16000", rate("step", 16000, "1", "fixed"), 1.4e7, false);
-  entry("two_threads_speedup_16000",
-        rate("step", 16000, "2", "fixed") / rate("step", 16000, "1", "fixed"), 1.6, false);
-  // Beyond 16,000 the bench runs the default team (two threads where they are faster).
-  for (const std::size_t n : {128000, 1024000})
-    entry(std::string("default_speedup_").append(std::to_string(n)),
-          rate("step", n, "default", "fixed") / rate("step", n, "1", "fixed"), 1.6, false);
-  for (const std::size_t n : {2000, 16000})
+  for (const std::size_t n : {16000, 128000, 1024000})
+    entry(std::string("two_threads_speedup_").append(std::to_string(n)),
+          rate("step", n, "2", "fixed") / rate("step", n, "1", "fixed"), 1.6, false);
+  for (const std::size_t n : {2000, 16000, 128000, 1024000})
     entry(std::string("default_wall_over_one_thread_").append(std::to_string(n)),
           rate("step", n, "1", "fixed") / rate("step", n, "default", "fixed"), 1.2, true);
   entry("cost_1024000_over_16000",
@@ -117,14 +114,17 @@ int bench_command(const std::vector<std::string>& args) {
            "damping 0.2) on the glass-bead packing at 5 MPa (2,000 spheres, Z about 6) and its\n"
            "2x2x2 copy, cell fixed and deforming, on 1 and 2 threads and with the default\n"
            "team (chosen per step by timing); then its 4x4x4 and 8x8x8 copies (128,000 and\n"
-           "1,024,000 spheres, about 1 GB) for a few steps in up to 3 rounds, to show the cost\n"
-           "per particle-step stays flat; then the compress, relax, strain_path and run stages on "
+           "1,024,000 spheres, about 1 GB) for a few steps in up to 3 rounds, on the same\n"
+           "three, to show the cost per particle-step stays flat; then the compress, relax, "
+           "strain_path and run stages on "
            "2,000 spheres,\n"
            "and a relaxation after a strain increment at the scene's time step and at\n"
            "relax_step_fraction 0.5 (CPU, steps, how far apart p and q end).\n"
            "The packing is made once (about a minute) and cached in out/bench.\n"
            "The JSON ends with `targets`: each speed target's value, target and whether it\n"
            "is met.\n"
+           "The default is timed once the tuner has made its first choice (a trial of a few\n"
+           "steps at the start of a run).\n"
            "--rounds N: rounds of the fixed-cell 1-thread, default and 2-thread timings, in\n"
            "turn (default 5; the targets take each setting's median); 128k and 1M take\n"
            "at most 3.\n"
@@ -184,7 +184,7 @@ int bench_command(const std::vector<std::string>& args) {
       const Simulation sim = bench_simulation(cache, copies, std::cout);
       describe(sim);
       for (int round = 0; round < std::min(rounds, 3); ++round)
-        for (int threads : {1, 0})
+        for (int threads : {1, 0, 2})
           report(time_run(sim, threads, false, copies == 4 ? 40 : 10, round));
     }
   }

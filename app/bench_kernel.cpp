@@ -33,6 +33,7 @@ void BM_Step(benchmark::State& bench) {
   granwave::Simulation sim =
       granwave::app::bench_simulation("out/bench", static_cast<int>(bench.range(1)), std::cerr);
   omp_set_num_threads(static_cast<int>(bench.range(0)));
+  sim.state.thread_tuner.adaptive = false; // the count asked for, not the tuner's choice
   constexpr std::int64_t steps = 10;
   for (auto _ : bench) {
     granwave::advance_steps(sim.state, sim.physics, steps);
@@ -42,8 +43,14 @@ void BM_Step(benchmark::State& bench) {
       benchmark::Counter(static_cast<double>(steps * sim.state.particles.size()),
                          benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_Step)->Args({1, 1})->Args({2, 1})->Args({1, 2})->Args({2, 2})->Args({1, 8})->Unit(
-    benchmark::kMicrosecond);
+BENCHMARK(BM_Step)
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({1, 2})
+    ->Args({2, 2})
+    ->Args({1, 8})
+    ->Args({2, 8})
+    ->Unit(benchmark::kMicrosecond);
 
 } // namespace
 

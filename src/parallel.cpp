@@ -58,7 +58,11 @@ bool machine_busy() {
 
 void ThreadTuner::end_step(bool rebuilt) {
   if (!timing_) return;
-  const double seconds = std::chrono::duration<double>(Clock::now() - step_start_).count();
+  record_step(rebuilt, std::chrono::duration<double>(Clock::now() - step_start_).count());
+}
+
+void ThreadTuner::record_step(bool rebuilt, double seconds) {
+  if (!timing_) return;
   const bool stalled = team_ > 1 && !rebuilt && single_seconds_per_step_ > 0.0 &&
                        seconds > team_stall_factor * single_seconds_per_step_;
   if (phase_ == Phase::run_chosen) {
@@ -73,19 +77,23 @@ void ThreadTuner::end_step(bool rebuilt) {
   const double per_step = phase_seconds_ / static_cast<double>(phase_steps_);
   if (phase_ == Phase::try_single) {
     single_seconds_per_step_ = per_step;
-    if (machine_busy()) { // no team trial: its first step alone would cost several
+    trial_seconds_spent_ = phase_seconds_;
+    if (consult_load && machine_busy()) { // no team trial: its first step alone would cost several
+      const double run = std::max(run_seconds, run_over_trial * trial_seconds_spent_);
       next_phase(Phase::run_chosen);
-      phase_seconds_ = busy_backoff * run_seconds;
+      phase_seconds_ = busy_backoff * run;
       return;
     }
     next_phase(Phase::try_team);
     return;
   }
+  trial_seconds_spent_ += phase_seconds_;
   const bool team_wins = !stalled && required_speedup * per_step < single_seconds_per_step_;
   team_ = team_wins ? max_threads_ : 1;
   const double backoff = std::clamp(per_step / single_seconds_per_step_, 1.0, max_backoff);
+  const double run = std::max(run_seconds, run_over_trial * trial_seconds_spent_);
   next_phase(Phase::run_chosen);
-  phase_seconds_ = team_wins ? run_seconds : backoff * run_seconds;
+  phase_seconds_ = team_wins ? run : backoff * run;
 }
 
 } // namespace granwave

@@ -3,6 +3,7 @@
 #include "src/integrator.hpp"
 #include "src/neighbor_list.hpp"
 #include "src/packing.hpp"
+#include "src/parallel.hpp"
 #include "tests/compressed_packing.hpp"
 
 #include <algorithm>
@@ -61,6 +62,38 @@ TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(one.cell.h, two.cell.h);
   EXPECT_EQ(one.boundary_work, two.boundary_work);
   EXPECT_EQ(two.thread_tuner.steps_team, 400); // the team really ran
+}
+
+// The tuner's trials cost a bounded share of a long run, whatever a step costs: driven with
+// made-up step times (one thread s, the team t), the run's wall time stays within 4 % of all
+// steps at the faster count. The run after a trial lasts 30 times the trial, so the trial's
+// one-thread steps cost at most (s − t) / (30 (s + t)) of it: under 2 % here, 4 % leaves room for
+// the first trial and the run's last cycle. With runs of a fixed second, the 1,024,000-sphere
+// times (0.1 s and 0.06 s a step) gave 10 %.
+TEST(ThreadTuner, TrialsTakeABoundedShareOfALongRun) {
+  struct Case {
+    double single, team; // s a step
+    std::int64_t steps;
+  };
+  for (const Case& k : {Case{0.1, 0.06, 20000}, Case{1e-4, 6e-5, 2000000}, Case{0.1, 0.15, 20000},
+                        Case{0.02, 0.012, 50000}}) {
+    ThreadTuner tuner;
+    tuner.adaptive = true;
+    tuner.consult_load = false;
+    double wall = 0.0;
+    for (std::int64_t n = 0; n < k.steps; ++n) {
+      const double seconds = tuner.begin_step(2, 100000) > 1 ? k.team : k.single;
+      wall += seconds;
+      tuner.record_step(false, seconds);
+    }
+    const double best = static_cast<double>(k.steps) * std::min(k.single, k.team);
+    EXPECT_LE(wall, 1.04 * best) << "one thread " << k.single << " s, team " << k.team << " s";
+    EXPECT_EQ(tuner.steps_single + tuner.steps_team, k.steps);
+    if (k.team < k.single)
+      EXPECT_GT(tuner.steps_team, 20 * tuner.steps_single);
+    else
+      EXPECT_GT(tuner.steps_single, 20 * tuner.steps_team);
+  }
 }
 
 // The force sums do not rely on the list being sorted by j (a bonded list is as given): on a
