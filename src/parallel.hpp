@@ -23,7 +23,7 @@ bool thread_count_requested();
 // parallel.cpp); a team step 3× slower than one thread ends a team phase at once. The run's
 // length scales with the trial so that the trials cost a bounded share of a long run at any
 // size: at 1,024,000 spheres the four one-thread steps of a trial took 0.4 s, and with runs
-// of 1 s a quarter of all steps ran on one thread. Results do not depend on the team
+// of 1 s a sixth of all steps ran on one thread. Results do not depend on the team
 // size (forces are gathered in a fixed order), so switching changes no bit. On a busy machine a
 // team whose threads wait for each other at every barrier while the other core runs someone
 // else's job is many times slower than one thread (measured: 50× at load 17, 2,000 spheres).
