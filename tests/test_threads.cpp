@@ -65,11 +65,11 @@ TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
 }
 
 // The tuner's trials cost a bounded share of a long run, whatever a step costs: driven with
-// made-up step times (one thread s, the team t), the run's wall time stays within 4 % of all
+// made-up step times (one thread s, the team t), the run's summed time stays within 4 % of all
 // steps at the faster count. The run after a trial lasts 30 times the trial, so the trial's
 // one-thread steps cost at most (s − t) / (30 (s + t)) of it: under 2 % here, 4 % leaves room for
 // the first trial and the run's last cycle. With runs of a fixed second, the 1,024,000-sphere
-// times (0.1 s and 0.06 s a step) gave 10 %.
+// times (0.1 s and 0.06 s a step) gave 6.4 %.
 TEST(ThreadTuner, TrialsTakeABoundedShareOfALongRun) {
   struct Case {
     double single, team; // s a step
@@ -80,14 +80,14 @@ TEST(ThreadTuner, TrialsTakeABoundedShareOfALongRun) {
     ThreadTuner tuner;
     tuner.adaptive = true;
     tuner.consult_load = false;
-    double wall = 0.0;
+    double simulated = 0.0; // the made-up step times summed [s], not a measured time
     for (std::int64_t n = 0; n < k.steps; ++n) {
       const double seconds = tuner.begin_step(2, 100000) > 1 ? k.team : k.single;
-      wall += seconds;
+      simulated += seconds;
       tuner.record_step(false, seconds);
     }
     const double best = static_cast<double>(k.steps) * std::min(k.single, k.team);
-    EXPECT_LE(wall, 1.04 * best) << "one thread " << k.single << " s, team " << k.team << " s";
+    EXPECT_LE(simulated, 1.04 * best) << "one thread " << k.single << " s, team " << k.team << " s";
     EXPECT_EQ(tuner.steps_single + tuner.steps_team, k.steps);
     if (k.team < k.single)
       EXPECT_GT(tuner.steps_team, 20 * tuner.steps_single);
