@@ -79,9 +79,8 @@ void ThreadTuner::record_step(bool rebuilt, double seconds) {
     single_seconds_per_step_ = per_step;
     trial_seconds_spent_ = phase_seconds_;
     if (consult_load && machine_busy()) { // no team trial: its first step alone would cost several
-      const double run = std::max(run_seconds, run_over_trial * trial_seconds_spent_);
       next_phase(Phase::run_chosen);
-      phase_seconds_ = busy_backoff * run;
+      phase_seconds_ = std::max(busy_backoff * run_seconds, run_over_trial * trial_seconds_spent_);
       return;
     }
     next_phase(Phase::try_team);
@@ -91,9 +90,10 @@ void ThreadTuner::record_step(bool rebuilt, double seconds) {
   const bool team_wins = !stalled && required_speedup * per_step < single_seconds_per_step_;
   team_ = team_wins ? max_threads_ : 1;
   const double backoff = std::clamp(per_step / single_seconds_per_step_, 1.0, max_backoff);
-  const double run = std::max(run_seconds, run_over_trial * trial_seconds_spent_);
+  // The trial's time includes a stalled team step's, so the backoff is not applied on top.
   next_phase(Phase::run_chosen);
-  phase_seconds_ = team_wins ? run : backoff * run;
+  phase_seconds_ = std::max(team_wins ? run_seconds : backoff * run_seconds,
+                            run_over_trial * trial_seconds_spent_);
 }
 
 } // namespace granwave

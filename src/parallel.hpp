@@ -18,9 +18,9 @@ bool thread_count_requested();
 // Chooses the team size of each step, 1 or the OpenMP maximum (omp_get_max_threads()), by
 // timing both on the running simulation: ~trial_seconds (and at least trial_min_steps steps) on
 // one thread, then the team (cut short when it stalls), then the faster (the team only if
-// ≥ required_speedup faster) for a run of run_seconds or run_over_trial times the trial's
-// time, whichever is longer, or, when the team lost by r×, one thread for r such runs (r ≤ 30;
-// parallel.cpp); a team step 3× slower than one thread ends a team phase at once. The run's
+// ≥ required_speedup faster) for run_seconds, or, when the team lost by r×, one thread for
+// r × run_seconds (r ≤ 30; parallel.cpp), each at least run_over_trial times the trial's
+// time; a team step 3× slower than one thread ends a team phase at once. The run's
 // length scales with the trial so that the trials cost a bounded share of a long run at any
 // size: at 1,024,000 spheres the four one-thread steps of a trial took 0.4 s, and with runs
 // of 1 s a sixth of all steps ran on one thread. Results do not depend on the team
