@@ -66,7 +66,7 @@ TEST(Threads, StepIsBitIdenticalForOneAndTwoThreads) {
 
 // The tuner's trials cost a bounded share of a long run, whatever a step costs: driven with
 // made-up step times (one thread s, the team t), the run's summed time stays within 4 % of all
-// steps at the faster count. The run after a trial lasts 30 times the trial, so the trial's
+// steps at the faster count. The run after a trial lasts at least 30 times the trial, so its
 // one-thread steps cost at most (s − t) / (30 (s + t)) of it: under 2 % here, 4 % leaves room for
 // the first trial and the run's last cycle. With runs of a fixed second, the 1,024,000-sphere
 // times (0.1 s and 0.06 s a step) gave 6.4 %.
