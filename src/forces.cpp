@@ -76,23 +76,24 @@ ContactColumns columns_at(ContactList& c, std::ptrdiff_t k) {
 template <class Law>
 constexpr bool needs_spin = Law::has_tangential || Law::has_rolling || Law::has_twisting;
 
-template <class Law, bool Deforming>
+template <class Law>
 GRANWAVE_HOT_LOOP void load_block(std::ptrdiff_t begin, std::ptrdiff_t count, const Particles& p,
-                                  const ContactList& c, const Mat3& h, const Mat3& L,
-                                  ParticleBlock& b) {
+                                  const ContactList& c, const Mat3& cell_h, ParticleBlock& b) {
+  // A local copy: the stores to the block might alias the caller's matrix, which would then be
+  // read again from memory for every contact.
+  const Mat3 h = cell_h;
   for (std::ptrdiff_t l = 0; l < count; ++l) {
     const std::ptrdiff_t k = begin + l;
     const int i = c.i[k];
     const int j = c.j[k];
-    const Vec3 d = p.position[j] + h * c.shift[k].cast<double>() - p.position[i];
+    const Vec3 d = p.position[j] + times(h, c.shift[k].cast<double>()) - p.position[i];
     b.dx[l] = d.x();
     b.dy[l] = d.y();
     b.dz[l] = d.z();
     b.ri[l] = p.radius[i];
     b.rj[l] = p.radius[j];
     if constexpr (Law::has_tangential || Law::has_damping) {
-      Vec3 v = p.velocity[j] - p.velocity[i];
-      if constexpr (Deforming) v += L * d; // the affine velocity difference
+      const Vec3 v = p.velocity[j] - p.velocity[i]; // + L d on a deforming cell: see below
       b.vx[l] = v.x();
       b.vy[l] = v.y();
       b.vz[l] = v.z();
@@ -114,6 +115,20 @@ GRANWAVE_HOT_LOOP void load_block(std::ptrdiff_t begin, std::ptrdiff_t count, co
       b.wjy[l] = wj.y();
       b.wjz[l] = wj.z();
     }
+  }
+}
+
+// v += L d, the affine velocity difference of a deforming cell, over a block that load_block
+// filled: a loop of its own vectorises, where the gather runs scalar (a deforming step at 2,000
+// spheres spent 30 % longer in load_block with this product inside it).
+GRANWAVE_HOT_LOOP void add_affine_velocity(std::ptrdiff_t count, const Mat3& cell_l,
+                                           ParticleBlock& b) {
+  const Mat3 L = cell_l;
+  for (std::ptrdiff_t l = 0; l < count; ++l) {
+    const double dx = b.dx[l], dy = b.dy[l], dz = b.dz[l];
+    b.vx[l] += row_times(L, 0, dx, dy, dz);
+    b.vy[l] += row_times(L, 1, dx, dy, dz);
+    b.vz[l] += row_times(L, 2, dx, dy, dz);
   }
 }
 
@@ -497,7 +512,9 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
       // A later thread reads some of this thread's spheres in its sweep (see claim_spheres).
       if (claims_ahead)
         claim_spheres(records, c, block + block_size, std::min(end, block + 2 * block_size), first);
-      load_block<Law, Deforming>(block, n, p, c, h, L, b);
+      load_block<Law>(block, n, p, c, h, b);
+      if constexpr (Deforming && (Law::has_tangential || Law::has_damping))
+        add_affine_velocity(n, L, b);
       evaluate_block<Law, Kinematics>(n, law, dt, bonded, b, columns_at(c, block), f);
       if (alone)
         add_block<Adds::all>(block, n, f, c, p, added, first, last, later);

@@ -122,14 +122,13 @@ update_range(std::ptrdiff_t begin, std::ptrdiff_t end, const SphereUpdate& u,
       const double dv = free ? next_kick / m : 0.0;
       const double dw = free ? next_kick / i : 0.0;
       kick_sphere<Damped>(s, dv, dw, lambda);
-      if constexpr (Deforming) {
-        // drift's Eigen expression, for its operations
-        Vec3 position(x[0], x[1], x[2]);
-        const Vec3 velocity(v[0], v[1], v[2]);
-        position += dt * (velocity + L * position);
-        x[0] = position.x();
-        x[1] = position.y();
-        x[2] = position.z();
+      if constexpr (Deforming) { // drift's operations
+        const double lx = row_times(L, 0, x[0], x[1], x[2]);
+        const double ly = row_times(L, 1, x[0], x[1], x[2]);
+        const double lz = row_times(L, 2, x[0], x[1], x[2]);
+        x[0] += dt * (v[0] + lx);
+        x[1] += dt * (v[1] + ly);
+        x[2] += dt * (v[2] + lz);
       } else {
         x[0] += dt * v[0];
         x[1] += dt * v[1];
@@ -199,7 +198,7 @@ double drift(State& s, double dt) {
   if (deforming) {
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
     for (std::ptrdiff_t k = 0; k < n; ++k)
-      p.position[k] += dt * (p.velocity[k] + L * p.position[k]);
+      p.position[k] += dt * (p.velocity[k] + times(L, p.position[k]));
   } else {
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
     for (std::ptrdiff_t k = 0; k < n; ++k)

@@ -34,7 +34,7 @@ struct State {
 // evaluates forces after it moves the particles (read it before moving them by hand).
 inline Vec3 contact_branch(const State& s, std::size_t c) {
   const ContactList& k = s.contacts;
-  return s.particles.position[k.j[c]] + s.cell.h * k.shift[c].cast<double>() -
+  return s.particles.position[k.j[c]] + times(s.cell.h, k.shift[c].cast<double>()) -
          s.particles.position[k.i[c]];
 }
 

@@ -20,6 +20,20 @@ inline Mat3 outer(const Vec3& a, const Vec3& b) {
   return a * b.transpose();
 }
 
+// Row r of A·(b0, b1, b2) as a_r0 b0 + (a_r1 b1 + a_r2 b2), in every build: Eigen's own order
+// where it does not vectorise. Its vectorised product takes fused multiply-adds where the
+// instruction set has them, so a native and a generic build rounded a product with a
+// non-diagonal matrix differently; and written on plain doubles, the loops around it vectorise.
+inline double row_times(const Mat3& a, int r, double b0, double b1, double b2) {
+  return a(r, 0) * b0 + (a(r, 1) * b1 + a(r, 2) * b2);
+}
+
+// A·b with row_times' order.
+inline Vec3 times(const Mat3& a, const Vec3& b) {
+  return {row_times(a, 0, b.x(), b.y(), b.z()), row_times(a, 1, b.x(), b.y(), b.z()),
+          row_times(a, 2, b.x(), b.y(), b.z())};
+}
+
 // An array of 3-vectors stored as three component arrays, so that a loop over the entries
 // loads and stores whole SIMD vectors of one component. Entries are read by value (a const
 // Vec3, so that assigning to one does not compile) and written with set().
