@@ -126,7 +126,7 @@ Run probe_run(const State& base, const Physics& physics, const Mat3& gradient,
     s.cell.velocity_gradient.setZero();
     std::fill(p.angular_velocity.begin(), p.angular_velocity.end(), Vec3::Zero());
   }
-  run.applied = s.cell.h * h0.inverse() - Mat3::Identity();
+  run.applied = matrix_times(s.cell.h, h0.inverse()) - Mat3::Identity();
   run.affine_stress = love_weber_stress(s);
   p.motion = motion;
   run.relaxation = relax(s, physics, settings);

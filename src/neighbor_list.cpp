@@ -161,7 +161,7 @@ void reorder(const std::vector<std::int32_t>& new_to_old, Particles& particles,
 } // namespace
 
 double skin_reach(const NeighborList& list, const PeriodicCell& cell, double max_u) {
-  const Mat3 affine = cell.h * list.reference_h.inverse();
+  const Mat3 affine = matrix_times(cell.h, list.reference_h.inverse());
   const double distortion = (affine - Mat3::Identity()).norm(); // Frobenius ≥ spectral norm
   return 2.0 * max_u + distortion * (2.0 * list.max_radius + list.skin);
 }
@@ -172,13 +172,13 @@ bool needs_rebuild(const NeighborList& list, const Particles& particles, const P
   if (list.fixed) return false;
   const std::size_t n = particles.size();
   if (list.reference_position.size() != n) return true;
-  const Mat3 affine = cell.h * list.reference_h.inverse();
+  const Mat3 affine = matrix_times(cell.h, list.reference_h.inverse());
   double max_u2 = 0.0; // a maximum is exact in any order: the same for any thread count
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static) reduction(max : max_u2) if (count >= parallel_threshold)
   for (std::ptrdiff_t k = 0; k < count; ++k)
-    max_u2 = std::max(max_u2,
-                      (particles.position[k] - affine * list.reference_position[k]).squaredNorm());
+    max_u2 = std::max(
+        max_u2, (particles.position[k] - times(affine, list.reference_position[k])).squaredNorm());
   if (max_u2_out) *max_u2_out = max_u2;
   return skin_reach(list, cell, std::sqrt(max_u2)) >= list.skin;
 }
@@ -217,7 +217,7 @@ void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,
   std::vector<Vec3> frac(n);
   std::vector<IVec3> jump(n);
   for (std::size_t k = 0; k < n; ++k) {
-    Vec3 s = h_inv * particles.position[k];
+    Vec3 s = times(h_inv, particles.position[k]);
     IVec3 w;
     for (int a = 0; a < 3; ++a)
       w[a] = static_cast<int>(std::floor(s[a]));

@@ -34,6 +34,14 @@ inline Vec3 times(const Mat3& a, const Vec3& b) {
           row_times(a, 2, b.x(), b.y(), b.z())};
 }
 
+// A·B with row_times' order, column by column.
+inline Mat3 matrix_times(const Mat3& a, const Mat3& b) {
+  Mat3 product;
+  for (int c = 0; c < 3; ++c)
+    product.col(c) = times(a, Vec3(b.col(c)));
+  return product;
+}
+
 // An array of 3-vectors stored as three component arrays, so that a loop over the entries
 // loads and stores whole SIMD vectors of one component. Entries are read by value (a const
 // Vec3, so that assigning to one does not compile) and written with set().

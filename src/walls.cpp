@@ -61,7 +61,7 @@ template <class Law> void add_wall_forces(State& s, const Law& law, double dt) {
       const Triple spin = triple(p.angular_velocity[k]);
       // Velocity of the wall relative to the sphere's centre (the sphere's full velocity: the
       // fluctuation plus the affine L x of a deforming cell).
-      const Triple v = triple(wall.velocity - p.velocity[k] - L * p.position[k]);
+      const Triple v = triple(wall.velocity - p.velocity[k] - times(L, p.position[k]));
       const double inverse_mass = p.motion[k] == Motion::free ? 1.0 / p.mass[k] : 0.0;
       g.effective_mass = inverse_mass > 0.0 ? 1.0 / inverse_mass : 0.0;
       g.normal_velocity = -dot(v, n);
