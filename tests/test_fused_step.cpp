@@ -35,9 +35,13 @@ Case compressed(bool deforming, double damping, IntegratorScheme scheme) {
   Case out = dense_packing();
   out.physics.damping = damping;
   out.physics.scheme = scheme;
-  if (deforming)
+  if (deforming) {
     out.state.cell.velocity_gradient = -2e4 * Mat3::Identity();
-  else
+    // Shears as well: the drift's L x then sums three non-zero terms in its first row, whose
+    // order of addition the fused update must share with drift().
+    out.state.cell.velocity_gradient(0, 1) = 5e3;
+    out.state.cell.velocity_gradient(0, 2) = 1e4;
+  } else
     out.state.cell.velocity_gradient.setZero();
   prepare(out.state, out.physics);
   out.state.thread_tuner.adaptive = false;
