@@ -4,7 +4,8 @@
 // 8³ copies (128,000 and 1,024,000) for a few steps, on the same three; and each stage kind of the
 // protocol (compress servo, relax, strain path, run) on the 2,000-sphere state. The JSON says what
 // was measured: packing (contacts per particle, porosity), load average, build flavour and the
-// instruction set dispatched, thread counts.
+// instruction set dispatched, thread counts, and the round trip of a cache line between the
+// team's two threads at the start and the end.
 #include "app/bench_packing.hpp"
 #include "app/bench_timing.hpp"
 #include "app/commands.hpp"
@@ -32,6 +33,15 @@ namespace fs = std::filesystem;
 
 std::string json_string(const std::string& s) {
   return "\"" + s + "\"";
+}
+
+// JSON has no NaN: null.
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream out;
+  out.precision(6);
+  out << v;
+  return out.str();
 }
 
 // NaN for none; the mean of the middle two for an even count.
@@ -122,7 +132,9 @@ int bench_command(const std::vector<std::string>& args) {
            "relax_step_fraction 0.5 (CPU, steps, how far apart p and q end).\n"
            "The packing is made once (about a minute) and cached in out/bench.\n"
            "The JSON ends with `targets`: each speed target's value, target and whether it\n"
-           "is met.\n"
+           "is met. It also gives the round trip of a cache line between the team's two\n"
+           "threads, at the start and the end (core_to_core_round_trip_ns): the 2-thread\n"
+           "speedups depend on it.\n"
            "The default is timed once the tuner has made its first choice (a trial of a few\n"
            "steps at the start of a run).\n"
            "--rounds N: rounds of the fixed-cell 1-thread, default and 2-thread timings, in\n"
@@ -137,9 +149,16 @@ int bench_command(const std::vector<std::string>& args) {
   const fs::path cache = "out/bench";
   double load[3] = {0.0, 0.0, 0.0};
   if (getloadavg(load, 3) < 0) load[0] = load[1] = load[2] = -1.0;
+  // Taken at the start and the end: the host's placement of the two cores changed the
+  // 2-thread speedups between sittings, and this says which placement a bench ran on.
+  const auto round_trip = [] {
+    return omp_get_max_threads() > 1 ? core_to_core_round_trip_ns() : std::nan("");
+  };
+  const double round_trip_start_ns = round_trip();
   std::printf("granwave bench: build %s, hot loops %s, OpenMP maximum %d threads, load average "
-              "%.2f %.2f %.2f\n",
-              build_flavour(), dispatched_isa(), omp_get_max_threads(), load[0], load[1], load[2]);
+              "%.2f %.2f %.2f, core-to-core round trip %.0f ns\n",
+              build_flavour(), dispatched_isa(), omp_get_max_threads(), load[0], load[1], load[2],
+              round_trip_start_ns);
   std::vector<BenchRun> runs;
   std::vector<PackingFacts> packings;
   std::printf("%12s %10s %8s %10s %5s %8s %10s %16s %12s %12s %6s\n", "what", "particles",
@@ -203,6 +222,8 @@ int bench_command(const std::vector<std::string>& args) {
               << relaxation.p_change << ", q " << relaxation.q_change << " relative apart)"
               << (relaxation.converged ? "" : "; NOT converged") << "\n";
   }
+  const double round_trip_end_ns = round_trip();
+  std::printf("core-to-core round trip at the end: %.0f ns\n", round_trip_end_ns);
   const std::string json_file = o.value("--json");
   if (!json_file.empty()) {
     std::ostringstream js;
@@ -211,7 +232,9 @@ int bench_command(const std::vector<std::string>& args) {
        << ", \"isa\": " << json_string(dispatched_isa())
        << ", \"omp_max_threads\": " << omp_get_max_threads() << ", \"load_average_start\": ["
        << load[0] << ", " << load[1] << ", " << load[2]
-       << "], \"packing\": " << json_string(bench_packing_file(cache).string())
+       << "], \"core_to_core_round_trip_ns\": {\"start\": " << json_number(round_trip_start_ns)
+       << ", \"end\": " << json_number(round_trip_end_ns) << "}"
+       << ", \"packing\": " << json_string(bench_packing_file(cache).string())
        << ", \"packings\": [";
     for (std::size_t k = 0; k < packings.size(); ++k) {
       const PackingFacts& f = packings[k];

@@ -5,8 +5,11 @@
 #include "src/integrator.hpp"
 #include "src/stress.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <omp.h>
 #include <sstream>
 
@@ -178,6 +181,58 @@ RelaxationTiming time_relaxation(const Simulation& base) {
           change(scene_step.measures.mean_stress, larger.measures.mean_stress),
           change(scene_step.measures.deviatoric_stress, larger.measures.deviatoric_stress),
           scene_step.converged && larger.converged};
+}
+
+double core_to_core_round_trip_ns(double budget_s) {
+  // The ball: odd when the first thread has served, even when the second has returned it. Each
+  // flag on a line of its own, so only the ball's line moves per trip.
+  struct alignas(64) Flag {
+    std::atomic<std::int64_t> value{0};
+  };
+  Flag ball, stop;
+  std::int64_t counted = 0; // trips at the last look at the clock
+  double seconds = 0.0;     // the time they took
+  bool pair = false;
+  using Clock = std::chrono::steady_clock;
+#pragma omp parallel num_threads(2)
+  {
+    if (omp_get_num_threads() == 2 && omp_get_thread_num() == 0) {
+      pair = true;
+      const auto start = Clock::now();
+      const auto deadline = start + std::chrono::duration<double>(budget_s);
+      for (std::int64_t k = 0;; ++k) {
+        ball.value.store(2 * k + 1, std::memory_order_release);
+        bool returned = true;
+        for (std::int64_t spins = 1; ball.value.load(std::memory_order_acquire) != 2 * k + 2;
+             ++spins)
+          if (spins % 1024 == 0 && Clock::now() > deadline) {
+            returned = false;
+            break;
+          }
+        const std::int64_t trips = returned ? k + 1 : k;
+        // The clock is read every 256 trips only, so its cost stays out of the round trip.
+        if (!returned || trips % 256 == 0) {
+          const auto now = Clock::now();
+          if (returned || counted == 0) { // a partner that never returned: the wait counts
+            counted = std::max<std::int64_t>(trips, 1);
+            seconds = std::chrono::duration<double>(now - start).count();
+          }
+          if (!returned || now > deadline) break;
+        }
+      }
+      stop.value.store(1, std::memory_order_release);
+    } else if (omp_get_num_threads() == 2) {
+      for (std::int64_t k = 0;; ++k) {
+        std::int64_t seen = ball.value.load(std::memory_order_acquire);
+        while (seen != 2 * k + 1 && stop.value.load(std::memory_order_acquire) == 0)
+          seen = ball.value.load(std::memory_order_acquire);
+        if (seen != 2 * k + 1) break;
+        ball.value.store(2 * k + 2, std::memory_order_release);
+      }
+    }
+  }
+  if (!pair) return std::nan("");
+  return 1e9 * seconds / static_cast<double>(counted);
 }
 
 } // namespace granwave::app

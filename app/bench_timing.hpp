@@ -58,4 +58,12 @@ struct RelaxationTiming {
 };
 RelaxationTiming time_relaxation(const Simulation& base);
 
+// The round trip of one cache line between two threads of the OpenMP team, each waiting for the
+// other's store [ns]: what a contact across the team's split pays when its sphere's lines move
+// between the cores. On this 2-core virtual machine it came out 50–400 ns from one minute to the
+// next, and the 2-thread speedup at 16,000 spheres moved with it (docs/results.md). Spins for at
+// most `budget_s` of wall time (on a busy machine a descheduled partner ends it early); NaN with
+// fewer than two threads.
+double core_to_core_round_trip_ns(double budget_s = 0.05);
+
 } // namespace granwave::app

@@ -1,0 +1,39 @@
+// The bench's core-to-core round trip (app/bench_timing.hpp): it ends within its budget and
+// reports a time only when it had a partner.
+#include "app/bench_timing.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <gtest/gtest.h>
+#include <omp.h>
+
+namespace {
+
+using granwave::app::core_to_core_round_trip_ns;
+
+TEST(CoreToCoreRoundTrip, EndsWithinItsBudgetWithAPositiveTime) {
+  const double budget_s = 0.01;
+  const auto start = std::chrono::steady_clock::now();
+  const double ns = core_to_core_round_trip_ns(budget_s);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(std::isfinite(ns));
+  // One trip is at least two stores, each seen by the other thread: far above 1 ns. A partner
+  // that is descheduled (ctest runs tests side by side) makes it long, never zero.
+  EXPECT_GT(ns, 1.0);
+  // The deadline is looked at every 256 trips or 1,024 spins: a trip that outlasts the budget
+  // ends the measurement. 1 s covers the start of the team's threads on a loaded machine.
+  EXPECT_LT(wall_s, budget_s + 1.0);
+}
+
+TEST(CoreToCoreRoundTrip, WithoutASecondThreadItIsNaN) {
+  // Inside an active region the inner one gets one thread: no partner.
+  omp_set_max_active_levels(1);
+  double ns = 0.0;
+#pragma omp parallel num_threads(2)
+#pragma omp single
+  ns = core_to_core_round_trip_ns(0.01);
+  EXPECT_TRUE(std::isnan(ns));
+}
+
+} // namespace
