@@ -19,10 +19,12 @@
 #include "walls.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <omp.h>
+#include <span>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
@@ -371,7 +373,7 @@ inline void claim_spheres(const double* records, const ContactList& c, std::ptrd
   }
 }
 
-// Adds the contributions the threads deferred to this thread's spheres [first, last), the
+// Adds the contributions the threads deferred to the spheres [first, last), the
 // threads' lists in thread order: each thread's contacts come after the earlier threads', so
 // each sphere gets them in ascending order, after the ones its own sweep added. They go to
 // spheres another thread has just read: with `claim`, both lines of the sphere eight entries
@@ -405,11 +407,12 @@ void add_deferred(Particles& p, const std::vector<std::vector<Deferred>>& deferr
 // spheres when the sphere is in its range and has no contact in an earlier thread's share (in
 // the order by j, every sphere of its range). A contribution to any other sphere (the i of a
 // contact across the split, behind the sweep) is deferred, in sweep order, to a short list.
-// After the barrier each thread adds the deferred contributions to its own spheres, the threads'
-// lists in thread order, and updates them: every sphere's sums are added in ascending contact
-// order from zero, the one-thread path's operations, so the bits are the same for any number of
-// threads. No thread reads another's contact arrays, and a sphere's record moves between cores
-// only where a contact crosses the split.
+// After the barrier each thread adds the deferred contributions to a share of the spheres (its
+// own range, its ends moved by UpdateBalance to even out the threads' finishing times), the
+// threads' lists in thread order, and updates them: every sphere's sums are added in ascending
+// contact order from zero, the one-thread path's operations, so the bits are the same for any
+// number of threads and any split. No thread reads another's contact arrays, and a sphere's record
+// moves between cores only where a contact crosses the split.
 template <class Law, bool Deforming, ShearKinematics Kinematics>
 double evaluate_contacts(State& state, const Law& law, double dt, const SphereUpdate* update,
                          bool sums_zeroed) {
@@ -433,6 +436,13 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
   std::vector<std::vector<Deferred>> deferred(team ? omp_get_max_threads() : 1);
   // Per thread, its spheres' max |v|² from the update (a maximum: exact in any order).
   std::vector<double> max_v2(team ? omp_get_max_threads() : 1, 0.0);
+  // Per thread: its range's first sphere (and the sphere count after the last), the time it
+  // finished and how long its update share took [s] (UpdateBalance).
+  const std::size_t slots = team ? static_cast<std::size_t>(omp_get_max_threads()) : 1;
+  std::vector<std::ptrdiff_t> range_first(slots + 1, particles);
+  std::vector<double> finish_s(slots, 0.0), update_s(slots, 0.0);
+  int team_size = 1;
+  UpdateBalance& balance = state.update_balance;
 #pragma omp parallel if (team)
   {
     ParticleBlock b; // per thread, on its stack: stays in L1
@@ -453,6 +463,8 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     };
     const std::ptrdiff_t first = first_sphere(rank);
     const std::ptrdiff_t last = first_sphere(rank + 1);
+    range_first[static_cast<std::size_t>(rank)] = first;
+    if (rank == 0) team_size = static_cast<int>(threads);
     const auto first_contact = [&](std::ptrdiff_t sphere) {
       const auto below = [sphere](std::int32_t j) { return j < sphere; };
       return static_cast<std::ptrdiff_t>(std::partition_point(c.j.begin(), c.j.end(), below) -
@@ -529,10 +541,25 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     if (update && alone) max_v2[0] = update_spheres(p, *update, 0, particles);
     if (!alone) {
 #pragma omp barrier
-      add_deferred(p, deferred, first, last, cpu_claims_lines());
-      // This thread's spheres are complete: no other thread touches them until the next step.
-      if (update) max_v2[rank] = update_spheres(p, *update, first, last);
+      // Every sphere's sweep contributions are in: any thread may complete and update it.
+      const std::span<const std::ptrdiff_t> firsts(range_first.data(),
+                                                   static_cast<std::size_t>(threads) + 1);
+      const std::ptrdiff_t share = balance.share_begin(static_cast<int>(rank), firsts);
+      const std::ptrdiff_t share_end = balance.share_begin(static_cast<int>(rank) + 1, firsts);
+      const auto start = std::chrono::steady_clock::now();
+      add_deferred(p, deferred, share, share_end, cpu_claims_lines());
+      // These spheres are complete: no other thread touches them until the next step.
+      if (update) max_v2[rank] = update_spheres(p, *update, share, share_end);
+      const auto finish = std::chrono::steady_clock::now();
+      finish_s[static_cast<std::size_t>(rank)] =
+          std::chrono::duration<double>(finish.time_since_epoch()).count();
+      update_s[static_cast<std::size_t>(rank)] =
+          std::chrono::duration<double>(finish - start).count();
     }
+  }
+  if (team_size > 1 && update) {
+    const std::size_t n = static_cast<std::size_t>(team_size);
+    balance.record({finish_s.data(), n}, {update_s.data(), n}, {range_first.data(), n + 1});
   }
   double largest = 0.0; // a NaN (a diverged sphere) stays: the bound it gives forces a check
   for (const double v : max_v2)

@@ -1,7 +1,8 @@
-// Team size per step by measurement (see parallel.hpp).
+// Team size per step, and the split of the update, by measurement (see parallel.hpp).
 #include "parallel.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <omp.h>
 
@@ -94,6 +95,55 @@ void ThreadTuner::record_step(bool rebuilt, double seconds) {
   next_phase(Phase::run_chosen);
   phase_seconds_ = std::max(team_wins ? run_seconds : backoff * run_seconds,
                             run_over_trial * trial_seconds_spent_);
+}
+
+void UpdateBalance::resize(int threads) {
+  if (static_cast<int>(shift_.size()) != threads)
+    shift_.assign(static_cast<std::size_t>(threads), 0.0);
+}
+
+void UpdateBalance::set_shift(int threads, int t, double spheres) {
+  adaptive = false;
+  resize(threads);
+  shift_[static_cast<std::size_t>(t)] = spheres;
+}
+
+std::ptrdiff_t UpdateBalance::share_begin(int t, std::span<const std::ptrdiff_t> first) const {
+  const int threads = static_cast<int>(first.size()) - 1;
+  if (t <= 0 || t >= threads || static_cast<int>(shift_.size()) != threads) return first[t];
+  // Within half of either neighbouring range: consecutive boundaries cannot cross.
+  const std::size_t k = static_cast<std::size_t>(t);
+  const double below = 0.5 * static_cast<double>(first[k] - first[k - 1]);
+  const double above = 0.5 * static_cast<double>(first[k + 1] - first[k]);
+  const double shift = std::clamp(shift_[k], -std::floor(above), std::floor(below));
+  return first[k] - static_cast<std::ptrdiff_t>(std::lround(shift));
+}
+
+void UpdateBalance::record(std::span<const double> finish_s, std::span<const double> update_s,
+                           std::span<const std::ptrdiff_t> first) {
+  const int threads = static_cast<int>(first.size()) - 1;
+  if (!adaptive || threads < 2) return;
+  resize(threads);
+  // Seconds per sphere of each share's update (its deferred adds included).
+  std::vector<double> per_sphere(static_cast<std::size_t>(threads), 0.0);
+  for (int t = 0; t < threads; ++t) {
+    const std::ptrdiff_t count = share_begin(t + 1, first) - share_begin(t, first);
+    per_sphere[static_cast<std::size_t>(t)] =
+        count > 0 ? update_s[static_cast<std::size_t>(t)] / static_cast<double>(count) : 0.0;
+  }
+  for (int t = 1; t < threads; ++t) {
+    const std::size_t k = static_cast<std::size_t>(t);
+    // A sphere moved from t − 1 to t makes t − 1 finish earlier by its cost there and t later
+    // by its cost in t's share.
+    const double cost = per_sphere[k - 1] + per_sphere[k];
+    if (!(cost > 0.0) || !std::isfinite(finish_s[k - 1] - finish_s[k])) continue;
+    const double limit = max_move_fraction * static_cast<double>(std::min(first[k] - first[k - 1],
+                                                                          first[k + 1] - first[k]));
+    const double move = std::clamp(gain * (finish_s[k - 1] - finish_s[k]) / cost, -limit, limit);
+    const double below = std::floor(0.5 * static_cast<double>(first[k] - first[k - 1]));
+    const double above = std::floor(0.5 * static_cast<double>(first[k + 1] - first[k]));
+    shift_[k] = std::clamp(shift_[k] + move, -above, below);
+  }
 }
 
 } // namespace granwave

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <span>
+#include <vector>
 
 namespace granwave {
 
@@ -67,6 +69,44 @@ private:
   double single_seconds_per_step_ = 0.0;
   double trial_seconds_spent_ = 0.0; // the current trial's one-thread and team phases [s]
   void next_phase(Phase p);
+};
+
+// Where the team's threads split the spheres' update after the sweep (forces.cpp). Each thread
+// sweeps an equal share of the contacts and owns a range of spheres; after the barrier it adds
+// the contributions other threads deferred and runs the integrator's update on a share of the
+// spheres. That share starts at its range's first sphere moved by a shift, which follows the
+// threads' finishing times: a thread that ends its update later than the next one hands it
+// spheres at the end of its share. The owner of the spheres other threads read pays for getting
+// their lines back (on this 2-core machine, 16,000 spheres: thread 0's update took 11.5 ns per
+// sphere, thread 1's 8.7), so equal ranges finish unequally. Any split gives the same bits: a
+// sphere's sums and update are the same operations whichever thread runs them.
+class UpdateBalance {
+public:
+  // Off: the shares are the sweep's ranges, or what set_shift fixed (tests).
+  bool adaptive = true;
+
+  // Thread t's update share [begin, end) of `threads`, given the first sphere of each sweep
+  // range (`first[0..threads]`, first[threads] the sphere count). Shares are contiguous, in
+  // thread order, and cover every sphere once; each boundary stays within half of either
+  // neighbouring range.
+  std::ptrdiff_t share_begin(int t, std::span<const std::ptrdiff_t> first) const;
+
+  // After a team step with an update: thread t's finishing time and how long its update share
+  // took [s], and the share's sphere count. Moves each boundary by a part of the spheres whose
+  // update would even out its two threads' finishing times (at most max_move_fraction of the
+  // smaller range per step, so one late thread, an interrupt, moves it only a little).
+  void record(std::span<const double> finish_s, std::span<const double> update_s,
+              std::span<const std::ptrdiff_t> first);
+
+  // Fixes boundary t (1 ≤ t < threads) at `spheres` places below the sweep's (tests).
+  void set_shift(int threads, int t, double spheres);
+
+private:
+  static constexpr double gain = 0.3;
+  static constexpr double max_move_fraction = 1.0 / 64.0;
+  // Per boundary between thread t − 1 and t (index t; 0 unused), spheres moved to thread t.
+  std::vector<double> shift_;
+  void resize(int threads);
 };
 
 } // namespace granwave

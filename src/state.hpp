@@ -25,8 +25,10 @@ struct State {
   std::int64_t step = 0;      // steps taken since the scene started
   double boundary_work = 0.0; // W [J], work done on the particles by the cell and by
                               // kinematic particles (stability guard's energy balance)
-  // Team size of each step (not part of the dynamics: results do not depend on it).
+  // Team size of each step, and the team's split of the update (not part of the dynamics:
+  // results do not depend on them).
   ThreadTuner thread_tuner;
+  UpdateBalance update_balance;
 };
 
 // The branch vector d = x_j + h·shift − x_i [m] of contact c, as the last force evaluation had it

@@ -7,6 +7,7 @@
 #include "tests/compressed_packing.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <numeric>
 #include <omp.h>
@@ -94,6 +95,71 @@ TEST(ThreadTuner, TrialsTakeABoundedShareOfALongRun) {
     else
       EXPECT_GT(tuner.steps_single, 20 * tuner.steps_team);
   }
+}
+
+// Any split of the update after the sweep gives the same bits: the team's update shares fixed
+// far from the sweep's ranges (the clamp's limits, half a range either way), on two and three
+// threads, against one thread, over fused steps (advance_steps: the update runs in the sweep's
+// parallel region).
+TEST(Threads, StepIsBitIdenticalForAnyUpdateSplit) {
+  const Compressed packing = compressed_packing();
+  const int threads = omp_get_max_threads();
+  State one = packing.state;
+  one.thread_tuner.adaptive = false;
+  omp_set_num_threads(1);
+  for (int k = 0; k < 4; ++k) // the fused update runs inside advance_steps
+    advance_steps(one, packing.physics, 25);
+  struct Split {
+    int threads;
+    std::vector<double> shifts; // per boundary 1, 2, …: spheres moved to the later thread
+  };
+  for (const Split& split : {Split{2, {1e9}}, Split{2, {-1e9}}, Split{3, {1e9, -1e9}},
+                             Split{3, {-1e9, 1e9}}, Split{3, {25.0, 40.0}}}) {
+    State team = packing.state;
+    team.thread_tuner.adaptive = false;
+    for (std::size_t t = 0; t < split.shifts.size(); ++t)
+      team.update_balance.set_shift(split.threads, static_cast<int>(t) + 1, split.shifts[t]);
+    omp_set_num_threads(split.threads);
+    for (int k = 0; k < 4; ++k)
+      advance_steps(team, packing.physics, 25);
+    EXPECT_EQ(one.particles.position, team.particles.position) << split.threads;
+    EXPECT_EQ(one.particles.velocity, team.particles.velocity) << split.threads;
+    EXPECT_EQ(one.particles.angular_velocity, team.particles.angular_velocity) << split.threads;
+    EXPECT_EQ(one.contacts.shear_force, team.contacts.shear_force) << split.threads;
+  }
+  omp_set_num_threads(threads);
+}
+
+// The update split follows the threads' finishing times. Driven with made-up times (a model,
+// not a measurement): both threads leave the barrier together and thread t's update costs
+// c_t per sphere of its share, 11.5 and 8.7 ns (thread 0's and 1's at 16,000 spheres on this
+// machine). The split settles where c_0 n_0 = c_1 n_1; it stays within half of either range;
+// and with a fixed, larger gap it moves at most 1/64 of the smaller range per step.
+TEST(UpdateBalance, SettlesWhereTheThreadsFinishTogether) {
+  const std::vector<std::ptrdiff_t> first = {0, 8455, 16000};
+  const double cost[2] = {11.5e-9, 8.7e-9}; // s per sphere
+  UpdateBalance balance;
+  std::ptrdiff_t previous = balance.share_begin(1, first);
+  EXPECT_EQ(previous, 8455); // no timings yet: the sweep's ranges
+  for (int step = 0; step < 200; ++step) {
+    const std::ptrdiff_t split = balance.share_begin(1, first);
+    EXPECT_LE(std::abs(split - previous), 7545 / 64 + 2) << step; // the smaller range / 64
+    previous = split;
+    const double update[2] = {cost[0] * static_cast<double>(split),
+                              cost[1] * static_cast<double>(16000 - split)};
+    balance.record(update, update, first); // finish = barrier (0) + update
+  }
+  const double settled = 16000.0 * cost[1] / (cost[0] + cost[1]); // c_0 n_0 = c_1 n_1
+  EXPECT_NEAR(static_cast<double>(balance.share_begin(1, first)), settled, 0.01 * settled);
+  EXPECT_EQ(balance.share_begin(0, first), 0);
+  EXPECT_EQ(balance.share_begin(2, first), 16000);
+
+  // Thread 0 always far later: the split stops at half of its range.
+  for (int step = 0; step < 1000; ++step) {
+    const double finish[2] = {1.0, 0.0}, update[2] = {1e-4, 1e-4};
+    balance.record(finish, update, first);
+  }
+  EXPECT_EQ(balance.share_begin(1, first), 8455 - 4227);
 }
 
 // The force sums do not rely on the list being sorted by j (a bonded list is as given): on a
