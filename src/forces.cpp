@@ -399,6 +399,28 @@ void add_deferred(Particles& p, const std::vector<std::vector<Deferred>>& deferr
     }
 }
 
+// After the team's barrier, when every sphere's sweep contributions are in and any thread may
+// complete and update it: thread `rank`'s share of the spheres (UpdateBalance over the sweep's
+// ranges `firsts`), its deferred adds and update; the time it finished and how long its share
+// took [s]. A function of its own: inlined into the sweep's parallel region it made the
+// one-thread step at 1,024,000 spheres 5–10 % slower in the native build (same prefetches, a
+// larger function).
+[[gnu::noinline]] void complete_share(Particles& p,
+                                      const std::vector<std::vector<Deferred>>& deferred,
+                                      const SphereUpdate* update, const UpdateBalance& balance,
+                                      std::span<const std::ptrdiff_t> firsts, int rank,
+                                      double& max_v2, double& finish_s, double& update_s) {
+  const std::ptrdiff_t share = balance.share_begin(rank, firsts);
+  const std::ptrdiff_t share_end = balance.share_begin(rank + 1, firsts);
+  const auto start = std::chrono::steady_clock::now();
+  add_deferred(p, deferred, share, share_end, cpu_claims_lines());
+  // These spheres are complete: no other thread touches them until the next step.
+  if (update) max_v2 = update_spheres(p, *update, share, share_end);
+  const auto finish = std::chrono::steady_clock::now();
+  finish_s = std::chrono::duration<double>(finish.time_since_epoch()).count();
+  update_s = std::chrono::duration<double>(finish - start).count();
+}
+
 // The law on every contact, and each particle's force and torque sums, in one pass (and, for
 // advance_steps, the integrator's update of every sphere once all sums are complete). Each
 // thread takes a contiguous range of spheres and the contacts listed under them as j (the list
@@ -541,20 +563,10 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     if (update && alone) max_v2[0] = update_spheres(p, *update, 0, particles);
     if (!alone) {
 #pragma omp barrier
-      // Every sphere's sweep contributions are in: any thread may complete and update it.
-      const std::span<const std::ptrdiff_t> firsts(range_first.data(),
-                                                   static_cast<std::size_t>(threads) + 1);
-      const std::ptrdiff_t share = balance.share_begin(static_cast<int>(rank), firsts);
-      const std::ptrdiff_t share_end = balance.share_begin(static_cast<int>(rank) + 1, firsts);
-      const auto start = std::chrono::steady_clock::now();
-      add_deferred(p, deferred, share, share_end, cpu_claims_lines());
-      // These spheres are complete: no other thread touches them until the next step.
-      if (update) max_v2[rank] = update_spheres(p, *update, share, share_end);
-      const auto finish = std::chrono::steady_clock::now();
-      finish_s[static_cast<std::size_t>(rank)] =
-          std::chrono::duration<double>(finish.time_since_epoch()).count();
-      update_s[static_cast<std::size_t>(rank)] =
-          std::chrono::duration<double>(finish - start).count();
+      const std::size_t r = static_cast<std::size_t>(rank);
+      complete_share(p, deferred, update, balance,
+                     {range_first.data(), static_cast<std::size_t>(threads) + 1},
+                     static_cast<int>(rank), max_v2[r], finish_s[r], update_s[r]);
     }
   }
   if (team_size > 1 && update) {
