@@ -399,26 +399,50 @@ void add_deferred(Particles& p, const std::vector<std::vector<Deferred>>& deferr
     }
 }
 
+// Per thread of a team, for UpdateBalance: its sweep range's first sphere (the sphere count
+// after the last), when it finished its share of the update and how long the share took [s].
+struct ShareTimes {
+  std::vector<std::ptrdiff_t> range_first;
+  std::vector<double> finish_s, update_s;
+  int threads = 0;
+  ShareTimes(int slots, std::ptrdiff_t particles)
+      : range_first(static_cast<std::size_t>(slots) + 1, particles),
+        finish_s(static_cast<std::size_t>(slots), 0.0),
+        update_s(static_cast<std::size_t>(slots), 0.0) {}
+  void note_range(std::ptrdiff_t rank, std::ptrdiff_t team, std::ptrdiff_t first) {
+    range_first[static_cast<std::size_t>(rank)] = first;
+    if (rank == 0) threads = static_cast<int>(team);
+  }
+  std::span<const std::ptrdiff_t> firsts() const {
+    return {range_first.data(), static_cast<std::size_t>(threads) + 1};
+  }
+  void record(UpdateBalance& balance) const {
+    const std::size_t n = static_cast<std::size_t>(threads);
+    balance.record({finish_s.data(), n}, {update_s.data(), n}, firsts());
+  }
+};
+
 // After the team's barrier, when every sphere's sweep contributions are in and any thread may
 // complete and update it: thread `rank`'s share of the spheres (UpdateBalance over the sweep's
-// ranges `firsts`), its deferred adds and update; the time it finished and how long its share
-// took [s]. A function of its own: inlined into the sweep's parallel region it made the
-// one-thread step at 1,024,000 spheres 5–10 % slower in the native build (same prefetches, a
-// larger function).
+// ranges), its deferred adds and update, and its times. A function of its own, like the team's
+// data in one struct: inlined into the sweep's parallel region, with the data in five
+// variables, the one-thread step at 1,024,000 spheres ran 5–10 % slower in the native build
+// (the same prefetches, a larger function).
 [[gnu::noinline]] void complete_share(Particles& p,
                                       const std::vector<std::vector<Deferred>>& deferred,
                                       const SphereUpdate* update, const UpdateBalance& balance,
-                                      std::span<const std::ptrdiff_t> firsts, int rank,
-                                      double& max_v2, double& finish_s, double& update_s) {
-  const std::ptrdiff_t share = balance.share_begin(rank, firsts);
-  const std::ptrdiff_t share_end = balance.share_begin(rank + 1, firsts);
+                                      ShareTimes& shares, std::ptrdiff_t rank, double& max_v2) {
+  const int t = static_cast<int>(rank);
+  const std::ptrdiff_t share = balance.share_begin(t, shares.firsts());
+  const std::ptrdiff_t share_end = balance.share_begin(t + 1, shares.firsts());
   const auto start = std::chrono::steady_clock::now();
   add_deferred(p, deferred, share, share_end, cpu_claims_lines());
   // These spheres are complete: no other thread touches them until the next step.
   if (update) max_v2 = update_spheres(p, *update, share, share_end);
   const auto finish = std::chrono::steady_clock::now();
-  finish_s = std::chrono::duration<double>(finish.time_since_epoch()).count();
-  update_s = std::chrono::duration<double>(finish - start).count();
+  const std::size_t r = static_cast<std::size_t>(rank);
+  shares.finish_s[r] = std::chrono::duration<double>(finish.time_since_epoch()).count();
+  shares.update_s[r] = std::chrono::duration<double>(finish - start).count();
 }
 
 // The law on every contact, and each particle's force and torque sums, in one pass (and, for
@@ -458,13 +482,7 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
   std::vector<std::vector<Deferred>> deferred(team ? omp_get_max_threads() : 1);
   // Per thread, its spheres' max |v|² from the update (a maximum: exact in any order).
   std::vector<double> max_v2(team ? omp_get_max_threads() : 1, 0.0);
-  // Per thread: its range's first sphere (and the sphere count after the last), the time it
-  // finished and how long its update share took [s] (UpdateBalance).
-  const std::size_t slots = team ? static_cast<std::size_t>(omp_get_max_threads()) : 1;
-  std::vector<std::ptrdiff_t> range_first(slots + 1, particles);
-  std::vector<double> finish_s(slots, 0.0), update_s(slots, 0.0);
-  int team_size = 1;
-  UpdateBalance& balance = state.update_balance;
+  ShareTimes shares(team ? omp_get_max_threads() : 0, particles);
 #pragma omp parallel if (team)
   {
     ParticleBlock b; // per thread, on its stack: stays in L1
@@ -485,8 +503,7 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     };
     const std::ptrdiff_t first = first_sphere(rank);
     const std::ptrdiff_t last = first_sphere(rank + 1);
-    range_first[static_cast<std::size_t>(rank)] = first;
-    if (rank == 0) team_size = static_cast<int>(threads);
+    if (threads > 1) shares.note_range(rank, threads, first);
     const auto first_contact = [&](std::ptrdiff_t sphere) {
       const auto below = [sphere](std::int32_t j) { return j < sphere; };
       return static_cast<std::ptrdiff_t>(std::partition_point(c.j.begin(), c.j.end(), below) -
@@ -563,16 +580,10 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     if (update && alone) max_v2[0] = update_spheres(p, *update, 0, particles);
     if (!alone) {
 #pragma omp barrier
-      const std::size_t r = static_cast<std::size_t>(rank);
-      complete_share(p, deferred, update, balance,
-                     {range_first.data(), static_cast<std::size_t>(threads) + 1},
-                     static_cast<int>(rank), max_v2[r], finish_s[r], update_s[r]);
+      complete_share(p, deferred, update, state.update_balance, shares, rank, max_v2[rank]);
     }
   }
-  if (team_size > 1 && update) {
-    const std::size_t n = static_cast<std::size_t>(team_size);
-    balance.record({finish_s.data(), n}, {update_s.data(), n}, {range_first.data(), n + 1});
-  }
+  if (shares.threads > 1 && update) shares.record(state.update_balance);
   double largest = 0.0; // a NaN (a diverged sphere) stays: the bound it gives forces a check
   for (const double v : max_v2)
     if (!std::isnan(largest) && !(v <= largest)) largest = v;
