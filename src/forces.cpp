@@ -399,50 +399,61 @@ void add_deferred(Particles& p, const std::vector<std::vector<Deferred>>& deferr
     }
 }
 
-// Per thread of a team, for UpdateBalance: its sweep range's first sphere (the sphere count
-// after the last), when it finished its share of the update and how long the share took [s].
+// Equal shares of contacts: thread t of `threads` takes the spheres from the j of contact
+// count·t/T on, and the contacts listed under them (those with j ≥ that sphere, the list being
+// sorted by j); `particles` for t = T. For a list not sorted by j (a bonded list as given, a
+// checkpoint of an older order) the split points are made monotone, so the ranges still cover
+// every sphere and contact once, and more contributions are deferred.
+inline std::ptrdiff_t sweep_first_sphere(const ContactList& c, std::ptrdiff_t threads,
+                                         std::ptrdiff_t t, std::ptrdiff_t particles) {
+  if (t == threads) return particles;
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(c.size());
+  std::ptrdiff_t at = 0;
+  for (std::ptrdiff_t s = 1; s <= t; ++s)
+    at = std::max<std::ptrdiff_t>(at, c.j[static_cast<std::size_t>(count * s / threads)]);
+  return at;
+}
+
+// Per thread of a team, for UpdateBalance: when it finished its share of the update, and how
+// long the share took [s].
 struct ShareTimes {
-  std::vector<std::ptrdiff_t> range_first;
   std::vector<double> finish_s, update_s;
-  int threads = 0;
-  ShareTimes(int slots, std::ptrdiff_t particles)
-      : range_first(static_cast<std::size_t>(slots) + 1, particles),
-        finish_s(static_cast<std::size_t>(slots), 0.0),
+  explicit ShareTimes(int slots)
+      : finish_s(static_cast<std::size_t>(slots), 0.0),
         update_s(static_cast<std::size_t>(slots), 0.0) {}
-  void note_range(std::ptrdiff_t rank, std::ptrdiff_t team, std::ptrdiff_t first) {
-    range_first[static_cast<std::size_t>(rank)] = first;
-    if (rank == 0) threads = static_cast<int>(team);
-  }
-  std::span<const std::ptrdiff_t> firsts() const {
-    return {range_first.data(), static_cast<std::size_t>(threads) + 1};
-  }
-  void record(UpdateBalance& balance) const {
-    const std::size_t n = static_cast<std::size_t>(threads);
-    balance.record({finish_s.data(), n}, {update_s.data(), n}, firsts());
-  }
 };
+
+// The first sphere of each of the team's sweep ranges, and the sphere count after the last.
+std::vector<std::ptrdiff_t> sweep_ranges(const ContactList& c, int threads,
+                                         std::ptrdiff_t particles) {
+  std::vector<std::ptrdiff_t> first(static_cast<std::size_t>(threads) + 1);
+  for (int t = 0; t <= threads; ++t)
+    first[static_cast<std::size_t>(t)] = sweep_first_sphere(c, threads, t, particles);
+  return first;
+}
 
 // After the team's barrier, when every sphere's sweep contributions are in and any thread may
 // complete and update it: thread `rank`'s share of the spheres (UpdateBalance over the sweep's
-// ranges), its deferred adds and update, and its times. A function of its own, like the team's
-// data in one struct: inlined into the sweep's parallel region, with the data in five
-// variables, the one-thread step at 1,024,000 spheres ran 5–10 % slower in the native build
-// (the same prefetches, a larger function).
-[[gnu::noinline]] void complete_share(Particles& p,
+// ranges), its deferred adds and update, and its times. Kept out of the sweep's parallel region:
+// inlined there, with its data in five variables of the region, the one-thread step at
+// 1,024,000 spheres ran 5–10 % slower in the native build (the same prefetches, a larger
+// function).
+[[gnu::noinline]] void complete_share(Particles& p, const ContactList& c,
                                       const std::vector<std::vector<Deferred>>& deferred,
                                       const SphereUpdate* update, const UpdateBalance& balance,
-                                      ShareTimes& shares, std::ptrdiff_t rank, double& max_v2) {
-  const int t = static_cast<int>(rank);
-  const std::ptrdiff_t share = balance.share_begin(t, shares.firsts());
-  const std::ptrdiff_t share_end = balance.share_begin(t + 1, shares.firsts());
+                                      int threads, int rank, double& max_v2, ShareTimes& times) {
+  const std::vector<std::ptrdiff_t> first =
+      sweep_ranges(c, threads, static_cast<std::ptrdiff_t>(p.size()));
+  const std::ptrdiff_t share = balance.share_begin(rank, first);
+  const std::ptrdiff_t share_end = balance.share_begin(rank + 1, first);
   const auto start = std::chrono::steady_clock::now();
   add_deferred(p, deferred, share, share_end, cpu_claims_lines());
   // These spheres are complete: no other thread touches them until the next step.
   if (update) max_v2 = update_spheres(p, *update, share, share_end);
   const auto finish = std::chrono::steady_clock::now();
   const std::size_t r = static_cast<std::size_t>(rank);
-  shares.finish_s[r] = std::chrono::duration<double>(finish.time_since_epoch()).count();
-  shares.update_s[r] = std::chrono::duration<double>(finish - start).count();
+  times.finish_s[r] = std::chrono::duration<double>(finish.time_since_epoch()).count();
+  times.update_s[r] = std::chrono::duration<double>(finish - start).count();
 }
 
 // The law on every contact, and each particle's force and torque sums, in one pass (and, for
@@ -482,28 +493,19 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
   std::vector<std::vector<Deferred>> deferred(team ? omp_get_max_threads() : 1);
   // Per thread, its spheres' max |v|² from the update (a maximum: exact in any order).
   std::vector<double> max_v2(team ? omp_get_max_threads() : 1, 0.0);
-  ShareTimes shares(team ? omp_get_max_threads() : 0, particles);
+  ShareTimes times(team ? omp_get_max_threads() : 0);
+  int team_size = 1;
 #pragma omp parallel if (team)
   {
     ParticleBlock b; // per thread, on its stack: stays in L1
     ForceBlock f;
     const std::ptrdiff_t threads = omp_get_num_threads();
     const std::ptrdiff_t rank = omp_get_thread_num();
-    // Equal shares of contacts: thread t takes the spheres from the j of contact count·t/T on,
-    // and the contacts listed under them (those with j ≥ that sphere, the list being sorted by
-    // j). For a list not sorted by j (a bonded list as given, a checkpoint of an older order)
-    // the split points are made monotone, so the ranges still cover every sphere and contact
-    // once, and more contributions are deferred.
     const auto first_sphere = [&](std::ptrdiff_t t) {
-      if (t == threads) return particles;
-      std::ptrdiff_t at = 0;
-      for (std::ptrdiff_t s = 1; s <= t; ++s)
-        at = std::max<std::ptrdiff_t>(at, c.j[static_cast<std::size_t>(count * s / threads)]);
-      return at;
+      return sweep_first_sphere(c, threads, t, particles);
     };
     const std::ptrdiff_t first = first_sphere(rank);
     const std::ptrdiff_t last = first_sphere(rank + 1);
-    if (threads > 1) shares.note_range(rank, threads, first);
     const auto first_contact = [&](std::ptrdiff_t sphere) {
       const auto below = [sphere](std::int32_t j) { return j < sphere; };
       return static_cast<std::ptrdiff_t>(std::partition_point(c.j.begin(), c.j.end(), below) -
@@ -580,10 +582,16 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
     if (update && alone) max_v2[0] = update_spheres(p, *update, 0, particles);
     if (!alone) {
 #pragma omp barrier
-      complete_share(p, deferred, update, state.update_balance, shares, rank, max_v2[rank]);
+      complete_share(p, c, deferred, update, state.update_balance, static_cast<int>(threads),
+                     static_cast<int>(rank), max_v2[rank], times);
+      if (rank == 0) team_size = static_cast<int>(threads);
     }
   }
-  if (shares.threads > 1 && update) shares.record(state.update_balance);
+  if (team_size > 1 && update) {
+    const std::size_t n = static_cast<std::size_t>(team_size);
+    state.update_balance.record({times.finish_s.data(), n}, {times.update_s.data(), n},
+                                sweep_ranges(c, team_size, particles));
+  }
   double largest = 0.0; // a NaN (a diverged sphere) stays: the bound it gives forces a check
   for (const double v : max_v2)
     if (!std::isnan(largest) && !(v <= largest)) largest = v;
