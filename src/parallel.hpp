@@ -92,7 +92,8 @@ public:
   std::ptrdiff_t share_begin(int t, std::span<const std::ptrdiff_t> first) const;
 
   // After a team step with an update: thread t's finishing time and how long its update share
-  // took [s], and the share's sphere count. Moves each boundary by a part of the spheres whose
+  // took [s], and the sweep ranges' first spheres (the shares follow from them and the shifts).
+  // Moves each boundary by a part of the spheres whose
   // update would even out its two threads' finishing times (at most max_move_fraction of the
   // smaller range per step, so one late thread, an interrupt, moves it only a little).
   void record(std::span<const double> finish_s, std::span<const double> update_s,
