@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace granwave::app {
 
@@ -66,5 +67,8 @@ RelaxationTiming time_relaxation(const Simulation& base);
 // most `budget_s` of wall time (on a busy machine a descheduled partner ends it early); NaN with
 // fewer than two threads.
 double core_to_core_round_trip_ns(double budget_s = 0.05);
+
+// The speed issue's targets as a JSON object, from the bench's runs (bench.cpp).
+std::string targets_json(const std::vector<BenchRun>& runs, const RelaxationTiming& relaxation);
 
 } // namespace granwave::app
