@@ -1,7 +1,7 @@
 // `granwave bench`: times the DEM step on the glass-bead packing at 5 MPa (2,000 spheres,
 // porosity ≈ 0.37–0.39, Z ≈ 6; bench_packing.cpp) and its 2×2×2 copy of 16,000, cell fixed and
 // deforming, on 1 thread, on 2 and with the default team (the ThreadTuner's choice); its 4³ and
-// 8³ copies (128,000 and 1,024,000) for a few steps, on the same three; and each stage kind of the
+// 8³ copies (128,000 and 1,024,000) for 40 steps, on the same three; and each stage kind of the
 // protocol (compress servo, relax, strain path, run) on the 2,000-sphere state. The JSON says what
 // was measured: packing (contacts per particle, porosity), load average, build flavour and the
 // instruction set dispatched, thread counts, and the round trip of a cache line between the
@@ -56,7 +56,7 @@ int bench_command(const std::vector<std::string>& args) {
            "damping 0.2) on the glass-bead packing at 5 MPa (2,000 spheres, Z about 6) and its\n"
            "2x2x2 copy, cell fixed and deforming, on 1 and 2 threads and with the default\n"
            "team (chosen per step by timing); then its 4x4x4 and 8x8x8 copies (128,000 and\n"
-           "1,024,000 spheres, about 1 GB) for a few steps in up to 3 rounds, on the same\n"
+           "1,024,000 spheres, about 1 GB) for 40 steps in up to 3 rounds, on the same\n"
            "three, to show the cost per particle-step stays flat; then the compress, relax, "
            "strain_path and run stages on "
            "2,000 spheres,\n"
@@ -127,16 +127,19 @@ int bench_command(const std::vector<std::string>& args) {
         for (int threads : {1, 0, 2})
           report(time_run(sim, threads, deforming, n_steps, round));
   }
-  // Linearity in N: 128,000 and 1,024,000 spheres (4³ and 8³ copies), a few steps each, in up
-  // to three rounds (the target takes the medians): single 10-step timings of 1,024,000 a
-  // minute apart gave 1.38 and 1.47 times the cost per particle-step of 16,000.
+  // Linearity in N: 128,000 and 1,024,000 spheres (4³ and 8³ copies), 40 steps each, in up to
+  // three rounds (the target takes the medians): single 10-step timings of 1,024,000 a minute
+  // apart gave 1.38 and 1.47 times the cost per particle-step of 16,000. A timing is one
+  // advance_steps segment, whose first step runs the kick, drift and list check as passes of
+  // their own: 16,000's 250-step segments hide that, 10 steps of 1,024,000 did not (one thread,
+  // three rounds of 10, 30 and 60 steps: medians 1.25, 1.28 and 1.33e7 particle-steps/s).
   if (!quick) {
     for (int copies : {4, 8}) {
       const Simulation sim = bench_simulation(cache, copies, std::cout);
       describe(sim);
       for (int round = 0; round < std::min(rounds, 3); ++round)
         for (int threads : {1, 0, 2})
-          report(time_run(sim, threads, false, copies == 4 ? 40 : 10, round));
+          report(time_run(sim, threads, false, 40, round));
     }
   }
   // The protocol's stages on 2,000 spheres, one thread: their throughput against `run`'s; and
