@@ -284,6 +284,27 @@ private:
   double bound_ = std::numeric_limits<double>::infinity();
 };
 
+// The next step's kick and drift of every sphere, with its sums zeroed (update_spheres with
+// no kick to end the last step), threads taking contiguous ranges as kick() does. One thread
+// runs it outside a parallel region: inside one of a single thread, the 10-step segments of
+// BM_Step ran 7-9 % slower at 2,000 and 16,000 spheres (docs/results.md).
+void start_segment(Particles& p, const SphereUpdate& step, double first_kick) {
+  SphereUpdate start = step;
+  start.end_kick = 0.0;
+  start.next_kick = first_kick;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  if (n < parallel_threshold || omp_get_max_threads() == 1) {
+    update_spheres(p, start, 0, n);
+    return;
+  }
+#pragma omp parallel
+  {
+    const std::ptrdiff_t threads = omp_get_num_threads();
+    const std::ptrdiff_t rank = omp_get_thread_num();
+    update_spheres(p, start, n * rank / threads, n * (rank + 1) / threads);
+  }
+}
+
 } // namespace
 
 void advance_steps(State& state, const Physics& physics, std::int64_t n) {
@@ -309,9 +330,20 @@ void advance_steps(State& state, const Physics& physics, std::int64_t n) {
     const int team = state.thread_tuner.begin_step(max_threads, p.size());
     if (team != max_threads) omp_set_num_threads(team);
     const std::int64_t builds = state.neighbors.builds;
-    if (!begun) {
+    bool sums_zeroed = begun;
+    if (!begun && update.deforming && state.step % cell_work_interval == 0) {
       kick(p, first_kick, physics.damping);
-      state.boundary_work += drift(state, dt);
+      state.boundary_work += drift(state, dt); // samples the cell's work
+    } else if (!begun) {
+      // The segment's first kick and drift in one pass over the spheres, the fused update's
+      // (the same operations per sphere as kick() then drift()): at 1,024,000 spheres the
+      // segment's first step cost about twice a fused one with a pass for each.
+      start_segment(p, update, first_kick);
+      state.boundary_work += 0.0; // drift's sum without kinematic particles and cell work
+      if (update.deforming) state.cell.advance(dt);
+      sums_zeroed = true;
+    }
+    if (!begun) {
       moved.unknown();
       if (moved.needs_rebuild(state.neighbors, p, state.cell)) {
         rebuild(state.neighbors, p, state.cell, state.contacts);
@@ -322,7 +354,7 @@ void advance_steps(State& state, const Physics& physics, std::int64_t n) {
     const bool fuse_next =
         s + 1 < n && !(update.deforming && (state.step + 1) % cell_work_interval == 0);
     update.next_kick = fuse_next ? first_kick : 0.0;
-    const double max_v2 = compute_forces(state, physics, update, begun);
+    const double max_v2 = compute_forces(state, physics, update, sums_zeroed);
     state.time += dt;
     ++state.step;
     if (fuse_next) {
