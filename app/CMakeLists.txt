@@ -1,5 +1,5 @@
 # The granwave command-line program: subcommands run, verify, bench.
-add_library(granwave_app_bench_packing STATIC bench_packing.cpp bench_timing.cpp)
+add_library(granwave_app_bench_packing STATIC bench_packing.cpp bench_timing.cpp bench_targets.cpp)
 target_link_libraries(granwave_app_bench_packing PUBLIC granwave_core granwave_results)
 
 # Child processes by argument vector (no shell): the plots of every command; the output folder

@@ -7,6 +7,7 @@
 // instruction set dispatched, thread counts, and the round trip of a cache line between the
 // team's two threads at the start and the end.
 #include "app/bench_packing.hpp"
+#include "app/bench_targets.hpp"
 #include "app/bench_timing.hpp"
 #include "app/commands.hpp"
 #include "granwave_version.hpp"
@@ -130,9 +131,9 @@ int bench_command(const std::vector<std::string>& args) {
   // Linearity in N: 128,000 and 1,024,000 spheres (4³ and 8³ copies), 40 steps each, in up to
   // three rounds (the target takes the medians): single 10-step timings of 1,024,000 a minute
   // apart gave 1.38 and 1.47 times the cost per particle-step of 16,000. A timing is one
-  // advance_steps segment, whose first step runs the kick, drift and list check as passes of
-  // their own: 16,000's 250-step segments hide that, 10 steps of 1,024,000 did not (one thread,
-  // three rounds of 10, 30 and 60 steps: medians 1.25, 1.28 and 1.33e7 particle-steps/s).
+  // advance_steps segment, whose first step has passes of its own (kick and drift, list check):
+  // 16,000's 250-step segments hide them, 10 steps of 1,024,000 did not (one thread, three
+  // rounds of 10, 30 and 60 steps: medians 1.25, 1.28 and 1.33e7 particle-steps/s).
   if (!quick) {
     for (int copies : {4, 8}) {
       const Simulation sim = bench_simulation(cache, copies, std::cout);

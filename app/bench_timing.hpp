@@ -68,7 +68,4 @@ RelaxationTiming time_relaxation(const Simulation& base);
 // fewer than two threads.
 double core_to_core_round_trip_ns(double budget_s = 0.05);
 
-// The speed issue's targets as a JSON object, from the bench's runs (bench.cpp).
-std::string targets_json(const std::vector<BenchRun>& runs, const RelaxationTiming& relaxation);
-
 } // namespace granwave::app
