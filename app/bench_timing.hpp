@@ -63,9 +63,8 @@ RelaxationTiming time_relaxation(const Simulation& base);
 // other's store [ns]: what a contact across the team's split pays when its sphere's lines move
 // between the cores. On this 2-core virtual machine it came out about 100 ns in some periods
 // and 330–560 ns in others, and the 2-thread speedup at 16,000 spheres moved with it (1.74–1.81
-// against 1.54–1.62; docs/results.md). Spins for at
-// most `budget_s` of wall time (on a busy machine a descheduled partner ends it early); NaN with
-// fewer than two threads.
+// against 1.54–1.62; docs/results.md). Spins for at most `budget_s` of wall time (on a busy
+// machine a descheduled partner ends it early); NaN with fewer than two threads.
 double core_to_core_round_trip_ns(double budget_s = 0.05);
 
 } // namespace granwave::app

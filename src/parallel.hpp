@@ -93,9 +93,9 @@ public:
 
   // After a team step with an update: thread t's finishing time and how long its update share
   // took [s], and the sweep ranges' first spheres (the shares follow from them and the shifts).
-  // Moves each boundary by a part of the spheres whose
-  // update would even out its two threads' finishing times (at most max_move_fraction of the
-  // smaller range per step, so one late thread, an interrupt, moves it only a little).
+  // Moves each boundary by a part of the spheres whose update would even out its two threads'
+  // finishing times (at most max_move_fraction of the smaller range per step, so one late
+  // thread, an interrupt, moves it only a little).
   void record(std::span<const double> finish_s, std::span<const double> update_s,
               std::span<const std::ptrdiff_t> first);
 
