@@ -396,7 +396,7 @@ State read_state(hid_t file) {
   n.fixed = read_scalar<std::uint8_t>(file, "/neighbors/fixed") != 0;
   n.spatial_order = has_dataset(file, "/neighbors/spatial_order") &&
                     read_scalar<std::uint8_t>(file, "/neighbors/spatial_order") != 0;
-  index_far_partners(n, state.contacts);
+  index_contact_order(n, state.contacts);
   return state;
 }
 

@@ -183,7 +183,8 @@ bool needs_rebuild(const NeighborList& list, const Particles& particles, const P
   return skin_reach(list, cell, std::sqrt(max_u2)) >= list.skin;
 }
 
-void index_far_partners(NeighborList& list, const ContactList& contacts) {
+void index_contact_order(NeighborList& list, const ContactList& contacts) {
+  list.sorted_by_j = std::is_sorted(contacts.j.begin(), contacts.j.end());
   list.far_contacts.clear();
   for (std::size_t c = 0; c < contacts.size(); ++c) {
     const std::int64_t apart = std::int64_t{contacts.j[c]} - std::int64_t{contacts.i[c]};
@@ -206,7 +207,7 @@ void rebuild_gather_index(NeighborList& list, std::size_t particle_count,
     list.contact_of[fill[contacts.i[c]]++] = static_cast<std::int32_t>(2 * c);
     list.contact_of[fill[contacts.j[c]]++] = static_cast<std::int32_t>(2 * c + 1);
   }
-  index_far_partners(list, contacts);
+  index_contact_order(list, contacts);
 }
 
 void rebuild(NeighborList& list, Particles& particles, const PeriodicCell& cell,

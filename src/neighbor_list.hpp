@@ -26,8 +26,12 @@ struct NeighborList {
   std::vector<std::int32_t> contact_of;
   // The contacts whose spheres lie more than far_partner_places apart in the particle order,
   // ascending: the force sweep prefetches their i sphere a block ahead. Derived from the
-  // contacts (rebuild_gather_index, index_far_partners), not stored in checkpoints.
+  // contacts (rebuild_gather_index, index_contact_order), not stored in checkpoints.
   std::vector<std::int32_t> far_contacts;
+  // The contacts' j never decrease along the list (every build sorts them so; a bonded list as
+  // given or a checkpoint of an older order may not be): then a team's sweep adds to every sphere
+  // of its range without per-sphere flags. Derived with far_contacts, not stored in checkpoints.
+  bool sorted_by_j = false;
   std::int64_t builds = 0;
   bool fixed = false; // a fixed contact list (bonded verification lattices): never rebuilt
   // Each build first puts the particles in a spatial (Morton, Z-order) order of their cell-list
@@ -66,7 +70,7 @@ void rebuild_gather_index(NeighborList& list, std::size_t particle_count,
 // 8,192 measured at 16,000 and 1,024,000 spheres).
 inline constexpr std::int32_t far_partner_places = 1024;
 
-// Rebuilds list.far_contacts from the contacts' i and j.
-void index_far_partners(NeighborList& list, const ContactList& contacts);
+// Rebuilds list.far_contacts and list.sorted_by_j from the contacts' i and j.
+void index_contact_order(NeighborList& list, const ContactList& contacts);
 
 } // namespace granwave

@@ -222,7 +222,8 @@ TEST(NeighborList, SpatialOrderResumesBitIdentically) {
 
 // The force sweep prefetches the i spheres of the contacts whose spheres lie far apart in the
 // particle order: that list holds exactly those contacts, ascending, after a build and after a
-// checkpoint is read back (it is derived, not stored).
+// checkpoint is read back (it is derived, not stored). A build sorts the contacts by j, which the
+// team's sweep relies on when sorted_by_j says so: also derived, and false for another order.
 TEST(NeighborList, FarPartnersAreTheContactsApartBeyondTheWindow) {
   State s = random_dense_state(3000, 22.0, 5); // volume fraction ≈ 0.5: ~4 pairs a sphere
   s.neighbors.spatial_order = true;
@@ -239,11 +240,26 @@ TEST(NeighborList, FarPartnersAreTheContactsApartBeyondTheWindow) {
   // and the periodic faces): the comparison is not between two empty lists.
   ASSERT_GT(expected.size(), s.contacts.size() / 100);
   EXPECT_EQ(s.neighbors.far_contacts, expected);
+  EXPECT_TRUE(std::is_sorted(s.contacts.j.begin(), s.contacts.j.end()));
+  EXPECT_TRUE(s.neighbors.sorted_by_j);
   const auto file = std::filesystem::temp_directory_path() / "granwave_far_partners_test.h5";
   write_checkpoint(file, s, {"far_partners_test", "", "", "test", ""});
-  const State r = read_checkpoint(file);
+  State r = read_checkpoint(file);
   std::filesystem::remove(file);
   EXPECT_EQ(r.neighbors.far_contacts, expected);
+  EXPECT_TRUE(r.neighbors.sorted_by_j);
+  // The first and last contacts swapped: j decreases at both places.
+  ASSERT_LT(r.contacts.j.front(), r.contacts.j.back());
+  ContactList swapped;
+  const std::size_t last = r.contacts.size() - 1;
+  for (std::size_t k = 0; k <= last; ++k) {
+    const std::size_t from = k == 0 ? last : k == last ? 0 : k;
+    swapped.push_back_key(r.contacts.i[from], r.contacts.j[from],
+                          r.contacts.shift[from].cast<int>());
+    swapped.copy_state(k, r.contacts, from);
+  }
+  rebuild_gather_index(r.neighbors, r.particles.size(), swapped);
+  EXPECT_FALSE(r.neighbors.sorted_by_j);
 }
 
 // A contact stores its image shift in 16 bits: exactly within ±32767, refused beyond (a cell that

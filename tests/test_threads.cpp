@@ -182,6 +182,7 @@ TEST(Threads, ForceSumsOnAListInRandomOrder) {
   }
   s.contacts = shuffled;
   rebuild_gather_index(s.neighbors, s.particles.size(), s.contacts);
+  ASSERT_FALSE(s.neighbors.sorted_by_j); // the team sets a flag per sphere of this list
   // Spheres 3 % larger: most listed pairs touch, so a sphere's sum has many non-zero terms and
   // adding them in another order would change its bits.
   for (std::size_t k = 0; k < s.particles.size(); ++k)
