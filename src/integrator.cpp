@@ -338,8 +338,9 @@ void advance_steps(State& state, const Physics& physics, std::int64_t n) {
       // The segment's first kick and drift in one pass over the spheres, the fused update's
       // (the same operations per sphere as kick() then drift()): at 1,024,000 spheres the
       // segment's first step cost about twice a fused one with a pass for each.
+      // No boundary work to add: no kinematic particles or walls (fused_step_applies), and the
+      // cell's work is not sampled at this step.
       start_segment(p, update, first_kick);
-      state.boundary_work += 0.0; // drift's sum without kinematic particles and cell work
       if (update.deforming) state.cell.advance(dt);
       sums_zeroed = true;
     }
@@ -358,7 +359,7 @@ void advance_steps(State& state, const Physics& physics, std::int64_t n) {
     state.time += dt;
     ++state.step;
     if (fuse_next) {
-      state.boundary_work += 0.0; // drift's sum without kinematic particles and cell work
+      // No boundary work to add, as at the segment's start.
       if (update.deforming) state.cell.advance(dt);
       moved.drifted(dt, std::sqrt(max_v2), update.velocity_gradient.norm());
       if (moved.needs_rebuild(state.neighbors, p, state.cell)) {
