@@ -67,12 +67,24 @@ struct alignas(64) ForceBlock {
   double tjx[block_size], tjy[block_size], tjz[block_size]; // τ_j [N·m]
 };
 
-ContactColumns columns_at(ContactList& c, std::ptrdiff_t k) {
+// The columns of the block at contact k. With `discard` (2 × block_size doubles), δ and F_n go
+// there instead of into the list: an evaluation whose δ and F_n nobody reads (evaluate_contacts).
+ContactColumns columns_at(ContactList& c, std::ptrdiff_t k, double* discard) {
   const auto at = [k](std::vector<double>& v) { return v.data() + k; };
-  return {at(c.normal.x),         at(c.normal.y),         at(c.normal.z),
-          at(c.shear_force.x),    at(c.shear_force.y),    at(c.shear_force.z),
-          at(c.rolling_moment.x), at(c.rolling_moment.y), at(c.rolling_moment.z),
-          at(c.twisting_moment),  at(c.overlap),          at(c.normal_force)};
+  double* const overlap = discard ? discard : at(c.overlap);
+  double* const normal_force = discard ? discard + block_size : at(c.normal_force);
+  return {at(c.normal.x),
+          at(c.normal.y),
+          at(c.normal.z),
+          at(c.shear_force.x),
+          at(c.shear_force.y),
+          at(c.shear_force.z),
+          at(c.rolling_moment.x),
+          at(c.rolling_moment.y),
+          at(c.rolling_moment.z),
+          at(c.twisting_moment),
+          overlap,
+          normal_force};
 }
 
 template <class Law>
@@ -487,6 +499,12 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(c.size());
   const std::ptrdiff_t particles = static_cast<std::ptrdiff_t>(p.size());
   const bool team = count >= parallel_threshold && omp_get_max_threads() > 1 && !omp_in_parallel();
+  // Inside a fused segment (the update drifts the spheres and zeroes their sums for the next
+  // step), the state after this evaluation is mid-step: nothing reads δ and F_n before the next
+  // evaluation, and the segment's last one (no next kick) writes them. Not storing them saves two
+  // of the twelve columns' stores a step (one thread: 1.5–4 % faster at 16,000 and 1,024,000
+  // spheres, docs/results.md).
+  const bool store_outputs = update == nullptr || update->next_kick == 0.0;
   // 1: the sphere's sums are added as its contacts are evaluated; 0: all deferred.
   std::vector<std::uint8_t> added(team && !nl.sorted_by_j ? p.size() : 0);
   // Per thread, the contributions its sweep deferred, in sweep order.
@@ -499,6 +517,7 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
   {
     ParticleBlock b; // per thread, on its stack: stays in L1
     ForceBlock f;
+    alignas(64) double discarded[2 * block_size]; // δ and F_n nobody reads (store_outputs)
     const std::ptrdiff_t threads = omp_get_num_threads();
     const std::ptrdiff_t rank = omp_get_thread_num();
     const auto first_sphere = [&](std::ptrdiff_t t) {
@@ -570,7 +589,8 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
       load_block<Law>(block, n, p, c, h, b);
       if constexpr (Deforming && (Law::has_tangential || Law::has_damping))
         add_affine_velocity(n, L, b);
-      evaluate_block<Law, Kinematics>(n, law, dt, bonded, b, columns_at(c, block), f);
+      evaluate_block<Law, Kinematics>(n, law, dt, bonded, b,
+                                      columns_at(c, block, store_outputs ? nullptr : discarded), f);
       if (alone)
         add_block<Adds::all>(block, n, f, c, p, added, first, last, later);
       else if (!flags_needed)
