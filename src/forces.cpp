@@ -502,8 +502,8 @@ double evaluate_contacts(State& state, const Law& law, double dt, const SphereUp
   // Inside a fused segment (the update drifts the spheres and zeroes their sums for the next
   // step), the state after this evaluation is mid-step: nothing reads δ and F_n before the next
   // evaluation, and the segment's last one (no next kick) writes them. Not storing them saves two
-  // of the twelve columns' stores a step (one thread: 1.5–4 % faster at 16,000 and 1,024,000
-  // spheres, docs/results.md).
+  // of the twelve columns' stores a step (one thread 1–2 % faster at 16,000 spheres and 1–4 % at
+  // 1,024,000, docs/results.md).
   const bool store_outputs = update == nullptr || update->next_kick == 0.0;
   // 1: the sphere's sums are added as its contacts are evaluated; 0: all deferred.
   std::vector<std::uint8_t> added(team && !nl.sorted_by_j ? p.size() : 0);
