@@ -36,7 +36,8 @@ struct NeighborList {
   bool fixed = false; // a fixed contact list (bonded verification lattices): never rebuilt
   // Each build first puts the particles in a spatial (Morton, Z-order) order of their cell-list
   // bins, so that the contacts' gathers touch nearby memory: beyond the caches a random order
-  // costs 2–3× per step (docs/results.md, Performance). The arrays are permuted; Particles::id stays.
+  // costs 2–3× per step (docs/results.md, Performance). The arrays are permuted; Particles::id
+  // stays.
   // Off where index lists outlive a build (probes, verification set-ups).
   bool spatial_order = false;
 };
