@@ -31,8 +31,8 @@ struct ContactList {
   Vec3Array rolling_moment;            // M_r [N·m], on j from i, in the contact plane
   std::vector<double> twisting_moment; // M_t [N·m], on j about the normal n
   Vec3Array normal;                    // n of the last evaluation (i → j), 0 if apart
-  // last evaluation (of a fused segment, its last: advance_steps' evaluations before it leave
-  // these two as they were, since the state there is mid-step and nothing reads them)
+  // last evaluation; in an advance_steps segment, the segment's last (the evaluations before it
+  // leave these two as they were: the state between them is mid-step and nothing reads them)
   std::vector<double> overlap;      // δ [m], ≤ 0 when apart
   std::vector<double> normal_force; // F_n [N], repulsive > 0; tension only if bonded
   // Everything else a contact's last evaluation gave is derived from these fields (and the
